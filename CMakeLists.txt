@@ -1,0 +1,55 @@
+# pvcast: implicit ray casting of parallel-vectors lines. Builds the core library, the CLI, tests and benchmarks.
+cmake_minimum_required(VERSION 3.22)
+project(pvcast VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+find_package(TBB REQUIRED)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Catch2 2 REQUIRED)
+
+# Warnings on for our own code; third-party headers come in as SYSTEM so the tree stays warning-free.
+set(PV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+
+file(GLOB PV_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/render/*.cpp converter/*.cpp)
+add_library(pvcore STATIC ${PV_CORE_SOURCES})
+target_include_directories(pvcore PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_compile_options(pvcore PRIVATE ${PV_WARNINGS})
+target_compile_definitions(pvcore PUBLIC PV_VERSION="${PROJECT_VERSION}")
+target_link_libraries(pvcore PUBLIC TBB::tbb PNG::PNG)
+
+# The command line is a library too, so tests can check option parsing without spawning processes.
+file(GLOB PV_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+list(REMOVE_ITEM PV_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
+add_library(pvcli STATIC ${PV_CLI_SOURCES})
+target_compile_options(pvcli PRIVATE ${PV_WARNINGS})
+target_link_libraries(pvcli PUBLIC pvcore CLI11::CLI11)
+add_executable(pvcast src/cli/main.cpp)
+target_compile_options(pvcast PRIVATE ${PV_WARNINGS})
+target_link_libraries(pvcast PRIVATE pvcli)
+
+file(GLOB PV_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+foreach(src ${PV_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  string(REPLACE "_" "-" exe ${name})
+  add_executable(pvcast-${exe} ${src})
+  target_compile_options(pvcast-${exe} PRIVATE ${PV_WARNINGS})
+  target_link_libraries(pvcast-${exe} PRIVATE pvcore)
+endforeach()
+
+enable_testing()
+include(Catch)
+file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+add_executable(pvcast-tests ${PV_TEST_SOURCES})
+target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
+target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
+add_dependencies(pvcast-tests pvcast)
+target_link_libraries(pvcast-tests PRIVATE pvcli Catch2::Catch2WithMain)
+catch_discover_tests(pvcast-tests)

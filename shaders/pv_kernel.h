@@ -1,0 +1,330 @@
+// The parallel-vectors kernel, written once for the GLSL shader, the C++ CPU backend and the tests.
+//
+// Written in the dialect of pv_dialect.h. Before including it, the includer defines the data access:
+//   pv_field_t                                      an opaque handle (a uint in GLSL, a pointer in C++)
+//   pv_cell pv_load_cell(pv_field_t f, ivec3 c)      v and w at the 8 corners of cell c
+// All positions are in world units; cells are addressed by their lowest node. f = v x w throughout.
+#ifndef PV_KERNEL_H
+#define PV_KERNEL_H
+
+const int PV_CLASS_NONE = 0;
+const int PV_CLASS_CORE = 1;         // complex eigenvalues of J: a vortex coreline
+const int PV_CLASS_BIFURCATION = 2;  // real eigenvalues of J: a bifurcation line
+
+// Corner values of one cell; corner n has offset (n & 1, (n >> 1) & 1, (n >> 2) & 1).
+struct pv_cell {
+    vec3 v[8];
+    vec3 w[8];
+};
+
+// A scalar (the context field) at the 8 corners of a cell, in the same corner order.
+struct pv_scalar_cell {
+    float s[8];
+};
+
+// Where the lattice sits: node (i,j,k) is at origin + (i,j,k) * spacing.
+struct pv_grid {
+    vec3 origin;
+    vec3 spacing;
+    vec3 inv_spacing;
+    ivec3 dims;
+};
+
+// v, w and their partial derivatives d/dx_i (world units) at one point.
+struct pv_sample {
+    vec3 v;
+    vec3 w;
+    vec3 dv[3];
+    vec3 dw[3];
+};
+
+// f = v x w and the gradients of its three components, g[k] = grad f_k.
+struct pv_fgrad {
+    vec3 f;
+    vec3 g[3];
+};
+
+// ---------------------------------------------------------------- trilinear sampling
+
+// Trilinear interpolation inside a cell at local coordinates t (nominally in [0,1]^3) with exact derivatives.
+PV_INLINE pv_sample pv_trilinear(pv_cell c, vec3 t, vec3 inv_spacing) {
+    pv_sample s;
+    s.v = vec3(0.0f); s.w = vec3(0.0f);
+    for (int i = 0; i < 3; ++i) { s.dv[i] = vec3(0.0f); s.dw[i] = vec3(0.0f); }
+    for (int n = 0; n < 8; ++n) {
+        float bx = float(n & 1), by = float((n >> 1) & 1), bz = float((n >> 2) & 1);
+        float wx = mix(1.0f - t.x, t.x, bx), wy = mix(1.0f - t.y, t.y, by), wz = mix(1.0f - t.z, t.z, bz);
+        float sx = 2.0f * bx - 1.0f, sy = 2.0f * by - 1.0f, sz = 2.0f * bz - 1.0f;
+        float wt = wx * wy * wz;
+        s.v += c.v[n] * wt;
+        s.w += c.w[n] * wt;
+        s.dv[0] += c.v[n] * (sx * wy * wz); s.dw[0] += c.w[n] * (sx * wy * wz);
+        s.dv[1] += c.v[n] * (wx * sy * wz); s.dw[1] += c.w[n] * (wx * sy * wz);
+        s.dv[2] += c.v[n] * (wx * wy * sz); s.dw[2] += c.w[n] * (wx * wy * sz);
+    }
+    for (int i = 0; i < 3; ++i) { s.dv[i] *= inv_spacing[i]; s.dw[i] *= inv_spacing[i]; }
+    return s;
+}
+
+// The cell that holds world point x (clamped to the lattice) and the local coordinates of x in it.
+// Returns false when x lies outside the lattice by more than a tiny margin.
+PV_INLINE bool pv_locate(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3) t) {
+    vec3 idx = (x - g.origin) * g.inv_spacing;
+    vec3 hi = vec3(g.dims - ivec3(1));
+    float eps = 1e-4f;
+    bool inside = idx.x >= -eps && idx.y >= -eps && idx.z >= -eps &&
+                  idx.x <= hi.x + eps && idx.y <= hi.y + eps && idx.z <= hi.z + eps;
+    cell = clamp(ivec3(floor(idx)), ivec3(0), g.dims - ivec3(2));
+    t = idx - vec3(cell);
+    return inside;
+}
+
+// ---------------------------------------------------------------- f = v x w and its Jacobian
+
+PV_INLINE pv_fgrad pv_cross_jacobian(pv_sample s) {
+    pv_fgrad r;
+    r.f = cross(s.v, s.w);
+    vec3 d0 = cross(s.dv[0], s.w) + cross(s.v, s.dw[0]);  // df/dx
+    vec3 d1 = cross(s.dv[1], s.w) + cross(s.v, s.dw[1]);  // df/dy
+    vec3 d2 = cross(s.dv[2], s.w) + cross(s.v, s.dw[2]);  // df/dz
+    r.g[0] = vec3(d0.x, d1.x, d2.x);
+    r.g[1] = vec3(d0.y, d1.y, d2.y);
+    r.g[2] = vec3(d0.z, d1.z, d2.z);
+    return r;
+}
+
+// The component pair (k, l) with the largest |grad f_k x grad f_l|: the best-conditioned 2x2 system.
+// Returns |grad f_k x grad f_l|^2, which is also det of their Gram matrix (Lagrange's identity).
+PV_INLINE float pv_best_pair(pv_fgrad d, PV_OUT(int) k, PV_OUT(int) l) {
+    float c01 = dot(cross(d.g[0], d.g[1]), cross(d.g[0], d.g[1]));
+    float c02 = dot(cross(d.g[0], d.g[2]), cross(d.g[0], d.g[2]));
+    float c12 = dot(cross(d.g[1], d.g[2]), cross(d.g[1], d.g[2]));
+    k = 0; l = 1;
+    float best = c01;
+    if (c02 > best) { k = 0; l = 2; best = c02; }
+    if (c12 > best) { k = 1; l = 2; best = c12; }
+    return best;
+}
+
+// The PV line's direction at a root: the null direction of grad f, which is the feature-flow direction.
+PV_INLINE vec3 pv_tangent(pv_fgrad d) {
+    int k, l;
+    float det = pv_best_pair(d, k, l);
+    if (det <= 0.0f) return vec3(0.0f);
+    return normalize(cross(d.g[k], d.g[l]));
+}
+
+// ---------------------------------------------------------------- Bernstein face test
+
+// Control points of the bi-quadratic patch f = v x w on a face with bilinear v and w.
+// Corner a + 2b sits at face coordinates (a, b); control point i + 3j holds all three components.
+struct pv_face_bez {
+    vec3 b[9];
+};
+
+PV_INLINE pv_face_bez pv_face_control_points(vec3 v[4], vec3 w[4]) {
+    pv_face_bez p;
+    for (int n = 0; n < 9; ++n) p.b[n] = vec3(0.0f);
+    // The product of two degree-1 Bernstein polynomials: B_a1 B_a2 = (C(1,a1) C(1,a2) / C(2,a1+a2)) B_(a1+a2).
+    for (int q = 0; q < 16; ++q) {
+        int a1 = q & 1, a2 = (q >> 1) & 1, b1 = (q >> 2) & 1, b2 = (q >> 3) & 1;
+        int i = a1 + a2, j = b1 + b2;
+        float wt = (i == 1 ? 0.5f : 1.0f) * (j == 1 ? 0.5f : 1.0f);
+        p.b[i + 3 * j] += cross(v[a1 + 2 * b1], w[a2 + 2 * b2]) * wt;
+    }
+    return p;
+}
+
+// False when some component has all nine control points strictly of one sign: by the convex hull property
+// that component, and so f, cannot vanish anywhere on the face.
+PV_INLINE bool pv_face_may_vanish(pv_face_bez p) {
+    for (int k = 0; k < 3; ++k) {
+        bool allPos = true, allNeg = true;
+        for (int n = 0; n < 9; ++n) {
+            float c = p.b[n][k];
+            allPos = allPos && c > 0.0f;
+            allNeg = allNeg && c < 0.0f;
+        }
+        if (allPos || allNeg) return false;
+    }
+    return true;
+}
+
+// Evaluates the patch at face coordinates (u, v) in [0,1]^2.
+PV_INLINE vec3 pv_face_eval(pv_face_bez p, float u, float v) {
+    float bu[3], bv[3];
+    bu[0] = (1.0f - u) * (1.0f - u); bu[1] = 2.0f * u * (1.0f - u); bu[2] = u * u;
+    bv[0] = (1.0f - v) * (1.0f - v); bv[1] = 2.0f * v * (1.0f - v); bv[2] = v * v;
+    vec3 r = vec3(0.0f);
+    for (int j = 0; j < 3; ++j)
+        for (int i = 0; i < 3; ++i) r += p.b[i + 3 * j] * (bu[i] * bv[j]);
+    return r;
+}
+
+// ---------------------------------------------------------------- eigenvalues of J
+
+// J's columns are dv/dx_j. Classifies by the discriminant of the characteristic cubic and returns the swirling
+// strength |Im lambda| of the complex pair (0 when all eigenvalues are real).
+PV_INLINE int pv_classify(vec3 c0, vec3 c1, vec3 c2, PV_OUT(float) swirl) {
+    float a = c0.x, b = c1.x, c = c2.x;
+    float d = c0.y, e = c1.y, f = c2.y;
+    float g = c0.z, h = c1.z, i = c2.z;
+    float tr = a + e + i;
+    float s2 = (a * e - b * d) + (a * i - c * g) + (e * i - f * h);
+    float det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+    // lambda = mu + tr/3 turns it into mu^3 + p mu + q = 0.
+    float p = s2 - tr * tr / 3.0f;
+    float q = -2.0f * tr * tr * tr / 27.0f + tr * s2 / 3.0f - det;
+    float disc = 0.25f * q * q + p * p * p / 27.0f;
+    float m = max(max(max(abs(a), abs(b)), max(abs(c), abs(d))), max(max(abs(e), abs(f)), max(abs(g), max(abs(h), abs(i)))));
+    swirl = 0.0f;
+    // A repeated real root sits at disc == 0; the relative margin keeps float noise from calling it complex.
+    if (disc <= 1e-9f * m * m * m * m * m * m) return PV_CLASS_BIFURCATION;
+    float sd = sqrt(disc);
+    float r1 = -0.5f * q + sd, r2 = -0.5f * q - sd;
+    float u = sign(r1) * pow(abs(r1), 1.0f / 3.0f);
+    float w = sign(r2) * pow(abs(r2), 1.0f / 3.0f);
+    swirl = 0.8660254f * abs(u - w);
+    return PV_CLASS_CORE;
+}
+
+// ---------------------------------------------------------------- sectional Newton descent
+
+struct pv_newton_params {
+    int iterations;    // the paper uses 10
+    float tol;         // stop once |f| <= tol * f_scale
+    float accept;      // accept a root with |f| <= accept * f_scale
+    float f_scale;     // typical |v| |w| of the data set: makes the tolerances relative
+};
+
+struct pv_root {
+    vec3 x;
+    vec3 tangent;
+    float residual;    // |f| / f_scale at x
+    int ok;
+    int cls;
+    float swirl;
+};
+
+// Evaluates v, w and grad f at x, reusing `cell_data` when x stays in the cell already loaded.
+PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, PV_INOUT(ivec3) cell, PV_INOUT(pv_cell) cell_data,
+                       PV_OUT(pv_sample) s, PV_OUT(pv_fgrad) d) {
+    ivec3 c;
+    vec3 t;
+    if (!pv_locate(g, x, c, t)) return false;
+    if (c != cell) { cell = c; cell_data = pv_load_cell(field, c); }
+    s = pv_trilinear(cell_data, t, g.inv_spacing);
+    d = pv_cross_jacobian(s);
+    return true;
+}
+
+// The minimum-norm Newton step on the best pair of components, or the single-equation step when the pair's
+// Gram determinant vanishes (the case v3 = w3 = 0, where f1 and f2 vanish identically).
+PV_INLINE vec3 pv_newton_step(pv_fgrad d) {
+    int k, l;
+    float det = pv_best_pair(d, k, l);
+    float nk = dot(d.g[k], d.g[k]), nl = dot(d.g[l], d.g[l]);
+    if (det > 1e-8f * nk * nl && det > 0.0f) {
+        float kl = dot(d.g[k], d.g[l]);
+        float s = (nl * d.f[k] - kl * d.f[l]) / det;
+        float t = (nk * d.f[l] - kl * d.f[k]) / det;
+        return -(d.g[k] * s + d.g[l] * t);
+    }
+    int m = 0;
+    float best = dot(d.g[0], d.g[0]);
+    for (int j = 1; j < 3; ++j) {
+        float nj = dot(d.g[j], d.g[j]);
+        if (nj > best) { best = nj; m = j; }
+    }
+    if (best <= 0.0f) return vec3(0.0f);
+    return -d.g[m] * (d.f[m] / best);
+}
+
+// Descends from seed x0 onto a nearby PV line. Classifies the root by the eigenvalues of J there.
+PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0) {
+    pv_root r;
+    r.x = x0; r.tangent = vec3(0.0f); r.residual = 1e30f; r.ok = 0; r.cls = PV_CLASS_NONE; r.swirl = 0.0f;
+    ivec3 cell = ivec3(-1);
+    pv_cell cd;
+    pv_sample s;
+    pv_fgrad d;
+    if (!pv_eval(field, g, x0, cell, cd, s, d)) return r;
+    float inv_scale = 1.0f / np.f_scale;
+    float res = length(d.f) * inv_scale;
+    vec3 x = x0;
+    for (int it = 0; it < np.iterations && res > np.tol; ++it) {
+        vec3 step = pv_newton_step(d);
+        bool improved = false;
+        // Step halving: a full Newton step can overshoot where f is far from linear.
+        for (int h = 0; h < 4 && !improved; ++h) {
+            vec3 xn = x + step;
+            pv_sample sn;
+            pv_fgrad dn;
+            if (pv_eval(field, g, xn, cell, cd, sn, dn)) {
+                float rn = length(dn.f) * inv_scale;
+                if (rn < res) { x = xn; s = sn; d = dn; res = rn; improved = true; }
+            }
+            step *= 0.5f;
+        }
+        if (!improved) break;
+    }
+    r.x = x;
+    r.residual = res;
+    if (res > np.accept) return r;
+    r.tangent = pv_tangent(d);
+    if (dot(r.tangent, r.tangent) <= 0.0f) return r;
+    r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);
+    r.ok = 1;
+    return r;
+}
+
+// ---------------------------------------------------------------- ray-tube intersection
+
+// Nearest t >= tmin where the ray o + t d (d unit) enters the sphere |x - c| = r; -1 when it misses.
+PV_INLINE float pv_ray_sphere(vec3 o, vec3 d, vec3 c, float r, float tmin, PV_OUT(vec3) n) {
+    vec3 m = o - c;
+    float b = dot(m, d);
+    float cc = dot(m, m) - r * r;
+    float disc = b * b - cc;
+    n = vec3(0.0f);
+    if (disc < 0.0f) return -1.0f;
+    float sq = sqrt(disc);
+    float t = -b - sq;
+    if (t < tmin) t = -b + sq;
+    if (t < tmin) return -1.0f;
+    n = normalize(o + d * t - c);
+    return t;
+}
+
+// Nearest t >= tmin where the ray enters the cylinder of radius r about the axis c + s a (a unit), |s| <= half_len.
+PV_INLINE float pv_ray_cylinder(vec3 o, vec3 d, vec3 c, vec3 a, float r, float half_len, float tmin, PV_OUT(vec3) n) {
+    vec3 m = o - c;
+    vec3 dp = d - a * dot(d, a);
+    vec3 mp = m - a * dot(m, a);
+    float A = dot(dp, dp);
+    float B = dot(mp, dp);
+    float C = dot(mp, mp) - r * r;
+    n = vec3(0.0f);
+    if (A < 1e-12f) return -1.0f;  // the ray runs along the axis: the caps are not drawn
+    float disc = B * B - A * C;
+    if (disc < 0.0f) return -1.0f;
+    float sq = sqrt(disc);
+    for (int side = 0; side < 2; ++side) {
+        float t = (-B + (side == 0 ? -sq : sq)) / A;
+        if (t < tmin) continue;
+        vec3 p = o + d * t - c;
+        float along = dot(p, a);
+        if (abs(along) > half_len) continue;
+        n = normalize(p - a * along);
+        return t;
+    }
+    return -1.0f;
+}
+
+// Distance from x to the ray o + t d (d unit).
+PV_INLINE float pv_dist_to_ray(vec3 x, vec3 o, vec3 d) {
+    vec3 m = x - o;
+    return length(m - d * dot(m, d));
+}
+
+#endif  // PV_KERNEL_H

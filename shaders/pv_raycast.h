@@ -1,0 +1,184 @@
+// The per-ray loop of the implicit PV ray caster, shared by the GLSL shader and the C++ CPU backend.
+//
+// Needs pv_kernel.h and, from the includer:
+//   int pv_mask_at(pv_field_t f, ivec3 cell)               1 when the (dilated) PV mask marks the cell
+//   pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 cell)   the context scalar at the cell's corners
+#ifndef PV_RAYCAST_H
+#define PV_RAYCAST_H
+
+const int PV_TUBE_CYLINDER = 0;
+const int PV_TUBE_SPHERE = 1;
+
+// Everything a frame needs; the Vulkan backend passes the same struct as its uniform block.
+struct pv_render_params {
+    vec3 cam_pos;
+    vec3 cam_right;     // unit, image +x
+    vec3 cam_up;        // unit, image +y
+    vec3 cam_forward;   // unit, into the image
+    float tan_half_fov;
+    int width;
+    int height;
+    vec3 background;
+    vec3 box_lo;
+    vec3 box_hi;
+    float step;         // world units between samples
+    float voxel;        // the largest spacing: the unit of "a voxel" in distances
+    float radius;       // tube radius, world units
+    float min_swirl;    // tubes with smaller swirling strength are skipped (0 keeps all)
+    int use_mask;       // 1: seed Newton only in mask-active cells
+    int tubes;          // PV_TUBE_CYLINDER or PV_TUBE_SPHERE
+    int dvr;            // 1: composite a context volume of the scalar field in front of the tubes
+    float context_max;  // the scalar value mapped to the top of the transfer function
+    float dvr_opacity;  // extinction per voxel at the top of the transfer function
+    pv_newton_params newton;
+};
+
+struct pv_ray_stats {
+    int samples;  // sample positions visited inside the grid
+    int seeds;    // Newton descents started
+    int hits;     // descents that ended in a tube hit
+};
+
+struct pv_pixel {
+    vec4 rgba;
+    int cls;      // PV_CLASS_* of the visible tube, PV_CLASS_NONE where no tube is seen
+    float depth;  // ray parameter of the visible tube hit, or -1
+};
+
+// The primary ray through the centre of pixel (px, py); row 0 is the top of the image.
+PV_INLINE vec3 pv_camera_ray(pv_render_params p, int px, int py) {
+    float aspect = float(p.width) / float(p.height);
+    float sx = (2.0f * (float(px) + 0.5f) / float(p.width) - 1.0f) * aspect * p.tan_half_fov;
+    float sy = (1.0f - 2.0f * (float(py) + 0.5f) / float(p.height)) * p.tan_half_fov;
+    return normalize(p.cam_forward + p.cam_right * sx + p.cam_up * sy);
+}
+
+// Slab test: the ray's parameter interval inside the box, clipped to t >= 0.
+PV_INLINE bool pv_ray_box(vec3 o, vec3 d, vec3 lo, vec3 hi, PV_OUT(float) t0, PV_OUT(float) t1) {
+    t0 = 0.0f;
+    t1 = 1e30f;
+    for (int a = 0; a < 3; ++a) {
+        if (abs(d[a]) < 1e-12f) {
+            if (o[a] < lo[a] || o[a] > hi[a]) return false;
+            continue;
+        }
+        float inv = 1.0f / d[a];
+        float ta = (lo[a] - o[a]) * inv, tb = (hi[a] - o[a]) * inv;
+        t0 = max(t0, min(ta, tb));
+        t1 = min(t1, max(ta, tb));
+    }
+    return t0 <= t1;
+}
+
+PV_INLINE vec3 pv_class_color(int cls) {
+    return cls == PV_CLASS_CORE ? vec3(0.15f, 0.75f, 0.2f) : vec3(0.95f, 0.8f, 0.1f);
+}
+
+// Headlight shading: the light sits at the eye, so the lit side is always the visible one.
+PV_INLINE vec3 pv_shade(vec3 base, vec3 n, vec3 d) {
+    float c = abs(dot(n, d));
+    return base * (0.25f + 0.75f * c) + vec3(0.3f * pow(c, 40.0f));
+}
+
+// The context transfer function: a blue-to-red ramp whose opacity grows with the square of the scalar.
+PV_INLINE vec4 pv_context_tf(pv_render_params p, float value, float step_vox) {
+    float s = clamp(value / p.context_max, 0.0f, 1.0f);
+    vec3 c = mix(vec3(0.2f, 0.35f, 0.85f), vec3(0.9f, 0.35f, 0.2f), s);
+    float a = 1.0f - exp(-p.dvr_opacity * s * s * step_vox);
+    return vec4(c, a);
+}
+
+PV_INLINE float pv_scalar_trilinear(pv_scalar_cell c, vec3 t) {
+    float r = 0.0f;
+    for (int n = 0; n < 8; ++n) {
+        float wx = (n & 1) != 0 ? t.x : 1.0f - t.x;
+        float wy = (n & 2) != 0 ? t.y : 1.0f - t.y;
+        float wz = (n & 4) != 0 ? t.z : 1.0f - t.z;
+        r += c.s[n] * wx * wy * wz;
+    }
+    return r;
+}
+
+// Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1.
+// Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
+PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d, vec3 x, float t0,
+                            float t1, PV_OUT(vec3) n, PV_OUT(int) cls) {
+    pv_root r = pv_newton(field, g, p.newton, x);
+    cls = PV_CLASS_NONE;
+    if (r.ok == 0) return -1.0f;
+    // A root that wandered off cannot be this ray's tube; the bound also keeps early termination exact.
+    if (length(r.x - x) > p.radius + 2.0f * p.voxel) return -1.0f;
+    if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
+    if (r.swirl < p.min_swirl) return -1.0f;
+    float th;
+    if (p.tubes == PV_TUBE_SPHERE) th = pv_ray_sphere(o, d, r.x, p.radius, t0, n);
+    else th = pv_ray_cylinder(o, d, r.x, r.tangent, p.radius, max(p.radius, p.voxel), t0, n);
+    if (th > t1) th = -1.0f;
+    if (th >= 0.0f) cls = r.cls;
+    return th;
+}
+
+// Marches one ray front to back: finds the nearest tube hit, then composites the context volume up to it.
+PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d,
+                            PV_INOUT(pv_ray_stats) stats) {
+    pv_pixel px;
+    px.rgba = vec4(p.background, 1.0f);
+    px.cls = PV_CLASS_NONE;
+    px.depth = -1.0f;
+    float t0, t1;
+    if (!pv_ray_box(o, d, p.box_lo, p.box_hi, t0, t1)) return px;
+
+    // A hit found from a seed at t lies no nearer than t - reach_back, so once the march passes
+    // best + reach_back no later seed can win: that is this loop's early termination.
+    float half_len = max(p.radius, p.voxel);
+    float reach_back = p.radius + 2.0f * p.voxel + sqrt(p.radius * p.radius + half_len * half_len);
+    float best = 1e30f;
+    vec3 best_n = vec3(0.0f);
+    int best_cls = PV_CLASS_NONE;
+    int nsteps = int((t1 - t0) / p.step) + 1;
+    for (int i = 0; i < nsteps; ++i) {
+        float t = t0 + (float(i) + 0.5f) * p.step;
+        if (t > t1 || t > best + reach_back) break;
+        vec3 x = o + d * t;
+        ivec3 cell;
+        vec3 lt;
+        if (!pv_locate(g, x, cell, lt)) continue;
+        stats.samples += 1;
+        if (p.use_mask != 0 && pv_mask_at(field, cell) == 0) continue;
+        stats.seeds += 1;
+        vec3 n;
+        int cls;
+        float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
+        if (th < 0.0f) continue;
+        stats.hits += 1;
+        if (th < best) { best = th; best_n = n; best_cls = cls; }
+    }
+
+    vec3 col = vec3(0.0f);
+    float alpha = 0.0f;
+    if (p.dvr != 0) {
+        float tend = min(best, t1);
+        float step_vox = p.step / p.voxel;
+        for (int i = 0; i < nsteps && alpha < 0.99f; ++i) {
+            float t = t0 + (float(i) + 0.5f) * p.step;
+            if (t > tend) break;
+            ivec3 cell;
+            vec3 lt;
+            if (!pv_locate(g, o + d * t, cell, lt)) continue;
+            vec4 s = pv_context_tf(p, pv_scalar_trilinear(pv_load_scalar_cell(field, cell), lt), step_vox);
+            col += vec3(s.x, s.y, s.z) * ((1.0f - alpha) * s.w);
+            alpha += (1.0f - alpha) * s.w;
+        }
+    }
+    if (best_cls != PV_CLASS_NONE) {
+        col += pv_shade(pv_class_color(best_cls), best_n, d) * (1.0f - alpha);
+        alpha = 1.0f;
+        px.cls = best_cls;
+        px.depth = best;
+    }
+    col += p.background * (1.0f - alpha);
+    px.rgba = vec4(col, 1.0f);
+    return px;
+}
+
+#endif  // PV_RAYCAST_H

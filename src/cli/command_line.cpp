@@ -1,0 +1,116 @@
+// The CLI11 definitions of generate, extract and render, and their conversion into a Command.
+#include "cli/command_line.h"
+
+#include "core/error.h"
+#include "core/generators.h"
+
+namespace pv {
+
+namespace {
+
+void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::vector<double>& spacing,
+                     std::vector<double>& origin) {
+    std::string names;
+    for (const auto& g : generators()) names += (names.empty() ? "" : ", ") + g.name;
+    sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: .nhdr/.nrrd, or raw float32 xyz")
+        ->required();
+    sub->add_option("--dims", dims, "NX NY NZ: resolution of a data set, or of a raw file")->expected(3);
+    sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
+    sub->add_option("--origin", origin, "OX OY OZ of a raw file (world units)")->expected(3);
+    sub->add_option("--time", c.in.time, "time parameter of the tornado data set");
+}
+
+void addWOption(CLI::App* sub, Command& c) {
+    sub->add_option("--w", c.in.w, "second field: a (acceleration Jv), b (jerk (grad a) v) or a file on the same grid")
+        ->capture_default_str();
+}
+
+void addVerbosity(CLI::App* sub, Command& c) {
+    sub->add_flag("-q,--quiet", c.quiet, "no progress and no summary");
+    sub->add_flag("-v,--verbose", c.verbose, "print mask statistics and timings");
+}
+
+Vec3d vec3Of(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+bool onOff(const std::string& s, const char* what) {
+    if (s == "on") return true;
+    if (s == "off") return false;
+    throw CLI::ValidationError(what, "must be on or off, got '" + s + "'");
+}
+
+}  // namespace
+
+CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex corelines, bifurcation lines) of flow fields") {
+    app_.require_subcommand(1);
+    app_.set_version_flag("--version", PV_VERSION);
+
+    generate_ = app_.add_subcommand("generate", "write an analytic data set to a file (.nhdr, .nrrd or raw)");
+    generate_->add_option("name", cmd_.in.input, "data set name")->required();
+    generate_->add_option("-o,--output", cmd_.output, "output file")->required();
+    generate_->add_option("--dims", dims_, "NX NY NZ")->expected(3);
+    generate_->add_option("--time", cmd_.in.time, "time parameter of the tornado data set");
+    addVerbosity(generate_, cmd_);
+
+    extract_ = app_.add_subcommand("extract", "extract PV lines by subdivision into legacy VTK polydata");
+    addInputOptions(extract_, cmd_, dims_, spacing_, origin_);
+    addWOption(extract_, cmd_);
+    extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
+    extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
+        ->capture_default_str();
+    extract_->add_option("--radius", cmd_.render.radius, "mask dilation radius, world units (0: none)");
+    addVerbosity(extract_, cmd_);
+
+    render_ = app_.add_subcommand("render", "ray cast the PV lines as tubes into a PNG");
+    RenderOptions& r = cmd_.render;
+    addInputOptions(render_, cmd_, dims_, spacing_, origin_);
+    addWOption(render_, cmd_);
+    render_->add_option("-o,--output", cmd_.output, "output .png file")->required();
+    render_->add_option("--width", r.width, "image width in pixels")->capture_default_str();
+    render_->add_option("--height", r.height, "image height in pixels")->capture_default_str();
+    render_->add_option("--camera-position", camPos_, "X Y Z (default: a far view framing the domain)")->expected(3);
+    render_->add_option("--camera-target", camTarget_, "X Y Z (default: the domain centre)")->expected(3);
+    render_->add_option("--camera-up", camUp_, "X Y Z (default: 0 0 1)")->expected(3);
+    render_->add_option("--fov", r.camera.fovDeg, "vertical field of view, degrees")->capture_default_str();
+    render_->add_option("--radius", r.radius, "tube radius, world units (default: one voxel)");
+    render_->add_option("--background", background_, "R G B in [0, 1]")->expected(3);
+    render_->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength")->capture_default_str();
+    render_->add_option("--iterations", r.iterations, "Newton iterations per seed")->capture_default_str();
+    render_->add_option("--step", r.stepVoxels, "ray step in voxels (of the smallest spacing)")->capture_default_str();
+    render_->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere")
+        ->capture_default_str();
+    render_->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
+    render_->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
+    addVerbosity(render_, cmd_);
+}
+
+Command CommandLine::parse(int argc, const char* const* argv) {
+    app_.parse(argc, argv);
+    Command c = cmd_;
+    if (generate_->parsed()) c.kind = Command::Generate;
+    else if (extract_->parsed()) c.kind = Command::Extract;
+    else c.kind = Command::Render;
+    if (!dims_.empty()) {
+        for (double d : dims_)
+            if (d != double(int(d)) || d < 2) throw CLI::ValidationError("--dims", "must be three integers >= 2");
+        c.in.dims = {int(dims_[0]), int(dims_[1]), int(dims_[2])};
+    }
+    if (!spacing_.empty()) {
+        c.in.spacing = vec3Of(spacing_);
+        for (double s : spacing_)
+            if (!(s > 0)) throw CLI::ValidationError("--spacing", "must be positive");
+    }
+    if (!origin_.empty()) c.in.origin = vec3Of(origin_);
+    if (!camPos_.empty()) c.render.camera.position = vec3Of(camPos_);
+    if (!camTarget_.empty()) c.render.camera.target = vec3Of(camTarget_);
+    if (!camUp_.empty()) c.render.camera.up = vec3Of(camUp_);
+    if (!background_.empty()) c.render.background = vec3Of(background_);
+    c.render.filter = onOff(filter_, "--filter");
+    c.render.dvr = onOff(dvr_, "--dvr");
+    if (tubes_ != "cylinder" && tubes_ != "sphere")
+        throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
+    c.render.spheres = tubes_ == "sphere";
+    c.render.quiet = c.quiet;
+    return c;
+}
+
+}  // namespace pv

@@ -1,0 +1,53 @@
+// Parses pvcast's command line (CLI11) into a plain Command struct that the subcommands run and tests inspect.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "core/grid.h"
+#include "render/render_options.h"
+
+namespace pv {
+
+// Where the velocity field comes from and which w goes with it.
+struct InputOptions {
+    std::string input;       // a generator name or a file (.nhdr, .nrrd, raw)
+    Dims dims{0, 0, 0};      // generators: resolution; raw files: required
+    Vec3d spacing{1, 1, 1};  // raw files only
+    Vec3d origin{0, 0, 0};   // raw files only
+    std::string w = "a";     // a, b or the path of a second field on the same lattice
+    double time = 0;         // the tornado's time parameter
+};
+
+struct Command {
+    enum Kind { None, Generate, Extract, Render } kind = None;
+    InputOptions in;
+    std::string output;
+    RenderOptions render;
+    double tolerance = 1e-5;  // extract: residual at which subdivision stops
+    bool quiet = false;
+    bool verbose = false;
+};
+
+class CommandLine {
+public:
+    CommandLine();
+    // Throws CLI::ParseError (including CLI::CallForHelp) on bad or help requests.
+    Command parse(int argc, const char* const* argv);
+    // Prints CLI11's message for a parse error and returns the exit code.
+    int exit(const CLI::Error& e) { return app_.exit(e); }
+
+private:
+    CLI::App app_;
+    Command cmd_;
+    std::vector<double> dims_, spacing_, origin_, camPos_, camTarget_, camUp_, background_;
+    std::string filter_ = "on", tubes_ = "cylinder", dvr_ = "off";
+    CLI::App* generate_ = nullptr;
+    CLI::App* extract_ = nullptr;
+    CLI::App* render_ = nullptr;
+};
+
+// Runs a parsed command; returns the process exit code. Throws pv::Error on failure.
+int runCommand(const Command& cmd);
+
+}  // namespace pv

@@ -1,0 +1,34 @@
+// Reading and writing vector/scalar fields as raw float32 and NRRD (detached .nhdr or attached .nrrd).
+#pragma once
+#include <string>
+
+#include "core/grid.h"
+
+namespace pv {
+
+// What a headerless raw file cannot say about itself; filled from the command line.
+struct RawOptions {
+    Dims dims{0, 0, 0};
+    Vec3d origin{0, 0, 0};
+    Vec3d spacing{1, 1, 1};
+    int components = 3;
+    bool haveDims = false;
+};
+
+// Little-endian float32, components interleaved, x fastest; the size must match dims exactly.
+Grid readRaw(const std::string& path, const RawOptions& opts);
+
+// NRRD0001..NRRD0005, type float or double, raw encoding, either endianness, dimension 3 (scalar) or
+// 4 (first axis = vector components), axis-aligned geometry only.
+Grid readNrrd(const std::string& nhdrPath);
+
+// A path ending in .nrrd gets one attached file; anything else a detached header plus "<stem>.raw".
+void writeNrrd(const std::string& nhdrPath, const Grid& g);
+
+// Plain little-endian float32, written atomically.
+void writeRaw(const std::string& path, const Grid& g);
+
+// .nhdr/.nrrd go to readNrrd, anything else to readRaw; refuses fields holding NaN or Inf.
+Grid readField(const std::string& path, const RawOptions& opts);
+
+}  // namespace pv

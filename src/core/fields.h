@@ -1,0 +1,41 @@
+// Derived fields by finite differences: J, a = Jv, b = (grad a) v, vorticity and swirling strength.
+#pragma once
+#include <string>
+
+#include "core/grid.h"
+
+namespace pv {
+
+// J_ij = dv_i/dx_j per node, 9 components row-major, by central differences (one-sided at the borders).
+Grid jacobian(const Grid& v);
+
+// The matrix-vector product M v per node, for a 9-component M and a 3-component v.
+Grid multiply(const Grid& m, const Grid& v);
+
+// |curl v| from a Jacobian.
+Grid vorticityMagnitude(const Grid& J);
+
+// |Im lambda| of J's complex eigenvalue pair, 0 where all are real (the kernel's own classification).
+Grid swirlingStrength(const Grid& J);
+
+// Which second field w the PV problem v || w uses.
+struct WChoice {
+    enum Kind { Acceleration, Jerk, File } kind = Acceleration;
+    std::string path;  // for File
+    static WChoice parse(const std::string& s);  // "a", "b" or a path
+    std::string name() const;
+};
+
+// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the residual scale.
+struct FieldSet {
+    Grid v;
+    Grid w;
+    Grid context;
+    double fScale = 1;  // rms|v| * rms|w|: the unit of the relative residuals
+    double contextMax = 1;
+};
+
+// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice).
+FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
+
+}  // namespace pv

@@ -1,0 +1,37 @@
+// Lattice comparison and the sanity checks every reader applies before allocating.
+#include "core/grid.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace pv {
+
+bool Lattice::sameAs(const Lattice& o) const {
+    if (dims != o.dims) return false;
+    for (int a = 0; a < 3; ++a) {
+        double tol = 1e-6 * std::max(std::abs(spacing[a]), 1e-30);
+        if (std::abs(origin[a] - o.origin[a]) > tol || std::abs(spacing[a] - o.spacing[a]) > tol) return false;
+    }
+    return true;
+}
+
+void checkDims(const Dims& dims, int components, std::size_t maxBytes) {
+    for (int a = 0; a < 3; ++a)
+        if (dims[a] < 2)
+            throw Error("dims must be at least 2 in every axis, got " + std::to_string(dims[0]) + " " +
+                        std::to_string(dims[1]) + " " + std::to_string(dims[2]));
+    double bytes = double(dims[0]) * dims[1] * dims[2] * components * sizeof(float);
+    if (bytes > double(maxBytes))
+        throw Error("dims " + std::to_string(dims[0]) + " " + std::to_string(dims[1]) + " " + std::to_string(dims[2]) +
+                    " would need " + std::to_string(bytes / double(1 << 30)) + " GiB in memory; refusing");
+}
+
+std::size_t countNonFinite(const Grid& g) {
+    std::size_t n = 0;
+    for (float x : g.data) n += !std::isfinite(x);
+    return n;
+}
+
+}  // namespace pv

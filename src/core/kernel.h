@@ -1,0 +1,33 @@
+// The C++ view of the shared PV kernel: the shader headers compiled inside namespace pvk over a FieldSource.
+#pragma once
+#include "shaders/pv_dialect.h"
+
+namespace pvk {
+
+struct pv_cell;
+struct pv_scalar_cell;
+
+// Where the kernel reads its data. Dense grids implement it now; sparse bricks later, with the same kernel.
+class FieldSource {
+public:
+    virtual ~FieldSource() = default;
+    virtual pv_cell cell(ivec3 c) const = 0;
+    virtual int mask(ivec3 c) const = 0;
+    virtual pv_scalar_cell scalars(ivec3 c) const = 0;
+};
+
+typedef const FieldSource* pv_field_t;
+
+// The data access the kernel headers expect from their includer (the shader defines these over its buffers).
+inline pv_cell pv_load_cell(pv_field_t f, ivec3 c);
+inline int pv_mask_at(pv_field_t f, ivec3 c);
+inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
+
+#include "shaders/pv_kernel.h"
+#include "shaders/pv_raycast.h"
+
+inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
+inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
+inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
+
+}  // namespace pvk

@@ -1,0 +1,130 @@
+// Computes the Bernstein face flags and the dilated per-cell PV mask, in parallel over z-slabs with TBB.
+#include "core/mask.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+namespace pv {
+
+namespace {
+
+// The two in-face axes of a face with normal `axis`, in (u, v) order.
+inline void faceAxes(int axis, int& ua, int& va) {
+    ua = axis == 0 ? 1 : 0;
+    va = axis == 2 ? 1 : 2;
+}
+
+inline pvk::vec3 load(const Grid& g, int i, int j, int k) {
+    const float* p = g.at(i, j, k);
+    return pvk::vec3(p[0], p[1], p[2]);
+}
+
+}  // namespace
+
+void faceCorners(const FieldSet& fs, int axis, int i, int j, int k, pvk::vec3 v[4], pvk::vec3 w[4]) {
+    int ua, va;
+    faceAxes(axis, ua, va);
+    for (int c = 0; c < 4; ++c) {
+        int n[3] = {i, j, k};
+        n[ua] += c & 1;
+        n[va] += c >> 1;
+        v[c] = load(fs.v, n[0], n[1], n[2]);
+        w[c] = load(fs.w, n[0], n[1], n[2]);
+    }
+}
+
+Vec3d facePoint(const Lattice& L, int axis, int i, int j, int k, double u, double v) {
+    int ua, va;
+    faceAxes(axis, ua, va);
+    double n[3] = {double(i), double(j), double(k)};
+    n[ua] += u;
+    n[va] += v;
+    return L.world(n[0], n[1], n[2]);
+}
+
+std::size_t FaceFlags::faceIndex(int axis, int i, int j, int k) const {
+    // Along the normal there are dims[axis] node planes; along the other axes dims - 1 cells.
+    int nx = axis == 0 ? dims[0] : dims[0] - 1;
+    int ny = axis == 1 ? dims[1] : dims[1] - 1;
+    return (std::size_t(k) * ny + j) * nx + i;
+}
+
+FaceFlags computeFaceFlags(const FieldSet& fs) {
+    FaceFlags ff;
+    ff.dims = fs.v.dims();
+    const Dims& n = ff.dims;
+    for (int a = 0; a < 3; ++a) {
+        std::size_t count = 1;
+        for (int b = 0; b < 3; ++b) count *= std::size_t(b == a ? n[b] : n[b] - 1);
+        ff.flags[a].assign(count, 0);
+    }
+    tbb::parallel_for(tbb::blocked_range<int>(0, n[2]), [&](const tbb::blocked_range<int>& r) {
+        for (int k = r.begin(); k != r.end(); ++k)
+            for (int a = 0; a < 3; ++a) {
+                if (a != 2 && k >= n[2] - 1) continue;
+                int hi[3] = {a == 0 ? n[0] : n[0] - 1, a == 1 ? n[1] : n[1] - 1, 0};
+                for (int j = 0; j < hi[1]; ++j)
+                    for (int i = 0; i < hi[0]; ++i) {
+                        pvk::vec3 v[4], w[4];
+                        faceCorners(fs, a, i, j, k, v, w);
+                        ff.flags[a][ff.faceIndex(a, i, j, k)] =
+                            pvk::pv_face_may_vanish(pvk::pv_face_control_points(v, w)) ? 1 : 0;
+                    }
+            }
+    });
+    return ff;
+}
+
+PvMask computeMask(const FieldSet& fs, double radius) { return computeMask(fs, computeFaceFlags(fs), radius); }
+
+PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
+    PvMask m;
+    const Dims& n = ff.dims;
+    m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
+    const Dims& c = m.cells;
+    std::size_t total = std::size_t(c[0]) * c[1] * c[2];
+    std::vector<std::uint8_t> raw(total, 0);
+    tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
+        for (int k = r.begin(); k != r.end(); ++k)
+            for (int j = 0; j < c[1]; ++j)
+                for (int i = 0; i < c[0]; ++i) {
+                    bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
+                               ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
+                    raw[m.cellIndex(i, j, k)] = any ? 1 : 0;
+                }
+    });
+    std::size_t rawCount = 0;
+    for (auto x : raw) rawCount += x;
+    m.rawFraction = double(rawCount) / double(total);
+
+    // Separable box dilation: a superset of the ellipsoid the radius covers in anisotropic cells.
+    for (int a = 0; a < 3; ++a) m.dilation[a] = radius > 0 ? int(std::ceil(radius / fs.v.lattice.spacing[a] - 1e-9)) : 0;
+    std::vector<std::uint8_t> tmp(total);
+    for (int a = 0; a < 3; ++a) {
+        int d = m.dilation[a];
+        if (d == 0) continue;
+        std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(c[0]) : std::size_t(c[0]) * c[1]);
+        tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = 0; j < c[1]; ++j)
+                    for (int i = 0; i < c[0]; ++i) {
+                        int idx[3] = {i, j, k};
+                        int lo = std::max(0, idx[a] - d), hi = std::min(c[a] - 1, idx[a] + d);
+                        std::size_t base = m.cellIndex(i, j, k) - std::size_t(idx[a]) * stride;
+                        std::uint8_t any = 0;
+                        for (int q = lo; q <= hi && !any; ++q) any = raw[base + std::size_t(q) * stride];
+                        tmp[m.cellIndex(i, j, k)] = any;
+                    }
+        });
+        raw.swap(tmp);
+    }
+    m.active = std::move(raw);
+    std::size_t activeCount = 0;
+    for (auto x : m.active) activeCount += x;
+    m.activeFraction = double(activeCount) / double(total);
+    return m;
+}
+
+}  // namespace pv

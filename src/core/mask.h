@@ -1,0 +1,43 @@
+// The PV mask: Bernstein face culling, one test per face, and the per-cell flag dilated by the tube radius.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "core/fields.h"
+#include "core/kernel.h"
+
+namespace pv {
+
+// Corner values of the face with normal `axis` at node (i,j,k), in the kernel's face order: corner a + 2b sits
+// at face coordinates (a, b), where u runs along the first other axis and v along the second.
+void faceCorners(const FieldSet& fs, int axis, int i, int j, int k, pvk::vec3 v[4], pvk::vec3 w[4]);
+
+// World position of face coordinates (u, v) on that face.
+Vec3d facePoint(const Lattice& L, int axis, int i, int j, int k, double u, double v);
+
+// One flag per face: 1 when the face's Bernstein patch may vanish. Face (axis, i, j, k) is stored at
+// faceIndex(axis, i, j, k); the faces of axis a exist for node index [0, dims[a]) along a and cell index along the others.
+struct FaceFlags {
+    Dims dims;
+    std::vector<std::uint8_t> flags[3];
+    std::size_t faceIndex(int axis, int i, int j, int k) const;
+    bool mayVanish(int axis, int i, int j, int k) const { return flags[axis][faceIndex(axis, i, j, k)] != 0; }
+};
+
+FaceFlags computeFaceFlags(const FieldSet& fs);
+
+struct PvMask {
+    Dims cells{0, 0, 0};                // dims - 1
+    std::vector<std::uint8_t> active;   // per cell, x fastest: 1 = may hold (or lie within a radius of) a PV line
+    Dims dilation{0, 0, 0};             // cells added in each axis
+    double rawFraction = 0;             // active cells before dilation
+    double activeFraction = 0;          // after dilation
+    std::size_t cellIndex(int i, int j, int k) const { return (std::size_t(k) * cells[1] + j) * cells[0] + i; }
+    bool at(int i, int j, int k) const { return active[cellIndex(i, j, k)] != 0; }
+};
+
+// A cell is active when any of its six faces may vanish; then the mask is dilated by `radius` (world units).
+PvMask computeMask(const FieldSet& fs, double radius);
+PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius);
+
+}  // namespace pv

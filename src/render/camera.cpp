@@ -1,0 +1,51 @@
+// Look-at camera set-up; the far view sits outside the bounding sphere along a fixed oblique direction.
+#include "render/camera.h"
+
+#include <cmath>
+
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double norm(const Vec3d& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); }
+Vec3d cross(const Vec3d& a, const Vec3d& b) {
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+Vec3d unit(const Vec3d& a) {
+    double n = norm(a);
+    return {a[0] / n, a[1] / n, a[2] / n};
+}
+pvk::vec3 f3(const Vec3d& a) { return pvk::vec3(float(a[0]), float(a[1]), float(a[2])); }
+}  // namespace
+
+void setupCamera(const CameraSpec& spec, const Vec3d& lo, const Vec3d& hi, pvk::pv_render_params& p) {
+    if (!(spec.fovDeg > 0 && spec.fovDeg < 180)) throw Error("--fov must be between 0 and 180 degrees");
+    Vec3d centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+    Vec3d target = spec.target ? *spec.target : centre;
+    Vec3d pos;
+    if (spec.position) {
+        pos = *spec.position;
+    } else {
+        // Outside the bounding sphere, far enough that the sphere fits the narrower field of view.
+        double radius = norm(sub(hi, lo)) / 2;
+        double dist = 1.05 * radius / std::sin(spec.fovDeg * M_PI / 360.0);
+        Vec3d dir = unit({0.35, -1.0, 0.45});
+        pos = {target[0] + dir[0] * dist, target[1] + dir[1] * dist, target[2] + dir[2] * dist};
+    }
+    Vec3d fwd = sub(target, pos);
+    if (norm(fwd) < 1e-12) throw Error("camera position and target coincide");
+    fwd = unit(fwd);
+    Vec3d right = cross(fwd, spec.up);
+    if (norm(right) < 1e-9) throw Error("--camera-up is parallel to the viewing direction");
+    right = unit(right);
+    Vec3d up = cross(right, fwd);
+    p.cam_pos = f3(pos);
+    p.cam_forward = f3(fwd);
+    p.cam_right = f3(right);
+    p.cam_up = f3(up);
+    p.tan_half_fov = float(std::tan(spec.fovDeg * M_PI / 360.0));
+}
+
+}  // namespace pv

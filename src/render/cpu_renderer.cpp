@@ -1,0 +1,66 @@
+// Tiles the image over TBB workers; each pixel is one call of the kernel's pv_trace.
+#include "render/cpu_renderer.h"
+
+#include <tbb/blocked_range2d.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <chrono>
+
+#include "core/progress.h"
+
+namespace pv {
+
+namespace {
+std::uint8_t toByte(float c) {
+    c = c < 0.f ? 0.f : (c > 1.f ? 1.f : c);
+    return std::uint8_t(c * 255.f + 0.5f);
+}
+}  // namespace
+
+Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
+                RenderStats* stats, bool progress) {
+    auto start = std::chrono::steady_clock::now();
+    Image img;
+    img.width = p.width;
+    img.height = p.height;
+    std::size_t n = std::size_t(p.width) * p.height;
+    img.rgba.resize(n * 4);
+    img.cls.resize(n);
+    img.depth.resize(n);
+    tbb::combinable<RenderStats> partial;
+    Progress bar("render", std::size_t(p.height), progress);
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, p.height, 8, 0, p.width, 32), [&](const tbb::blocked_range2d<int>& r) {
+        pvk::pv_ray_stats rs;
+        rs.samples = rs.seeds = rs.hits = 0;
+        for (int y = r.rows().begin(); y != r.rows().end(); ++y)
+            for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
+                pvk::pv_pixel px = pvk::pv_trace(&src, grid, p, p.cam_pos, pvk::pv_camera_ray(p, x, y), rs);
+                std::size_t i = std::size_t(y) * p.width + x;
+                img.rgba[i * 4 + 0] = toByte(px.rgba.x);
+                img.rgba[i * 4 + 1] = toByte(px.rgba.y);
+                img.rgba[i * 4 + 2] = toByte(px.rgba.z);
+                img.rgba[i * 4 + 3] = 255;
+                img.cls[i] = std::uint8_t(px.cls);
+                img.depth[i] = px.depth;
+            }
+        RenderStats& acc = partial.local();
+        acc.samples += std::uint64_t(rs.samples);
+        acc.seeds += std::uint64_t(rs.seeds);
+        acc.hits += std::uint64_t(rs.hits);
+        // A tile covers all its rows only for its column span; count row-fractions so the bar reaches 100%.
+        if (r.cols().begin() == 0) bar.add(std::size_t(r.rows().size()));
+    });
+    if (stats) {
+        *stats = RenderStats{};
+        partial.combine_each([&](const RenderStats& s) {
+            stats->samples += s.samples;
+            stats->seeds += s.seeds;
+            stats->hits += s.hits;
+        });
+        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    }
+    return img;
+}
+
+}  // namespace pv

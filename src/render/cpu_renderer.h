@@ -1,0 +1,12 @@
+// The CPU backend: runs the shared kernel's ray loop for every pixel, in parallel tiles with TBB.
+#pragma once
+#include "core/kernel.h"
+#include "render/image.h"
+
+namespace pv {
+
+// Renders one frame from any field source; the source decides where v, w and the mask come from.
+Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
+                RenderStats* stats = nullptr, bool progress = false);
+
+}  // namespace pv

@@ -1,0 +1,21 @@
+// A rendered frame: RGBA8 pixels plus the per-pixel line class and hit depth that parity tests compare.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace pv {
+
+struct Image {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> rgba;  // row 0 is the top
+    std::vector<std::uint8_t> cls;   // pvk PV_CLASS_* per pixel
+    std::vector<float> depth;        // ray parameter of the visible tube, -1 where none
+};
+
+// Ray-casting work counters summed over a frame.
+struct RenderStats {
+    std::uint64_t samples = 0, seeds = 0, hits = 0;
+    double seconds = 0;
+};
+
+}  // namespace pv

@@ -1,0 +1,53 @@
+// Checks render options and fills the kernel's pv_render_params from them.
+#include "render/render_options.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+pvk::vec3 f3(const Vec3d& a) { return pvk::vec3(float(a[0]), float(a[1]), float(a[2])); }
+}  // namespace
+
+double tubeRadius(const RenderOptions& o, const Lattice& L) {
+    return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
+}
+
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
+    if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
+        throw Error("--width and --height must be between 1 and 16384");
+    if (o.radius < 0 || !std::isfinite(o.radius)) throw Error("--radius must be a positive number of world units");
+    if (o.iterations < 1 || o.iterations > 100) throw Error("--iterations must be between 1 and 100");
+    if (!(o.stepVoxels >= 0.05 && o.stepVoxels <= 8)) throw Error("--step must be between 0.05 and 8 voxels");
+    if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
+    for (double c : o.background)
+        if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
+    const Lattice& L = fs.v.lattice;
+    pvk::pv_render_params p;
+    setupCamera(o.camera, L.origin, L.upper(), p);
+    p.width = o.width;
+    p.height = o.height;
+    p.background = f3(o.background);
+    p.box_lo = f3(L.origin);
+    p.box_hi = f3(L.upper());
+    double hmin = std::min({L.spacing[0], L.spacing[1], L.spacing[2]});
+    p.voxel = float(std::max({L.spacing[0], L.spacing[1], L.spacing[2]}));
+    p.step = float(o.stepVoxels * hmin);
+    p.radius = float(tubeRadius(o, L));
+    p.min_swirl = float(o.minSwirl);
+    p.use_mask = o.filter ? 1 : 0;
+    p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
+    p.dvr = o.dvr ? 1 : 0;
+    p.context_max = float(fs.contextMax);
+    p.dvr_opacity = float(o.dvrOpacity);
+    p.newton.iterations = o.iterations;
+    p.newton.tol = float(o.tolerance);
+    p.newton.accept = float(o.accept);
+    p.newton.f_scale = float(fs.fScale);
+    return p;
+}
+
+}  // namespace pv

@@ -1,0 +1,32 @@
+// What a frame is rendered with: camera, image size and the PV ray caster's knobs.
+#pragma once
+#include "core/fields.h"
+#include "core/kernel.h"
+#include "render/camera.h"
+
+namespace pv {
+
+struct RenderOptions {
+    int width = 512, height = 512;
+    CameraSpec camera;
+    double radius = 0;       // world units; 0 picks one voxel (the largest spacing)
+    Vec3d background{0.08, 0.08, 0.1};
+    double minSwirl = 0;
+    int iterations = 10;
+    double stepVoxels = 0.5; // in units of the smallest spacing
+    double tolerance = 1e-5; // Newton stops at |f| <= tolerance * fScale
+    double accept = 1e-3;    // and accepts a root at |f| <= accept * fScale
+    bool filter = true;
+    bool spheres = false;
+    bool dvr = false;
+    double dvrOpacity = 0.05;
+    bool quiet = true;       // no progress line
+};
+
+// The tube radius that `o` asks for on lattice L.
+double tubeRadius(const RenderOptions& o, const Lattice& L);
+
+// Validates `o` and turns it into the kernel's parameter block for field set fs (throws pv::Error on bad values).
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs);
+
+}  // namespace pv
