@@ -53,3 +53,20 @@ target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcas
 add_dependencies(pvcast-tests pvcast)
 target_link_libraries(pvcast-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-tests)
+
+# The shared kernel must stay valid GLSL: compile it to SPIR-V on every build, with glslc's depfile so that
+# editing any included header recompiles it.
+find_program(GLSLC glslc REQUIRED)
+set(PV_SPV_DIR ${CMAKE_BINARY_DIR}/shaders)
+file(MAKE_DIRECTORY ${PV_SPV_DIR})
+foreach(stage kernel_check)
+  set(spv ${PV_SPV_DIR}/${stage}.spv)
+  add_custom_command(OUTPUT ${spv}
+    COMMAND ${GLSLC} -fshader-stage=compute --target-env=vulkan1.2 -O -MD -MF ${spv}.d -o ${spv}
+            ${CMAKE_SOURCE_DIR}/shaders/${stage}.comp
+    DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${stage}.comp
+    DEPFILE ${spv}.d
+    COMMENT "glslc ${stage}.comp")
+  list(APPEND PV_SPV_FILES ${spv})
+endforeach()
+add_custom_target(shaders ALL DEPENDS ${PV_SPV_FILES})

@@ -44,6 +44,9 @@ struct pv_fgrad {
     vec3 g[3];
 };
 
+// The includer's data access (see the top of this file); declared here so both languages see it before use.
+PV_INLINE pv_cell pv_load_cell(pv_field_t f, ivec3 c);
+
 // ---------------------------------------------------------------- trilinear sampling
 
 // Trilinear interpolation inside a cell at local coordinates t (nominally in [0,1]^3) with exact derivatives.

@@ -6,6 +6,9 @@
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
+PV_INLINE int pv_mask_at(pv_field_t f, ivec3 c);
+PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
+
 const int PV_TUBE_CYLINDER = 0;
 const int PV_TUBE_SPHERE = 1;
 

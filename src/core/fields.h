@@ -6,7 +6,7 @@
 
 namespace pv {
 
-// J_ij = dv_i/dx_j per node, 9 components row-major, by central differences (one-sided at the borders).
+// J_ij = dv_i/dx_j per node, 9 components row-major: fourth-order central differences, one-sided at the borders.
 Grid jacobian(const Grid& v);
 
 // The matrix-vector product M v per node, for a 9-component M and a 3-component v.
