@@ -1,0 +1,65 @@
+// What every benchmark prints beside its figures: host, CPU model, thread count and the date.
+#pragma once
+#include <tbb/info.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <ctime>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace pvbench {
+
+inline std::string cpuModel() {
+    std::ifstream f("/proc/cpuinfo");
+    std::string line;
+    while (std::getline(f, line))
+        if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
+    return "unknown";
+}
+
+inline std::string hostName() {
+    char buf[256] = {0};
+    gethostname(buf, sizeof buf - 1);
+    return buf;
+}
+
+inline std::string today() {
+    std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%d", std::gmtime(&t));
+    return buf;
+}
+
+inline std::string jsonEscape(const std::string& s) {
+    std::string r;
+    for (char c : s) {
+        if (c == '"' || c == '\\') r += '\\';
+        r += c;
+    }
+    return r;
+}
+
+// The machine block of the benchmark JSON.
+inline std::string machineJson() {
+    return "{\"host\": \"" + jsonEscape(hostName()) + "\", \"cpu\": \"" + jsonEscape(cpuModel()) +
+           "\", \"threads\": " + std::to_string(tbb::info::default_concurrency()) + ", \"device\": \"CPU (TBB)\", \"date\": \"" +
+           today() + "\"}";
+}
+
+// Median wall time of `repeat` runs of f, in seconds.
+template <class F>
+double medianSeconds(int repeat, F&& f) {
+    std::vector<double> t;
+    for (int i = 0; i < repeat; ++i) {
+        auto s = std::chrono::steady_clock::now();
+        f();
+        t.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - s).count());
+    }
+    std::sort(t.begin(), t.end());
+    return t[t.size() / 2];
+}
+
+}  // namespace pvbench

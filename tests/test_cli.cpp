@@ -1,0 +1,172 @@
+// End-to-end tests of the pvcast binary: good runs write their files, bad input gets one line and no output.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <vector>
+
+#include "cli/command_line.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+    int status;
+    std::string err, out;
+};
+
+// A scratch directory per test case, removed afterwards.
+struct Scratch {
+    fs::path dir;
+    Scratch() {
+        dir = fs::temp_directory_path() / ("pvcast-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+        fs::create_directories(dir);
+    }
+    ~Scratch() { fs::remove_all(dir); }
+    std::string operator/(const std::string& name) const { return (dir / name).string(); }
+    std::size_t fileCount() const { return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator())); }
+    static int& counter() {
+        static int c = 0;
+        return c;
+    }
+};
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path);
+    std::stringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+
+Run pvcast(const Scratch& s, const std::string& args) {
+    std::string cmd = std::string(PV_CLI_PATH) + " " + args + " >" + (s / "stdout.txt") + " 2>" + (s / "stderr.txt") + " </dev/null";
+    int rc = std::system(cmd.c_str());
+    Run r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(s / "stderr.txt"), slurp(s / "stdout.txt")};
+    fs::remove(s / "stdout.txt");
+    fs::remove(s / "stderr.txt");
+    return r;
+}
+
+void writeFloats(const std::string& path, const std::vector<float>& v) {
+    std::ofstream f(path, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
+}
+
+// One line on stderr, naming the problem, non-zero exit.
+void requireCleanFailure(const Run& r, const std::string& mentions) {
+    INFO("stderr: " << r.err);
+    REQUIRE(r.status != 0);
+    REQUIRE(r.err.rfind("pvcast: error: ", 0) == 0);
+    REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    REQUIRE(r.err.find(mentions) != std::string::npos);
+}
+
+}  // namespace
+
+TEST_CASE("generate, render and extract write their outputs", "[cli]") {
+    Scratch s;
+    Run g = pvcast(s, "generate moving-center --dims 24 24 24 -o " + (s / "mc.nhdr"));
+    REQUIRE(g.status == 0);
+    REQUIRE(fs::exists(s / "mc.nhdr"));
+    REQUIRE(fs::exists(s / "mc.raw"));
+    Run r = pvcast(s, (s / "mc.nhdr") + " --width 64 --height 48 -o " + (s / "mc.png"));
+    CHECK(r.status != 0);  // the subcommand is missing: CLI11 says so
+    r = pvcast(s, "render " + (s / "mc.nhdr") + " --width 64 --height 48 -o " + (s / "mc.png"));
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(fs::file_size(s / "mc.png") > 100);
+    Run e = pvcast(s, "extract " + (s / "mc.nhdr") + " -o " + (s / "mc.vtk"));
+    INFO(e.err);
+    REQUIRE(e.status == 0);
+    CHECK(e.out.find("1 lines (1 vortex corelines") != std::string::npos);
+    CHECK(slurp(s / "mc.vtk").find("POLYDATA") != std::string::npos);
+    // The same field as raw float32 with its geometry on the command line renders too.
+    Run g2 = pvcast(s, "generate moving-center --dims 24 24 24 -o " + (s / "mc.f32"));
+    REQUIRE(g2.status == 0);
+    double h = 4.0 / 23;
+    Run r2 = pvcast(s, "render " + (s / "mc.f32") + " --dims 24 24 24 --origin -2 -2 0 --spacing " + std::to_string(h) +
+                           " " + std::to_string(h) + " " + std::to_string(h) + " --width 32 --height 32 -q -o " + (s / "raw.png"));
+    INFO(r2.err);
+    CHECK(r2.status == 0);
+    CHECK(r2.out.empty());
+    CHECK(fs::exists(s / "raw.png"));
+}
+
+TEST_CASE("bad input gets one line, a non-zero exit and no output file", "[cli]") {
+    Scratch s;
+    const std::string out = s / "out.png";
+    SECTION("missing file") {
+        requireCleanFailure(pvcast(s, "render " + (s / "nope.raw") + " --dims 8 8 8 -o " + out), "nope.raw");
+    }
+    SECTION("truncated raw file") {
+        writeFloats(s / "short.raw", std::vector<float>(8 * 8 * 8 * 3 - 5, 1.0f));
+        requireCleanFailure(pvcast(s, "render " + (s / "short.raw") + " --dims 8 8 8 -o " + out), "short.raw");
+    }
+    SECTION("dims that do not match the file size") {
+        writeFloats(s / "v.raw", std::vector<float>(8 * 8 * 8 * 3, 1.0f));
+        requireCleanFailure(pvcast(s, "render " + (s / "v.raw") + " --dims 8 8 9 -o " + out), "v.raw");
+        requireCleanFailure(pvcast(s, "render " + (s / "v.raw") + " --dims 8 8 7 -o " + out), "v.raw");
+    }
+    SECTION("raw file without dims") {
+        writeFloats(s / "v.raw", std::vector<float>(8 * 8 * 8 * 3, 1.0f));
+        requireCleanFailure(pvcast(s, "render " + (s / "v.raw") + " -o " + out), "--dims");
+    }
+    SECTION("NaN and Inf values") {
+        std::vector<float> v(8 * 8 * 8 * 3, 1.0f);
+        v[17] = std::numeric_limits<float>::quiet_NaN();
+        v[400] = std::numeric_limits<float>::infinity();
+        writeFloats(s / "nan.raw", v);
+        requireCleanFailure(pvcast(s, "render " + (s / "nan.raw") + " --dims 8 8 8 -o " + out), "2 NaN/Inf");
+    }
+    SECTION("unwritable output path") {
+        requireCleanFailure(pvcast(s, "render stuart --dims 16 16 16 -o " + (s / "no/such/dir/out.png")), "no/such/dir");
+        requireCleanFailure(pvcast(s, "extract stuart --dims 16 16 16 -o " + (s / "no/such/dir/out.vtk")), "no/such/dir");
+    }
+    SECTION("unknown data set") {
+        requireCleanFailure(pvcast(s, "render swirl -o " + out), "swirl");
+    }
+    SECTION("absurd dims are refused before allocating") {
+        requireCleanFailure(pvcast(s, "render stuart --dims 100000 100000 100000 -o " + out), "refusing");
+    }
+    CHECK_FALSE(fs::exists(out));
+    // Nothing else was left behind either: no temporary files.
+    for (const auto& e : fs::directory_iterator(s.dir))
+        CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+}
+
+TEST_CASE("command-line options parse into the render options", "[cli]") {
+    pv::CommandLine cli;
+    const char* argv[] = {"pvcast", "render", "stuart", "-o", "x.png", "--width", "300", "--camera-position", "1", "2",
+                          "3", "--filter", "off", "--tubes", "sphere", "--dvr", "on", "--min-swirl", "0.1", "--w", "b"};
+    pv::Command c = cli.parse(int(sizeof argv / sizeof *argv), argv);
+    CHECK(c.kind == pv::Command::Render);
+    CHECK(c.render.width == 300);
+    REQUIRE(c.render.camera.position.has_value());
+    CHECK((*c.render.camera.position)[2] == 3.0);
+    CHECK_FALSE(c.render.filter);
+    CHECK(c.render.spheres);
+    CHECK(c.render.dvr);
+    CHECK(c.render.minSwirl == 0.1);
+    CHECK(c.in.w == "b");
+}
+
+TEST_CASE("bad option values are parse errors", "[cli]") {
+    auto parse = [](std::vector<const char*> args) {
+        pv::CommandLine cli;
+        args.insert(args.begin(), "pvcast");
+        return cli.parse(int(args.size()), args.data());
+    };
+    CHECK_THROWS_AS(parse({"render", "stuart", "-o", "x.png", "--filter", "maybe"}), CLI::ValidationError);
+    CHECK_THROWS_AS(parse({"render", "stuart", "-o", "x.png", "--tubes", "cones"}), CLI::ValidationError);
+    CHECK_THROWS_AS(parse({"render", "stuart", "-o", "x.png", "--dims", "8", "8"}), CLI::ParseError);
+    CHECK_THROWS_AS(parse({"render", "stuart", "-o", "x.png", "--dims", "8", "8", "1.5"}), CLI::ValidationError);
+    CHECK_THROWS_AS(parse({"render", "stuart"}), CLI::RequiredError);
+    CHECK_THROWS_AS(parse({"frobnicate"}), CLI::ParseError);
+}
