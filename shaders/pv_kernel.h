@@ -125,30 +125,76 @@ struct pv_face_bez {
     vec3 b[9];
 };
 
+// The nine control points of one component, i + 3j.
+struct pv_bez9 {
+    float c[9];
+};
+
+// Component k of a x b.
+PV_INLINE float pv_cross_k(vec3 a, vec3 b, int k) {
+    if (k == 0) return a.y * b.z - a.z * b.y;
+    if (k == 1) return a.z * b.x - a.x * b.z;
+    return a.x * b.y - a.y * b.x;
+}
+
+// The product of two degree-1 Bernstein polynomials is B_a1 B_a2 = (C(1,a1) C(1,a2) / C(2,a1+a2)) B_(a1+a2):
+// corners take cr(v_ab, w_ab), edge midpoints the mean of two cross terms, the centre the mean of four.
+PV_INLINE pv_bez9 pv_face_component(vec3 v[4], vec3 w[4], int k) {
+    pv_bez9 p;
+    p.c[0] = pv_cross_k(v[0], w[0], k);
+    p.c[2] = pv_cross_k(v[1], w[1], k);
+    p.c[6] = pv_cross_k(v[2], w[2], k);
+    p.c[8] = pv_cross_k(v[3], w[3], k);
+    p.c[1] = 0.5f * (pv_cross_k(v[0], w[1], k) + pv_cross_k(v[1], w[0], k));
+    p.c[3] = 0.5f * (pv_cross_k(v[0], w[2], k) + pv_cross_k(v[2], w[0], k));
+    p.c[5] = 0.5f * (pv_cross_k(v[1], w[3], k) + pv_cross_k(v[3], w[1], k));
+    p.c[7] = 0.5f * (pv_cross_k(v[2], w[3], k) + pv_cross_k(v[3], w[2], k));
+    p.c[4] = 0.25f * ((pv_cross_k(v[0], w[3], k) + pv_cross_k(v[3], w[0], k)) +
+                      (pv_cross_k(v[1], w[2], k) + pv_cross_k(v[2], w[1], k)));
+    return p;
+}
+
 PV_INLINE pv_face_bez pv_face_control_points(vec3 v[4], vec3 w[4]) {
     pv_face_bez p;
-    for (int n = 0; n < 9; ++n) p.b[n] = vec3(0.0f);
-    // The product of two degree-1 Bernstein polynomials: B_a1 B_a2 = (C(1,a1) C(1,a2) / C(2,a1+a2)) B_(a1+a2).
-    for (int q = 0; q < 16; ++q) {
-        int a1 = q & 1, a2 = (q >> 1) & 1, b1 = (q >> 2) & 1, b2 = (q >> 3) & 1;
-        int i = a1 + a2, j = b1 + b2;
-        float wt = (i == 1 ? 0.5f : 1.0f) * (j == 1 ? 0.5f : 1.0f);
-        p.b[i + 3 * j] += cross(v[a1 + 2 * b1], w[a2 + 2 * b2]) * wt;
+    for (int k = 0; k < 3; ++k) {
+        pv_bez9 c = pv_face_component(v, w, k);
+        for (int n = 0; n < 9; ++n) p.b[n][k] = c.c[n];
     }
     return p;
 }
 
-// False when some component has all nine control points strictly of one sign: by the convex hull property
-// that component, and so f, cannot vanish anywhere on the face.
+// True when all nine control points are strictly of one sign: by the convex hull property the component
+// cannot vanish on the face.
+PV_INLINE bool pv_bez9_one_signed(pv_bez9 p) {
+    bool allPos = true, allNeg = true;
+    for (int n = 0; n < 9; ++n) {
+        allPos = allPos && p.c[n] > 0.0f;
+        allNeg = allNeg && p.c[n] < 0.0f;
+    }
+    return allPos || allNeg;
+}
+
+// False when some component is one-signed on the face, so f cannot vanish there.
 PV_INLINE bool pv_face_may_vanish(pv_face_bez p) {
     for (int k = 0; k < 3; ++k) {
-        bool allPos = true, allNeg = true;
-        for (int n = 0; n < 9; ++n) {
-            float c = p.b[n][k];
-            allPos = allPos && c > 0.0f;
-            allNeg = allNeg && c < 0.0f;
-        }
-        if (allPos || allNeg) return false;
+        pv_bez9 c;
+        for (int n = 0; n < 9; ++n) c.c[n] = p.b[n][k];
+        if (pv_bez9_one_signed(c)) return false;
+    }
+    return true;
+}
+
+// The same verdict as pv_face_may_vanish(pv_face_control_points(v, w)), but a component whose four corners
+// already differ in sign is skipped without building its other control points: most faces are decided by
+// the corners of their first one-signed component, which is what makes the mask cheap.
+PV_INLINE bool pv_face_may_vanish_vw(vec3 v[4], vec3 w[4]) {
+    for (int k = 0; k < 3; ++k) {
+        float c0 = pv_cross_k(v[0], w[0], k), c1 = pv_cross_k(v[1], w[1], k);
+        float c2 = pv_cross_k(v[2], w[2], k), c3 = pv_cross_k(v[3], w[3], k);
+        bool pos = c0 > 0.0f && c1 > 0.0f && c2 > 0.0f && c3 > 0.0f;
+        bool neg = c0 < 0.0f && c1 < 0.0f && c2 < 0.0f && c3 < 0.0f;
+        if (!pos && !neg) continue;
+        if (pv_bez9_one_signed(pv_face_component(v, w, k))) return false;
     }
     return true;
 }
