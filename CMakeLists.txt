@@ -14,6 +14,14 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Catch2 2 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(EXPAT REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+# OpenVDB 10 (Debian): its headers need Boost and Imath; the library is plain -lopenvdb.
+find_library(OPENVDB_LIB openvdb REQUIRED)
+find_library(IMATH_LIB NAMES Imath-3_1 Imath REQUIRED)
+find_package(Boost REQUIRED)
 
 # Warnings on for our own code; third-party headers come in as SYSTEM so the tree stays warning-free.
 set(PV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
@@ -23,7 +31,8 @@ add_library(pvcore STATIC ${PV_CORE_SOURCES})
 target_include_directories(pvcore PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_compile_options(pvcore PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcore PUBLIC PV_VERSION="${PROJECT_VERSION}")
-target_link_libraries(pvcore PUBLIC TBB::tbb PNG::PNG)
+target_link_libraries(pvcore PUBLIC TBB::tbb PNG::PNG ZLIB::ZLIB EXPAT::EXPAT PkgConfig::ZSTD ${OPENVDB_LIB} ${IMATH_LIB})
+target_include_directories(pvcore SYSTEM PUBLIC ${Boost_INCLUDE_DIRS})
 
 # The command line is a library too, so tests can check option parsing without spawning processes.
 file(GLOB PV_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

@@ -12,9 +12,11 @@ const int PV_CLASS_CORE = 1;         // complex eigenvalues of J: a vortex corel
 const int PV_CLASS_BIFURCATION = 2;  // real eigenvalues of J: a bifurcation line
 
 // Corner values of one cell; corner n has offset (n & 1, (n >> 1) & 1, (n >> 2) & 1).
+// ok == 0 marks a cell whose data a sparse source does not hold: the descent treats it like the outside.
 struct pv_cell {
     vec3 v[8];
     vec3 w[8];
+    int ok;
 };
 
 // A scalar (the context field) at the 8 corners of a cell, in the same corner order.
@@ -244,6 +246,7 @@ struct pv_newton_params {
     float tol;         // stop once |f| <= tol * f_scale
     float accept;      // accept a root with |f| <= accept * f_scale
     float f_scale;     // typical |v| |w| of the data set: makes the tolerances relative
+    float max_wander;  // give up once an iterate is further than this from the seed (world units)
 };
 
 struct pv_root {
@@ -262,6 +265,7 @@ PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, PV_INOUT(ivec3) cell
     vec3 t;
     if (!pv_locate(g, x, c, t)) return false;
     if (c != cell) { cell = c; cell_data = pv_load_cell(field, c); }
+    if (cell_data.ok == 0) return false;
     s = pv_trilinear(cell_data, t, g.inv_spacing);
     d = pv_cross_jacobian(s);
     return true;
@@ -309,7 +313,9 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
             vec3 xn = x + step;
             pv_sample sn;
             pv_fgrad dn;
-            if (pv_eval(field, g, xn, cell, cd, sn, dn)) {
+            // The wander bound keeps every sample near the seed, so a sparse source that holds the leaves
+            // around the active ones gives exactly the dense answer.
+            if (length(xn - x0) <= np.max_wander && pv_eval(field, g, xn, cell, cd, sn, dn)) {
                 float rn = length(dn.f) * inv_scale;
                 if (rn < res) { x = xn; s = sn; d = dn; res = rn; improved = true; }
             }

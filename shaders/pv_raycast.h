@@ -109,8 +109,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
     pv_root r = pv_newton(field, g, p.newton, x);
     cls = PV_CLASS_NONE;
     if (r.ok == 0) return -1.0f;
-    // A root that wandered off cannot be this ray's tube; the bound also keeps early termination exact.
-    if (length(r.x - x) > p.radius + 2.0f * p.voxel) return -1.0f;
+    // Roots stay within newton.max_wander of the seed, which keeps early termination exact (see pv_trace).
     if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
     if (r.swirl < p.min_swirl) return -1.0f;
     float th;
@@ -134,7 +133,7 @@ PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec
     // A hit found from a seed at t lies no nearer than t - reach_back, so once the march passes
     // best + reach_back no later seed can win: that is this loop's early termination.
     float half_len = max(p.radius, p.voxel);
-    float reach_back = p.radius + 2.0f * p.voxel + sqrt(p.radius * p.radius + half_len * half_len);
+    float reach_back = p.newton.max_wander + sqrt(p.radius * p.radius + half_len * half_len);
     float best = 1e30f;
     vec3 best_n = vec3(0.0f);
     int best_cls = PV_CLASS_NONE;

@@ -16,6 +16,7 @@ pv_newton_params newtonParams(const pv::FieldSet& fs) {
     np.tol = 1e-5f;
     np.accept = 1e-3f;
     np.f_scale = float(fs.fScale);
+    np.max_wander = 1e30f;
     return np;
 }
 
@@ -129,11 +130,13 @@ TEST_CASE("the single-equation fallback handles v3 = w3 = 0", "[kernel]") {
         src.c.v[n] = vec3(1, 0, 0);
         src.c.w[n] = vec3(1, y - 0.4f, 0);
     }
+    src.c.ok = 1;
     pv_newton_params np;
     np.iterations = 10;
     np.tol = 1e-6f;
     np.accept = 1e-4f;
     np.f_scale = 1.0f;
+    np.max_wander = 10.0f;
     pv_root r = pv_newton(&src, unitGrid(), np, vec3(0.5f, 0.9f, 0.5f));
     CHECK(r.residual < 1e-5f);
     CHECK(std::abs(r.x.y - 0.4f) < 1e-5f);

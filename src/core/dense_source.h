@@ -19,6 +19,7 @@ public:
             r.v[n] = pvk::vec3(v[0], v[1], v[2]);
             r.w[n] = pvk::vec3(w[0], w[1], w[2]);
         }
+        r.ok = 1;
         return r;
     }
     int mask(pvk::ivec3 c) const override { return mask_ ? int(mask_->at(c.x, c.y, c.z)) : 1; }

@@ -47,6 +47,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& f
     p.newton.tol = float(o.tolerance);
     p.newton.accept = float(o.accept);
     p.newton.f_scale = float(fs.fScale);
+    p.newton.max_wander = p.radius + 2.0f * p.voxel;
     return p;
 }
 
