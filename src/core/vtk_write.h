@@ -1,0 +1,14 @@
+// Legacy VTK polydata output of extracted PV lines, the format ParaView opens directly.
+#pragma once
+#include <string>
+
+#include "core/extract.h"
+
+namespace pv {
+
+// The lines as ASCII "# vtk DataFile Version 3.0" POLYDATA: POINTS float, LINES (a closed line repeats its first
+// point index, never its coordinates), single-point lines as VERTICES, and POINT_DATA class (int), swirling_strength
+// and residual (float). Written atomically; throws pv::Error.
+void writeVtkLines(const std::string& path, const ExtractResult& result);
+
+}  // namespace pv
