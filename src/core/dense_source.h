@@ -29,15 +29,7 @@ public:
         return r;
     }
 
-    pvk::pv_grid grid() const {
-        const Lattice& L = fs_.v.lattice;
-        pvk::pv_grid g;
-        g.origin = pvk::vec3(float(L.origin[0]), float(L.origin[1]), float(L.origin[2]));
-        g.spacing = pvk::vec3(float(L.spacing[0]), float(L.spacing[1]), float(L.spacing[2]));
-        g.inv_spacing = pvk::vec3(float(1 / L.spacing[0]), float(1 / L.spacing[1]), float(1 / L.spacing[2]));
-        g.dims = pvk::ivec3(L.dims[0], L.dims[1], L.dims[2]);
-        return g;
-    }
+    pvk::pv_grid grid() const { return toKernelGrid(fs_.v.lattice); }
 
 private:
     const FieldSet& fs_;

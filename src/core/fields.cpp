@@ -3,7 +3,6 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
 
 #include <cmath>
 
@@ -22,18 +21,12 @@ void forEachSlab(int nz, F&& f) {
 }
 
 double rmsNorm(const Grid& g) {
-    std::size_t n = g.lattice.nodeCount();
-    double sum = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, n), 0.0,
-        [&](const tbb::blocked_range<std::size_t>& r, double acc) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                const float* p = g.data.data() + i * 3;
-                acc += double(p[0]) * p[0] + double(p[1]) * p[1] + double(p[2]) * p[2];
-            }
-            return acc;
-        },
-        [](double a, double b) { return a + b; });
-    return std::sqrt(sum / double(n));
+    // Per-slice sums added in slice order: the same bits whether the grid is whole or streamed in slabs.
+    std::vector<double> slices(std::size_t(g.dims()[2]));
+    forEachSlab(g.dims()[2], [&](int k) { slices[std::size_t(k)] = sliceSumSquares(g, k); });
+    double sum = 0;
+    for (double x : slices) sum += x;
+    return std::sqrt(sum / double(g.lattice.nodeCount()));
 }
 
 // d/dx_a of component c at node (i,j,k), fourth order everywhere: central inside, one-sided (biased) stencils
@@ -68,6 +61,14 @@ float derivative(const Grid& v, int a, int c, const int ijk[3]) {
 }
 
 }  // namespace
+
+double sliceSumSquares(const Grid& g, int k) {
+    std::size_t plane = std::size_t(g.dims()[0]) * g.dims()[1];
+    const float* p = g.data.data() + std::size_t(k) * plane * g.components;
+    double acc = 0;
+    for (std::size_t i = 0; i < plane * std::size_t(g.components); ++i) acc += double(p[i]) * p[i];
+    return acc;
+}
 
 Grid jacobian(const Grid& v) {
     if (v.components != 3) throw Error("the Jacobian needs a 3-component field");

@@ -18,6 +18,9 @@ Grid vorticityMagnitude(const Grid& J);
 // |Im lambda| of J's complex eigenvalue pair, 0 where all are real (the kernel's own classification).
 Grid swirlingStrength(const Grid& J);
 
+// Sum of squares of every component in z-slice k: the building block of the residual scale fScale.
+double sliceSumSquares(const Grid& g, int k);
+
 // Which second field w the PV problem v || w uses.
 struct WChoice {
     enum Kind { Acceleration, Jerk, File } kind = Acceleration;

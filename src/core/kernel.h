@@ -31,3 +31,19 @@ inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
 
 }  // namespace pvk
+
+#include "core/grid.h"
+
+namespace pv {
+
+// The kernel's view of a lattice.
+inline pvk::pv_grid toKernelGrid(const Lattice& L) {
+    pvk::pv_grid g;
+    g.origin = pvk::vec3(float(L.origin[0]), float(L.origin[1]), float(L.origin[2]));
+    g.spacing = pvk::vec3(float(L.spacing[0]), float(L.spacing[1]), float(L.spacing[2]));
+    g.inv_spacing = pvk::vec3(float(1 / L.spacing[0]), float(1 / L.spacing[1]), float(1 / L.spacing[2]));
+    g.dims = pvk::ivec3(L.dims[0], L.dims[1], L.dims[2]);
+    return g;
+}
+
+}  // namespace pv

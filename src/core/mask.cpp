@@ -91,6 +91,29 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
     return ff;
 }
 
+void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
+    // Separable box dilation: a superset of the ellipsoid a radius covers in anisotropic cells.
+    std::vector<std::uint8_t> tmp(cells.size());
+    auto index = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
+    for (int a = 0; a < 3; ++a) {
+        if (d[a] == 0) continue;
+        std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(c[0]) : std::size_t(c[0]) * c[1]);
+        tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = 0; j < c[1]; ++j)
+                    for (int i = 0; i < c[0]; ++i) {
+                        int idx[3] = {i, j, k};
+                        int lo = std::max(0, idx[a] - d[a]), hi = std::min(c[a] - 1, idx[a] + d[a]);
+                        std::size_t base = index(i, j, k) - std::size_t(idx[a]) * stride;
+                        std::uint8_t any = 0;
+                        for (int q = lo; q <= hi && !any; ++q) any = cells[base + std::size_t(q) * stride];
+                        tmp[index(i, j, k)] = any;
+                    }
+        });
+        cells.swap(tmp);
+    }
+}
+
 PvMask computeMask(const FieldSet& fs, double radius) { return computeMask(fs, computeFaceFlags(fs), radius); }
 
 PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
@@ -113,27 +136,8 @@ PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
     for (auto x : raw) rawCount += x;
     m.rawFraction = double(rawCount) / double(total);
 
-    // Separable box dilation: a superset of the ellipsoid the radius covers in anisotropic cells.
     for (int a = 0; a < 3; ++a) m.dilation[a] = radius > 0 ? int(std::ceil(radius / fs.v.lattice.spacing[a] - 1e-9)) : 0;
-    std::vector<std::uint8_t> tmp(total);
-    for (int a = 0; a < 3; ++a) {
-        int d = m.dilation[a];
-        if (d == 0) continue;
-        std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(c[0]) : std::size_t(c[0]) * c[1]);
-        tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
-            for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = 0; j < c[1]; ++j)
-                    for (int i = 0; i < c[0]; ++i) {
-                        int idx[3] = {i, j, k};
-                        int lo = std::max(0, idx[a] - d), hi = std::min(c[a] - 1, idx[a] + d);
-                        std::size_t base = m.cellIndex(i, j, k) - std::size_t(idx[a]) * stride;
-                        std::uint8_t any = 0;
-                        for (int q = lo; q <= hi && !any; ++q) any = raw[base + std::size_t(q) * stride];
-                        tmp[m.cellIndex(i, j, k)] = any;
-                    }
-        });
-        raw.swap(tmp);
-    }
+    dilateBox(raw, c, m.dilation);
     m.active = std::move(raw);
     std::size_t activeCount = 0;
     for (auto x : m.active) activeCount += x;

@@ -36,6 +36,9 @@ struct PvMask {
     bool at(int i, int j, int k) const { return active[cellIndex(i, j, k)] != 0; }
 };
 
+// Dilates a dense per-cell flag array (x fastest, dims c) by d[a] cells along each axis.
+void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
+
 // A cell is active when any of its six faces may vanish; then the mask is dilated by `radius` (world units).
 PvMask computeMask(const FieldSet& fs, double radius);
 PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius);

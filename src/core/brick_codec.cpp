@@ -1,0 +1,62 @@
+// Brick encoding: SoA float planes, byte shuffle, one zstd frame per brick; CRC-32 checksums.
+#include "core/brick_codec.h"
+
+#include <zlib.h>
+#include <zstd.h>
+
+#include <algorithm>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace pv {
+
+std::string encodeBrick(const Brick& b, int level) {
+    const std::size_t bytes = std::size_t(kBrickFloats) * sizeof(float);
+    std::string shuffled(bytes, '\0');
+    const auto* src = reinterpret_cast<const unsigned char*>(b.data.data());
+    for (int c = 0; c < kBrickChannels; ++c) {
+        const unsigned char* plane = src + std::size_t(c) * kBrickNodes * 4;
+        char* dst = &shuffled[std::size_t(c) * kBrickNodes * 4];
+        for (int byte = 0; byte < 4; ++byte)
+            for (int n = 0; n < kBrickNodes; ++n) dst[byte * kBrickNodes + n] = char(plane[n * 4 + byte]);
+    }
+    std::string out(ZSTD_compressBound(bytes), '\0');
+    std::size_t n = ZSTD_compress(&out[0], out.size(), shuffled.data(), bytes, level);
+    if (ZSTD_isError(n)) throw Error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+    out.resize(n);
+    return out;
+}
+
+void decodeBrick(const void* frame, std::size_t size, Brick& out) {
+    const std::size_t bytes = std::size_t(kBrickFloats) * sizeof(float);
+    unsigned long long content = ZSTD_getFrameContentSize(frame, size);
+    if (content != bytes) throw Error("corrupt brick: zstd frame does not hold one brick");
+    thread_local std::string shuffled;
+    shuffled.resize(bytes);
+    std::size_t n = ZSTD_decompress(&shuffled[0], bytes, frame, size);
+    if (ZSTD_isError(n) || n != bytes) throw Error("corrupt brick: zstd frame does not decompress");
+    out.data.resize(kBrickFloats);
+    auto* dst = reinterpret_cast<unsigned char*>(out.data.data());
+    for (int c = 0; c < kBrickChannels; ++c) {
+        const char* plane = &shuffled[std::size_t(c) * kBrickNodes * 4];
+        unsigned char* d = dst + std::size_t(c) * kBrickNodes * 4;
+        for (int byte = 0; byte < 4; ++byte)
+            for (int i = 0; i < kBrickNodes; ++i) d[i * 4 + byte] = static_cast<unsigned char>(plane[byte * kBrickNodes + i]);
+    }
+}
+
+std::uint32_t checksum(const void* data, std::size_t size) {
+    uLong c = crc32(0L, Z_NULL, 0);
+    const auto* p = static_cast<const Bytef*>(data);
+    // zlib's length is a uInt: feed large ranges in pieces.
+    while (size > 0) {
+        uInt n = uInt(std::min<std::size_t>(size, 1u << 30));
+        c = crc32(c, p, n);
+        p += n;
+        size -= n;
+    }
+    return std::uint32_t(c);
+}
+
+}  // namespace pv

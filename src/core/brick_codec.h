@@ -1,0 +1,35 @@
+// One leaf's payload ("brick"): v, w and two scalars on its 9^3 nodes, and its zstd frame encoding.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pv {
+
+// A leaf covers 8^3 cells; trilinear sampling of its cells needs the nodes up to offset 8, hence 9^3 nodes.
+constexpr int kLeafDim = 8;
+constexpr int kBrickDim = kLeafDim + 1;
+constexpr int kBrickNodes = kBrickDim * kBrickDim * kBrickDim;
+// Per node: v (3), w (3), vorticity magnitude, swirling strength.
+constexpr int kBrickChannels = 8;
+constexpr int kBrickFloats = kBrickNodes * kBrickChannels;
+
+// Decoded brick, structure of arrays: channel c of node n at [c * kBrickNodes + n], n = (k * 9 + j) * 9 + i.
+struct Brick {
+    std::vector<float> data = std::vector<float>(kBrickFloats, 0.f);
+    float* channel(int c) { return data.data() + std::size_t(c) * kBrickNodes; }
+    const float* channel(int c) const { return data.data() + std::size_t(c) * kBrickNodes; }
+    static int node(int i, int j, int k) { return (k * kBrickDim + j) * kBrickDim + i; }
+};
+
+// Byte-shuffles each float plane (all first bytes, then all second bytes...) and compresses to one zstd frame.
+// Shuffling groups the slowly varying exponent bytes, which is worth about 1.3x over plain zstd on floats.
+std::string encodeBrick(const Brick& b, int level = 3);
+
+// Inverse of encodeBrick; throws pv::Error on a corrupt or wrong-sized frame.
+void decodeBrick(const void* frame, std::size_t size, Brick& out);
+
+// CRC-32 (zlib's) of a byte range: the container's checksum.
+std::uint32_t checksum(const void* data, std::size_t size);
+
+}  // namespace pv

@@ -1,0 +1,174 @@
+// .pvb container I/O: the writer streams bricks then appends the index; the reader validates every section.
+#include "core/pvb_file.h"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+void preadAll(int fd, void* dst, std::size_t size, std::uint64_t offset, const std::string& path, const char* what) {
+    auto* p = static_cast<char*>(dst);
+    while (size > 0) {
+        ssize_t n = ::pread(fd, p, size, off_t(offset));
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw Error("cannot read '" + path + "': " + std::strerror(errno));
+        if (n == 0) throw Error("'" + path + "' is truncated: its " + what + " is cut off");
+        p += n;
+        size -= std::size_t(n);
+        offset += std::uint64_t(n);
+    }
+}
+
+std::uint32_t headerChecksum(const PvbHeader& h) { return checksum(&h, offsetof(PvbHeader, headerCrc)); }
+
+}  // namespace
+
+// ---------------------------------------------------------------- writer
+
+PvbWriter::PvbWriter(const std::string& path, std::size_t leafCount)
+    : file_(path), table_(leafCount), written_(leafCount, false), offset_(sizeof(PvbHeader)) {
+    PvbHeader placeholder{};
+    file_.write(&placeholder, sizeof placeholder);
+}
+
+void PvbWriter::writeBrick(std::size_t leaf, const std::string& frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (leaf >= table_.size() || written_[leaf]) throw Error("brick " + std::to_string(leaf) + " written twice or out of range");
+    table_[leaf] = BrickEntry{offset_, std::uint32_t(frame.size()), checksum(frame.data(), frame.size())};
+    written_[leaf] = true;
+    file_.write(frame.data(), frame.size());
+    offset_ += frame.size();
+}
+
+void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& maskBuffer, std::uint64_t activeVoxels) {
+    for (std::size_t i = 0; i < written_.size(); ++i)
+        if (!written_[i]) throw Error("internal: brick " + std::to_string(i) + " was never written");
+    PvbHeader h{};
+    std::memcpy(h.magic, kPvbMagic, sizeof h.magic);
+    h.version = kPvbVersion;
+    h.headerBytes = sizeof(PvbHeader);
+    for (int a = 0; a < 3; ++a) {
+        h.dims[a] = info.lattice.dims[a];
+        h.origin[a] = info.lattice.origin[a];
+        h.spacing[a] = info.lattice.spacing[a];
+    }
+    h.wKind = info.wKind;
+    h.radius = info.radius;
+    h.wander = info.wander;
+    h.fScale = info.fScale;
+    h.contextMax = info.contextMax;
+    h.activeVoxels = activeVoxels;
+    h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
+    h.maskOffset = offset_;
+    h.maskSize = maskBuffer.size();
+    h.maskCrc = checksum(maskBuffer.data(), maskBuffer.size());
+    file_.write(maskBuffer.data(), maskBuffer.size());
+    h.tableOffset = h.maskOffset + h.maskSize;
+    h.leafCount = table_.size();
+    h.tableCrc = checksum(table_.data(), table_.size() * sizeof(BrickEntry));
+    file_.write(table_.data(), table_.size() * sizeof(BrickEntry));
+    h.provOffset = h.tableOffset + table_.size() * sizeof(BrickEntry);
+    h.provSize = info.provenance.size();
+    h.provCrc = checksum(info.provenance.data(), info.provenance.size());
+    file_.write(info.provenance.data(), info.provenance.size());
+    h.headerCrc = headerChecksum(h);
+    // The real header goes over the placeholder last, so an interrupted write never looks complete.
+    if (std::fflush(file_.file()) != 0 || std::fseek(file_.file(), 0, SEEK_SET) != 0)
+        throw Error("cannot write '" + file_.path() + "': " + std::strerror(errno));
+    file_.write(&h, sizeof h);
+    file_.commit();
+}
+
+// ---------------------------------------------------------------- reader
+
+bool isPvbFile(const std::string& path) {
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return false;
+    char magic[8] = {0};
+    bool ok = ::pread(fd, magic, sizeof magic, 0) == ssize_t(sizeof magic) && std::memcmp(magic, kPvbMagic, 8) == 0;
+    ::close(fd);
+    return ok;
+}
+
+PvbFile::PvbFile(const std::string& path) : path_(path) {
+    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd_ < 0) throw Error("cannot open '" + path + "': " + std::strerror(errno));
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) throw Error("cannot stat '" + path + "': " + std::strerror(errno));
+    fileSize_ = std::uint64_t(st.st_size);
+    if (fileSize_ < sizeof(PvbHeader)) throw Error("'" + path + "' is too short to be a .pvb container");
+    preadAll(fd_, &header_, sizeof header_, 0, path, "header");
+    const PvbHeader& h = header_;
+    if (std::memcmp(h.magic, kPvbMagic, 8) != 0) throw Error("'" + path + "' is not a .pvb container (bad magic)");
+    if (h.version != kPvbVersion || h.headerBytes != sizeof(PvbHeader))
+        throw Error("'" + path + "' is a .pvb container of version " + std::to_string(h.version) + "; this pvcast reads version " +
+                    std::to_string(kPvbVersion));
+    if (h.headerCrc != headerChecksum(h)) throw Error("'" + path + "' is corrupt: header checksum mismatch");
+    // Sections must lie inside the file, in order, before anything is allocated from their sizes.
+    auto inside = [&](std::uint64_t off, std::uint64_t size) { return off <= fileSize_ && size <= fileSize_ - off; };
+    if (!inside(h.maskOffset, h.maskSize) || h.leafCount > fileSize_ / sizeof(BrickEntry) ||
+        !inside(h.tableOffset, h.leafCount * sizeof(BrickEntry)) || !inside(h.provOffset, h.provSize))
+        throw Error("'" + path + "' is truncated or corrupt: a section lies past the end of the file");
+    for (int a = 0; a < 3; ++a) {
+        info_.lattice.dims[a] = h.dims[a];
+        info_.lattice.origin[a] = h.origin[a];
+        info_.lattice.spacing[a] = h.spacing[a];
+        if (h.dims[a] < 2 || !(h.spacing[a] > 0)) throw Error("'" + path + "' is corrupt: bad dims or spacing");
+    }
+    info_.wKind = h.wKind;
+    info_.radius = h.radius;
+    info_.wander = h.wander;
+    info_.fScale = h.fScale;
+    info_.contextMax = h.contextMax;
+
+    nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
+    preadAll(fd_, buf.data(), h.maskSize, h.maskOffset, path, "mask grid");
+    if (checksum(buf.data(), h.maskSize) != h.maskCrc) throw Error("'" + path + "' is corrupt: mask grid checksum mismatch");
+    handle_ = nanovdb::GridHandle<nanovdb::HostBuffer>(std::move(buf));
+    mask_ = handle_.grid<nanovdb::ValueMask>();
+    if (!mask_) throw Error("'" + path + "' is corrupt: its mask is not a NanoVDB Mask grid");
+    if (mask_->tree().nodeCount(0) != h.leafCount)
+        throw Error("'" + path + "' is corrupt: the brick table does not match the mask's leaves");
+
+    table_.resize(h.leafCount);
+    preadAll(fd_, table_.data(), table_.size() * sizeof(BrickEntry), h.tableOffset, path, "brick table");
+    if (checksum(table_.data(), table_.size() * sizeof(BrickEntry)) != h.tableCrc)
+        throw Error("'" + path + "' is corrupt: brick table checksum mismatch");
+    for (const BrickEntry& e : table_)
+        if (!inside(e.offset, e.size)) throw Error("'" + path + "' is truncated: a brick lies past the end of the file");
+    info_.provenance.resize(h.provSize);
+    preadAll(fd_, &info_.provenance[0], h.provSize, h.provOffset, path, "provenance");
+    if (checksum(info_.provenance.data(), info_.provenance.size()) != h.provCrc)
+        throw Error("'" + path + "' is corrupt: provenance checksum mismatch");
+}
+
+PvbFile::~PvbFile() {
+    if (fd_ >= 0) ::close(fd_);
+}
+
+std::uint64_t PvbFile::compressedBytes() const {
+    std::uint64_t n = 0;
+    for (const BrickEntry& e : table_) n += e.size;
+    return n;
+}
+
+void PvbFile::readBrick(std::size_t leaf, Brick& out) const {
+    if (leaf >= table_.size()) throw Error("brick " + std::to_string(leaf) + " does not exist in '" + path_ + "'");
+    const BrickEntry& e = table_[leaf];
+    thread_local std::vector<char> frame;
+    frame.resize(e.size);
+    preadAll(fd_, frame.data(), e.size, e.offset, path_, "brick");
+    if (checksum(frame.data(), e.size) != e.crc)
+        throw Error("'" + path_ + "' is corrupt: checksum mismatch in brick " + std::to_string(leaf));
+    decodeBrick(frame.data(), e.size, out);
+}
+
+}  // namespace pv

@@ -1,0 +1,76 @@
+// Reading and writing .pvb containers: header checks, the resident Mask grid, and random access to bricks.
+#pragma once
+#include <nanovdb/NanoVDB.h>
+#include <nanovdb/util/GridHandle.h>
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/atomic_file.h"
+#include "core/brick_codec.h"
+#include "core/grid.h"
+#include "core/pvb_format.h"
+
+namespace pv {
+
+// Everything about a container except its bricks.
+struct PvbInfo {
+    Lattice lattice;
+    int wKind = 0;  // 0 = a, 1 = b, 2 = file
+    double radius = 0, wander = 0, fScale = 1, contextMax = 1;
+    std::string provenance;  // "key: value" lines: input, w, radius, pvcast version, ...
+};
+
+// Streams bricks into a temporary file; finish() appends mask, table and provenance and publishes atomically.
+class PvbWriter {
+public:
+    PvbWriter(const std::string& path, std::size_t leafCount);
+    // Thread-safe: bricks may arrive in any order from several threads.
+    void writeBrick(std::size_t leaf, const std::string& frame);
+    void finish(const PvbInfo& info, const std::vector<std::uint8_t>& maskBuffer, std::uint64_t activeVoxels);
+
+private:
+    AtomicFile file_;
+    std::vector<BrickEntry> table_;
+    std::vector<bool> written_;
+    std::uint64_t offset_;
+    std::mutex mutex_;
+};
+
+// An open container. The Mask grid is resident; bricks are read with pread and verified on demand.
+class PvbFile {
+public:
+    explicit PvbFile(const std::string& path);  // throws pv::Error naming what is wrong
+    ~PvbFile();
+    PvbFile(const PvbFile&) = delete;
+    PvbFile& operator=(const PvbFile&) = delete;
+
+    const PvbInfo& info() const { return info_; }
+    const PvbHeader& header() const { return header_; }
+    const nanovdb::NanoGrid<nanovdb::ValueMask>& mask() const { return *mask_; }
+    std::size_t leafCount() const { return table_.size(); }
+    const BrickEntry& entry(std::size_t leaf) const { return table_[leaf]; }
+    std::uint64_t compressedBytes() const;
+    std::uint64_t fileBytes() const { return fileSize_; }
+
+    // Reads, checks (CRC) and decodes brick `leaf`; thread-safe.
+    void readBrick(std::size_t leaf, Brick& out) const;
+
+private:
+    std::string path_;
+    int fd_ = -1;
+    std::uint64_t fileSize_ = 0;
+    PvbHeader header_{};
+    PvbInfo info_;
+    nanovdb::GridHandle<nanovdb::HostBuffer> handle_;
+    const nanovdb::NanoGrid<nanovdb::ValueMask>* mask_ = nullptr;
+    std::vector<BrickEntry> table_;
+};
+
+// True when the file starts with the .pvb magic.
+bool isPvbFile(const std::string& path);
+
+}  // namespace pv

@@ -1,0 +1,34 @@
+// The kernel's data access over a .pvb container: NanoVDB topology lookups and decoded bricks.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "core/brick_codec.h"
+#include "core/kernel.h"
+#include "core/pvb_file.h"
+
+namespace pv {
+
+// Decodes every brick once (in parallel) and serves cells from them: the in-core sparse path.
+// Cells whose leaf the container does not hold come back with ok = 0, which the kernel treats as outside.
+class SparseSource final : public pvk::FieldSource {
+public:
+    explicit SparseSource(const PvbFile& file, bool progress = false);
+
+    pvk::pv_cell cell(pvk::ivec3 c) const override;
+    int mask(pvk::ivec3 c) const override;
+    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override;
+    pvk::pv_grid grid() const;
+    const PvbFile& file() const { return file_; }
+
+    // The brick and the cell's offset in it, or null when its leaf is absent.
+    const Brick* brickFor(pvk::ivec3 c, int& li, int& lj, int& lk) const;
+
+private:
+    const PvbFile& file_;
+    const nanovdb::NanoGrid<nanovdb::ValueMask>* mask_;
+    const nanovdb::NanoLeaf<nanovdb::ValueMask>* firstLeaf_;
+    std::vector<Brick> bricks_;
+};
+
+}  // namespace pv

@@ -1,0 +1,115 @@
+// OpenVDB-side construction of the Mask topology and of the standard NanoVDB export, in one translation unit.
+#include "core/topology.h"
+
+#include <openvdb/openvdb.h>
+#include <nanovdb/util/IO.h>
+#include <nanovdb/util/OpenToNanoVDB.h>
+
+#include <cstring>
+#include <mutex>
+#include <sstream>
+
+#include "core/atomic_file.h"
+#include "core/brick_codec.h"
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+void initOpenVdb() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// Index space is the cell lattice: voxel (i,j,k) is the cell whose lowest node is (i,j,k).
+openvdb::math::Transform::Ptr transformOf(const Lattice& L) {
+    openvdb::math::Mat4d m = openvdb::math::Mat4d::identity();
+    m.preScale(openvdb::Vec3d(L.spacing[0], L.spacing[1], L.spacing[2]));
+    m.postTranslate(openvdb::Vec3d(L.origin[0], L.origin[1], L.origin[2]));
+    return openvdb::math::Transform::createLinearTransform(m);
+}
+
+std::vector<std::uint8_t> bytesOf(const nanovdb::GridHandle<nanovdb::HostBuffer>& h) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(h.data());
+    return std::vector<std::uint8_t>(p, p + h.size());
+}
+
+}  // namespace
+
+struct TopologyBuilder::Impl {
+    openvdb::MaskGrid::Ptr grid;
+    openvdb::MaskGrid::Accessor acc;
+    explicit Impl(const Lattice& L) : grid(openvdb::MaskGrid::create()), acc(grid->getAccessor()) {
+        grid->setName("mask");
+        grid->setTransform(transformOf(L));
+    }
+};
+
+TopologyBuilder::TopologyBuilder(const Lattice& lattice) {
+    initOpenVdb();
+    impl_ = std::make_unique<Impl>(lattice);
+}
+
+TopologyBuilder::~TopologyBuilder() = default;
+
+void TopologyBuilder::activate(int i, int j, int k) { impl_->acc.setValueOn(openvdb::Coord(i, j, k)); }
+
+void TopologyBuilder::touchLeaf(int i, int j, int k) { impl_->acc.touchLeaf(openvdb::Coord(i, j, k)); }
+
+std::vector<std::uint8_t> TopologyBuilder::finish() {
+    // Only MaskGrid -> openToNanoVDB makes a NanoVDB Mask grid in 10.0.1 (GridBuilder refuses mask leaves).
+    return bytesOf(nanovdb::openToNanoVDB(*impl_->grid));
+}
+
+void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& maskBuffer, const Lattice& lattice,
+                   const std::function<Brick(std::size_t)>& brick) {
+    initOpenVdb();
+    nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(maskBuffer.size());
+    std::memcpy(buf.data(), maskBuffer.data(), maskBuffer.size());
+    nanovdb::GridHandle<nanovdb::HostBuffer> maskHandle(std::move(buf));
+    const auto* mask = maskHandle.grid<nanovdb::ValueMask>();
+    if (!mask) throw Error("the container's mask is not a NanoVDB Mask grid");
+
+    auto xf = transformOf(lattice);
+    auto v = openvdb::Vec3fGrid::create(), w = openvdb::Vec3fGrid::create();
+    auto vort = openvdb::FloatGrid::create(), swirl = openvdb::FloatGrid::create();
+    auto mgrid = openvdb::MaskGrid::create();
+    v->setName("v"); w->setName("w"); vort->setName("vorticity"); swirl->setName("swirl"); mgrid->setName("mask");
+    for (openvdb::GridBase* g : std::initializer_list<openvdb::GridBase*>{v.get(), w.get(), vort.get(), swirl.get(), mgrid.get()})
+        g->setTransform(xf->copy());
+    auto va = v->getAccessor(), wa = w->getAccessor();
+    auto oa = vort->getAccessor(), sa = swirl->getAccessor();
+    auto ma = mgrid->getAccessor();
+    const auto* leaves = mask->tree().getFirstLeaf();
+    std::uint32_t leafCount = mask->tree().nodeCount(0);
+    for (std::uint32_t n = 0; n < leafCount; ++n) {
+        Brick b = brick(n);
+        const auto& leaf = leaves[n];
+        nanovdb::Coord o = leaf.origin();
+        for (int k = 0; k < kLeafDim; ++k)
+            for (int j = 0; j < kLeafDim; ++j)
+                for (int i = 0; i < kLeafDim; ++i) {
+                    openvdb::Coord c(o[0] + i, o[1] + j, o[2] + k);
+                    if (c[0] >= lattice.dims[0] || c[1] >= lattice.dims[1] || c[2] >= lattice.dims[2]) continue;
+                    int q = Brick::node(i, j, k);
+                    bool on = leaf.isActive(nanovdb::Coord(c[0], c[1], c[2]));
+                    va.setValue(c, openvdb::Vec3f(b.channel(0)[q], b.channel(1)[q], b.channel(2)[q]));
+                    wa.setValue(c, openvdb::Vec3f(b.channel(3)[q], b.channel(4)[q], b.channel(5)[q]));
+                    oa.setValue(c, b.channel(6)[q]);
+                    sa.setValue(c, b.channel(7)[q]);
+                    if (on) ma.setValueOn(c);
+                }
+    }
+    std::vector<nanovdb::GridHandle<nanovdb::HostBuffer>> handles;
+    handles.push_back(nanovdb::openToNanoVDB(*v));
+    handles.push_back(nanovdb::openToNanoVDB(*w));
+    handles.push_back(nanovdb::openToNanoVDB(*mgrid));
+    handles.push_back(nanovdb::openToNanoVDB(*vort));
+    handles.push_back(nanovdb::openToNanoVDB(*swirl));
+    std::ostringstream bytes(std::ios::binary);
+    nanovdb::io::writeGrids<nanovdb::HostBuffer, std::vector>(bytes, handles);
+    writeFileAtomically(path, bytes.str());
+}
+
+}  // namespace pv

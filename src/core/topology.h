@@ -1,0 +1,36 @@
+// Builds NanoVDB grids with OpenVDB: the container's Mask topology and the standard-NanoVDB export.
+// This is the only translation unit that includes OpenVDB, whose headers take about 40 s to compile.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/grid.h"
+
+namespace pv {
+
+struct Brick;
+
+// Collects active cells and halo leaves, then hands out the serialized NanoVDB Mask grid.
+class TopologyBuilder {
+public:
+    explicit TopologyBuilder(const Lattice& lattice);
+    ~TopologyBuilder();
+    void activate(int i, int j, int k);   // a cell where Newton may be seeded
+    void touchLeaf(int i, int j, int k);  // make sure the leaf holding cell (i,j,k) exists, without activating it
+    // The NanoVDB Mask grid "mask" (index-to-world transform from the lattice), as its raw buffer.
+    std::vector<std::uint8_t> finish();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Writes v, w, vorticity, swirl (values at each leaf voxel's lowest node) and the mask as standard NanoVDB
+// grids of one .nvdb file, readable by nanovdb::io::readGrid. `brick(i)` returns leaf i's decoded brick.
+void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& maskBuffer, const Lattice& lattice,
+                   const std::function<Brick(std::size_t)>& brick);
+
+}  // namespace pv
