@@ -18,6 +18,12 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
     sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
     sub->add_option("--origin", origin, "OX OY OZ of a raw file (world units)")->expected(3);
     sub->add_option("--time", c.in.time, "time parameter of the tornado data set");
+    sub->add_option("--type", c.in.type, "sample type of a raw file: f32 or f64")->capture_default_str();
+    sub->add_option("--endian", c.in.endian, "byte order of a raw file: little or big")->capture_default_str();
+    sub->add_option("--array", c.in.array, ".vti/.vtk input: the point array to read");
+    sub->add_option("--grid", c.in.grid, ".vdb input: the Vec3 grid to read");
+    sub->add_option("--dt", c.in.dt, "2D time series: time between frames (the stacked axis spacing)")->capture_default_str();
+    sub->add_flag("--time-series", c.timeSeries, "input is a list of 2D frames: a glob, a comma list or @listfile");
 }
 
 void addWOption(CLI::App* sub, Command& c) {
@@ -60,6 +66,21 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     extract_->add_option("--radius", cmd_.render.radius, "mask dilation radius, world units (0: none)");
     addVerbosity(extract_, cmd_);
 
+    convert_ = app_.add_subcommand("convert", "convert a field into a sparse .pvb brick container");
+    addInputOptions(convert_, cmd_, dims_, spacing_, origin_);
+    addWOption(convert_, cmd_);
+    convert_->add_option("-o,--output", cmd_.output, "output .pvb file")->required();
+    convert_->add_option("--radius", cmd_.render.radius, "tube radius the mask is dilated by, world units (default: one voxel)");
+    convert_->add_option("--nan", cmd_.nan, "refuse: NaN/Inf stop the conversion; zero: replace them by 0")
+        ->capture_default_str();
+    convert_->add_option("--export-nanovdb", cmd_.exportNanoVdb, "also write v, w, mask and scalars as standard NanoVDB grids");
+    convert_->add_option("--level", cmd_.zstdLevel, "zstd compression level")->capture_default_str();
+    addVerbosity(convert_, cmd_);
+
+    info_ = app_.add_subcommand("info", "describe an input field or a .pvb container");
+    addInputOptions(info_, cmd_, dims_, spacing_, origin_);
+    info_->add_flag("--json", cmd_.json, "print JSON for scripts");
+
     render_ = app_.add_subcommand("render", "ray cast the PV lines as tubes into a PNG");
     RenderOptions& r = cmd_.render;
     addInputOptions(render_, cmd_, dims_, spacing_, origin_);
@@ -88,6 +109,8 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     Command c = cmd_;
     if (generate_->parsed()) c.kind = Command::Generate;
     else if (extract_->parsed()) c.kind = Command::Extract;
+    else if (convert_->parsed()) c.kind = Command::Convert;
+    else if (info_->parsed()) c.kind = Command::Info;
     else c.kind = Command::Render;
     if (!dims_.empty()) {
         for (double d : dims_)
@@ -110,6 +133,10 @@ Command CommandLine::parse(int argc, const char* const* argv) {
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
     c.render.spheres = tubes_ == "sphere";
     c.render.quiet = c.quiet;
+    if (c.nan != "refuse" && c.nan != "zero") throw CLI::ValidationError("--nan", "must be refuse or zero, got '" + c.nan + "'");
+    if (c.in.type != "f32" && c.in.type != "f64") throw CLI::ValidationError("--type", "must be f32 or f64");
+    if (c.in.endian != "little" && c.in.endian != "big") throw CLI::ValidationError("--endian", "must be little or big");
+    if (!(c.in.dt > 0)) throw CLI::ValidationError("--dt", "must be positive");
     return c;
 }
 

@@ -17,16 +17,28 @@ struct InputOptions {
     Vec3d origin{0, 0, 0};   // raw files only
     std::string w = "a";     // a, b or the path of a second field on the same lattice
     double time = 0;         // the tornado's time parameter
+    std::string type = "f32";      // raw files: f32 or f64
+    std::string endian = "little"; // raw files
+    std::string array;       // .vti/.vtk: point array name
+    std::string grid;        // .vdb: grid name
+    double dt = 1;           // 2D time series: time step between frames
 };
 
 struct Command {
-    enum Kind { None, Generate, Extract, Render } kind = None;
+    enum Kind { None, Generate, Extract, Render, Convert, Info } kind = None;
     InputOptions in;
     std::string output;
     RenderOptions render;
     double tolerance = 1e-5;  // extract: residual at which subdivision stops
     bool quiet = false;
     bool verbose = false;
+    // convert
+    std::string nan = "refuse";   // or "zero"
+    std::string exportNanoVdb;    // also write standard NanoVDB grids here
+    int zstdLevel = 3;
+    bool timeSeries = false;      // the input names 2D frames (glob, list or @file)
+    // info
+    bool json = false;
 };
 
 class CommandLine {
@@ -45,6 +57,8 @@ private:
     CLI::App* generate_ = nullptr;
     CLI::App* extract_ = nullptr;
     CLI::App* render_ = nullptr;
+    CLI::App* convert_ = nullptr;
+    CLI::App* info_ = nullptr;
 };
 
 // Runs a parsed command; returns the process exit code. Throws pv::Error on failure.

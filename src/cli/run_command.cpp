@@ -1,9 +1,12 @@
-// Runs generate, extract and render: loads the input, derives w, builds the mask and writes the output.
+// Runs generate, convert, info, extract and render over dense inputs or .pvb containers.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 
 #include "cli/command_line.h"
+#include "cli/info.h"
+#include "cli/input.h"
+#include "converter/convert.h"
 #include "core/atomic_file.h"
 #include "core/dense_source.h"
 #include "core/error.h"
@@ -11,8 +14,11 @@
 #include "core/field_io.h"
 #include "core/generators.h"
 #include "core/mask.h"
-#include "core/progress.h"
 #include "core/png_write.h"
+#include "core/progress.h"
+#include "core/pvb_file.h"
+#include "core/sparse_source.h"
+#include "core/topology.h"
 #include "core/vtk_write.h"
 #include "render/cpu_renderer.h"
 
@@ -22,39 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-RawOptions rawOptions(const InputOptions& in) {
-    RawOptions ro;
-    ro.dims = in.dims;
-    ro.haveDims = in.dims[0] > 0;
-    ro.spacing = in.spacing;
-    ro.origin = in.origin;
-    return ro;
-}
-
-Grid loadVelocity(const InputOptions& in) {
-    if (findGenerator(in.input)) return generate(in.input, in.dims, in.time);
-    if (!std::filesystem::exists(in.input) && in.input.find('.') == std::string::npos &&
-        in.input.find('/') == std::string::npos)
-        throw Error("'" + in.input + "' is neither a data set name nor an existing file");
-    Grid v = readField(in.input, rawOptions(in));
-    if (v.components != 3) throw Error("'" + in.input + "' holds " + std::to_string(v.components) +
-                                       " components per node; a velocity field needs 3");
-    return v;
-}
-
-FieldSet loadFields(const InputOptions& in) {
-    Grid v = loadVelocity(in);
-    WChoice w = WChoice::parse(in.w);
-    if (w.kind != WChoice::File) return deriveFields(std::move(v), w);
-    RawOptions ro = rawOptions(in);
-    ro.dims = v.lattice.dims;
-    ro.haveDims = true;
-    ro.origin = v.lattice.origin;
-    ro.spacing = v.lattice.spacing;
-    Grid user = readField(w.path, ro);
-    return deriveFields(std::move(v), w, &user);
-}
 
 // Fails early, before any long computation, when the output cannot be written; leaves nothing behind.
 void probeWritable(const std::string& path) { AtomicFile probe(path); }
@@ -73,6 +46,8 @@ std::string fmt(const char* f, double x) {
     return buf;
 }
 
+bool isContainer(const Command& c) { return !findGenerator(c.in.input) && isPvbFile(c.in.input); }
+
 int runGenerate(const Command& c) {
     if (!findGenerator(c.in.input)) throw Error("unknown data set '" + c.in.input + "'");
     probeWritable(c.output);
@@ -86,22 +61,41 @@ int runGenerate(const Command& c) {
     return 0;
 }
 
-int runExtract(const Command& c) {
+int runConvert(const Command& c) {
     probeWritable(c.output);
-    auto t0 = Clock::now();
-    FieldSet fs = loadFields(c.in);
-    verbose(c, "fields: " + fmt("%.3f s", since(t0)));
-    auto t1 = Clock::now();
-    FaceFlags faces = computeFaceFlags(fs);
-    PvMask mask = computeMask(fs, faces, c.render.radius);
-    verbose(c, "mask: " + fmt("%.3f s", since(t1)) + ", active fraction " + fmt("%.4f", mask.rawFraction));
-    auto t2 = Clock::now();
-    ExtractOptions eo;
-    eo.tolerance = c.tolerance;
-    ExtractResult r = extractLines(fs, faces, eo);
-    verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
-                   std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
-    writeVtkLines(c.output, r);
+    if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
+    ConvertOptions o;
+    o.w = WChoice::parse(c.in.w);
+    if (o.w.kind == WChoice::File) {
+        InputOptions win = c.in;
+        win.input = o.w.path;
+        o.openW = inputFactory(win, false);
+    }
+    o.radius = c.render.radius;
+    o.nanToZero = c.nan == "zero";
+    o.zstdLevel = c.zstdLevel;
+    o.progress = Progress::wanted(c.quiet);
+    o.provenance = "input: " + c.in.input + "\n";
+    ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
+    if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
+    verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
+                   fmt("%.2f s", st.maskSeconds) + ", compress " + fmt("%.2f s", st.compressSeconds) + ", total " +
+                   fmt("%.2f s", st.totalSeconds) + " (" + fmt("%.0f MB/s", st.inputBytes / 1e6 / st.totalSeconds) + ")");
+    if (!c.exportNanoVdb.empty()) {
+        PvbFile f(c.output);
+        exportNanoVdb(c.exportNanoVdb, f.maskBytes(), f.info().lattice, [&](std::size_t i) {
+                          Brick b;
+                          f.readBrick(i, b);
+                          return b;
+                      });
+        say(c, "wrote NanoVDB grids v, w, mask, vorticity, swirl to " + c.exportNanoVdb);
+    }
+    say(c, "wrote " + std::to_string(st.leaves) + " bricks (" + std::to_string(st.activeLeaves) + " with active cells, " +
+               fmt("%.4f", st.activeFraction) + " of cells active) to " + c.output);
+    return 0;
+}
+
+void summarizeLines(const Command& c, const ExtractResult& r) {
     std::size_t cores = 0;
     for (const auto& l : r.lines) {
         std::size_t n = 0;
@@ -110,24 +104,69 @@ int runExtract(const Command& c) {
     }
     say(c, "wrote " + std::to_string(r.lines.size()) + " lines (" + std::to_string(cores) + " vortex corelines, " +
                std::to_string(r.lines.size() - cores) + " bifurcation lines) to " + c.output);
+}
+
+int runExtract(const Command& c) {
+    probeWritable(c.output);
+    auto t0 = Clock::now();
+    FieldSet fs;
+    FaceFlags faces;
+    if (isContainer(c)) {
+        PvbFile file(c.in.input);
+        SparseSource src(file);
+        fs = denseFields(src);
+        faces = computeFaceFlags(fs);
+        restrictToActive(faces, src);
+    } else {
+        fs = loadFields(c.in, c.timeSeries);
+        faces = computeFaceFlags(fs);
+    }
+    verbose(c, "fields and face flags: " + fmt("%.3f s", since(t0)));
+    auto t2 = Clock::now();
+    ExtractOptions eo;
+    eo.tolerance = c.tolerance;
+    ExtractResult r = extractLines(fs, faces, eo);
+    verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
+                   std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
+    writeVtkLines(c.output, r);
+    summarizeLines(c, r);
     return 0;
+}
+
+Image renderWith(const Command& c, const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk::pv_render_params& p) {
+    RenderStats st;
+    Image img = renderCpu(src, g, p, &st, Progress::wanted(c.quiet));
+    verbose(c, "render: " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
+                   std::to_string(st.seeds) + " Newton seeds, " + std::to_string(st.hits) + " tube hits");
+    return img;
 }
 
 int runRender(const Command& c) {
     probeWritable(c.output);
     auto t0 = Clock::now();
-    FieldSet fs = loadFields(c.in);
-    verbose(c, "fields: " + fmt("%.3f s", since(t0)));
-    pvk::pv_render_params p = makeRenderParams(c.render, fs);
-    auto t1 = Clock::now();
-    PvMask mask = computeMask(fs, tubeRadius(c.render, fs.v.lattice));
-    verbose(c, "mask: " + fmt("%.3f s", since(t1)) + ", active fraction " + fmt("%.4f", mask.activeFraction) +
-                   " (before dilation " + fmt("%.4f", mask.rawFraction) + ")");
-    DenseSource src(fs, &mask);
-    RenderStats st;
-    Image img = renderCpu(src, src.grid(), p, &st, Progress::wanted(c.quiet));
-    verbose(c, "render: " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
-                   std::to_string(st.seeds) + " Newton seeds, " + std::to_string(st.hits) + " tube hits");
+    Image img;
+    if (isContainer(c)) {
+        PvbFile file(c.in.input);
+        RenderOptions o = c.render;
+        if (o.radius <= 0) o.radius = file.info().radius;
+        if (o.radius > file.info().radius * (1 + 1e-9))
+            std::fprintf(stderr, "pvcast: note: --radius %g exceeds the container's %g; tubes may be cut where the mask ends\n",
+                         o.radius, file.info().radius);
+        pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, file.info().fScale, file.info().contextMax);
+        SparseSource src(file, Progress::wanted(c.quiet));
+        verbose(c, "container: " + std::to_string(file.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t0)));
+        img = renderWith(c, src, src.grid(), p);
+    } else {
+        FieldSet fs = loadFields(c.in, c.timeSeries);
+        verbose(c, "fields: " + fmt("%.3f s", since(t0)));
+        pvk::pv_render_params p = makeRenderParams(c.render, fs);
+        auto t1 = Clock::now();
+        PvMask mask = computeMask(fs, tubeRadius(c.render, fs.v.lattice));
+        verbose(c, "mask: " + fmt("%.3f s", since(t1)) + ", active fraction " + fmt("%.4f", mask.activeFraction) +
+                       " (before dilation " + fmt("%.4f", mask.rawFraction) + ")");
+        DenseSource src(fs, &mask);
+        img = renderWith(c, src, src.grid(), p);
+    }
     writePng(c.output, img.width, img.height, img.rgba);
     say(c, "wrote " + std::to_string(img.width) + "x" + std::to_string(img.height) + " image to " + c.output);
     return 0;
@@ -138,6 +177,8 @@ int runRender(const Command& c) {
 int runCommand(const Command& c) {
     switch (c.kind) {
         case Command::Generate: return runGenerate(c);
+        case Command::Convert: return runConvert(c);
+        case Command::Info: return runInfo(c);
         case Command::Extract: return runExtract(c);
         case Command::Render: return runRender(c);
         default: throw Error("no command given");

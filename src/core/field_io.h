@@ -18,8 +18,8 @@ struct RawOptions {
 // Little-endian float32, components interleaved, x fastest; the size must match dims exactly.
 Grid readRaw(const std::string& path, const RawOptions& opts);
 
-// NRRD0001..NRRD0005, type float or double, raw encoding, either endianness, dimension 3 (scalar) or
-// 4 (first axis = vector components), axis-aligned geometry only.
+// NRRD0001..NRRD0005, type float or double, raw or gzip encoding, either endianness, dimension 3 (scalar)
+// or 4 (first axis = vector components), axis-aligned geometry only. Parsed by converter/nrrd_reader.cpp.
 Grid readNrrd(const std::string& nhdrPath);
 
 // A path ending in .nrrd gets one attached file; anything else a detached header plus "<stem>.raw".
@@ -28,7 +28,8 @@ void writeNrrd(const std::string& nhdrPath, const Grid& g);
 // Plain little-endian float32, written atomically.
 void writeRaw(const std::string& path, const Grid& g);
 
-// .nhdr/.nrrd go to readNrrd, anything else to readRaw; refuses fields holding NaN or Inf.
+// Any input openVolume (converter/volume_reader.h) understands: raw, NRRD, .vtk, .vti, .vdb; refuses fields
+// holding NaN or Inf.
 Grid readField(const std::string& path, const RawOptions& opts);
 
 }  // namespace pv

@@ -51,6 +51,10 @@ public:
     const PvbInfo& info() const { return info_; }
     const PvbHeader& header() const { return header_; }
     const nanovdb::NanoGrid<nanovdb::ValueMask>& mask() const { return *mask_; }
+    std::vector<std::uint8_t> maskBytes() const {
+        const auto* p = reinterpret_cast<const std::uint8_t*>(handle_.data());
+        return std::vector<std::uint8_t>(p, p + handle_.size());
+    }
     std::size_t leafCount() const { return table_.size(); }
     const BrickEntry& entry(std::size_t leaf) const { return table_[leaf]; }
     std::uint64_t compressedBytes() const;

@@ -4,6 +4,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include "core/fields.h"
+#include "core/mask.h"
 #include "core/progress.h"
 
 namespace pv {
@@ -58,5 +60,66 @@ pvk::pv_scalar_cell SparseSource::scalars(pvk::ivec3 c) const {
 }
 
 pvk::pv_grid SparseSource::grid() const { return toKernelGrid(file_.info().lattice); }
+
+}  // namespace pv
+
+namespace pv {
+
+FieldSet denseFields(const SparseSource& src) {
+    const PvbInfo& info = src.file().info();
+    const Lattice& L = info.lattice;
+    checkDims(L.dims, 8);
+    FieldSet fs;
+    fs.v = Grid(L, 3);
+    fs.w = Grid(L, 3);
+    fs.context = Grid(L, 1);
+    fs.fScale = info.fScale;
+    fs.contextMax = info.contextMax;
+    const auto& grid = src.file().mask();
+    const auto* leaves = grid.tree().getFirstLeaf();
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, src.file().leafCount()), [&](const tbb::blocked_range<std::size_t>& r) {
+        Brick b;
+        for (std::size_t n = r.begin(); n != r.end(); ++n) {
+            src.file().readBrick(n, b);
+            nanovdb::Coord o = leaves[n].origin();
+            for (int k = 0; k < kBrickDim; ++k)
+                for (int j = 0; j < kBrickDim; ++j)
+                    for (int i = 0; i < kBrickDim; ++i) {
+                        int x = o[0] + i, y = o[1] + j, z = o[2] + k;
+                        if (x >= L.dims[0] || y >= L.dims[1] || z >= L.dims[2]) continue;
+                        int q = Brick::node(i, j, k);
+                        // Neighbouring bricks share their border nodes with identical values, so racing writes agree.
+                        for (int c = 0; c < 3; ++c) {
+                            fs.v.at(x, y, z)[c] = b.channel(c)[q];
+                            fs.w.at(x, y, z)[c] = b.channel(3 + c)[q];
+                        }
+                        fs.context.at(x, y, z)[0] = b.channel(6)[q];
+                    }
+        }
+    });
+    return fs;
+}
+
+void restrictToActive(FaceFlags& faces, const SparseSource& src) {
+    const Dims& n = faces.dims;
+    auto active = [&](int i, int j, int k) {
+        if (i < 0 || j < 0 || k < 0 || i >= n[0] - 1 || j >= n[1] - 1 || k >= n[2] - 1) return false;
+        return src.mask(pvk::ivec3(i, j, k)) != 0;
+    };
+    for (int a = 0; a < 3; ++a) {
+        int hx = a == 0 ? n[0] : n[0] - 1, hy = a == 1 ? n[1] : n[1] - 1, hz = a == 2 ? n[2] : n[2] - 1;
+        tbb::parallel_for(tbb::blocked_range<int>(0, hz), [&](const tbb::blocked_range<int>& r) {
+            for (int k = r.begin(); k != r.end(); ++k)
+                for (int j = 0; j < hy; ++j)
+                    for (int i = 0; i < hx; ++i) {
+                        std::uint8_t& f = faces.flags[a][faces.faceIndex(a, i, j, k)];
+                        if (!f) continue;
+                        int d[3] = {0, 0, 0};
+                        d[a] = 1;
+                        if (!active(i, j, k) && !active(i - d[0], j - d[1], k - d[2])) f = 0;
+                    }
+        });
+    }
+}
 
 }  // namespace pv

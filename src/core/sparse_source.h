@@ -32,3 +32,17 @@ private:
 };
 
 }  // namespace pv
+
+namespace pv {
+
+struct FieldSet;
+struct FaceFlags;
+
+// The container's data laid out densely again (zeros where it holds no leaf), for the extraction path.
+FieldSet denseFields(const SparseSource& src);
+
+// Clears every face flag whose two cells are both inactive in the container's mask: the faces the
+// converter's mask already ruled out, and the ones whose data the container does not hold.
+void restrictToActive(FaceFlags& faces, const SparseSource& src);
+
+}  // namespace pv

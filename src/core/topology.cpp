@@ -7,7 +7,7 @@
 
 #include <cstring>
 #include <mutex>
-#include <sstream>
+#include <fstream>
 
 #include "core/atomic_file.h"
 #include "core/brick_codec.h"
@@ -107,9 +107,16 @@ void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& mas
     handles.push_back(nanovdb::openToNanoVDB(*mgrid));
     handles.push_back(nanovdb::openToNanoVDB(*vort));
     handles.push_back(nanovdb::openToNanoVDB(*swirl));
-    std::ostringstream bytes(std::ios::binary);
-    nanovdb::io::writeGrids<nanovdb::HostBuffer, std::vector>(bytes, handles);
-    writeFileAtomically(path, bytes.str());
+    // NanoVDB's writer seeks past the end of its stream to leave room for the header, which string streams
+    // refuse; so it writes the temporary file by name, and AtomicFile only publishes it.
+    AtomicFile out(path);
+    {
+        std::ofstream os(out.tempPath(), std::ios::binary | std::ios::trunc);
+        nanovdb::io::writeGrids<nanovdb::HostBuffer, std::vector>(os, handles);
+        os.flush();
+        if (!os) throw Error("cannot write '" + path + "'");
+    }
+    out.commit();
 }
 
 }  // namespace pv

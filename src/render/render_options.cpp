@@ -16,7 +16,11 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
-pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
+double newtonWander(double radius, const Lattice& L) {
+    return radius + 2.0 * std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
+}
+
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, double fScale, double contextMax) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
         throw Error("--width and --height must be between 1 and 16384");
     if (o.radius < 0 || !std::isfinite(o.radius)) throw Error("--radius must be a positive number of world units");
@@ -25,7 +29,6 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& f
     if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
     for (double c : o.background)
         if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
-    const Lattice& L = fs.v.lattice;
     pvk::pv_render_params p;
     setupCamera(o.camera, L.origin, L.upper(), p);
     p.width = o.width;
@@ -41,13 +44,13 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& f
     p.use_mask = o.filter ? 1 : 0;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
-    p.context_max = float(fs.contextMax);
+    p.context_max = float(contextMax);
     p.dvr_opacity = float(o.dvrOpacity);
     p.newton.iterations = o.iterations;
     p.newton.tol = float(o.tolerance);
     p.newton.accept = float(o.accept);
-    p.newton.f_scale = float(fs.fScale);
-    p.newton.max_wander = p.radius + 2.0f * p.voxel;
+    p.newton.f_scale = float(fScale);
+    p.newton.max_wander = float(newtonWander(p.radius, L));
     return p;
 }
 

@@ -26,7 +26,15 @@ struct RenderOptions {
 // The tube radius that `o` asks for on lattice L.
 double tubeRadius(const RenderOptions& o, const Lattice& L);
 
-// Validates `o` and turns it into the kernel's parameter block for field set fs (throws pv::Error on bad values).
-pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs);
+// How far a Newton descent may wander from its seed: the tube radius plus two voxels. The converter sizes
+// a container's halo leaves by it, so sparse renders reach exactly the data dense renders reach.
+double newtonWander(double radius, const Lattice& L);
+
+// Validates `o` and turns it into the kernel's parameter block for a lattice whose residual unit is fScale and
+// whose context scalar peaks at contextMax (throws pv::Error on bad values).
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, double fScale, double contextMax);
+inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
+    return makeRenderParams(o, fs.v.lattice, fs.fScale, fs.contextMax);
+}
 
 }  // namespace pv

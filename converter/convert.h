@@ -1,0 +1,38 @@
+// The streaming converter: any input -> derived w, PV mask, NanoVDB topology and zstd bricks in a .pvb.
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "converter/volume_reader.h"
+#include "core/fields.h"
+
+namespace pv {
+
+using ReaderFactory = std::function<std::unique_ptr<VolumeReader>()>;
+
+struct ConvertOptions {
+    WChoice w;
+    ReaderFactory openW;          // for w = file: the second field, on the lattice of v
+    double radius = 0;            // mask dilation, world units; 0 picks one voxel (the largest spacing)
+    bool nanToZero = false;       // otherwise NaN/Inf refuse the input
+    int zstdLevel = 3;
+    bool progress = false;
+    std::string provenance;       // extra "key: value" lines (input name, ...)
+};
+
+struct ConvertStats {
+    double readSeconds = 0, deriveSeconds = 0, maskSeconds = 0, compressSeconds = 0, totalSeconds = 0;
+    std::uint64_t inputBytes = 0;       // float32 payload of v (and w) read
+    std::uint64_t nonFinite = 0;        // values replaced under nanToZero
+    std::uint64_t leaves = 0, activeLeaves = 0, totalLeaves = 0, activeCells = 0;
+    std::uint64_t compressedBytes = 0, rawBytes = 0;
+    double activeFraction = 0;
+};
+
+// Reads the input twice (mask, then bricks), a slab of leaf rows at a time, so memory stays bounded by the slab
+// plus a byte per cell; the factory opens a fresh reader for each pass.
+ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath, const ConvertOptions& opts);
+
+}  // namespace pv

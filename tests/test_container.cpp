@@ -1,0 +1,202 @@
+// Tests of the .pvb container: exact round trips, sparse renders and lines equal to dense ones, corruption.
+#include <catch2/catch.hpp>
+
+#include <nanovdb/util/IO.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "converter/convert.h"
+#include "converter/generator_reader.h"
+#include "core/dense_source.h"
+#include "core/error.h"
+#include "core/extract.h"
+#include "core/generators.h"
+#include "core/mask.h"
+#include "core/pvb_file.h"
+#include "core/sparse_source.h"
+#include "core/topology.h"
+#include "render/cpu_renderer.h"
+#include "render/render_options.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct TempDir {
+    fs::path dir = fs::temp_directory_path() / ("pvcast-pvb-" + std::to_string(::getpid()));
+    TempDir() { fs::create_directories(dir); }
+    ~TempDir() { fs::remove_all(dir); }
+    std::string operator/(const std::string& n) const { return (dir / n).string(); }
+};
+
+std::string convert(const TempDir& t, const std::string& name, pv::Dims dims, const char* w = "a") {
+    std::string out = t / (name + "-" + w + ".pvb");
+    pv::ConvertOptions o;
+    o.w = pv::WChoice::parse(w);
+    pv::convertToPvb([&] { return pv::openGenerator(name, dims, 0.0); }, out, o);
+    return out;
+}
+
+pv::Image renderImage(const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk::pv_render_params& p) {
+    return pv::renderCpu(src, g, p);
+}
+
+}  // namespace
+
+TEST_CASE("every brick value equals the dense field, and sparse renders equal dense ones", "[container]") {
+    TempDir t;
+    struct Case {
+        const char* name;
+        pv::Dims dims;
+        const char* w;
+    };
+    for (Case c : {Case{"stuart", {64, 48, 40}, "a"}, Case{"moving-center", {40, 40, 40}, "b"},
+                   Case{"tornado", {48, 48, 48}, "a"}, Case{"abc", {40, 40, 40}, "a"}}) {
+        INFO(c.name << " w = " << c.w);
+        std::string path = convert(t, c.name, c.dims, c.w);
+        pv::FieldSet dense = pv::deriveFields(pv::generate(c.name, c.dims), pv::WChoice::parse(c.w));
+        pv::PvbFile file(path);
+        CHECK(file.info().fScale == dense.fScale);
+        CHECK(file.info().contextMax == Approx(dense.contextMax).epsilon(0));
+        pv::SparseSource src(file);
+        // Round trip: every node of every brick inside the lattice.
+        const auto* leaves = file.mask().tree().getFirstLeaf();
+        std::size_t mismatches = 0;
+        for (std::size_t n = 0; n < file.leafCount(); ++n) {
+            pv::Brick b;
+            file.readBrick(n, b);
+            auto o = leaves[n].origin();
+            for (int k = 0; k < pv::kBrickDim; ++k)
+                for (int j = 0; j < pv::kBrickDim; ++j)
+                    for (int i = 0; i < pv::kBrickDim; ++i) {
+                        int x = o[0] + i, y = o[1] + j, z = o[2] + k;
+                        if (x >= c.dims[0] || y >= c.dims[1] || z >= c.dims[2]) continue;
+                        int q = pv::Brick::node(i, j, k);
+                        for (int a = 0; a < 3; ++a) {
+                            mismatches += b.channel(a)[q] != dense.v.at(x, y, z)[a];
+                            mismatches += b.channel(3 + a)[q] != dense.w.at(x, y, z)[a];
+                        }
+                        mismatches += b.channel(6)[q] != dense.context.at(x, y, z)[0];
+                    }
+        }
+        CHECK(mismatches == 0);
+        // The container's mask is the dense mask.
+        pv::RenderOptions o;
+        o.width = 160;
+        o.height = 120;
+        o.radius = file.info().radius;
+        pv::PvMask mask = pv::computeMask(dense, o.radius);
+        std::size_t maskDiff = 0;
+        for (int k = 0; k < mask.cells[2]; ++k)
+            for (int j = 0; j < mask.cells[1]; ++j)
+                for (int i = 0; i < mask.cells[0]; ++i) maskDiff += mask.at(i, j, k) != (src.mask(pvk::ivec3(i, j, k)) != 0);
+        CHECK(maskDiff == 0);
+        pv::DenseSource dsrc(dense, &mask);
+        for (bool spheres : {false, true}) {
+            o.spheres = spheres;
+            pvk::pv_render_params p = pv::makeRenderParams(o, dense);
+            pv::Image a = renderImage(dsrc, dsrc.grid(), p), b = renderImage(src, src.grid(), p);
+            CHECK(a.rgba == b.rgba);
+            CHECK(a.cls == b.cls);
+        }
+        // Lines extracted from the container equal the dense ones.
+        pv::FieldSet back = pv::denseFields(src);
+        pv::FaceFlags faces = pv::computeFaceFlags(back);
+        pv::restrictToActive(faces, src);
+        pv::ExtractResult ld = pv::extractLines(dense, pv::computeFaceFlags(dense)), ls = pv::extractLines(back, faces);
+        REQUIRE(ld.lines.size() == ls.lines.size());
+        std::size_t pd = 0, ps = 0;
+        for (const auto& l : ld.lines) pd += l.points.size();
+        for (const auto& l : ls.lines) ps += l.points.size();
+        CHECK(pd == ps);
+    }
+}
+
+TEST_CASE("standard NanoVDB export opens with nanovdb::io::readGrid", "[container]") {
+    TempDir t;
+    std::string path = convert(t, "stuart", {40, 40, 40});
+    pv::PvbFile file(path);
+    std::string nvdb = t / "stuart.nvdb";
+    pv::exportNanoVdb(nvdb, file.maskBytes(), file.info().lattice, [&](std::size_t i) {
+        pv::Brick b;
+        file.readBrick(i, b);
+        return b;
+    });
+    auto v = nanovdb::io::readGrid(nvdb, "v");
+    auto* gv = v.grid<nanovdb::Vec3f>();
+    REQUIRE(gv != nullptr);
+    auto m = nanovdb::io::readGrid(nvdb, "mask");
+    auto* gm = m.grid<nanovdb::ValueMask>();
+    REQUIRE(gm != nullptr);
+    CHECK(gm->activeVoxelCount() == file.mask().activeVoxelCount());
+    CHECK(nanovdb::io::readGrid(nvdb, "w").grid<nanovdb::Vec3f>() != nullptr);
+    CHECK(nanovdb::io::readGrid(nvdb, "vorticity").grid<float>() != nullptr);
+    CHECK(nanovdb::io::readGrid(nvdb, "swirl").grid<float>() != nullptr);
+    // Values sit at each voxel's lowest node: compare one active voxel against the analytic field.
+    pv::Grid dense = pv::generate("stuart", {40, 40, 40});
+    auto acc = gv->getAccessor();
+    const auto* leaf = gm->tree().getFirstLeaf();
+    nanovdb::Coord c = leaf->origin();
+    for (auto it = leaf->valueMask().beginOn(); it; ++it) {
+        c = leaf->offsetToGlobalCoord(*it);
+        break;
+    }
+    nanovdb::Vec3f val = acc.getValue(c);
+    for (int a = 0; a < 3; ++a) CHECK(val[a] == dense.at(c[0], c[1], c[2])[a]);
+}
+
+TEST_CASE("corrupt and truncated containers are refused on load", "[container]") {
+    TempDir t;
+    std::string path = convert(t, "moving-center", {24, 24, 24});
+    std::string bytes;
+    {
+        std::ifstream f(path, std::ios::binary);
+        bytes.assign(std::istreambuf_iterator<char>(f), {});
+    }
+    auto writeVariant = [&](const std::string& name, const std::string& b) {
+        std::ofstream f(t / name, std::ios::binary);
+        f.write(b.data(), std::streamsize(b.size()));
+        return t / name;
+    };
+    SECTION("truncated") {
+        CHECK_THROWS_WITH(pv::PvbFile(writeVariant("cut.pvb", bytes.substr(0, bytes.size() / 2))),
+                          Catch::Contains("truncated"));
+        CHECK_THROWS_WITH(pv::PvbFile(writeVariant("tiny.pvb", bytes.substr(0, 50))), Catch::Contains("too short"));
+    }
+    SECTION("bad magic") {
+        std::string b = bytes;
+        b[0] = 'X';
+        CHECK_THROWS_WITH(pv::PvbFile(writeVariant("magic.pvb", b)), Catch::Contains("not a .pvb"));
+    }
+    SECTION("header bit flip") {
+        std::string b = bytes;
+        b[40] ^= 1;
+        CHECK_THROWS_WITH(pv::PvbFile(writeVariant("hdr.pvb", b)), Catch::Contains("header checksum"));
+    }
+    SECTION("brick bit flip is caught when the brick is read") {
+        pv::PvbFile good(path);
+        std::string b = bytes;
+        b[good.entry(0).offset + good.entry(0).size / 2] ^= 0x10;
+        pv::PvbFile bad(writeVariant("brick.pvb", b));
+        pv::Brick out;
+        CHECK_THROWS_WITH(bad.readBrick(0, out), Catch::Contains("checksum mismatch in brick 0"));
+    }
+    SECTION("mask bit flip") {
+        pv::PvbFile good(path);
+        std::string b = bytes;
+        b[good.header().maskOffset + 100] ^= 0x4;
+        CHECK_THROWS_WITH(pv::PvbFile(writeVariant("mask.pvb", b)), Catch::Contains("mask grid checksum"));
+    }
+}
+
+TEST_CASE("a failed conversion leaves no output behind", "[container]") {
+    TempDir t;
+    pv::ConvertOptions o;
+    CHECK_THROWS_AS(pv::convertToPvb([] { return pv::openGenerator("stuart", {16, 16, 16}, 0.0); },
+                                     t / "missing/dir/x.pvb", o),
+                    pv::Error);
+    CHECK_FALSE(fs::exists(t / "missing"));
+    for (const auto& e : fs::directory_iterator(t.dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
