@@ -60,10 +60,10 @@ std::string benchOne(const std::string& name, const Args& a) {
     // Side by side in one run, interleaved, so machine noise hits both alike.
     std::vector<double> tOn, tOff;
     for (int r = 0; r < a.repeat; ++r) {
-        o.filter = true;
+        o.skip = pvk::PV_SKIP_HDDA;
         pv::renderCpu(src, src.grid(), pv::makeRenderParams(o, fs), &on);
         tOn.push_back(on.seconds);
-        o.filter = false;
+        o.skip = pvk::PV_SKIP_NONE;
         pv::renderCpu(src, src.grid(), pv::makeRenderParams(o, fs), &off);
         tOff.push_back(off.seconds);
     }

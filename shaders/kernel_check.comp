@@ -39,6 +39,8 @@ pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     return r;
 }
 
+int pv_node_dim(uint f, ivec3 c) { return 1; }
+
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (px.x >= params.width || px.y >= params.height) return;

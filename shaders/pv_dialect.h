@@ -91,6 +91,8 @@ inline float clamp(float x, float lo, float hi) { return min(max(x, lo), hi); }
 inline ivec3 clamp(ivec3 x, ivec3 lo, ivec3 hi) { return min(max(x, lo), hi); }
 inline float floor(float x) { return std::floor(x); }
 inline vec3 floor(vec3 a) { return vec3(std::floor(a.x), std::floor(a.y), std::floor(a.z)); }
+inline float ceil(float x) { return std::ceil(x); }
+inline ivec3 operator*(ivec3 a, int s) { return ivec3(a.x * s, a.y * s, a.z * s); }
 inline float sign(float x) { return x > 0.f ? 1.f : (x < 0.f ? -1.f : 0.f); }
 inline float pow(float x, float y) { return std::pow(x, y); }
 inline float exp(float x) { return std::exp(x); }

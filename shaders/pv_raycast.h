@@ -3,11 +3,19 @@
 // Needs pv_kernel.h and, from the includer:
 //   int pv_mask_at(pv_field_t f, ivec3 cell)               1 when the (dilated) PV mask marks the cell
 //   pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 cell)   the context scalar at the cell's corners
+//   int pv_node_dim(pv_field_t f, ivec3 cell)   1 inside an allocated leaf, else the edge length in cells of
+//                                               the empty tile or node holding the cell (8, 128, 4096)
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
 PV_INLINE int pv_mask_at(pv_field_t f, ivec3 c);
 PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
+PV_INLINE int pv_node_dim(pv_field_t f, ivec3 c);
+
+// How the march skips empty space (the --skip option).
+const int PV_SKIP_NONE = 0;  // Newton at every sample: the paper's "w/o filter"
+const int PV_SKIP_MASK = 1;  // every sample, Newton only where the per-cell mask is set: the paper's "w/ filter"
+const int PV_SKIP_HDDA = 2;  // as MASK, but whole empty tiles and nodes of the topology are jumped over
 
 const int PV_TUBE_CYLINDER = 0;
 const int PV_TUBE_SPHERE = 1;
@@ -28,7 +36,7 @@ struct pv_render_params {
     float voxel;        // the largest spacing: the unit of "a voxel" in distances
     float radius;       // tube radius, world units
     float min_swirl;    // tubes with smaller swirling strength are skipped (0 keeps all)
-    int use_mask;       // 1: seed Newton only in mask-active cells
+    int skip;           // PV_SKIP_*
     int tubes;          // PV_TUBE_CYLINDER or PV_TUBE_SPHERE
     int dvr;            // 1: composite a context volume of the scalar field in front of the tubes
     float context_max;  // the scalar value mapped to the top of the transfer function
@@ -102,6 +110,21 @@ PV_INLINE float pv_scalar_trilinear(pv_scalar_cell c, vec3 t) {
     return r;
 }
 
+// The first sample index past the empty node of edge `dim` cells that holds `cell`; samples stay on the
+// lattice t0 + (i + 1/2) step, so skipping changes no sample that could seed and HDDA equals MASK exactly.
+PV_INLINE int pv_skip_node(pv_grid g, vec3 o, vec3 d, float t0, float step, int i, ivec3 cell, int dim) {
+    ivec3 lo = ivec3(floor(vec3(cell) / float(dim))) * dim;
+    vec3 blo = g.origin + vec3(lo) * g.spacing;
+    vec3 bhi = blo + vec3(float(dim)) * g.spacing;
+    float texit = 1e30f;
+    for (int a = 0; a < 3; ++a) {
+        if (abs(d[a]) < 1e-12f) continue;
+        texit = min(texit, ((d[a] > 0.0f ? bhi[a] : blo[a]) - o[a]) / d[a]);
+    }
+    int next = int(ceil((texit - t0) / step - 0.5f));
+    return max(next, i + 1);
+}
+
 // Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1.
 // Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
 PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d, vec3 x, float t0,
@@ -138,15 +161,21 @@ PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec
     vec3 best_n = vec3(0.0f);
     int best_cls = PV_CLASS_NONE;
     int nsteps = int((t1 - t0) / p.step) + 1;
-    for (int i = 0; i < nsteps; ++i) {
+    int i = 0;
+    while (i < nsteps) {
         float t = t0 + (float(i) + 0.5f) * p.step;
         if (t > t1 || t > best + reach_back) break;
         vec3 x = o + d * t;
         ivec3 cell;
         vec3 lt;
-        if (!pv_locate(g, x, cell, lt)) continue;
+        if (!pv_locate(g, x, cell, lt)) { ++i; continue; }
+        if (p.skip == PV_SKIP_HDDA) {
+            int dim = pv_node_dim(field, cell);
+            if (dim > 1) { i = pv_skip_node(g, o, d, t0, p.step, i, cell, dim); continue; }
+        }
+        ++i;
         stats.samples += 1;
-        if (p.use_mask != 0 && pv_mask_at(field, cell) == 0) continue;
+        if (p.skip != PV_SKIP_NONE && pv_mask_at(field, cell) == 0) continue;
         stats.seeds += 1;
         vec3 n;
         int cls;
@@ -161,8 +190,8 @@ PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec
     if (p.dvr != 0) {
         float tend = min(best, t1);
         float step_vox = p.step / p.voxel;
-        for (int i = 0; i < nsteps && alpha < 0.99f; ++i) {
-            float t = t0 + (float(i) + 0.5f) * p.step;
+        for (int n = 0; n < nsteps && alpha < 0.99f; ++n) {
+            float t = t0 + (float(n) + 0.5f) * p.step;
             if (t > tend) break;
             ivec3 cell;
             vec3 lt;

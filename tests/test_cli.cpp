@@ -150,7 +150,7 @@ TEST_CASE("command-line options parse into the render options", "[cli]") {
     CHECK(c.render.width == 300);
     REQUIRE(c.render.camera.position.has_value());
     CHECK((*c.render.camera.position)[2] == 3.0);
-    CHECK_FALSE(c.render.filter);
+    CHECK(c.render.skip == pvk::PV_SKIP_NONE);
     CHECK(c.render.spheres);
     CHECK(c.render.dvr);
     CHECK(c.render.minSwirl == 0.1);

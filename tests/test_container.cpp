@@ -94,13 +94,15 @@ TEST_CASE("every brick value equals the dense field, and sparse renders equal de
                 for (int i = 0; i < mask.cells[0]; ++i) maskDiff += mask.at(i, j, k) != (src.mask(pvk::ivec3(i, j, k)) != 0);
         CHECK(maskDiff == 0);
         pv::DenseSource dsrc(dense, &mask);
-        for (bool spheres : {false, true}) {
-            o.spheres = spheres;
-            pvk::pv_render_params p = pv::makeRenderParams(o, dense);
-            pv::Image a = renderImage(dsrc, dsrc.grid(), p), b = renderImage(src, src.grid(), p);
-            CHECK(a.rgba == b.rgba);
-            CHECK(a.cls == b.cls);
-        }
+        for (bool spheres : {false, true})
+            for (int skip : {pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}) {
+                o.spheres = spheres;
+                o.skip = skip;
+                pvk::pv_render_params p = pv::makeRenderParams(o, dense);
+                pv::Image a = renderImage(dsrc, dsrc.grid(), p), b = renderImage(src, src.grid(), p);
+                CHECK(a.rgba == b.rgba);
+                CHECK(a.cls == b.cls);
+            }
         // Lines extracted from the container equal the dense ones.
         pv::FieldSet back = pv::denseFields(src);
         pv::FaceFlags faces = pv::computeFaceFlags(back);

@@ -117,7 +117,7 @@ TEST_CASE("the exact Stuart lines project onto tube pixels of their class", "[re
 
 TEST_CASE("filter on and off give the same image up to the face assumption", "[render]") {
     pv::RenderOptions on = small(), off = small();
-    off.filter = false;
+    off.skip = pvk::PV_SKIP_NONE;
     Frame a = render(stuart(), on), b = render(stuart(), off);
     int tubes = std::max(tubePixels(a.img), tubePixels(b.img));
     int classDiff = 0, colourDiff = 0;
@@ -191,4 +191,18 @@ TEST_CASE("render options are validated", "[render]") {
     o.camera.position = pv::Vec3d{0, 0, 2};
     o.camera.target = pv::Vec3d{0, 0, 2};
     CHECK_THROWS_AS(pv::makeRenderParams(o, stuart()), pv::Error);
+}
+
+TEST_CASE("hdda skipping gives exactly the mask image with fewer samples", "[render]") {
+    pv::RenderOptions m = small(), h = small();
+    m.skip = pvk::PV_SKIP_MASK;
+    h.skip = pvk::PV_SKIP_HDDA;
+    for (bool dvr : {false, true}) {
+        m.dvr = h.dvr = dvr;
+        Frame a = render(stuart(), m), b = render(stuart(), h);
+        CHECK(a.img.rgba == b.img.rgba);
+        CHECK(a.img.cls == b.img.cls);
+        CHECK(a.stats.seeds == b.stats.seeds);
+        CHECK(b.stats.samples * 3 < a.stats.samples);
+    }
 }

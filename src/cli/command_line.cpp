@@ -97,8 +97,10 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     render_->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength")->capture_default_str();
     render_->add_option("--iterations", r.iterations, "Newton iterations per seed")->capture_default_str();
     render_->add_option("--step", r.stepVoxels, "ray step in voxels (of the smallest spacing)")->capture_default_str();
-    render_->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere")
+    render_->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere (= --skip none)")
         ->capture_default_str();
+    render_->add_option("--skip", skip_, "empty-space skipping: none, mask (per-cell filter) or hdda (default: also "
+                                         "jump over empty leaves and nodes)");
     render_->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
     render_->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
     addVerbosity(render_, cmd_);
@@ -127,7 +129,14 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (!camTarget_.empty()) c.render.camera.target = vec3Of(camTarget_);
     if (!camUp_.empty()) c.render.camera.up = vec3Of(camUp_);
     if (!background_.empty()) c.render.background = vec3Of(background_);
-    c.render.filter = onOff(filter_, "--filter");
+    bool filter = onOff(filter_, "--filter");
+    if (skip_.empty()) c.render.skip = filter ? pvk::PV_SKIP_HDDA : pvk::PV_SKIP_NONE;
+    else if (skip_ == "none") c.render.skip = pvk::PV_SKIP_NONE;
+    else if (skip_ == "mask") c.render.skip = pvk::PV_SKIP_MASK;
+    else if (skip_ == "hdda") c.render.skip = pvk::PV_SKIP_HDDA;
+    else throw CLI::ValidationError("--skip", "must be none, mask or hdda, got '" + skip_ + "'");
+    if (!filter && c.render.skip != pvk::PV_SKIP_NONE)
+        throw CLI::ValidationError("--filter", "off contradicts --skip " + skip_);
     c.render.dvr = onOff(dvr_, "--dvr");
     if (tubes_ != "cylinder" && tubes_ != "sphere")
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");

@@ -53,7 +53,7 @@ private:
     CLI::App app_;
     Command cmd_;
     std::vector<double> dims_, spacing_, origin_, camPos_, camTarget_, camUp_, background_;
-    std::string filter_ = "on", tubes_ = "cylinder", dvr_ = "off";
+    std::string filter_ = "on", skip_, tubes_ = "cylinder", dvr_ = "off";
     CLI::App* generate_ = nullptr;
     CLI::App* extract_ = nullptr;
     CLI::App* render_ = nullptr;

@@ -9,7 +9,7 @@ namespace pv {
 class DenseSource final : public pvk::FieldSource {
 public:
     // `mask` may be null: then every cell counts as active.
-    DenseSource(const FieldSet& fs, const PvMask* mask) : fs_(fs), mask_(mask) {}
+    DenseSource(const FieldSet& fs, const PvMask* mask);
 
     pvk::pv_cell cell(pvk::ivec3 c) const override {
         pvk::pv_cell r;
@@ -29,11 +29,18 @@ public:
         return r;
     }
 
+    // Dense grids have no tree: 8^3 blocks without an active cell stand in for empty leaves.
+    int nodeDim(pvk::ivec3 c) const override {
+        if (!mask_) return 1;
+        return blocks_[(std::size_t(c.z >> 3) * blockDims_[1] + (c.y >> 3)) * blockDims_[0] + (c.x >> 3)] ? 1 : 8;
+    }
     pvk::pv_grid grid() const { return toKernelGrid(fs_.v.lattice); }
 
 private:
     const FieldSet& fs_;
     const PvMask* mask_;
+    Dims blockDims_{0, 0, 0};
+    std::vector<std::uint8_t> blocks_;
 };
 
 }  // namespace pv

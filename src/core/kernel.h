@@ -1,5 +1,10 @@
 // The C++ view of the shared PV kernel: the shader headers compiled inside namespace pvk over a FieldSource.
 #pragma once
+// PNanoVDB in its C flavour, 32-bit addressing as in the shader: the topology queries run the same code.
+#define PNANOVDB_C
+#define PNANOVDB_ADDRESS_32
+#include <nanovdb/PNanoVDB.h>
+
 #include "shaders/pv_dialect.h"
 
 namespace pvk {
@@ -14,6 +19,8 @@ public:
     virtual pv_cell cell(ivec3 c) const = 0;
     virtual int mask(ivec3 c) const = 0;
     virtual pv_scalar_cell scalars(ivec3 c) const = 0;
+    // 1 where the cell's leaf is allocated, else the edge in cells of the empty node holding it.
+    virtual int nodeDim(ivec3 c) const = 0;
 };
 
 typedef const FieldSource* pv_field_t;
@@ -22,13 +29,16 @@ typedef const FieldSource* pv_field_t;
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c);
 inline int pv_mask_at(pv_field_t f, ivec3 c);
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
+inline int pv_node_dim(pv_field_t f, ivec3 c);
 
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
+#include "shaders/pv_topology.h"
 
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
 inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
+inline int pv_node_dim(pv_field_t f, ivec3 c) { return f->nodeDim(c); }
 
 }  // namespace pvk
 

@@ -10,8 +10,10 @@
 
 namespace pv {
 
-SparseSource::SparseSource(const PvbFile& file, bool progress) : file_(file), mask_(&file.mask()) {
-    firstLeaf_ = mask_->tree().getFirstLeaf();
+SparseSource::SparseSource(const PvbFile& file, bool progress) : file_(file) {
+    // PNanoVDB reads the grid as 32-bit words; the handle's host buffer is suitably aligned.
+    buf_ = pnanovdb_make_buf(const_cast<std::uint32_t*>(reinterpret_cast<const std::uint32_t*>(&file.mask())),
+                             file.header().maskSize / 4);
     bricks_.resize(file.leafCount());
     Progress bar("decode", bricks_.size(), progress);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bricks_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -20,23 +22,24 @@ SparseSource::SparseSource(const PvbFile& file, bool progress) : file_(file), ma
     });
 }
 
-const Brick* SparseSource::brickFor(pvk::ivec3 c, int& li, int& lj, int& lk) const {
-    // The root's probe walks the tree without an accessor cache, so it is safe from every thread.
-    const auto* leaf = mask_->tree().root().probeLeaf(nanovdb::Coord(c.x, c.y, c.z));
-    if (!leaf) return nullptr;
-    nanovdb::Coord o = leaf->origin();
-    li = c.x - o[0];
-    lj = c.y - o[1];
-    lk = c.z - o[2];
-    return &bricks_[std::size_t(leaf - firstLeaf_)];
+const Brick* SparseSource::brickFor(pvk::ivec3 c, int& active) const {
+    int leaf = -1;
+    pvk::pv_topo_lookup(buf_, c, leaf, active);
+    return leaf >= 0 ? &bricks_[std::size_t(leaf)] : nullptr;
+}
+
+int SparseSource::nodeDim(pvk::ivec3 c) const {
+    int leaf, active;
+    return pvk::pv_topo_lookup(buf_, c, leaf, active);
 }
 
 pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
     pvk::pv_cell r;
-    int i, j, k;
-    const Brick* b = brickFor(c, i, j, k);
+    int active;
+    const Brick* b = brickFor(c, active);
     r.ok = b ? 1 : 0;
     if (!b) return r;
+    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
     for (int n = 0; n < 8; ++n) {
         int q = Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
         r.v[n] = pvk::vec3(b->channel(0)[q], b->channel(1)[q], b->channel(2)[q]);
@@ -46,14 +49,16 @@ pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
 }
 
 int SparseSource::mask(pvk::ivec3 c) const {
-    const auto* leaf = mask_->tree().root().probeLeaf(nanovdb::Coord(c.x, c.y, c.z));
-    return leaf && leaf->isActive(nanovdb::Coord(c.x, c.y, c.z)) ? 1 : 0;
+    int active = 0;
+    brickFor(c, active);
+    return active;
 }
 
 pvk::pv_scalar_cell SparseSource::scalars(pvk::ivec3 c) const {
     pvk::pv_scalar_cell r;
-    int i, j, k;
-    const Brick* b = brickFor(c, i, j, k);
+    int active;
+    const Brick* b = brickFor(c, active);
+    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
     for (int n = 0; n < 8; ++n)
         r.s[n] = b ? b->channel(6)[Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1))] : 0.f;
     return r;

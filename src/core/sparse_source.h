@@ -18,16 +18,16 @@ public:
     pvk::pv_cell cell(pvk::ivec3 c) const override;
     int mask(pvk::ivec3 c) const override;
     pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override;
+    int nodeDim(pvk::ivec3 c) const override;
     pvk::pv_grid grid() const;
     const PvbFile& file() const { return file_; }
 
-    // The brick and the cell's offset in it, or null when its leaf is absent.
-    const Brick* brickFor(pvk::ivec3 c, int& li, int& lj, int& lk) const;
+    // The brick of the cell's leaf (null when the leaf is absent) and the cell's mask bit.
+    const Brick* brickFor(pvk::ivec3 c, int& active) const;
 
 private:
     const PvbFile& file_;
-    const nanovdb::NanoGrid<nanovdb::ValueMask>* mask_;
-    const nanovdb::NanoLeaf<nanovdb::ValueMask>* firstLeaf_;
+    pnanovdb_buf_t buf_;
     std::vector<Brick> bricks_;
 };
 

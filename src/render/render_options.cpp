@@ -41,7 +41,8 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.step = float(o.stepVoxels * hmin);
     p.radius = float(tubeRadius(o, L));
     p.min_swirl = float(o.minSwirl);
-    p.use_mask = o.filter ? 1 : 0;
+    if (o.skip < pvk::PV_SKIP_NONE || o.skip > pvk::PV_SKIP_HDDA) throw Error("--skip must be none, mask or hdda");
+    p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
     p.context_max = float(contextMax);

@@ -16,7 +16,7 @@ struct RenderOptions {
     double stepVoxels = 0.5; // in units of the smallest spacing
     double tolerance = 1e-5; // Newton stops at |f| <= tolerance * fScale
     double accept = 1e-3;    // and accepts a root at |f| <= accept * fScale
-    bool filter = true;
+    int skip = pvk::PV_SKIP_HDDA;  // none: Newton everywhere; mask: per-cell filter; hdda: also skip empty nodes
     bool spheres = false;
     bool dvr = false;
     double dvrOpacity = 0.05;
