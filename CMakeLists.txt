@@ -56,6 +56,7 @@ endforeach()
 enable_testing()
 include(Catch)
 file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+list(REMOVE_ITEM PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
@@ -63,19 +64,37 @@ add_dependencies(pvcast-tests pvcast)
 target_link_libraries(pvcast-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-tests)
 
-# The shared kernel must stay valid GLSL: compile it to SPIR-V on every build, with glslc's depfile so that
-# editing any included header recompiles it.
+# Device tests get their own binary and the `vulkan` label; without any Vulkan device they exit 77, which
+# CTest reports as skipped (visibly), never as passed.
+if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp)
+  add_executable(pvcast-vulkan-tests tests/test_vulkan.cpp)
+  target_compile_options(pvcast-vulkan-tests PRIVATE ${PV_WARNINGS})
+  target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
+  catch_discover_tests(pvcast-vulkan-tests TEST_PREFIX "vulkan: " PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
+endif()
+
+# Shaders: compiled by glslc with its depfile (editing any shared header recompiles them), then embedded in
+# the library as uint32_t arrays. kernel_check proves the dense includer compiles too.
+find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 set(PV_SPV_DIR ${CMAKE_BINARY_DIR}/shaders)
 file(MAKE_DIRECTORY ${PV_SPV_DIR})
-foreach(stage kernel_check)
+foreach(stage kernel_check render)
   set(spv ${PV_SPV_DIR}/${stage}.spv)
   add_custom_command(OUTPUT ${spv}
-    COMMAND ${GLSLC} -fshader-stage=compute --target-env=vulkan1.2 -O -MD -MF ${spv}.d -o ${spv}
-            ${CMAKE_SOURCE_DIR}/shaders/${stage}.comp
+    COMMAND ${GLSLC} -fshader-stage=compute --target-env=vulkan1.2 -O -I ${CMAKE_SOURCE_DIR}/shaders -I /usr/include
+            -MD -MF ${spv}.d -o ${spv} ${CMAKE_SOURCE_DIR}/shaders/${stage}.comp
     DEPENDS ${CMAKE_SOURCE_DIR}/shaders/${stage}.comp
     DEPFILE ${spv}.d
     COMMENT "glslc ${stage}.comp")
   list(APPEND PV_SPV_FILES ${spv})
 endforeach()
 add_custom_target(shaders ALL DEPENDS ${PV_SPV_FILES})
+set(PV_RENDER_SPV_CPP ${PV_SPV_DIR}/render_spv.cpp)
+add_custom_command(OUTPUT ${PV_RENDER_SPV_CPP}
+  COMMAND ${CMAKE_COMMAND} -DSPV=${PV_SPV_DIR}/render.spv -DOUT=${PV_RENDER_SPV_CPP} -DNAME=kRenderSpirv
+          -P ${CMAKE_SOURCE_DIR}/cmake/embed_spirv.cmake
+  DEPENDS ${PV_SPV_DIR}/render.spv ${CMAKE_SOURCE_DIR}/cmake/embed_spirv.cmake
+  COMMENT "embed render.spv")
+target_sources(pvcore PRIVATE ${PV_RENDER_SPV_CPP})
+target_link_libraries(pvcore PUBLIC Vulkan::Vulkan)

@@ -119,9 +119,9 @@ int haloFor(const WChoice& w) { return w.kind == WChoice::Jerk ? 4 : 2; }
 
 // Derived fields of one tile: the node box [lo, hi) plus its halo, clipped to the lattice.
 struct TileFields {
-    FieldSet fs;   // over the haloed box
-    Grid swirl;
-    int lo[3];     // first node of the haloed box
+    Grid v;
+    Derived d;
+    int lo[3];  // first node of the haloed box
 };
 
 TileFields deriveTile(const Slab& s, const Lattice& whole, const WChoice& w, const int lo[3], const int hi[3], int halo,
@@ -134,11 +134,10 @@ TileFields deriveTile(const Slab& s, const Lattice& whole, const WChoice& w, con
     }
     hlo[2] = s.z0;
     hhi[2] = s.z1;
-    Grid v = cropNodes(s.v, hlo, hhi, s.z0, whole);
+    t.v = cropNodes(s.v, hlo, hhi, s.z0, whole);
     Grid user;
     if (w.kind == WChoice::File) user = cropNodes(s.w, hlo, hhi, s.z0, whole);
-    t.fs = deriveFields(std::move(v), w, w.kind == WChoice::File ? &user : nullptr);
-    if (withSwirl) t.swirl = swirlingStrength(jacobian(t.fs.v));
+    t.d = deriveLocal(t.v, w, w.kind == WChoice::File ? &user : nullptr, withSwirl);
     std::copy(hlo, hlo + 3, t.lo);
     return t;
 }
@@ -208,8 +207,8 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
                 int clo[3] = {lo[0] - tf.lo[0], lo[1] - tf.lo[1], lo[2] - tf.lo[2]};
                 int chi[3] = {hi[0] - tf.lo[0], hi[1] - tf.lo[1], hi[2] - tf.lo[2]};
                 FieldSet core;
-                core.v = cropNodes(tf.fs.v, clo, chi, 0, tf.fs.v.lattice);
-                core.w = cropNodes(tf.fs.w, clo, chi, 0, tf.fs.w.lattice);
+                core.v = cropNodes(tf.v, clo, chi, 0, tf.v.lattice);
+                core.w = cropNodes(tf.d.w, clo, chi, 0, tf.v.lattice);
                 PvMask m = computeMask(core, 0.0);
                 for (int k = 0; k < m.cells[2]; ++k)
                     for (int j = 0; j < m.cells[1]; ++j)
@@ -221,9 +220,9 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
                 for (int k = own0; k < ownEnd; ++k)
                     for (int j = lo[1]; j < oye; ++j)
                         for (int i = lo[0]; i < oxe; ++i) {
-                            const float* w = tf.fs.w.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2]);
+                            const float* w = tf.d.w.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2]);
                             std::copy(w, w + 3, planeW.at(i, j, k - own0));
-                            cmax = std::max(cmax, tf.fs.context.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2])[0]);
+                            cmax = std::max(cmax, tf.d.context.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2])[0]);
                         }
                 std::lock_guard<std::mutex> lock(maxLock);
                 contextMax = std::max(contextMax.load(), cmax);
@@ -333,14 +332,14 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
                                     if (gi >= n[0] || gj >= n[1] || gk >= n[2]) continue;
                                     int q = Brick::node(i, j, k);
                                     int x = gi - tf.lo[0], y = gj - tf.lo[1], z = gk - tf.lo[2];
-                                    const float* v = tf.fs.v.at(x, y, z);
-                                    const float* w = tf.fs.w.at(x, y, z);
+                                    const float* v = tf.v.at(x, y, z);
+                                    const float* w = tf.d.w.at(x, y, z);
                                     for (int c = 0; c < 3; ++c) {
                                         b.channel(c)[q] = v[c];
                                         b.channel(3 + c)[q] = w[c];
                                     }
-                                    b.channel(6)[q] = tf.fs.context.at(x, y, z)[0];
-                                    b.channel(7)[q] = tf.swirl.at(x, y, z)[0];
+                                    b.channel(6)[q] = tf.d.context.at(x, y, z)[0];
+                                    b.channel(7)[q] = tf.d.swirl.at(x, y, z)[0];
                                 }
                         auto tc = Clock::now();
                         std::string frame = encodeBrick(b, opts.zstdLevel);

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "shaders/shared/bindings.h"
+
 namespace pv {
 
 // A leaf covers 8^3 cells; trilinear sampling of its cells needs the nodes up to offset 8, hence 9^3 nodes.
@@ -13,6 +15,8 @@ constexpr int kBrickNodes = kBrickDim * kBrickDim * kBrickDim;
 // Per node: v (3), w (3), vorticity magnitude, swirling strength.
 constexpr int kBrickChannels = 8;
 constexpr int kBrickFloats = kBrickNodes * kBrickChannels;
+static_assert(kBrickDim == PV_BRICK_DIM && kBrickNodes == PV_BRICK_NODES && kBrickFloats == PV_BRICK_FLOATS,
+              "the shader's brick layout (shaders/shared/bindings.h) must match the host's");
 
 // Decoded brick, structure of arrays: channel c of node n at [c * kBrickNodes + n], n = (k * 9 + j) * 9 + i.
 struct Brick {

@@ -32,15 +32,11 @@ double rmsNorm(const Grid& g) {
 // d/dx_a of component c at node (i,j,k), fourth order everywhere: central inside, one-sided (biased) stencils
 // on and next to the border. Second-order differences put the Stuart lines 0.04 voxel off (0.06 where a line
 // leaves the domain); fourth order brings that under 0.01. Axes shorter than 5 nodes fall back to second order.
-float derivative(const Grid& v, int a, int c, const int ijk[3]) {
-    const Lattice& L = v.lattice;
-    int n = L.dims[a], i = ijk[a];
-    auto f = [&](int off) {
-        int q[3] = {ijk[0], ijk[1], ijk[2]};
-        q[a] += off;
-        return double(v.at(q[0], q[1], q[2])[c]);
-    };
-    double h = L.spacing[a], d;
+// p points at the value at the node, s is the stride in floats between neighbours along the axis,
+// i the node's index along it and n the axis length.
+inline float derivative(const float* p, std::ptrdiff_t s, int i, int n, double h) {
+    auto f = [&](int off) { return double(p[off * s]); };
+    double d;
     if (n < 5) {
         if (i >= 1 && i <= n - 2) d = (f(1) - f(-1)) / (2 * h);
         else if (n == 2) d = (i == 0 ? f(1) - f(0) : f(0) - f(-1)) / h;
@@ -74,13 +70,16 @@ Grid jacobian(const Grid& v) {
     if (v.components != 3) throw Error("the Jacobian needs a 3-component field");
     Grid J(v.lattice, 9);
     const Dims& n = v.lattice.dims;
+    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * n[0], std::ptrdiff_t(3) * n[0] * n[1]};
     forEachSlab(n[2], [&](int k) {
         for (int j = 0; j < n[1]; ++j)
             for (int i = 0; i < n[0]; ++i) {
-                int ijk[3] = {i, j, k};
+                const int ijk[3] = {i, j, k};
+                const float* p = v.at(i, j, k);
                 float* out = J.at(i, j, k);
                 for (int c = 0; c < 3; ++c)
-                    for (int a = 0; a < 3; ++a) out[c * 3 + a] = derivative(v, a, c, ijk);
+                    for (int a = 0; a < 3; ++a)
+                        out[c * 3 + a] = derivative(p + c, stride[a], ijk[a], n[a], v.lattice.spacing[a]);
             }
     });
     return J;
@@ -146,19 +145,28 @@ std::string WChoice::name() const {
     }
 }
 
-FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
-    FieldSet fs;
+Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl) {
+    Derived d;
     Grid J = jacobian(v);
-    fs.context = vorticityMagnitude(J);
+    d.context = vorticityMagnitude(J);
+    if (withSwirl) d.swirl = swirlingStrength(J);
     if (w.kind == WChoice::File) {
         if (!userW) throw Error("w file '" + w.path + "' was not loaded");
         if (userW->components != 3) throw Error("w file '" + w.path + "' must hold a 3-component field");
         if (!userW->lattice.sameAs(v.lattice)) throw Error("w file '" + w.path + "' is not on the lattice of v");
-        fs.w = *userW;
+        d.w = *userW;
     } else {
         Grid a = multiply(J, v);
-        fs.w = (w.kind == WChoice::Acceleration) ? std::move(a) : multiply(jacobian(a), v);
+        d.w = (w.kind == WChoice::Acceleration) ? std::move(a) : multiply(jacobian(a), v);
     }
+    return d;
+}
+
+FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
+    FieldSet fs;
+    Derived d = deriveLocal(v, w, userW, false);
+    fs.w = std::move(d.w);
+    fs.context = std::move(d.context);
     fs.v = std::move(v);
     double sv = rmsNorm(fs.v), sw = rmsNorm(fs.w);
     fs.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;

@@ -38,6 +38,13 @@ struct FieldSet {
     double contextMax = 1;
 };
 
+// w, vorticity magnitude and (optionally) swirling strength of v, without the whole-grid statistics:
+// what the streaming converter needs per tile.
+struct Derived {
+    Grid w, context, swirl;
+};
+Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl);
+
 // Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice).
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
 

@@ -6,6 +6,7 @@
 #include <nanovdb/PNanoVDB.h>
 
 #include "shaders/pv_dialect.h"
+#include "shaders/shared/bindings.h"
 
 namespace pvk {
 
@@ -34,6 +35,7 @@ inline int pv_node_dim(pv_field_t f, ivec3 c);
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
 #include "shaders/pv_topology.h"
+#include "shaders/pv_frame.h"
 
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
 inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
@@ -57,3 +59,16 @@ inline pvk::pv_grid toKernelGrid(const Lattice& L) {
 }
 
 }  // namespace pv
+
+namespace pvk {
+// The host/shader contract of the frame block (scalar layout): every member is 4-byte aligned, so the C++
+// structs must be packed exactly as GLSL lays them out.
+static_assert(sizeof(vec3) == 12 && sizeof(ivec3) == 12 && sizeof(vec4) == 16, "dialect vectors are tightly packed");
+static_assert(sizeof(pv_grid) == 48, "pv_grid layout changed");
+static_assert(sizeof(pv_newton_params) == 20, "pv_newton_params layout changed");
+static_assert(sizeof(pv_render_params) == 152, "pv_render_params layout changed");
+static_assert(sizeof(pv_frame) == 208, "pv_frame layout changed");
+static_assert(sizeof(pv_out_pixel) == 24, "pv_out_pixel layout changed");
+static_assert(PV_BRICK_FLOATS == 8 * PV_BRICK_NODES && PV_BRICK_NODES == PV_BRICK_DIM * PV_BRICK_DIM * PV_BRICK_DIM,
+              "brick constants disagree");
+}  // namespace pvk

@@ -1,0 +1,22 @@
+# Turns a SPIR-V binary into a C++ source holding it as a uint32_t array, so binaries carry their shaders.
+# Usage: cmake -DSPV=in.spv -DOUT=out.cpp -DNAME=symbol -P embed_spirv.cmake
+file(READ ${SPV} hex HEX)
+string(LENGTH "${hex}" len)
+math(EXPR words "${len} / 8")
+set(body "")
+set(i 0)
+while(i LESS len)
+  # SPIR-V is little-endian 32-bit words: reverse the byte order of each group of four.
+  string(SUBSTRING "${hex}" ${i} 8 w)
+  string(SUBSTRING "${w}" 6 2 b0)
+  string(SUBSTRING "${w}" 4 2 b1)
+  string(SUBSTRING "${w}" 2 2 b2)
+  string(SUBSTRING "${w}" 0 2 b3)
+  string(APPEND body "0x${b0}${b1}${b2}${b3}u,")
+  math(EXPR i "${i} + 8")
+  math(EXPR col "${i} % 96")
+  if(col EQUAL 0)
+    string(APPEND body "\n")
+  endif()
+endwhile()
+file(WRITE ${OUT} "// Generated from ${SPV}; do not edit.\n#include <cstddef>\n#include <cstdint>\nnamespace pv {\nextern const std::uint32_t ${NAME}[] = {\n${body}\n};\nextern const std::size_t ${NAME}_words = ${words};\n}\n")

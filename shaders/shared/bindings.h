@@ -1,0 +1,19 @@
+// Descriptor bindings, workgroup size and the frame block shared by the Vulkan host (C++) and render.comp.
+#ifndef PV_BINDINGS_H
+#define PV_BINDINGS_H
+
+#define PV_BINDING_MASK 0       // the NanoVDB Mask grid, read through PNanoVDB (uint words)
+#define PV_BINDING_PAGES 1      // int per leaf: the pool slot holding its brick, -1 when absent
+#define PV_BINDING_FRAME 2      // pv_frame: grid, render parameters and the pool's device address
+#define PV_BINDING_PIXELS 3     // pv_out_pixel per pixel
+#define PV_BINDING_STATS 4      // three uint counters: samples, seeds, hits
+
+#define PV_WORKGROUP_X 8
+#define PV_WORKGROUP_Y 8
+
+// Bricks in the pool are laid out as on the host (core/brick_codec.h): 8 channels of 9^3 floats.
+#define PV_BRICK_DIM 9
+#define PV_BRICK_NODES 729
+#define PV_BRICK_FLOATS 5832
+
+#endif  // PV_BINDINGS_H
