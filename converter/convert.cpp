@@ -182,6 +182,16 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         z1 = std::min(n[2], std::min(n[2] - 1, (r + 1) * kLeafDim) + 1 + halo);
     };
 
+    // Tile (tx, ty) of a leaf row starting at node own0: its node box, one node past its cells in each axis.
+    auto tileBox = [&](int tx, int ty, int own0, int lo[3], int hi[3]) {
+        lo[0] = tx * kTileCells;
+        lo[1] = ty * kTileCells;
+        lo[2] = own0;
+        hi[0] = std::min(n[0], lo[0] + kTileCells + 1);
+        hi[1] = std::min(n[1], lo[1] + kTileCells + 1);
+        hi[2] = std::min(n[2], own0 + kLeafDim + 1);
+    };
+
     // ---- pass 1: face flags, raw cell mask, residual scale and context maximum.
     Slab slab;
     Grid planeW;
@@ -198,10 +208,8 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         std::mutex maxLock;
         tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& tr) {
             for (int ti = tr.begin(); ti != tr.end(); ++ti) {
-                int tx = ti % tilesX, ty = ti / tilesX;
-                int lo[3] = {tx * kTileCells, ty * kTileCells, own0};
-                int hi[3] = {std::min(n[0], lo[0] + kTileCells + 1), std::min(n[1], lo[1] + kTileCells + 1),
-                             std::min(n[2], own0 + kLeafDim + 1)};
+                int tx = ti % tilesX, ty = ti / tilesX, lo[3], hi[3];
+                tileBox(tx, ty, own0, lo, hi);
                 TileFields tf = deriveTile(slab, L, opts.w, lo, hi, halo, false);
                 // The tile's own cells: faces of the core node box only, so every face is tested by one tile.
                 int clo[3] = {lo[0] - tf.lo[0], lo[1] - tf.lo[1], lo[2] - tf.lo[2]};
@@ -310,10 +318,8 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         std::atomic<double> compressTime{0};
         tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& tr) {
             for (int ti = tr.begin(); ti != tr.end(); ++ti) {
-                int tx = ti % tilesX, ty = ti / tilesX;
-                int lo[3] = {tx * kTileCells, ty * kTileCells, own0};
-                int hi[3] = {std::min(n[0], lo[0] + kTileCells + 1), std::min(n[1], lo[1] + kTileCells + 1),
-                             std::min(n[2], own0 + kLeafDim + 1)};
+                int tx = ti % tilesX, ty = ti / tilesX, lo[3], hi[3];
+                tileBox(tx, ty, own0, lo, hi);
                 bool tileAny = false;
                 for (int lj = lo[1] / 8; lj < std::min(lg.n[1], (lo[1] + kTileCells) / 8) && !tileAny; ++lj)
                     for (int li = lo[0] / 8; li < std::min(lg.n[0], (lo[0] + kTileCells) / 8) && !tileAny; ++li)

@@ -63,7 +63,6 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
     extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
         ->capture_default_str();
-    extract_->add_option("--radius", cmd_.render.radius, "mask dilation radius, world units (0: none)");
     addVerbosity(extract_, cmd_);
 
     convert_ = app_.add_subcommand("convert", "convert a field into a sparse .pvb brick container");
