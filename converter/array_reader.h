@@ -1,0 +1,31 @@
+// The one VolumeReader behind most formats: a stored array of float32/float64 samples in either byte order.
+#pragma once
+#include <memory>
+#include <string>
+
+#include "converter/byte_source.h"
+#include "converter/volume_reader.h"
+
+namespace pv {
+
+enum class SampleType { Float32, Float64 };
+inline std::size_t sampleBytes(SampleType t) { return t == SampleType::Float32 ? 4 : 8; }
+bool hostIsBigEndian();
+
+// Samples are node-interleaved, x fastest, exactly as VolumeReader hands them out, so z-slice k is one
+// contiguous byte range of the source. Doubles are narrowed to float through a bounded buffer.
+class ArrayReader : public VolumeReader {
+public:
+    // Throws pv::Error when the source holds fewer bytes than the lattice needs.
+    ArrayReader(const std::string& path, const Lattice& lattice, int components, SampleType type, bool bigEndian,
+                std::unique_ptr<ByteSource> source, std::string description);
+    void readSlices(int k0, int k1, float* out) override;
+
+private:
+    SampleType type_;
+    bool swap_;
+    std::unique_ptr<ByteSource> source_;
+    std::vector<unsigned char> scratch_;
+};
+
+}  // namespace pv

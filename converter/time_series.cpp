@@ -1,0 +1,97 @@
+// 2D time series: frames (u, v) stacked into the 3D space-time field (u, v, 1), frame k as z-slice k.
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "converter/reader_formats.h"
+#include "converter/text_parse.h"
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+using text::dimsText;
+using text::numberText;
+
+std::string latticeText(const Lattice& l) {
+    auto v = [](const Vec3d& x) { return "(" + numberText(x[0]) + ", " + numberText(x[1]) + ", " + numberText(x[2]) + ")"; };
+    return "dims " + dimsText(l.dims) + ", origin " + v(l.origin) + ", spacing " + v(l.spacing);
+}
+
+class TimeSeriesReader : public VolumeReader {
+public:
+    TimeSeriesReader(const std::vector<std::string>& frames, const ReaderOptions& opts);
+    void readSlices(int k0, int k1, float* out) override;
+
+private:
+    // Opens frame k and checks it still matches frame 0 (files can change between open and read).
+    std::unique_ptr<VolumeReader> openFrame(std::size_t k) const;
+
+    std::vector<std::string> frames_;
+    ReaderOptions opts_;
+    Lattice frameLattice_;
+    int frameComponents_ = 0;
+    std::vector<float> scratch_;
+};
+
+TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, const ReaderOptions& opts)
+    : frames_(frames), opts_(opts) {
+    if (frames.size() < 2)
+        throw Error("a 2D time series needs at least 2 frames, got " + std::to_string(frames.size()));
+    if (frames.size() > std::size_t(1) << 30) throw Error("a 2D time series of " + std::to_string(frames.size()) + " frames is too long");
+    if (!(std::isfinite(opts.dt) && opts.dt > 0))
+        throw Error("time series: dt is " + numberText(opts.dt) + "; it must be positive and finite");
+    path_ = frames[0];
+    auto first = openAnyVolume(frames[0], opts_, Shape::Frame);
+    frameLattice_ = first->lattice();
+    frameComponents_ = first->components();
+    if (frameComponents_ != 2 && frameComponents_ != 3)
+        throw Error("frame '" + frames[0] + "' has " + std::to_string(frameComponents_) +
+                    " components per node; a 2D frame needs 2 (u, v) or 3 (u, v, ignored)");
+    const std::string kind = first->description();
+    first.reset();
+    for (std::size_t k = 1; k < frames.size(); ++k) openFrame(k);  // validates every frame up front
+
+    lattice_.dims = {frameLattice_.dims[0], frameLattice_.dims[1], int(frames.size())};
+    lattice_.origin = frameLattice_.origin;
+    lattice_.spacing = {frameLattice_.spacing[0], frameLattice_.spacing[1], opts.dt};
+    components_ = 3;
+    checkLattice(frames[0], lattice_, 3, Shape::Volume);
+    description_ = "2D time series of " + std::to_string(frames.size()) + " frames (" + kind + ")";
+}
+
+std::unique_ptr<VolumeReader> TimeSeriesReader::openFrame(std::size_t k) const {
+    auto r = openAnyVolume(frames_[k], opts_, Shape::Frame);
+    if (!r->lattice().sameAs(frameLattice_))
+        throw Error("frame '" + frames_[k] + "' has " + latticeText(r->lattice()) + " but frame '" + frames_[0] +
+                    "' has " + latticeText(frameLattice_));
+    if (r->components() != frameComponents_)
+        throw Error("frame '" + frames_[k] + "' has " + std::to_string(r->components()) + " components but frame '" +
+                    frames_[0] + "' has " + std::to_string(frameComponents_));
+    return r;
+}
+
+void TimeSeriesReader::readSlices(int k0, int k1, float* out) {
+    checkSliceRange(k0, k1);
+    const std::size_t nodes = std::size_t(frameLattice_.dims[0]) * std::size_t(frameLattice_.dims[1]);
+    const std::size_t c = std::size_t(frameComponents_);
+    scratch_.resize(nodes * c);
+    for (int k = k0; k < k1; ++k) {
+        openFrame(std::size_t(k))->readSlices(0, 1, scratch_.data());
+        float* dst = out + std::size_t(k - k0) * nodes * 3;
+        for (std::size_t i = 0; i < nodes; ++i) {
+            dst[3 * i] = scratch_[c * i];
+            dst[3 * i + 1] = scratch_[c * i + 1];
+            dst[3 * i + 2] = 1.f;  // time advances at unit speed: v = (u, v, 1)
+        }
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<VolumeReader> openTimeSeries(const std::vector<std::string>& framePaths, const ReaderOptions& opts) {
+    return std::make_unique<TimeSeriesReader>(framePaths, opts);
+}
+
+}  // namespace pv

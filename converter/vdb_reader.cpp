@@ -1,0 +1,139 @@
+// OpenVDB input (.vdb): one Vec3f/Vec3d grid, densified slab by slab over its active-voxel bounding box.
+// The only file that includes OpenVDB (its headers are slow to compile).
+#include <openvdb/openvdb.h>
+#include <openvdb/tools/Dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "converter/input_file.h"
+#include "converter/reader_formats.h"
+#include "converter/text_parse.h"
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+void initOpenVdb() {
+    static std::once_flag once;
+    std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// Grid nodes are voxel indices inside the active bounding box; index (0,0,0) of the slab is bbox.min().
+class VdbReader : public VolumeReader {
+public:
+    VdbReader(const std::string& path, const ReaderOptions& opts, Shape shape);
+    void readSlices(int k0, int k1, float* out) override;
+
+private:
+    template <class GridT>
+    void fill(const GridT& grid, const openvdb::CoordBBox& slab, float* out);
+
+    openvdb::GridBase::Ptr grid_;
+    openvdb::CoordBBox bbox_;
+};
+
+std::string bboxText(const openvdb::CoordBBox& b) {
+    return "(" + std::to_string(b.min().x()) + "," + std::to_string(b.min().y()) + "," + std::to_string(b.min().z()) +
+           ")-(" + std::to_string(b.max().x()) + "," + std::to_string(b.max().y()) + "," + std::to_string(b.max().z()) +
+           ")";
+}
+
+VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape shape) {
+    path_ = path;
+    {
+        // Our own open first: clear messages for a missing file or one that is not a VDB at all.
+        InputFile probe(path);
+        unsigned char magic[8] = {};
+        if (probe.readSome(0, magic, 8) != 8 || std::memcmp(magic, "\x20\x42\x44\x56\0\0\0\0", 8) != 0)
+            throw Error("'" + path + "' is not an OpenVDB file (bad magic number)");
+    }
+    openvdb::io::File file(path);
+    // Leaves load on first access (delayed loading); never copy the file to a temporary directory first.
+    file.setCopyMaxBytes(0);
+    file.open(true);
+    std::vector<std::string> names, vectors;
+    const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();  // keep alive: the loop walks it
+    for (const auto& g : *grids) {
+        names.push_back(g->getName() + " (" + g->valueType() + ")");
+        if (g->isType<openvdb::Vec3SGrid>() || g->isType<openvdb::Vec3DGrid>()) vectors.push_back(g->getName());
+    }
+    std::string name = opts.grid;
+    if (name.empty()) {
+        if (vectors.empty()) throw Error("'" + path + "' has no Vec3 grid (grids: " + text::quotedList(names) + ")");
+        if (vectors.size() > 1)
+            throw Error("'" + path + "' has several Vec3 grids (" + text::quotedList(vectors) + "); pick one with --grid");
+        name = vectors[0];
+    } else if (std::find(vectors.begin(), vectors.end(), name) == vectors.end()) {
+        throw Error("'" + path + "' has no Vec3 grid '" + name + "' (grids: " + text::quotedList(names) + ")");
+    }
+    grid_ = file.readGrid(name);
+    file.close();
+
+    const openvdb::math::Transform& xf = grid_->transform();
+    if (!xf.isLinear()) throw Error("'" + path + "': grid '" + name + "' has a non-linear (frustum) transform; unsupported");
+    const openvdb::Mat4d m = xf.baseMap()->getAffineMap()->getMat4();
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+            if (r != c ? std::abs(m(r, c)) > 1e-12 * std::abs(m(r, r)) : !(m(r, r) > 0))
+                throw Error("'" + path + "': grid '" + name +
+                            "' is rotated, sheared or mirrored; only axis-aligned positive-scale transforms are supported");
+
+    bbox_ = grid_->evalActiveVoxelBoundingBox();
+    if (bbox_.empty()) throw Error("'" + path + "': grid '" + name + "' has no active voxels");
+    const openvdb::Coord dim = bbox_.dim();  // int32 per axis; an overflowing extent shows up as <= 0
+    lattice_.dims = {dim.x(), dim.y(), dim.z()};
+    const openvdb::Vec3d o = xf.indexToWorld(bbox_.min());
+    lattice_.origin = {o.x(), o.y(), o.z()};
+    lattice_.spacing = {m(0, 0), m(1, 1), m(2, 2)};
+    components_ = 3;
+    checkLattice(path, lattice_, 3, shape);
+    description_ = "OpenVDB " + grid_->valueType() + " grid '" + name + "', active bbox " + bboxText(bbox_);
+}
+
+template <class GridT>
+void VdbReader::fill(const GridT& grid, const openvdb::CoordBBox& slab, float* out) {
+    // Dense wraps `out` directly (Vec3f is three packed floats); copyToDense writes every voxel of the
+    // slab, background where the tree has no value, and converts Vec3d to Vec3f on the way.
+    openvdb::tools::Dense<openvdb::Vec3f, openvdb::tools::LayoutXYZ> dense(slab, reinterpret_cast<openvdb::Vec3f*>(out));
+    openvdb::tools::copyToDense(grid, dense, false);
+}
+
+void VdbReader::readSlices(int k0, int k1, float* out) {
+    checkSliceRange(k0, k1);
+    if (k0 == k1) return;
+    static_assert(sizeof(openvdb::Vec3f) == 3 * sizeof(float), "Vec3f must be three packed floats");
+    const openvdb::Coord lo = bbox_.min().offsetBy(0, 0, k0);
+    const openvdb::Coord hi(bbox_.max().x(), bbox_.max().y(), bbox_.min().z() + k1 - 1);
+    const openvdb::CoordBBox slab(lo, hi);
+    try {
+        if (auto s = openvdb::gridConstPtrCast<openvdb::Vec3SGrid>(grid_))
+            fill(*s, slab, out);
+        else if (auto d = openvdb::gridConstPtrCast<openvdb::Vec3DGrid>(grid_))
+            fill(*d, slab, out);
+    } catch (const std::exception& e) {
+        throw Error("cannot read '" + path_ + "': " + e.what());
+    }
+}
+
+}  // namespace
+
+std::unique_ptr<VolumeReader> openVdbVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
+    initOpenVdb();
+    try {
+        return std::make_unique<VdbReader>(path, opts, shape);
+    } catch (const Error&) {
+        throw;
+    } catch (const openvdb::Exception& e) {
+        throw Error("cannot read '" + path + "': " + e.what());
+    } catch (const std::exception& e) {
+        throw Error("cannot read '" + path + "': " + e.what());
+    }
+}
+
+}  // namespace pv

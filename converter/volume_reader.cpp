@@ -1,0 +1,99 @@
+// openVolume's dispatch (extension first, then the file's first bytes), shared lattice checks, readVolume.
+#include "converter/volume_reader.h"
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "converter/input_file.h"
+#include "converter/reader_formats.h"
+#include "converter/text_parse.h"
+#include "core/error.h"
+
+namespace pv {
+
+void VolumeReader::checkSliceRange(int k0, int k1) const {
+    if (k0 < 0 || k1 < k0 || k1 > lattice_.dims[2])
+        throw Error("'" + path_ + "': slices [" + std::to_string(k0) + ", " + std::to_string(k1) +
+                    ") are outside 0.." + std::to_string(lattice_.dims[2]));
+}
+
+void checkLattice(const std::string& path, const Lattice& l, int components, Shape shape) {
+    const std::string where = "'" + path + "': ";
+    if (components < 1 || components > 1024)
+        throw Error(where + std::to_string(components) + " components per node is out of range (1..1024)");
+    if (shape == Shape::Frame) {
+        if (l.dims[0] < 2 || l.dims[1] < 2 || l.dims[2] != 1)
+            throw Error(where + "a 2D frame needs dims NX NY 1 with NX, NY >= 2, got " + text::dimsText(l.dims));
+    } else {
+        try {
+            checkDims(l.dims, components);
+        } catch (const Error& e) {
+            throw Error(where + e.what());
+        }
+    }
+    for (int a = 0; a < 3; ++a) {
+        if (!(std::isfinite(l.spacing[a]) && l.spacing[a] > 0))
+            throw Error(where + "spacing along axis " + std::to_string(a) + " is " + text::numberText(l.spacing[a]) +
+                        "; it must be positive and finite");
+        if (!std::isfinite(l.origin[a])) throw Error(where + "the origin is not finite");
+    }
+}
+
+namespace {
+
+enum class Format { Raw, Nrrd, VtkLegacy, Vti, Vdb, Unknown };
+
+Format byExtension(const std::string& path) {
+    const std::string ext = text::lower(std::filesystem::path(path).extension().string());
+    if (ext == ".raw" || ext == ".bin" || ext == ".dat") return Format::Raw;
+    if (ext == ".nhdr" || ext == ".nrrd") return Format::Nrrd;
+    if (ext == ".vtk") return Format::VtkLegacy;
+    if (ext == ".vti") return Format::Vti;
+    if (ext == ".vdb") return Format::Vdb;
+    return Format::Unknown;
+}
+
+Format byContent(const std::string& path) {
+    InputFile f(path);
+    char head[64] = {};
+    const std::size_t n = f.readSome(0, head, sizeof head - 1);
+    const std::string s(head, n);
+    if (s.rfind("NRRD000", 0) == 0) return Format::Nrrd;
+    if (s.rfind("# vtk DataFile", 0) == 0) return Format::VtkLegacy;
+    if (s.rfind("<?xml", 0) == 0 || s.rfind("<VTKFile", 0) == 0 || s.rfind("\xEF\xBB\xBF<?xml", 0) == 0)
+        return Format::Vti;
+    // OpenVDB files start with the 64-bit magic number 0x56444220 (" BDV" little-endian).
+    if (n >= 8 && std::memcmp(head, "\x20\x42\x44\x56\0\0\0\0", 8) == 0) return Format::Vdb;
+    return Format::Unknown;
+}
+
+}  // namespace
+
+std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
+    Format f = byExtension(path);
+    if (f == Format::Unknown) f = byContent(path);
+    if (f == Format::Unknown && opts.haveDims) f = Format::Raw;
+    switch (f) {
+        case Format::Raw: return openRawVolume(path, opts, shape);
+        case Format::Nrrd: return openNrrdVolume(path, shape);
+        case Format::VtkLegacy: return openVtkLegacyVolume(path, opts, shape);
+        case Format::Vti: return openVtiVolume(path, opts, shape);
+        case Format::Vdb: return openVdbVolume(path, opts, shape);
+        case Format::Unknown: break;
+    }
+    throw Error("'" + path +
+                "': unknown input format (expected .raw with --dims, .nhdr/.nrrd, .vtk, .vti or .vdb)");
+}
+
+std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts) {
+    return openAnyVolume(path, opts, Shape::Volume);
+}
+
+Grid readVolume(VolumeReader& reader) {
+    Grid g(reader.lattice(), reader.components());
+    reader.readSlices(0, reader.lattice().dims[2], g.data.data());
+    return g;
+}
+
+}  // namespace pv

@@ -1,0 +1,67 @@
+// Streaming field readers for the converter: open any supported input, then read it a few z-slices at a time.
+#pragma once
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/grid.h"
+
+namespace pv {
+
+// What headerless or multi-field inputs need from the command line.
+struct ReaderOptions {
+    Dims dims{0, 0, 0};
+    Vec3d origin{0, 0, 0};
+    Vec3d spacing{1, 1, 1};
+    bool haveDims = false;
+    enum class Type { Float32, Float64 } rawType = Type::Float32;  // raw only
+    bool bigEndian = false;                                        // raw only
+    int components = 3;                                            // raw only: values per node
+    std::string array;  // .vti / .vtk: which point array (default: the only 3-component one)
+    std::string grid;   // .vdb: which Vec3 grid (default: the only one)
+    double dt = 1;      // 2D time series: spacing of the stacked time axis
+};
+
+class VolumeReader {
+public:
+    virtual ~VolumeReader() = default;
+    const Lattice& lattice() const { return lattice_; }
+    int components() const { return components_; }
+    // What was opened, for logs: e.g. "NRRD float little-endian gzip".
+    const std::string& description() const { return description_; }
+
+    // Reads z-slices [k0, k1) into out: components() floats per node, x fastest, then y, then z.
+    // Calls should come with non-decreasing k0: sequential decoders (gzip, ASCII) serve a backward
+    // call by starting over, which is correct but slow.
+    virtual void readSlices(int k0, int k1, float* out) = 0;
+
+protected:
+    // Throws pv::Error unless 0 <= k0 <= k1 <= dims[2].
+    void checkSliceRange(int k0, int k1) const;
+
+    Lattice lattice_;
+    int components_ = 3;
+    std::string description_;
+    std::string path_;  // the file named in error messages
+};
+
+// Opens raw (.raw/.bin/.dat or any file when dims are given), NRRD (.nhdr/.nrrd), legacy VTK (.vtk),
+// VTK XML ImageData (.vti) or OpenVDB (.vdb), by extension and then by content. Validates the header,
+// the dims and the data size against the file before any large allocation; throws pv::Error.
+std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts);
+
+// Stacks 2D frames (each a file openVolume understands, with dims NX NY 1 and 2 or 3 components) into the
+// space-time field v = (u, v, 1): frame k becomes z-slice k, with z spacing opts.dt, starting at frame 0's
+// z origin. All frames must share one lattice. Frames are opened again as their slices are read, so only
+// one frame's reader is alive at a time.
+std::unique_ptr<VolumeReader> openTimeSeries(const std::vector<std::string>& framePaths, const ReaderOptions& opts);
+
+// A glob(3) pattern, a comma-separated list, or "@file" naming a text file with one path per line
+// ('#' starts a comment; relative paths are relative to that file's directory); sorted naturally, so
+// frame2 comes before frame10. Throws pv::Error when nothing matches.
+std::vector<std::string> expandFrameList(const std::string& globOrList);
+
+// The whole grid in memory, for small inputs and tests.
+Grid readVolume(VolumeReader& reader);
+
+}  // namespace pv
