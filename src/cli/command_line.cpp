@@ -13,7 +13,7 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
     std::string names;
     for (const auto& g : generators()) names += (names.empty() ? "" : ", ") + g.name;
     sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: .pvb, .nhdr/.nrrd, .vtk, .vti, .vdb, or raw (with --dims)")
-        ->required();
+        ;
     sub->add_option("--dims", dims, "NX NY NZ: resolution of a data set, or of a raw file")->expected(3);
     sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
     sub->add_option("--origin", origin, "OX OY OZ of a raw file (world units)")->expected(3);
@@ -84,7 +84,7 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     RenderOptions& r = cmd_.render;
     addInputOptions(render_, cmd_, dims_, spacing_, origin_);
     addWOption(render_, cmd_);
-    render_->add_option("-o,--output", cmd_.output, "output .png file")->required();
+    render_->add_option("-o,--output", cmd_.output, "output .png file");
     render_->add_option("--width", r.width, "image width in pixels")->capture_default_str();
     render_->add_option("--height", r.height, "image height in pixels")->capture_default_str();
     render_->add_option("--camera-position", camPos_, "X Y Z (default: a far view framing the domain)")->expected(3);
@@ -102,12 +102,20 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
                                          "jump over empty leaves and nodes)");
     render_->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
     render_->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
+    render_->add_option("--backend", cmd_.backend, "vulkan, cpu or auto (Vulkan when a device exists, else the CPU)")
+        ->capture_default_str();
+    render_->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");
+    render_->add_flag("--list-devices", cmd_.listDevices, "print the Vulkan devices and exit");
     addVerbosity(render_, cmd_);
 }
 
 Command CommandLine::parse(int argc, const char* const* argv) {
     app_.parse(argc, argv);
     Command c = cmd_;
+    // input and -o are required everywhere except for `render --list-devices`.
+    bool listing = render_->parsed() && c.listDevices;
+    if (!generate_->parsed() && c.in.input.empty() && !listing) throw CLI::RequiredError("input");
+    if (render_->parsed() && c.output.empty() && !listing) throw CLI::RequiredError("--output");
     if (generate_->parsed()) c.kind = Command::Generate;
     else if (extract_->parsed()) c.kind = Command::Extract;
     else if (convert_->parsed()) c.kind = Command::Convert;
@@ -141,6 +149,8 @@ Command CommandLine::parse(int argc, const char* const* argv) {
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
     c.render.spheres = tubes_ == "sphere";
     c.render.quiet = c.quiet;
+    if (c.backend != "auto" && c.backend != "cpu" && c.backend != "vulkan")
+        throw CLI::ValidationError("--backend", "must be vulkan, cpu or auto, got '" + c.backend + "'");
     if (c.nan != "refuse" && c.nan != "zero") throw CLI::ValidationError("--nan", "must be refuse or zero, got '" + c.nan + "'");
     if (c.in.type != "f32" && c.in.type != "f64") throw CLI::ValidationError("--type", "must be f32 or f64");
     if (c.in.endian != "little" && c.in.endian != "big") throw CLI::ValidationError("--endian", "must be little or big");

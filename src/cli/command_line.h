@@ -39,6 +39,10 @@ struct Command {
     bool timeSeries = false;      // the input names 2D frames (glob, list or @file)
     // info
     bool json = false;
+    // render
+    std::string backend = "auto";  // vulkan, cpu or auto (Vulkan when a device opens, else the CPU)
+    std::string device;            // Vulkan device index or name substring
+    bool listDevices = false;
 };
 
 class CommandLine {

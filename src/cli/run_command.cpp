@@ -21,6 +21,10 @@
 #include "core/topology.h"
 #include "core/vtk_write.h"
 #include "render/cpu_renderer.h"
+#include "render/vulkan_renderer.h"
+
+#include <tbb/info.h>
+#include <unistd.h>
 
 namespace pv {
 
@@ -136,26 +140,85 @@ int runExtract(const Command& c) {
 Image renderWith(const Command& c, const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk::pv_render_params& p) {
     RenderStats st;
     Image img = renderCpu(src, g, p, &st, Progress::wanted(c.quiet));
-    verbose(c, "render: " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
+    verbose(c, "render (cpu, " + std::to_string(tbb::info::default_concurrency()) + " threads): " + fmt("%.3f s", st.seconds) +
+                   ", " + std::to_string(st.samples) + " samples, " + std::to_string(st.seeds) + " Newton seeds, " +
+                   std::to_string(st.hits) + " tube hits");
+    return img;
+}
+
+// Whether this render runs on Vulkan: always for --backend vulkan (failing loudly), never for cpu, and for
+// auto whenever a device opens, with a one-line notice when it falls back.
+bool useVulkan(const Command& c) {
+    if (c.backend == "cpu") return false;
+    if (c.backend == "vulkan") return true;
+    std::string why;
+    if (vulkanAvailable(&why)) return true;
+    if (!c.quiet) std::fprintf(stderr, "pvcast: note: no Vulkan device (%s); rendering on the CPU\n", why.c_str());
+    return false;
+}
+
+Image renderVulkan(const Command& c, const PvbFile& file, const pvk::pv_render_params& p) {
+    VulkanOptions vo;
+    vo.device = c.device;
+    if (c.verbose && !c.quiet) vo.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+    VulkanRenderer vk(vo);
+    verbose(c, "vulkan device: " + vk.deviceName() + " (driver " + vk.driverName() + ")");
+    auto t = Clock::now();
+    uploadContainer(vk, file);
+    verbose(c, "upload: " + std::to_string(file.leafCount()) + " bricks in " + fmt("%.3f s", since(t)));
+    RenderStats st;
+    Image img = vk.render(toKernelGrid(file.info().lattice), p, &st);
+    verbose(c, "render (vulkan): " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
                    std::to_string(st.seeds) + " Newton seeds, " + std::to_string(st.hits) + " tube hits");
     return img;
 }
 
+// Renders a container: its radius is the default, since its mask and halo were sized for it.
+Image renderContainer(const Command& c, const PvbFile& file, bool vulkan) {
+    RenderOptions o = c.render;
+    if (o.radius <= 0) o.radius = file.info().radius;
+    if (o.radius > file.info().radius * (1 + 1e-9) && !c.quiet)
+        std::fprintf(stderr, "pvcast: note: --radius %g exceeds the container's %g; tubes may be cut where the mask ends\n",
+                     o.radius, file.info().radius);
+    pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, file.info().fScale, file.info().contextMax);
+    if (vulkan) return renderVulkan(c, file, p);
+    auto t0 = Clock::now();
+    SparseSource src(file, Progress::wanted(c.quiet));
+    verbose(c, "container: " + std::to_string(file.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t0)));
+    return renderWith(c, src, src.grid(), p);
+}
+
 int runRender(const Command& c) {
+    if (c.listDevices) {
+        for (const std::string& d : listVulkanDevices()) std::printf("%s\n", d.c_str());
+        return 0;
+    }
     probeWritable(c.output);
+    bool vulkan = useVulkan(c);
     auto t0 = Clock::now();
     Image img;
     if (isContainer(c)) {
-        PvbFile file(c.in.input);
-        RenderOptions o = c.render;
-        if (o.radius <= 0) o.radius = file.info().radius;
-        if (o.radius > file.info().radius * (1 + 1e-9))
-            std::fprintf(stderr, "pvcast: note: --radius %g exceeds the container's %g; tubes may be cut where the mask ends\n",
-                         o.radius, file.info().radius);
-        pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, file.info().fScale, file.info().contextMax);
-        SparseSource src(file, Progress::wanted(c.quiet));
-        verbose(c, "container: " + std::to_string(file.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t0)));
-        img = renderWith(c, src, src.grid(), p);
+        img = renderContainer(c, PvbFile(c.in.input), vulkan);
+    } else if (vulkan) {
+        // The device renders bricks: convert the dense input into a temporary container first.
+        std::string tmp = (std::filesystem::temp_directory_path() /
+                           ("pvcast-render-" + std::to_string(::getpid()) + ".pvb")).string();
+        struct Remove {
+            std::string path;
+            ~Remove() { std::filesystem::remove(path); }
+        } cleanup{tmp};
+        ConvertOptions o;
+        o.w = WChoice::parse(c.in.w);
+        if (o.w.kind == WChoice::File) {
+            InputOptions win = c.in;
+            win.input = o.w.path;
+            o.openW = inputFactory(win, false);
+        }
+        o.radius = c.render.radius;
+        o.provenance = "input: " + c.in.input + "\n";
+        convertToPvb(inputFactory(c.in, c.timeSeries), tmp, o);
+        verbose(c, "converted for the device in " + fmt("%.3f s", since(t0)));
+        img = renderContainer(c, PvbFile(tmp), true);
     } else {
         FieldSet fs = loadFields(c.in, c.timeSeries);
         verbose(c, "fields: " + fmt("%.3f s", since(t0)));

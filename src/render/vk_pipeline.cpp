@@ -1,0 +1,117 @@
+// Builds the compute pipeline from the SPIR-V embedded at build time (build/shaders/render_spv.cpp).
+#include "render/vk_pipeline.h"
+
+#include <cstdint>
+
+#include "render/vk_check.h"
+#include "shaders/shared/bindings.h"
+
+namespace pv {
+extern const std::uint32_t kRenderSpirv[];
+extern const std::size_t kRenderSpirv_words;
+}  // namespace pv
+
+namespace pv {
+
+namespace {
+constexpr std::uint32_t kBindings[] = {PV_BINDING_MASK, PV_BINDING_PAGES, PV_BINDING_FRAME, PV_BINDING_PIXELS,
+                                       PV_BINDING_STATS};
+constexpr std::uint32_t kBindingCount = sizeof(kBindings) / sizeof(kBindings[0]);
+}  // namespace
+
+VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
+    VkDevice dev = ctx.device();
+    try {
+        VkShaderModuleCreateInfo mi{};
+        mi.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+        mi.codeSize = kRenderSpirv_words * sizeof(std::uint32_t);
+        mi.pCode = kRenderSpirv;
+        PV_VK_CHECK(vkCreateShaderModule(dev, &mi, nullptr, &module_));
+
+        VkDescriptorSetLayoutBinding b[kBindingCount]{};
+        for (std::uint32_t i = 0; i < kBindingCount; ++i) {
+            b[i].binding = kBindings[i];
+            b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            b[i].descriptorCount = 1;
+            b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
+        }
+        VkDescriptorSetLayoutCreateInfo li{};
+        li.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+        li.bindingCount = kBindingCount;
+        li.pBindings = b;
+        PV_VK_CHECK(vkCreateDescriptorSetLayout(dev, &li, nullptr, &setLayout_));
+
+        VkPipelineLayoutCreateInfo pli{};
+        pli.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+        pli.setLayoutCount = 1;
+        pli.pSetLayouts = &setLayout_;
+        PV_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
+
+        VkComputePipelineCreateInfo ci{};
+        ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+        // Row bands are dispatched with a base workgroup, so gl_GlobalInvocationID stays the pixel coordinate.
+        ci.flags = VK_PIPELINE_CREATE_DISPATCH_BASE_BIT;
+        ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+        ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+        ci.stage.module = module_;
+        ci.stage.pName = "main";
+        ci.layout = layout_;
+        PV_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_));
+
+        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount};
+        VkDescriptorPoolCreateInfo dpi{};
+        dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+        dpi.maxSets = 1;
+        dpi.poolSizeCount = 1;
+        dpi.pPoolSizes = &size;
+        PV_VK_CHECK(vkCreateDescriptorPool(dev, &dpi, nullptr, &descriptorPool_));
+        VkDescriptorSetAllocateInfo ai{};
+        ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+        ai.descriptorPool = descriptorPool_;
+        ai.descriptorSetCount = 1;
+        ai.pSetLayouts = &setLayout_;
+        PV_VK_CHECK(vkAllocateDescriptorSets(dev, &ai, &set_));
+    } catch (...) {
+        destroy();
+        throw;
+    }
+}
+
+VulkanPipeline::~VulkanPipeline() { destroy(); }
+
+void VulkanPipeline::destroy() {
+    VkDevice dev = ctx_.device();
+    if (descriptorPool_) vkDestroyDescriptorPool(dev, descriptorPool_, nullptr);  // frees the set with it
+    if (pipeline_) vkDestroyPipeline(dev, pipeline_, nullptr);
+    if (layout_) vkDestroyPipelineLayout(dev, layout_, nullptr);
+    if (setLayout_) vkDestroyDescriptorSetLayout(dev, setLayout_, nullptr);
+    if (module_) vkDestroyShaderModule(dev, module_, nullptr);
+    descriptorPool_ = VK_NULL_HANDLE;
+    pipeline_ = VK_NULL_HANDLE;
+    layout_ = VK_NULL_HANDLE;
+    setLayout_ = VK_NULL_HANDLE;
+    module_ = VK_NULL_HANDLE;
+}
+
+void VulkanPipeline::bind(VkBuffer mask, VkBuffer pages, VkBuffer frame, VkBuffer pixels, VkBuffer stats) {
+    const VkBuffer buffers[kBindingCount] = {mask, pages, frame, pixels, stats};
+    VkDescriptorBufferInfo info[kBindingCount];
+    VkWriteDescriptorSet w[kBindingCount]{};
+    for (std::uint32_t i = 0; i < kBindingCount; ++i) {
+        info[i] = VkDescriptorBufferInfo{buffers[i], 0, VK_WHOLE_SIZE};
+        w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+        w[i].dstSet = set_;
+        w[i].dstBinding = kBindings[i];
+        w[i].descriptorCount = 1;
+        w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+        w[i].pBufferInfo = &info[i];
+    }
+    vkUpdateDescriptorSets(ctx_.device(), kBindingCount, w, 0, nullptr);
+}
+
+void VulkanPipeline::record(VkCommandBuffer cmd) const {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+    vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
+}
+
+}  // namespace pv

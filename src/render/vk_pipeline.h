@@ -1,0 +1,33 @@
+// The render.comp compute pipeline: its descriptor set layout (shaders/shared/bindings.h), pipeline and one set.
+#pragma once
+#include <vulkan/vulkan.h>
+
+#include "render/vk_context.h"
+
+namespace pv {
+
+class VulkanPipeline {
+public:
+    explicit VulkanPipeline(const VulkanContext& ctx);
+    ~VulkanPipeline();
+    VulkanPipeline(const VulkanPipeline&) = delete;
+    VulkanPipeline& operator=(const VulkanPipeline&) = delete;
+
+    // Points the set's five storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
+    void bind(VkBuffer mask, VkBuffer pages, VkBuffer frame, VkBuffer pixels, VkBuffer stats);
+    // Binds pipeline and set into `cmd`.
+    void record(VkCommandBuffer cmd) const;
+
+private:
+    void destroy();
+
+    const VulkanContext& ctx_;
+    VkShaderModule module_ = VK_NULL_HANDLE;
+    VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
+    VkPipelineLayout layout_ = VK_NULL_HANDLE;
+    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
+    VkDescriptorSet set_ = VK_NULL_HANDLE;
+};
+
+}  // namespace pv

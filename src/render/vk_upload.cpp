@@ -1,0 +1,93 @@
+// Uploading a data set to the Vulkan renderer: checks the mask grid, page table and pool agree, then copies.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+
+#include "core/brick_codec.h"
+#include "core/error.h"
+#include "core/pvb_file.h"
+#include "render/vk_renderer_impl.h"
+
+namespace pv {
+
+namespace {
+
+// render.comp indexes the pool with 32-bit float indices; staying below 2^31 keeps them clear of sign trouble.
+constexpr std::uint64_t kMaxPoolFloats = std::uint64_t(1) << 31;
+
+// The leaf count the mask grid's tree records; throws unless the bytes hold a NanoVDB Mask grid at offset 0.
+std::uint32_t maskLeafCount(const std::vector<std::uint8_t>& bytes) {
+    if (bytes.size() < PNANOVDB_GRID_SIZE || bytes.size() % 4 != 0)
+        throw Error("the mask grid is " + std::to_string(bytes.size()) + " bytes, not a NanoVDB grid");
+    // Word-aligned copy: the vector's bytes need not be aligned for uint32 reads.
+    std::vector<std::uint32_t> words(bytes.size() / 4);
+    std::memcpy(words.data(), bytes.data(), bytes.size());
+    pnanovdb_buf_t buf = pnanovdb_make_buf(words.data(), words.size());
+    pnanovdb_grid_handle_t grid = {pnanovdb_address_null()};
+    if (pnanovdb_grid_get_magic(buf, grid) != PNANOVDB_MAGIC_NUMBER) throw Error("the mask grid lacks the NanoVDB magic number");
+    if (pnanovdb_grid_get_grid_type(buf, grid) != PNANOVDB_GRID_TYPE_MASK) throw Error("the topology grid is not a NanoVDB Mask grid");
+    if (pnanovdb_grid_get_grid_size(buf, grid) > bytes.size()) throw Error("the mask grid is truncated");
+    return pnanovdb_tree_get_node_count_leaf(buf, pnanovdb_grid_get_tree(buf, grid));
+}
+
+}  // namespace
+
+void VulkanRenderer::upload(const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& pageTable,
+                            const float* pool, std::size_t poolFloats) {
+    Impl& m = *impl_;
+    // PNanoVDB addresses the grid with 32-bit byte offsets; the descriptor limit is usually far lower anyway.
+    if (maskGrid.size() >= (std::uint64_t(1) << 32)) throw Error("the mask grid exceeds the 4 GiB that PNanoVDB can address");
+    std::uint32_t leaves = maskLeafCount(maskGrid);
+    if (pageTable.size() != leaves)
+        throw Error("the page table has " + std::to_string(pageTable.size()) + " entries for " + std::to_string(leaves) + " leaves");
+    if (poolFloats % std::size_t(kBrickFloats) != 0) throw Error("the brick pool is not a whole number of bricks");
+    if (poolFloats >= kMaxPoolFloats)
+        throw Error("the brick pool (" + formatBytes(std::uint64_t(poolFloats) * 4) + ") exceeds the " +
+                    formatBytes(kMaxPoolFloats * 4) + " that render.comp's 32-bit indices reach");
+    const std::int64_t slots = std::int64_t(poolFloats / std::size_t(kBrickFloats));
+    for (std::int32_t s : pageTable)
+        if (s < -1 || s >= slots)
+            throw Error("the page table names pool slot " + std::to_string(s) + " of " + std::to_string(slots));
+    checkDescriptorRange(m.ctx, maskGrid.size(), "the mask grid");
+    checkDescriptorRange(m.ctx, pageTable.size() * sizeof(std::int32_t), "the page table");
+
+    // Drop the old data first so both versions never need device memory at once.
+    m.mask = VulkanBuffer();
+    m.pages = VulkanBuffer();
+    m.pool = VulkanBuffer();
+    m.rebind = true;
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    m.mask = VulkanBuffer(m.ctx, maskGrid.size(), storage, VulkanBuffer::Memory::DeviceLocal, "the mask grid");
+    m.mask.write(maskGrid.data(), maskGrid.size());
+    m.pages = VulkanBuffer(m.ctx, pageTable.size() * sizeof(std::int32_t), storage, VulkanBuffer::Memory::DeviceLocal,
+                           "the page table");
+    m.pages.write(pageTable.data(), pageTable.size() * sizeof(std::int32_t));
+    // The pool is no descriptor: render.comp reads it through its device address, so its size is not capped
+    // by maxStorageBufferRange (128 MiB on lavapipe).
+    VulkanBuffer p(m.ctx, poolFloats * sizeof(float), VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                   VulkanBuffer::Memory::DeviceLocal, "the brick pool");
+    p.write(pool, poolFloats * sizeof(float));
+    m.pool = std::move(p);
+    if (m.log) m.log("Vulkan upload: " + std::to_string(leaves) + " leaves, pool " + formatBytes(poolFloats * sizeof(float)));
+}
+
+void uploadContainer(VulkanRenderer& r, const PvbFile& file) {
+    const std::size_t leaves = file.leafCount();
+    if (leaves > std::size_t(INT32_MAX)) throw Error("the container has more leaves than a page table can index");
+    std::vector<float> pool(leaves * std::size_t(kBrickFloats));
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, leaves), [&](const tbb::blocked_range<std::size_t>& range) {
+        Brick b;
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            file.readBrick(i, b);
+            std::copy(b.data.begin(), b.data.end(), pool.begin() + std::ptrdiff_t(i * std::size_t(kBrickFloats)));
+        }
+    });
+    std::vector<std::int32_t> pages(leaves);
+    std::iota(pages.begin(), pages.end(), 0);
+    r.upload(file.maskBytes(), pages, pool.data(), pool.size());
+}
+
+}  // namespace pv

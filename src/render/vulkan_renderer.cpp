@@ -1,0 +1,184 @@
+// Frames on the Vulkan backend: row-band dispatches of render.comp, counters per band, pixels read back once.
+#include "render/vulkan_renderer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "core/error.h"
+#include "render/vk_check.h"
+#include "render/vk_renderer_impl.h"
+#include "shaders/shared/bindings.h"
+
+namespace pv {
+
+namespace {
+
+// About 0.25 Mpixel per submit: a 512x512 frame is one band, yet a 16k x 16k frame never holds the queue for
+// one very long dispatch (desktop GPUs reset after about 2 s).
+constexpr std::int64_t kBandPixels = std::int64_t(1) << 18;
+
+// Rows per band, a multiple of the workgroup height. Each band's 32-bit counters are read and cleared after
+// it, so a band's rays must not be able to count 2^31 samples between them.
+int rowsPerBand(const pvk::pv_render_params& p, int forced) {
+    if (forced > 0) return (forced + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y * PV_WORKGROUP_Y;
+    pvk::vec3 ext = p.box_hi - p.box_lo;
+    double diag = std::sqrt(double(ext.x) * ext.x + double(ext.y) * ext.y + double(ext.z) * ext.z);
+    double samplesPerRay = (p.step > 0 ? diag / double(p.step) : 1e9) + 2;
+    double byCounter = double(std::int64_t(1) << 31) / (double(p.width) * samplesPerRay);
+    double byTime = double(kBandPixels) / double(p.width);
+    int rows = int(std::min({byCounter, byTime, double(p.height)}));
+    rows = rows / PV_WORKGROUP_Y * PV_WORKGROUP_Y;
+    return std::max(rows, PV_WORKGROUP_Y);
+}
+
+void barrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessFlags src, VkPipelineStageFlags dstStage,
+             VkAccessFlags dst) {
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    mb.srcAccessMask = src;
+    mb.dstAccessMask = dst;
+    vkCmdPipelineBarrier(cmd, srcStage, dstStage, 0, 1, &mb, 0, nullptr, 0, nullptr);
+}
+
+VulkanContext::Options contextOptions(const VulkanOptions& o) {
+    VulkanContext::Options c;
+    c.device = o.device;
+    c.validation = o.validation;
+    c.log = o.log;
+    c.forceStaging = o.forceStaging;
+    return c;
+}
+
+}  // namespace
+
+VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), bandRows(o.bandRows), log(o.log) {
+    frame = VulkanBuffer(ctx, sizeof(pvk::pv_frame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                         "the frame block");
+    stats = VulkanBuffer(ctx, 3 * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                         VulkanBuffer::Memory::DeviceLocal, "the ray counters");
+    VkCommandBufferAllocateInfo ai{};
+    ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
+    ai.commandPool = ctx.commandPool();
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    PV_VK_CHECK(vkAllocateCommandBuffers(ctx.device(), &ai, &cmd));
+    VkFenceCreateInfo fi{};
+    fi.sType = VK_STRUCTURE_TYPE_FENCE_CREATE_INFO;
+    vkCheck(vkCreateFence(ctx.device(), &fi, nullptr, &fence), "vkCreateFence");
+}
+
+VulkanRenderer::Impl::~Impl() {
+    // Every submit is waited for, but an exception may have left one in flight.
+    vkDeviceWaitIdle(ctx.device());
+    if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
+    if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
+}
+
+VulkanRenderer::VulkanRenderer(const VulkanOptions& o) : impl_(std::make_unique<Impl>(o)) {}
+VulkanRenderer::~VulkanRenderer() = default;
+
+std::string VulkanRenderer::deviceName() const { return impl_->ctx.info().name; }
+
+std::string VulkanRenderer::driverName() const {
+    const VulkanDeviceInfo& i = impl_->ctx.info();
+    return i.driverInfo.empty() ? i.driverName : i.driverName + ", " + i.driverInfo;
+}
+
+std::vector<std::string> VulkanRenderer::validationMessages() const { return impl_->ctx.messages(); }
+
+Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
+    Impl& m = *impl_;
+    if (!m.pool) throw Error("internal: VulkanRenderer::render called before upload");
+    if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
+    const std::size_t n = std::size_t(params.width) * std::size_t(params.height);
+    const VkDeviceSize pixelBytes = VkDeviceSize(n) * sizeof(pvk::pv_out_pixel);
+    checkDescriptorRange(m.ctx, pixelBytes,
+                         "the pixel records of a " + std::to_string(params.width) + "x" + std::to_string(params.height) + " image");
+    if (!m.pixels || m.pixels.size() < pixelBytes) {
+        m.pixels = VulkanBuffer(m.ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                                "the pixel records");
+        m.rebind = true;
+    }
+    if (m.rebind) {
+        m.pipeline.bind(m.mask.handle(), m.pages.handle(), m.frame.handle(), m.pixels.handle(), m.stats.handle());
+        m.rebind = false;
+    }
+
+    pvk::pv_frame f{};
+    f.grid = grid;
+    f.params = params;
+    VkDeviceAddress pool = m.pool.address();
+    f.pool_lo = std::uint32_t(pool & 0xffffffffu);
+    f.pool_hi = std::uint32_t(pool >> 32);
+    m.frame.write(&f, sizeof f);
+
+    const int rows = rowsPerBand(params, m.bandRows);
+    const std::uint32_t groupsX = std::uint32_t((params.width + PV_WORKGROUP_X - 1) / PV_WORKGROUP_X);
+    RenderStats total;
+    auto start = std::chrono::steady_clock::now();
+    for (int y0 = 0; y0 < params.height; y0 += rows) {
+        const int bandHeight = std::min(rows, params.height - y0);
+        PV_VK_CHECK(vkResetCommandBuffer(m.cmd, 0));
+        VkCommandBufferBeginInfo bi{};
+        bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+        PV_VK_CHECK(vkBeginCommandBuffer(m.cmd, &bi));
+        vkCmdFillBuffer(m.cmd, m.stats.handle(), 0, VK_WHOLE_SIZE, 0);
+        barrier(m.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+        m.pipeline.record(m.cmd);
+        vkCmdDispatchBase(m.cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
+                          std::uint32_t((bandHeight + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
+        // Counters and pixels go to the host either directly (mapped memory) or through a staging copy.
+        barrier(m.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+                VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+        PV_VK_CHECK(vkEndCommandBuffer(m.cmd));
+        VkSubmitInfo si{};
+        si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+        si.commandBufferCount = 1;
+        si.pCommandBuffers = &m.cmd;
+        PV_VK_CHECK(vkQueueSubmit(m.ctx.queue(), 1, &si, m.fence));
+        PV_VK_CHECK(vkWaitForFences(m.ctx.device(), 1, &m.fence, VK_TRUE, UINT64_MAX));
+        PV_VK_CHECK(vkResetFences(m.ctx.device(), 1, &m.fence));
+        std::uint32_t counters[3];
+        m.stats.read(counters, sizeof counters);
+        total.samples += counters[0];
+        total.seeds += counters[1];
+        total.hits += counters[2];
+    }
+    total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (stats) *stats = total;
+    if (m.log)
+        m.log("Vulkan frame " + std::to_string(params.width) + "x" + std::to_string(params.height) + ": " +
+              std::to_string((params.height + rows - 1) / rows) + " band(s), " + std::to_string(total.seconds) + " s");
+
+    std::vector<pvk::pv_out_pixel> out(n);
+    m.pixels.read(out.data(), pixelBytes);
+    Image img;
+    img.width = params.width;
+    img.height = params.height;
+    img.rgba.resize(n * 4);
+    img.cls.resize(n);
+    img.depth.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const pvk::pv_out_pixel& px = out[i];
+        img.rgba[i * 4 + 0] = pixelByte(px.rgba.x);
+        img.rgba[i * 4 + 1] = pixelByte(px.rgba.y);
+        img.rgba[i * 4 + 2] = pixelByte(px.rgba.z);
+        img.rgba[i * 4 + 3] = 255;
+        img.cls[i] = std::uint8_t(px.cls);
+        img.depth[i] = px.depth;
+    }
+    return img;
+}
+
+std::vector<std::string> listVulkanDevices() {
+    std::vector<std::string> lines;
+    for (const auto& d : VulkanContext::listDevices()) lines.push_back(d.describe());
+    return lines;
+}
+
+bool vulkanAvailable(std::string* why) { return VulkanContext::vulkanAvailable(why); }
+
+}  // namespace pv
