@@ -170,3 +170,58 @@ TEST_CASE("bad option values are parse errors", "[cli]") {
     CHECK_THROWS_AS(parse({"render", "stuart"}), CLI::RequiredError);
     CHECK_THROWS_AS(parse({"frobnicate"}), CLI::ParseError);
 }
+
+TEST_CASE("convert, info and container renders through the CLI", "[cli]") {
+    Scratch s;
+    Run c = pvcast(s, "convert moving-center --dims 24 24 24 -q -o " + (s / "mc.pvb"));
+    INFO(c.err);
+    REQUIRE(c.status == 0);
+    Run i = pvcast(s, "info --json " + (s / "mc.pvb"));
+    REQUIRE(i.status == 0);
+    CHECK(i.out.find("\"dims\": [24, 24, 24]") != std::string::npos);
+    CHECK(i.out.find("\"compression_ratio\": ") != std::string::npos);
+    CHECK(i.out.find("\"provenance_w\": \"a\"") != std::string::npos);
+    Run t = pvcast(s, "info moving-center");
+    CHECK(t.status == 0);
+    CHECK(t.out.find("dims:") != std::string::npos);
+    Run r = pvcast(s, "render " + (s / "mc.pvb") + " --backend cpu --width 40 --height 30 -o " + (s / "mc.png"));
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(fs::exists(s / "mc.png"));
+    Run e = pvcast(s, "extract " + (s / "mc.pvb") + " -o " + (s / "mc.vtk"));
+    CHECK(e.status == 0);
+    CHECK(e.out.find("1 lines (1 vortex corelines") != std::string::npos);
+}
+
+TEST_CASE("bad containers and inputs to convert get one line and leave nothing", "[cli]") {
+    Scratch s;
+    REQUIRE(pvcast(s, "convert moving-center --dims 24 24 24 -q -o " + (s / "mc.pvb")).status == 0);
+    std::string bytes = slurp(s / "mc.pvb");
+    SECTION("truncated container") {
+        std::ofstream(s / "cut.pvb", std::ios::binary) << bytes.substr(0, bytes.size() - 100);
+        requireCleanFailure(pvcast(s, "render " + (s / "cut.pvb") + " --backend cpu -o " + (s / "x.png")), "truncated");
+        CHECK_FALSE(fs::exists(s / "x.png"));
+    }
+    SECTION("corrupt brick") {
+        std::string b = bytes;
+        b[400] ^= 0x20;  // inside the first brick frame, which follows the 192-byte header
+        std::ofstream(s / "bad.pvb", std::ios::binary) << b;
+        requireCleanFailure(pvcast(s, "render " + (s / "bad.pvb") + " --backend cpu -o " + (s / "x.png")), "corrupt");
+        CHECK_FALSE(fs::exists(s / "x.png"));
+    }
+    SECTION("NaN input is refused with its count, or zeroed on request") {
+        std::vector<float> v(8 * 8 * 8 * 3, 1.0f);
+        v[5] = std::numeric_limits<float>::quiet_NaN();
+        writeFloats(s / "nan.raw", v);
+        requireCleanFailure(pvcast(s, "convert " + (s / "nan.raw") + " --dims 8 8 8 -o " + (s / "n.pvb")), "1 NaN/Inf");
+        CHECK_FALSE(fs::exists(s / "n.pvb"));
+        Run ok = pvcast(s, "convert " + (s / "nan.raw") + " --dims 8 8 8 --nan zero -q -o " + (s / "n.pvb"));
+        INFO(ok.err);
+        CHECK(ok.status == 0);
+    }
+    SECTION("unwritable container path") {
+        requireCleanFailure(pvcast(s, "convert stuart --dims 16 16 16 -o " + (s / "no/dir/x.pvb")), "no/dir");
+    }
+    for (const auto& e : fs::directory_iterator(s.dir))
+        CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
+}
