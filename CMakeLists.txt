@@ -70,7 +70,7 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp)
   add_executable(pvcast-vulkan-tests tests/test_vulkan.cpp)
   target_compile_options(pvcast-vulkan-tests PRIVATE ${PV_WARNINGS})
   target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
-  catch_discover_tests(pvcast-vulkan-tests TEST_PREFIX "vulkan: " PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
+  catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 endif()
 
 # Shaders: compiled by glslc with its depfile (editing any shared header recompiles them), then embedded in

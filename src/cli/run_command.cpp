@@ -146,14 +146,15 @@ Image renderWith(const Command& c, const pvk::FieldSource& src, const pvk::pv_gr
     return img;
 }
 
-// Whether this render runs on Vulkan: always for --backend vulkan (failing loudly), never for cpu, and for
-// auto whenever a device opens, with a one-line notice when it falls back.
+// Whether this render runs on Vulkan: always for --backend vulkan (failing loudly), never for cpu. auto takes
+// a GPU when one opens; a CPU implementation such as lavapipe renders 7-18x slower than the CPU backend on
+// the same cores (bench), so auto falls back to the CPU there, with a one-line notice.
 bool useVulkan(const Command& c) {
     if (c.backend == "cpu") return false;
     if (c.backend == "vulkan") return true;
     std::string why;
-    if (vulkanAvailable(&why)) return true;
-    if (!c.quiet) std::fprintf(stderr, "pvcast: note: no Vulkan device (%s); rendering on the CPU\n", why.c_str());
+    if (vulkanGpuAvailable(&why)) return true;
+    if (!c.quiet) std::fprintf(stderr, "pvcast: note: no Vulkan GPU (%s); rendering on the CPU backend\n", why.c_str());
     return false;
 }
 

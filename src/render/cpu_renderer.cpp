@@ -11,12 +11,6 @@
 
 namespace pv {
 
-namespace {
-std::uint8_t toByte(float c) {
-    c = c < 0.f ? 0.f : (c > 1.f ? 1.f : c);
-    return std::uint8_t(c * 255.f + 0.5f);
-}
-}  // namespace
 
 Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
                 RenderStats* stats, bool progress) {
@@ -37,9 +31,9 @@ Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk
             for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                 pvk::pv_pixel px = pvk::pv_trace(&src, grid, p, p.cam_pos, pvk::pv_camera_ray(p, x, y), rs);
                 std::size_t i = std::size_t(y) * p.width + x;
-                img.rgba[i * 4 + 0] = toByte(px.rgba.x);
-                img.rgba[i * 4 + 1] = toByte(px.rgba.y);
-                img.rgba[i * 4 + 2] = toByte(px.rgba.z);
+                img.rgba[i * 4 + 0] = pixelByte(px.rgba.x);
+                img.rgba[i * 4 + 1] = pixelByte(px.rgba.y);
+                img.rgba[i * 4 + 2] = pixelByte(px.rgba.z);
                 img.rgba[i * 4 + 3] = 255;
                 img.cls[i] = std::uint8_t(px.cls);
                 img.depth[i] = px.depth;

@@ -130,9 +130,11 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
         m.pipeline.record(m.cmd);
         vkCmdDispatchBase(m.cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
                           std::uint32_t((bandHeight + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
-        // Counters and pixels go to the host either directly (mapped memory) or through a staging copy.
+        // Counters and pixels go to the host either directly (mapped memory) or through a staging copy; the
+        // next band's fill of the counters is a transfer write after these shader writes.
         barrier(m.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT, VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_HOST_READ_BIT);
+                VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+                VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
         PV_VK_CHECK(vkEndCommandBuffer(m.cmd));
         VkSubmitInfo si{};
         si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
@@ -180,5 +182,17 @@ std::vector<std::string> listVulkanDevices() {
 }
 
 bool vulkanAvailable(std::string* why) { return VulkanContext::vulkanAvailable(why); }
+
+bool vulkanGpuAvailable(std::string* why) {
+    try {
+        VulkanContext ctx{VulkanContext::Options{}};
+        if (ctx.info().type != VK_PHYSICAL_DEVICE_TYPE_CPU) return true;
+        if (why) *why = "the only Vulkan device is a CPU implementation (" + ctx.info().name + ")";
+        return false;
+    } catch (const std::exception& e) {
+        if (why) *why = e.what();
+        return false;
+    }
+}
 
 }  // namespace pv

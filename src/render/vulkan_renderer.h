@@ -54,6 +54,10 @@ std::vector<std::string> listVulkanDevices();
 // Whether the default device can be opened; `why` gets the reason when not (tests skip on false).
 bool vulkanAvailable(std::string* why = nullptr);
 
+// As vulkanAvailable, but false when the default device is a CPU implementation (lavapipe): there the Vulkan
+// path renders several times slower than the CPU backend, so an automatic backend choice should skip it.
+bool vulkanGpuAvailable(std::string* why = nullptr);
+
 // Decodes every brick of the container (in parallel) into a pool with slot = leaf and uploads it with the mask
 // grid and an identity page table: the in-core path, for containers whose bricks fit in device memory.
 void uploadContainer(VulkanRenderer& r, const PvbFile& file);
