@@ -147,14 +147,18 @@ Image renderWith(const Command& c, const pvk::FieldSource& src, const pvk::pv_gr
 }
 
 // Whether this render runs on Vulkan: always for --backend vulkan (failing loudly), never for cpu. auto takes
-// a GPU when one opens; a CPU implementation such as lavapipe renders 7-18x slower than the CPU backend on
-// the same cores (bench), so auto falls back to the CPU there, with a one-line notice.
+// a GPU when one opens. A CPU implementation such as lavapipe renders 7-18x slower than the CPU backend on the
+// same cores (bench), so auto quietly prefers the CPU backend there; with no Vulkan device at all it says so.
 bool useVulkan(const Command& c) {
     if (c.backend == "cpu") return false;
     if (c.backend == "vulkan") return true;
     std::string why;
     if (vulkanGpuAvailable(&why)) return true;
-    if (!c.quiet) std::fprintf(stderr, "pvcast: note: no Vulkan GPU (%s); rendering on the CPU backend\n", why.c_str());
+    if (vulkanAvailable()) {
+        verbose(c, "backend: CPU (" + why + ")");
+        return false;
+    }
+    if (!c.quiet) std::fprintf(stderr, "pvcast: note: no Vulkan device (%s); rendering on the CPU\n", why.c_str());
     return false;
 }
 
@@ -195,6 +199,8 @@ int runRender(const Command& c) {
         return 0;
     }
     probeWritable(c.output);
+    // Open the input before choosing a backend, so bad input fails with its own single line.
+    if (!isContainer(c)) inputFactory(c.in, c.timeSeries)();
     bool vulkan = useVulkan(c);
     auto t0 = Clock::now();
     Image img;
