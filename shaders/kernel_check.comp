@@ -39,7 +39,10 @@ pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     return r;
 }
 
-int pv_node_dim(uint f, ivec3 c) { return 1; }
+int pv_probe(uint f, ivec3 c, out int on) {
+    on = pv_mask_at(f, c);
+    return 1;
+}
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);

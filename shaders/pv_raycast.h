@@ -3,14 +3,14 @@
 // Needs pv_kernel.h and, from the includer:
 //   int pv_mask_at(pv_field_t f, ivec3 cell)               1 when the (dilated) PV mask marks the cell
 //   pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 cell)   the context scalar at the cell's corners
-//   int pv_node_dim(pv_field_t f, ivec3 cell)   1 inside an allocated leaf, else the edge length in cells of
-//                                               the empty tile or node holding the cell (8, 128, 4096)
+//   int pv_probe(pv_field_t f, ivec3 cell, out int on)   1 inside an allocated leaf (on = the mask bit), else
+//                                               the edge in cells of the empty tile or node holding the cell
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
 PV_INLINE int pv_mask_at(pv_field_t f, ivec3 c);
 PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
-PV_INLINE int pv_node_dim(pv_field_t f, ivec3 c);
+PV_INLINE int pv_probe(pv_field_t f, ivec3 c, PV_OUT(int) on);
 
 // How the march skips empty space (the --skip option).
 const int PV_SKIP_NONE = 0;  // Newton at every sample: the paper's "w/o filter"
@@ -169,13 +169,16 @@ PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec
         ivec3 cell;
         vec3 lt;
         if (!pv_locate(g, x, cell, lt)) { ++i; continue; }
+        int on = 1;
         if (p.skip == PV_SKIP_HDDA) {
-            int dim = pv_node_dim(field, cell);
+            int dim = pv_probe(field, cell, on);
             if (dim > 1) { i = pv_skip_node(g, o, d, t0, p.step, i, cell, dim); continue; }
+        } else if (p.skip == PV_SKIP_MASK) {
+            on = pv_mask_at(field, cell);
         }
         ++i;
         stats.samples += 1;
-        if (p.skip != PV_SKIP_NONE && pv_mask_at(field, cell) == 0) continue;
+        if (on == 0) continue;
         stats.seeds += 1;
         vec3 n;
         int cls;

@@ -69,9 +69,9 @@ pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     return r;
 }
 
-int pv_node_dim(uint f, ivec3 c) {
-    int leaf, is_on;
-    return pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, is_on);
+int pv_probe(uint f, ivec3 c, out int on) {
+    int leaf;
+    return pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, on);
 }
 
 void main() {

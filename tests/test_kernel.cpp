@@ -58,7 +58,10 @@ public:
     pv_cell cell(ivec3) const override { return c; }
     int mask(ivec3) const override { return 1; }
     pv_scalar_cell scalars(ivec3) const override { return pv_scalar_cell{}; }
-    int nodeDim(ivec3) const override { return 1; }
+    int probe(ivec3, int& on) const override {
+        on = 1;
+        return 1;
+    }
 };
 
 pv_grid unitGrid() {

@@ -20,8 +20,9 @@ public:
     virtual pv_cell cell(ivec3 c) const = 0;
     virtual int mask(ivec3 c) const = 0;
     virtual pv_scalar_cell scalars(ivec3 c) const = 0;
-    // 1 where the cell's leaf is allocated, else the edge in cells of the empty node holding it.
-    virtual int nodeDim(ivec3 c) const = 0;
+    // 1 where the cell's leaf is allocated (then `on` is its mask bit), else the edge in cells of the empty
+    // node holding it (and `on` is 0): one topology descent answers both questions.
+    virtual int probe(ivec3 c, int& on) const = 0;
 };
 
 typedef const FieldSource* pv_field_t;
@@ -30,7 +31,7 @@ typedef const FieldSource* pv_field_t;
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c);
 inline int pv_mask_at(pv_field_t f, ivec3 c);
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
-inline int pv_node_dim(pv_field_t f, ivec3 c);
+inline int pv_probe(pv_field_t f, ivec3 c, int& on);
 
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
@@ -40,7 +41,7 @@ inline int pv_node_dim(pv_field_t f, ivec3 c);
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
 inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
-inline int pv_node_dim(pv_field_t f, ivec3 c) { return f->nodeDim(c); }
+inline int pv_probe(pv_field_t f, ivec3 c, int& on) { return f->probe(c, on); }
 
 }  // namespace pvk
 

@@ -28,9 +28,9 @@ const Brick* SparseSource::brickFor(pvk::ivec3 c, int& active) const {
     return leaf >= 0 ? &bricks_[std::size_t(leaf)] : nullptr;
 }
 
-int SparseSource::nodeDim(pvk::ivec3 c) const {
-    int leaf, active;
-    return pvk::pv_topo_lookup(buf_, c, leaf, active);
+int SparseSource::probe(pvk::ivec3 c, int& on) const {
+    int leaf;
+    return pvk::pv_topo_lookup(buf_, c, leaf, on);
 }
 
 pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
