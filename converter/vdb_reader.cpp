@@ -1,5 +1,5 @@
-// OpenVDB input (.vdb): one Vec3f/Vec3d grid, densified slab by slab over its active-voxel bounding box.
-// The only file that includes OpenVDB (its headers are slow to compile).
+// OpenVDB input (.vdb): one Vec3f/Vec3d grid, loaded whole (it is sparse) and densified slab by slab over its
+// active-voxel bounding box. The only file that includes OpenVDB (its headers are slow to compile).
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
@@ -54,9 +54,9 @@ VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape s
             throw Error("'" + path + "' is not an OpenVDB file (bad magic number)");
     }
     openvdb::io::File file(path);
-    // Leaves load on first access (delayed loading); never copy the file to a temporary directory first.
-    file.setCopyMaxBytes(0);
-    file.open(true);
+    // Whole-grid (eager) loading: the grid is sparse in memory already, and OpenVDB's delayed loading hangs
+    // or faults on a file whose leaf data was cut off, where eager loading throws an IoError we can report.
+    file.open(false);
     std::vector<std::string> names, vectors;
     const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();  // keep alive: the loop walks it
     for (const auto& g : *grids) {

@@ -22,6 +22,7 @@ struct ReaderOptions {
     double dt = 1;      // 2D time series: spacing of the stacked time axis
 };
 
+// One open input. Not thread-safe: use a reader from one thread at a time (open one per thread if needed).
 class VolumeReader {
 public:
     virtual ~VolumeReader() = default;
@@ -48,6 +49,9 @@ protected:
 // Opens raw (.raw/.bin/.dat or any file when dims are given), NRRD (.nhdr/.nrrd), legacy VTK (.vtk),
 // VTK XML ImageData (.vti) or OpenVDB (.vdb), by extension and then by content. Validates the header,
 // the dims and the data size against the file before any large allocation; throws pv::Error.
+// Memory: raw, NRRD, legacy VTK and raw-appended .vti (compressed or not) stream from the file;
+// base64 .vti arrays (inline binary or appended base64) are decoded into memory at open (zlib blocks
+// stay compressed until read); .vdb grids are loaded whole, which costs their sparse size.
 std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts);
 
 // Stacks 2D frames (each a file openVolume understands, with dims NX NY 1 and 2 or 3 components) into the

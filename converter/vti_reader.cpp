@@ -27,7 +27,7 @@ using namespace text;
 struct XmlArray {
     std::string name, type, format;
     long long comps = 1;
-    long long offset = -1;              // appended only
+    long long offset = -1;                     // appended only; -2 when unparseable
     std::uint64_t textStart = 0, textEnd = 0;  // inline ascii/binary text between the tags
     bool point = false;
 };
@@ -113,7 +113,7 @@ void XMLCALL onStart(void* user, const XML_Char* el, const XML_Char** atts) {
             }
             a.textStart = a.textEnd = tagEnd;
             d.arrays.push_back(a);
-            d.current = (long long)d.arrays.size() - 1;
+            d.current = static_cast<long long>(d.arrays.size()) - 1;
         } else if (name == "AppendedData") {
             d.appended = true;
             d.appendedEncoding = attr(atts, "encoding");
@@ -127,10 +127,9 @@ void XMLCALL onStart(void* user, const XML_Char* el, const XML_Char** atts) {
 
 void XMLCALL onEnd(void* user, const XML_Char* el) {
     auto& d = *static_cast<VtiDocument*>(user);
-    const std::string name = el;
-    if (name == "PointData") d.inPointData = false;
-    if (name == "Piece") d.inPiece = false;
-    if (name == "DataArray" && d.current >= 0) {
+    if (std::strcmp(el, "PointData") == 0) d.inPointData = false;
+    if (std::strcmp(el, "Piece") == 0) d.inPiece = false;
+    if (std::strcmp(el, "DataArray") == 0 && d.current >= 0) {
         d.arrays[std::size_t(d.current)].textEnd = std::uint64_t(XML_GetCurrentByteIndex(d.parser));
         d.current = -1;
     }

@@ -215,9 +215,9 @@ TEST_CASE("NRRD input errors", "[io]") {
         REQUIRE_THROWS_WITH(attempt("NRRD0009\n" + good), Contains("unsupported NRRD version"));
     }
     SECTION("unsupported encoding") {
-        REQUIRE_THROWS_AS(attempt("NRRD0004\n" + good + "encoding: gzip\ndata file: e.raw\n"), pv::Error);
-        REQUIRE_THROWS_WITH(attempt("NRRD0004\n" + good + "encoding: gzip\ndata file: e.raw\n"),
-                            Contains("unsupported NRRD encoding 'gzip'"));
+        REQUIRE_THROWS_AS(attempt("NRRD0004\n" + good + "encoding: bzip2\ndata file: e.raw\n"), pv::Error);
+        REQUIRE_THROWS_WITH(attempt("NRRD0004\n" + good + "encoding: bzip2\ndata file: e.raw\n"),
+                            Contains("unsupported NRRD encoding 'bzip2'"));
     }
     SECTION("missing or unknown fields") {
         REQUIRE_THROWS_WITH(attempt("NRRD0004\ntype: float\ndimension: 3\nendian: little\nencoding: raw\n"

@@ -504,18 +504,26 @@ TEST_CASE("VTK XML ImageData errors", "[readers]") {
     }
 }
 
-TEST_CASE("mutated and truncated VTK inputs fail with pv::Error, never worse", "[readers]") {
+TEST_CASE("mutated and truncated inputs fail with pv::Error, never worse", "[readers]") {
     // Random byte damage and cuts, reproducible by seed; PVCAST_FUZZ_TRIALS asks for a longer local run.
     TempDir dir;
     const char* env = std::getenv("PVCAST_FUZZ_TRIALS");
     const int trials = env ? std::atoi(env) : 40;
+    std::vector<std::string> originals;
+    for (const char* name : kVtkFixtures) originals.push_back(fixture(name));
+    const std::vector<double> v = sampleValues(3 * 4 * 3 * 5);
+    const std::string nrrd = "NRRD0004\ntype: double\ndimension: 4\nsizes: 3 4 3 5\nspacings: nan 1 2 3\nendian: big\n";
+    writeBytes(dir.file("g.nrrd"), nrrd + "encoding: gzip\n\n" + gzipOf(bytesOf(v, true)));
+    writeBytes(dir.file("r.nrrd"), nrrd + "encoding: raw\n\n" + bytesOf(v, true));
+    originals.push_back(dir.file("g.nrrd"));
+    originals.push_back(dir.file("r.nrrd"));
     std::mt19937 rng(20240611);
     int failures = 0, reads = 0;
-    for (const char* name : kVtkFixtures) {
-        const std::string original = readBytes(fixture(name));
-        const std::string path = dir.file(std::string("m-") + name);
+    for (const std::string& original : originals) {
+        const std::string bytes = readBytes(original);
+        const std::string path = dir.file("m-" + fs::path(original).filename().string());
         for (int trial = 0; trial < trials; ++trial) {
-            std::string s = original;
+            std::string s = bytes;
             if (trial % 4 == 3) {
                 s.resize(rng() % s.size());
             } else {
@@ -533,7 +541,7 @@ TEST_CASE("mutated and truncated VTK inputs fail with pv::Error, never worse", "
         }
     }
     INFO("reads " << reads << ", clean failures " << failures);
-    REQUIRE(reads + failures == 2 * trials * int(std::size(kVtkFixtures)));
+    REQUIRE(reads + failures == 2 * trials * int(originals.size()));
 }
 
 // ---- OpenVDB -----------------------------------------------------------------------------------------
@@ -610,12 +618,22 @@ TEST_CASE("OpenVDB Vec3 grids", "[readers]") {
         writeVdb(dir.file("rot.vdb"), true);
         o.grid = "velocity";
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("rot.vdb"), o), Contains("rotated"));
+        // A cut either fails cleanly or (when it only removes grids after "velocity") reads the same values.
         const std::string bytes = readBytes(path);
-        for (std::size_t cut : {std::size_t(8), std::size_t(40), bytes.size() / 2, bytes.size() - 10}) {
+        int refused = 0;
+        for (std::size_t cut = 8; cut < bytes.size(); cut += bytes.size() / 40) {
             INFO(cut);
             writeBytes(dir.file("cut.vdb"), bytes.substr(0, cut));
-            REQUIRE_THROWS_AS(pv::readVolume(*pv::openVolume(dir.file("cut.vdb"), o)), pv::Error);
+            pv::Grid got;
+            try {
+                got = pv::readVolume(*pv::openVolume(dir.file("cut.vdb"), o));
+            } catch (const pv::Error&) {
+                ++refused;
+                continue;
+            }
+            REQUIRE(got.data == g.data);
         }
+        REQUIRE(refused > 10);
         writeBytes(dir.file("fake.vdb"), "not a vdb at all");
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("fake.vdb"), o), Contains("not an OpenVDB file"));
     }
@@ -657,6 +675,36 @@ TEST_CASE("2D time series of raw frames stacks (u, v, 1)", "[readers]") {
         r->readSlices(2, 3, slice.data());
         REQUIRE(std::equal(slice.begin(), slice.end(), g.at(0, 0, 2)));
     }
+}
+
+TEST_CASE("2D time series of VTK XML frames with a 2-component array", "[readers]") {
+    TempDir dir;
+    std::vector<std::string> frames;
+    for (int t = 0; t < 3; ++t) {
+        std::string values;
+        for (int n = 0; n < 4 * 3; ++n) values += std::to_string(t) + " " + std::to_string(n) + " ";
+        frames.push_back(dir.file("uv" + std::to_string(t) + ".vti"));
+        writeBytes(frames.back(),
+                   "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\">\n"
+                   "<ImageData WholeExtent=\"0 3 0 2 0 0\" Origin=\"-1 -2 0\" Spacing=\"0.5 0.5 1\">\n"
+                   "<Piece Extent=\"0 3 0 2 0 0\"><PointData>\n"
+                   "<DataArray type=\"Float32\" Name=\"p\" format=\"ascii\">1 1 1 1 1 1 1 1 1 1 1 1</DataArray>\n"
+                   "<DataArray type=\"Float64\" Name=\"uv\" NumberOfComponents=\"2\" format=\"ascii\">\n" + values +
+                   "\n</DataArray></PointData></Piece></ImageData></VTKFile>\n");
+    }
+    pv::ReaderOptions o;
+    o.dt = 0.5;
+    const pv::Grid g = pv::readVolume(*pv::openTimeSeries(frames, o));
+    REQUIRE(g.dims() == pv::Dims{4, 3, 3});
+    REQUIRE(g.lattice.origin == pv::Vec3d{-1, -2, 0});
+    REQUIRE(g.lattice.spacing == pv::Vec3d{0.5, 0.5, 0.5});
+    for (int t = 0; t < 3; ++t)
+        for (int n = 0; n < 12; ++n) {
+            const float* p = g.at(n % 4, n / 4, t);
+            REQUIRE((p[0] == float(t) && p[1] == float(n) && p[2] == 1.f));
+        }
+    // A 2-component array is only a default for frames; a 3D volume still wants 3 components.
+    REQUIRE_THROWS_WITH(pv::openVolume(frames[0], pv::ReaderOptions{}), Contains("dims must be at least 2"));
 }
 
 TEST_CASE("2D time series errors name the frame", "[readers]") {
