@@ -225,3 +225,28 @@ TEST_CASE("bad containers and inputs to convert get one line and leave nothing",
     for (const auto& e : fs::directory_iterator(s.dir))
         CHECK(e.path().filename().string().find(".tmp") == std::string::npos);
 }
+
+TEST_CASE("2D frames stack into a space-time field whose Stuart lines come out", "[cli]") {
+    Scratch s;
+    // Stuart on [-3, 3] x [-2, 2] sampled at t = 0, 0.2, ..., 1: the core x = t and the saddle x = t - pi.
+    for (int k = 0; k < 6; ++k) {
+        std::vector<float> f;
+        double t = 0.2 * k;
+        for (int j = 0; j < 20; ++j)
+            for (int i = 0; i < 30; ++i) {
+                double x = -3 + 6.0 * i / 29, y = -2 + 4.0 * j / 19, D = 4 * std::cosh(y) - std::cos(x - t);
+                f.push_back(float((4 * std::sinh(y) + 4 * std::cosh(y) - std::cos(x - t)) / D));
+                f.push_back(float(-std::sin(x - t) / D));
+            }
+        writeFloats(s / ("frame" + std::to_string(k) + ".raw"), f);
+    }
+    std::string geometry = " --time-series --components 2 --dims 30 20 1 --spacing " + std::to_string(6.0 / 29) + " " +
+                           std::to_string(4.0 / 19) + " 1 --origin -3 -2 0 --dt 0.2 ";
+    Run c = pvcast(s, "convert '" + (s / "frame*.raw") + "'" + geometry + "-q -o " + (s / "ts.pvb"));
+    INFO(c.err);
+    REQUIRE(c.status == 0);
+    Run e = pvcast(s, "extract " + (s / "ts.pvb") + " -o " + (s / "ts.vtk"));
+    INFO(e.err);
+    CHECK(e.out.find("2 lines (1 vortex corelines, 1 bifurcation lines)") != std::string::npos);
+    requireCleanFailure(pvcast(s, "info '" + (s / "nothing*.raw") + "'" + geometry), "nothing");
+}

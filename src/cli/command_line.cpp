@@ -20,6 +20,8 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
     sub->add_option("--time", c.in.time, "time parameter of the tornado data set");
     sub->add_option("--type", c.in.type, "sample type of a raw file: f32 or f64")->capture_default_str();
     sub->add_option("--endian", c.in.endian, "byte order of a raw file: little or big")->capture_default_str();
+    sub->add_option("--components", c.in.components, "values per node of a raw file (2D frames: 2 or 3)")
+        ->capture_default_str();
     sub->add_option("--array", c.in.array, ".vti/.vtk input: the point array to read");
     sub->add_option("--grid", c.in.grid, ".vdb input: the Vec3 grid to read");
     sub->add_option("--dt", c.in.dt, "2D time series: time between frames (the stacked axis spacing)")->capture_default_str();
@@ -123,7 +125,7 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     else c.kind = Command::Render;
     if (!dims_.empty()) {
         for (double d : dims_)
-            if (d != double(int(d)) || d < 2) throw CLI::ValidationError("--dims", "must be three integers >= 2");
+            if (d != double(int(d)) || d < 1) throw CLI::ValidationError("--dims", "must be three positive integers");
         c.in.dims = {int(dims_[0]), int(dims_[1]), int(dims_[2])};
     }
     if (!spacing_.empty()) {

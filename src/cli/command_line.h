@@ -19,6 +19,7 @@ struct InputOptions {
     double time = 0;         // the tornado's time parameter
     std::string type = "f32";      // raw files: f32 or f64
     std::string endian = "little"; // raw files
+    int components = 3;            // raw files: values per node (2D frames may hold 2)
     std::string array;       // .vti/.vtk: point array name
     std::string grid;        // .vdb: grid name
     double dt = 1;           // 2D time series: time step between frames

@@ -17,6 +17,7 @@ ReaderOptions readerOptions(const InputOptions& in) {
     ro.spacing = in.spacing;
     ro.rawType = in.type == "f64" ? ReaderOptions::Type::Float64 : ReaderOptions::Type::Float32;
     ro.bigEndian = in.endian == "big";
+    ro.components = in.components;
     ro.array = in.array;
     ro.grid = in.grid;
     ro.dt = in.dt;
