@@ -49,6 +49,15 @@ inline std::string machineJson() {
            today() + "\"}";
 }
 
+// The same block for benchmarks that also time a Vulkan device: its name and driver sit beside the CPU's, so a
+// reader of any single JSON file knows which lavapipe or GPU the Vulkan columns mean.
+inline std::string machineJson(const std::string& vulkanDevice, const std::string& vulkanDriver) {
+    std::string m = machineJson();
+    m.pop_back();
+    return m + ", \"vulkan_device\": \"" + jsonEscape(vulkanDevice) + "\", \"vulkan_driver\": \"" +
+           jsonEscape(vulkanDriver) + "\"}";
+}
+
 // Median wall time of `repeat` runs of f, in seconds.
 template <class F>
 double medianSeconds(int repeat, F&& f) {

@@ -1,0 +1,287 @@
+// Adaptive empty-space skipping: speed-up vs active fraction, viewport and grid scaling, and image quality vs ray step.
+#include <chrono>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bench_common.h"
+
+namespace {
+
+using pvbench::Obj;
+
+struct Args {
+    std::vector<std::string> sections{"radius", "viewport", "grid", "quality"};
+    std::vector<std::string> sweepSets{"stuart", "tornado"};
+    std::string scaleSet = "stuart";
+    int dims = 128;
+    int size = 512;                         // image edge for the radius sweep, grid scaling and quality runs
+    std::vector<double> radii{0.5, 1, 2, 4, 8, 16};  // tube radius (= mask dilation) in voxels
+    std::vector<int> viewports{256, 512, 1024, 2048};
+    std::vector<int> grids{64, 128, 256, 512};
+    std::vector<double> steps{0.25, 0.5, 1, 2};
+    double refStep = 0.25;
+    int repeat = 3;
+    double longSeconds = 10;
+};
+
+Args parse(int argc, char** argv) {
+    Args a;
+    bool quick = false;
+    // What was set explicitly, so --quick leaves it alone.
+    bool dimsSet = false, sizeSet = false, radiiSet = false, vpSet = false, gridSet = false, repeatSet = false,
+         longSet = false;
+    for (int i = 1; i < argc; ++i) {
+        std::string s = argv[i];
+        auto next = [&]() -> std::string {
+            if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
+            return argv[++i];
+        };
+        if (s == "--sections") a.sections = pvbench::splitList(next());
+        else if (s == "--sweep-datasets") a.sweepSets = pvbench::splitList(next());
+        else if (s == "--scale-dataset") a.scaleSet = next();
+        else if (s == "--dims") a.dims = std::stoi(next()), dimsSet = true;
+        else if (s == "--size") a.size = std::stoi(next()), sizeSet = true;
+        else if (s == "--radii") a.radii = pvbench::splitDoubles(next()), radiiSet = true;
+        else if (s == "--viewports") a.viewports = pvbench::splitInts(next()), vpSet = true;
+        else if (s == "--grids") a.grids = pvbench::splitInts(next()), gridSet = true;
+        else if (s == "--steps") a.steps = pvbench::splitDoubles(next());
+        else if (s == "--reference-step") a.refStep = std::stod(next());
+        else if (s == "--repeat") a.repeat = std::stoi(next()), repeatSet = true;
+        else if (s == "--long") a.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--quick") quick = true;
+        else if (s == "--help" || s == "-h") {
+            std::printf(
+                "usage: pvcast-bench-adaptive [--sections radius,viewport,grid,quality] [--sweep-datasets a,b]\n"
+                "         [--scale-dataset NAME] [--dims N] [--size PIXELS] [--radii VOXELS,..] [--viewports 256,..]\n"
+                "         [--grids 64,..] [--steps 0.25,..] [--reference-step S] [--repeat K] [--long SECONDS] [--quick]\n"
+                "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 2 repeats\n");
+            std::exit(0);
+        } else throw std::runtime_error("unknown option " + s);
+    }
+    if (quick) {
+        if (!dimsSet) a.dims = 64;
+        if (!sizeSet) a.size = 128;
+        if (!radiiSet) a.radii = {0.5, 1, 2, 4, 8};
+        if (!vpSet) a.viewports = {128, 256, 512};
+        if (!gridSet) a.grids = {32, 64, 128};
+        if (!repeatSet) a.repeat = 2;
+        if (!longSet) a.longSeconds = 1;
+    }
+    return a;
+}
+
+bool wants(const Args& a, const std::string& s) {
+    for (const auto& x : a.sections)
+        if (x == s) return true;
+    return false;
+}
+
+pv::FieldSet fieldsFor(const std::string& name, int n) {
+    return pv::deriveFields(pv::generate(name, {n, n, n}), pv::WChoice::parse("a"));
+}
+
+double maxSpacing(const pv::Lattice& L) { return std::max({L.spacing[0], L.spacing[1], L.spacing[2]}); }
+
+// Times none / mask / hdda on one dense source, interleaved; returns their configs in that order.
+std::vector<pvbench::Config> timeSkips(pvbench::Backend& b, const pvk::pv_render_params& base, const std::vector<int>& skips,
+                                       const Args& a) {
+    std::vector<pvbench::Config> cs;
+    for (int s : skips) cs.push_back({&b, s, {}, {}});
+    pvbench::runInterleaved(
+        cs,
+        [&](const pvbench::Config& c) {
+            pvk::pv_render_params p = base;
+            p.skip = c.skip;
+            return p;
+        },
+        a.repeat, a.longSeconds);
+    return cs;
+}
+
+void warm(pvbench::Backend& b) {
+    pvk::pv_render_params p = b.base;
+    p.width = p.height = 32;
+    (void)b.render(p);
+}
+
+// (a) The tube radius sets the mask dilation, so sweeping it sweeps the active fraction at a fixed view.
+std::string radiusSweep(const Args& a) {
+    std::vector<std::string> sets;
+    for (const auto& name : a.sweepSets) {
+        pv::FieldSet fs = fieldsFor(name, a.dims);
+        pv::FaceFlags faces = pv::computeFaceFlags(fs);
+        std::vector<std::string> points;
+        for (double rv : a.radii) {
+            pv::RenderOptions o;
+            o.width = o.height = a.size;
+            o.radius = rv * maxSpacing(fs.v.lattice);
+            pv::PvMask mask = pv::computeMask(fs, faces, o.radius);
+            pv::DenseSource src(fs, &mask);
+            pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
+            warm(b);
+            auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}, a);
+            double tn = pvbench::median(cs[0].seconds), tm = pvbench::median(cs[1].seconds),
+                   th = pvbench::median(cs[2].seconds);
+            Obj p;
+            p.num("radius_voxels", rv).num("radius_world", o.radius);
+            p.num("active_fraction", mask.activeFraction, "%.5f").num("raw_fraction", mask.rawFraction, "%.5f");
+            p.num("none_seconds", tn, "%.4f").num("mask_seconds", tm, "%.4f").num("hdda_seconds", th, "%.4f");
+            p.num("mask_over_none", tn / tm, "%.3f").num("hdda_over_none", tn / th, "%.3f").num("hdda_over_mask", tm / th, "%.3f");
+            p.raw("work_none", pvbench::statsJson(cs[0].last.stats)).raw("work_hdda", pvbench::statsJson(cs[2].last.stats));
+            p.num("class_diff_hdda_vs_none", pvbench::compareImages(cs[2].last.image, cs[0].last.image).classDiff, "%.6f");
+            points.push_back(p.json());
+            std::fprintf(stderr, "adaptive: radius %s %.2f vox: active %.4f, none %.3f s, mask %.3f s, hdda %.3f s\n",
+                         name.c_str(), rv, mask.activeFraction, tn, tm, th);
+        }
+        Obj s;
+        s.str("dataset", name).integer("dims", a.dims).integer("size", a.size).str("view", "far");
+        s.raw("points", pvbench::jarr(points, ",\n      "));
+        sets.push_back(s.json());
+    }
+    return pvbench::jarr(sets, ",\n    ");
+}
+
+// (b1) Pixels: the same field and view at growing image sizes.
+std::string viewportScaling(const Args& a) {
+    pv::FieldSet fs = fieldsFor(a.scaleSet, a.dims);
+    pv::RenderOptions o;
+    pv::PvMask mask = pv::computeMask(fs, pv::tubeRadius(o, fs.v.lattice));
+    pv::DenseSource src(fs, &mask);
+    std::vector<std::string> points;
+    for (int n : a.viewports) {
+        o.width = o.height = n;
+        pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
+        warm(b);
+        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
+        double tn = pvbench::median(cs[0].seconds), th = pvbench::median(cs[1].seconds);
+        Obj p;
+        p.integer("size", n).num("none_seconds", tn, "%.4f").num("hdda_seconds", th, "%.4f");
+        p.num("none_fps", 1 / tn, "%.4f").num("hdda_fps", 1 / th, "%.4f").num("hdda_over_none", tn / th, "%.3f");
+        p.num("hdda_mpixels_per_second", double(n) * n / th / 1e6, "%.4f");
+        p.raw("work_hdda", pvbench::statsJson(cs[1].last.stats));
+        points.push_back(p.json());
+        std::fprintf(stderr, "adaptive: viewport %d^2: none %.3f s, hdda %.3f s\n", n, tn, th);
+    }
+    Obj s;
+    s.str("dataset", a.scaleSet).integer("dims", a.dims).str("view", "far").raw("points", pvbench::jarr(points, ",\n      "));
+    return s.json();
+}
+
+// (b2) Voxels: the same view and image size over growing grids; memory is checked first so 512^3 never swaps.
+std::string gridScaling(const Args& a) {
+    std::vector<std::string> points;
+    for (int n : a.grids) {
+        pv::Dims d{n, n, n};
+        double need = pvbench::denseBytesNeeded(d), have = pvbench::memAvailableBytes();
+        if (need > 0.8 * have) {
+            Obj p;
+            p.integer("dims", n).str("skipped", "needs about " + pvbench::jnum(need / 1e9, "%.1f") + " GB, " +
+                                                    pvbench::jnum(have / 1e9, "%.1f") + " GB available");
+            points.push_back(p.json());
+            std::fprintf(stderr, "adaptive: grid %d^3 skipped (memory)\n", n);
+            continue;
+        }
+        auto t0 = std::chrono::steady_clock::now();
+        pv::FieldSet fs = fieldsFor(a.scaleSet, n);
+        double fieldsS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        pv::RenderOptions o;
+        o.width = o.height = a.size;
+        // One world radius for every grid (a voxel of the 128^3 grid), so each frame shows the same tubes and only
+        // the voxel count changes; the mask dilation in cells grows with n accordingly.
+        const pv::GeneratorInfo* g = pv::findGenerator(a.scaleSet);
+        o.radius = std::max({g->hi[0] - g->lo[0], g->hi[1] - g->lo[1], g->hi[2] - g->lo[2]}) / 127.0;
+        pv::PvMask mask;
+        double maskS = pvbench::medianSeconds(1, [&] { mask = pv::computeMask(fs, pv::tubeRadius(o, fs.v.lattice)); });
+        pv::DenseSource src(fs, &mask);
+        pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
+        warm(b);
+        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
+        double tn = pvbench::median(cs[0].seconds), th = pvbench::median(cs[1].seconds);
+        Obj p;
+        p.integer("dims", n).num("fields_seconds", fieldsS, "%.4f").num("mask_seconds", maskS, "%.4f");
+        p.num("radius_world", o.radius).num("active_fraction", mask.activeFraction, "%.5f");
+        p.num("none_seconds", tn, "%.4f").num("hdda_seconds", th, "%.4f").num("hdda_over_none", tn / th, "%.3f");
+        p.raw("work_none", pvbench::statsJson(cs[0].last.stats)).raw("work_hdda", pvbench::statsJson(cs[1].last.stats));
+        points.push_back(p.json());
+        std::fprintf(stderr, "adaptive: grid %d^3: none %.3f s, hdda %.3f s\n", n, tn, th);
+    }
+    Obj s;
+    s.str("dataset", a.scaleSet).integer("size", a.size).str("view", "far").raw("points", pvbench::jarr(points, ",\n      "));
+    return s.json();
+}
+
+// (c) What a coarser ray step costs in image quality, against a quarter-voxel reference rendered in the same run.
+std::string stepQuality(const Args& a) {
+    std::vector<std::string> sets;
+    for (const auto& name : a.sweepSets) {
+        pv::FieldSet fs = fieldsFor(name, a.dims);
+        pv::RenderOptions o;
+        o.width = o.height = a.size;
+        pv::PvMask mask = pv::computeMask(fs, pv::tubeRadius(o, fs.v.lattice));
+        pv::DenseSource src(fs, &mask);
+        o.stepVoxels = a.refStep;
+        pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
+        warm(b);
+        pvbench::Frame ref = b.render(b.base);
+        // One config per step, all hdda; the step lives in the parameters, so configs are told apart by index.
+        std::vector<pvbench::Config> cs;
+        std::vector<pvk::pv_render_params> ps;
+        for (double st : a.steps) {
+            o.stepVoxels = st;
+            ps.push_back(pv::makeRenderParams(o, fs));
+            cs.push_back({&b, pvk::PV_SKIP_HDDA, {}, {}});
+        }
+        pvbench::runInterleaved(
+            cs, [&](const pvbench::Config& c) { return ps[std::size_t(&c - cs.data())]; }, a.repeat, a.longSeconds);
+        std::vector<std::string> points;
+        for (std::size_t i = 0; i < a.steps.size(); ++i) {
+            pvbench::ImageDiff d = pvbench::compareImages(cs[i].last.image, ref.image);
+            double t = pvbench::median(cs[i].seconds);
+            Obj p;
+            p.num("step_voxels", a.steps[i]).num("seconds", t, "%.4f").num("fps", 1 / t, "%.4f");
+            p.num("mean_abs_diff", d.meanAbs, "%.4f").num("class_diff_fraction", d.classDiff, "%.6f");
+            p.num("class_diff_of_line_pixels", d.classDiffOfLines, "%.5f");
+            p.num("line_pixel_fraction", pvbench::linePixelFraction(cs[i].last.image), "%.5f");
+            p.raw("work", pvbench::statsJson(cs[i].last.stats));
+            points.push_back(p.json());
+            std::fprintf(stderr, "adaptive: step %s %.2f vox: %.3f s, mean |diff| %.3f, class diff %.5f\n", name.c_str(),
+                         a.steps[i], t, d.meanAbs, d.classDiff);
+        }
+        Obj s;
+        s.str("dataset", name).integer("dims", a.dims).integer("size", a.size).str("view", "far").str("skip", "hdda");
+        s.num("reference_step_voxels", a.refStep).num("reference_seconds", ref.stats.seconds, "%.4f");
+        s.raw("points", pvbench::jarr(points, ",\n      "));
+        sets.push_back(s.json());
+    }
+    return pvbench::jarr(sets, ",\n    ");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    try {
+        Args a = parse(argc, argv);
+        for (const auto& n : a.sweepSets)
+            if (!pv::findGenerator(n)) throw std::runtime_error("unknown data set " + n);
+        if (!pv::findGenerator(a.scaleSet)) throw std::runtime_error("unknown data set " + a.scaleSet);
+        Obj settings;
+        settings.integer("dims", a.dims).integer("size", a.size).integer("repeat", a.repeat).num("long_seconds", a.longSeconds);
+        settings.integer("newton_iterations", 10).num("step_voxels", 0.5).str("w", "a").boolean("dvr", false);
+        settings.str("backend", "cpu-dense (TBB)").str("timing", "median of repeat, configurations interleaved round-robin; "
+                                                                  "frames over long_seconds run once");
+        std::printf("{\"benchmark\": \"adaptive\", \"machine\": %s,\n \"settings\": %s", pvbench::machineJson().c_str(),
+                    settings.json().c_str());
+        std::fflush(stdout);
+        // Each section prints as soon as it is done, so a long full run shows its progress in the file too.
+        if (wants(a, "radius")) std::printf(",\n \"radius_sweep\": %s", radiusSweep(a).c_str()), std::fflush(stdout);
+        if (wants(a, "viewport")) std::printf(",\n \"viewport_scaling\": %s", viewportScaling(a).c_str()), std::fflush(stdout);
+        if (wants(a, "grid")) std::printf(",\n \"grid_scaling\": %s", gridScaling(a).c_str()), std::fflush(stdout);
+        if (wants(a, "quality")) std::printf(",\n \"step_quality\": %s", stepQuality(a).c_str()), std::fflush(stdout);
+        std::printf("}\n");
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "pvcast-bench-adaptive: error: %s\n", e.what());
+        return 1;
+    }
+}

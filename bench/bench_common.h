@@ -1,0 +1,331 @@
+// Shared pieces of the Table 1 and adaptive benchmarks: options, JSON, views, frame timing, image comparison, Vulkan hooks.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/dense_source.h"
+#include "core/fields.h"
+#include "core/generators.h"
+#include "core/mask.h"
+#include "core/pvb_file.h"
+#include "core/sparse_source.h"
+#include "machine_info.h"
+#include "render/cpu_renderer.h"
+#include "render/render_options.h"
+#include "render/vk_context.h"
+
+// The Vulkan backend is being written beside this suite; until its header lands the columns report why they are empty.
+#if __has_include("render/vulkan_renderer.h")
+#include "render/vulkan_renderer.h"
+#define PVBENCH_HAVE_VULKAN 1
+#else
+#define PVBENCH_HAVE_VULKAN 0
+#endif
+
+namespace pvbench {
+
+// ---- JSON -------------------------------------------------------------------------------------------------------
+
+inline std::string jnum(double v, const char* f = "%.6g") {
+    if (!std::isfinite(v)) return "null";  // JSON has no NaN/Inf; a missing ratio reads as null
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, v);
+    return buf;
+}
+inline std::string jstr(const std::string& s) { return "\"" + jsonEscape(s) + "\""; }
+
+// Builds one JSON object in insertion order, so the output reads in the order the benchmark measured it.
+class Obj {
+public:
+    Obj& num(const std::string& k, double v, const char* f = "%.6g") { return raw(k, jnum(v, f)); }
+    Obj& integer(const std::string& k, long long v) { return raw(k, std::to_string(v)); }
+    Obj& str(const std::string& k, const std::string& v) { return raw(k, jstr(v)); }
+    Obj& boolean(const std::string& k, bool v) { return raw(k, v ? "true" : "false"); }
+    Obj& raw(const std::string& k, const std::string& json) {
+        body_ += (body_.empty() ? "" : ", ") + jstr(k) + ": " + json;
+        return *this;
+    }
+    std::string json() const { return "{" + body_ + "}"; }
+
+private:
+    std::string body_;
+};
+
+inline std::string jarr(const std::vector<std::string>& items, const std::string& sep = ", ") {
+    std::string r = "[";
+    for (std::size_t i = 0; i < items.size(); ++i) r += (i ? sep : "") + items[i];
+    return r + "]";
+}
+inline std::string jvec(const pv::Vec3d& v) { return "[" + jnum(v[0]) + ", " + jnum(v[1]) + ", " + jnum(v[2]) + "]"; }
+inline std::string jdims(const pv::Dims& d) {
+    return "[" + std::to_string(d[0]) + ", " + std::to_string(d[1]) + ", " + std::to_string(d[2]) + "]";
+}
+
+// ---- command line -----------------------------------------------------------------------------------------------
+
+inline std::vector<std::string> splitList(const std::string& s) {
+    std::vector<std::string> r;
+    for (std::size_t p = 0; p <= s.size();) {
+        std::size_t q = s.find(',', p);
+        if (q == std::string::npos) q = s.size();
+        if (q > p) r.push_back(s.substr(p, q - p));
+        p = q + 1;
+    }
+    return r;
+}
+inline std::vector<int> splitInts(const std::string& s) {
+    std::vector<int> r;
+    for (const auto& x : splitList(s)) r.push_back(std::stoi(x));
+    return r;
+}
+inline std::vector<double> splitDoubles(const std::string& s) {
+    std::vector<double> r;
+    for (const auto& x : splitList(s)) r.push_back(std::stod(x));
+    return r;
+}
+
+// ---- views ------------------------------------------------------------------------------------------------------
+
+inline pv::Vec3d domainLo(const pv::Lattice& L) { return L.origin; }
+inline pv::Vec3d domainHi(const pv::Lattice& L) { return L.upper(); }
+inline pv::Vec3d lerp(const pv::Vec3d& a, const pv::Vec3d& b, double t) {
+    return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
+}
+
+// The paper's two views: the default far view that frames the whole domain, and a close-up from inside the
+// bounding box (30% along the diagonal) looking at the centre, where most rays start inside the data.
+struct View {
+    std::string name;
+    pv::CameraSpec camera;
+};
+inline std::vector<View> paperViews(const pv::Lattice& L) {
+    View far{"far", {}};
+    View close{"close-up", {}};
+    close.camera.position = lerp(domainLo(L), domainHi(L), 0.3);
+    close.camera.target = lerp(domainLo(L), domainHi(L), 0.5);
+    return {far, close};
+}
+inline std::string cameraJson(const pv::CameraSpec& c) {
+    Obj o;
+    o.raw("position", c.position ? jvec(*c.position) : "\"default far view\"");
+    o.raw("target", c.target ? jvec(*c.target) : "\"domain centre\"");
+    o.num("fov_deg", c.fovDeg);
+    return o.json();
+}
+
+inline const char* skipName(int s) { return s == pvk::PV_SKIP_NONE ? "none" : s == pvk::PV_SKIP_MASK ? "mask" : "hdda"; }
+
+// ---- frames -----------------------------------------------------------------------------------------------------
+
+struct Frame {
+    pv::Image image;
+    pv::RenderStats stats;
+};
+
+// One way to turn render parameters into a frame: CPU over a dense or sparse source, or a Vulkan device.
+struct Backend {
+    std::string name;
+    pvk::pv_render_params base;  // lattice, residual scale and radius of this backend's data; camera etc. set per run
+    std::function<Frame(const pvk::pv_render_params&)> render;
+};
+
+inline Backend cpuBackend(const std::string& name, const pvk::FieldSource& src, const pvk::pv_grid& grid,
+                          const pvk::pv_render_params& base) {
+    Backend b;
+    b.name = name;
+    b.base = base;
+    b.render = [&src, grid](const pvk::pv_render_params& p) {
+        Frame f;
+        f.image = pv::renderCpu(src, grid, p, &f.stats);
+        return f;
+    };
+    return b;
+}
+
+inline double median(std::vector<double> v) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Per-pixel comparison of two frames of one size: mean |RGB difference| (0..255) and how many pixels changed line class.
+struct ImageDiff {
+    double meanAbs = 0;          // over all pixels and the three colour channels, in 8-bit units
+    double classDiff = 0;        // fraction of all pixels whose class differs
+    double classDiffOfLines = 0; // ... of the pixels that show a line in either frame
+    bool identical = false;      // RGBA and class byte for byte
+};
+inline ImageDiff compareImages(const pv::Image& a, const pv::Image& b) {
+    if (a.width != b.width || a.height != b.height) throw std::runtime_error("compareImages: sizes differ");
+    ImageDiff d;
+    std::size_t n = std::size_t(a.width) * a.height, diff = 0, lines = 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (int c = 0; c < 3; ++c) sum += std::abs(int(a.rgba[4 * i + c]) - int(b.rgba[4 * i + c]));
+        bool line = a.cls[i] != pvk::PV_CLASS_NONE || b.cls[i] != pvk::PV_CLASS_NONE;
+        lines += line;
+        diff += a.cls[i] != b.cls[i];
+    }
+    d.meanAbs = sum / (3.0 * double(n));
+    d.classDiff = double(diff) / double(n);
+    d.classDiffOfLines = lines ? double(diff) / double(lines) : 0.0;
+    d.identical = a.rgba == b.rgba && a.cls == b.cls;
+    return d;
+}
+
+inline double linePixelFraction(const pv::Image& a) {
+    std::size_t n = 0;
+    for (auto c : a.cls) n += c != pvk::PV_CLASS_NONE;
+    return a.cls.empty() ? 0.0 : double(n) / double(a.cls.size());
+}
+
+inline std::string statsJson(const pv::RenderStats& s) {
+    Obj o;
+    o.integer("samples", (long long)s.samples).integer("seeds", (long long)s.seeds).integer("hits", (long long)s.hits);
+    // Work efficiency: the share of Newton descents that ended on a visible tube (1.0 = no wasted descents).
+    o.num("work_efficiency", s.seeds ? double(s.hits) / double(s.seeds) : NAN);
+    return o.json();
+}
+
+// ---- Vulkan -----------------------------------------------------------------------------------------------------
+
+// Device list for the JSON, whatever the renderer's state: it tells a reader which driver the Vulkan columns mean.
+inline std::string vulkanDevicesJson(std::string* firstName = nullptr, std::string* firstDriver = nullptr) {
+    try {
+        std::vector<std::string> items;
+        for (const auto& d : pv::VulkanContext::listDevices()) {
+            items.push_back(jstr(d.describe()));
+            if (firstName && firstName->empty() && d.unusable.empty()) {
+                *firstName = d.name;
+                if (firstDriver) *firstDriver = d.driverName + " " + d.driverInfo;
+            }
+        }
+        return jarr(items);
+    } catch (const std::exception& e) {
+        return jarr({jstr(std::string("no Vulkan: ") + e.what())});
+    }
+}
+
+// The Vulkan backend behind one interface, so the benchmarks need no #if of their own. The renderer takes
+// containers only (topology + brick pool), so a Vulkan column always renders from a .pvb.
+class VulkanBench {
+public:
+    // Creates the renderer unless disabled; `why()` says what is missing when available() is false.
+    explicit VulkanBench(bool wanted) {
+        if (!wanted) {
+            why_ = "disabled by --no-vulkan";
+            return;
+        }
+#if PVBENCH_HAVE_VULKAN
+        try {
+            std::string reason;
+            if (!pv::vulkanAvailable(&reason)) {
+                why_ = "no usable Vulkan device: " + reason;
+                return;
+            }
+            renderer_ = std::make_unique<pv::VulkanRenderer>(pv::VulkanOptions{});
+            device_ = renderer_->deviceName();
+            driver_ = renderer_->driverName();
+        } catch (const std::exception& e) {
+            why_ = std::string("Vulkan renderer failed to start: ") + e.what();
+            renderer_.reset();
+        }
+#else
+        why_ = "render/vulkan_renderer.h is not in this tree yet (the Vulkan backend has not landed)";
+#endif
+    }
+    bool available() const {
+#if PVBENCH_HAVE_VULKAN
+        return renderer_ != nullptr;
+#else
+        return false;
+#endif
+    }
+    const std::string& why() const { return why_; }
+    const std::string& device() const { return device_; }
+    const std::string& driver() const { return driver_; }
+
+    // Uploads a container's topology and every brick; frames then render from it until the next upload.
+    void uploadContainer(const pv::PvbFile& file) {
+#if PVBENCH_HAVE_VULKAN
+        pv::uploadContainer(*renderer_, file);
+#else
+        (void)file;
+#endif
+    }
+    Frame render(const pvk::pv_grid& grid, const pvk::pv_render_params& p) {
+        Frame f;
+#if PVBENCH_HAVE_VULKAN
+        f.image = renderer_->render(grid, p, &f.stats);
+#else
+        (void)grid;
+        (void)p;
+#endif
+        return f;
+    }
+    std::string json() const {
+        Obj o;
+        o.boolean("available", available());
+        if (!available()) o.str("why", why_);
+        o.str("device", device_).str("driver", driver_);
+        o.raw("devices", vulkanDevicesJson());
+        return o.json();
+    }
+
+private:
+    std::string why_, device_, driver_;
+#if PVBENCH_HAVE_VULKAN
+    std::unique_ptr<pv::VulkanRenderer> renderer_;
+#endif
+};
+
+// The machine block with the Vulkan device the columns ran on (or the first usable one when the renderer is absent).
+inline std::string machineJsonWithVulkan(const VulkanBench& vk) {
+    std::string name = vk.device(), driver = vk.driver();
+    if (name.empty()) vulkanDevicesJson(&name, &driver);
+    return machineJson(name.empty() ? "none" : name, driver.empty() ? "none" : driver);
+}
+
+// Median-of-repeat timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit
+// every configuration alike; the last frame of each configuration is kept for image comparisons. A configuration
+// whose first frame took longer than `longSeconds` is not repeated: machine noise is small against such a frame,
+// and repeating the skip-none frames would multiply a full run's hours.
+struct Config {
+    Backend* backend;
+    int skip;
+    std::vector<double> seconds;
+    Frame last;
+};
+inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk::pv_render_params(const Config&)>& params,
+                           int repeat, double longSeconds = 1e30) {
+    for (int r = 0; r < repeat; ++r)
+        for (auto& c : configs) {
+            if (r > 0 && c.seconds.front() > longSeconds) continue;
+            c.last = c.backend->render(params(c));
+            c.seconds.push_back(c.last.stats.seconds);
+        }
+}
+
+// Memory a dense field set of n^3 nodes needs while it is derived (v, J, w, context, mask and slack), in bytes.
+inline double denseBytesNeeded(const pv::Dims& d) { return double(d[0]) * d[1] * d[2] * 4.0 * 24.0; }
+inline double memAvailableBytes() {
+    std::FILE* f = std::fopen("/proc/meminfo", "r");
+    if (!f) return 1e18;
+    char line[256];
+    double kb = 1e15;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "MemAvailable: %lf kB", &kb) == 1) break;
+    std::fclose(f);
+    return kb * 1024.0;
+}
+
+}  // namespace pvbench
