@@ -65,9 +65,8 @@ int runGenerate(const Command& c) {
     return 0;
 }
 
-int runConvert(const Command& c) {
-    probeWritable(c.output);
-    if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
+// What convert and the device path of render hand the converter: w (and its reader), radius, provenance.
+ConvertOptions convertOptions(const Command& c) {
     ConvertOptions o;
     o.w = WChoice::parse(c.in.w);
     if (o.w.kind == WChoice::File) {
@@ -76,10 +75,17 @@ int runConvert(const Command& c) {
         o.openW = inputFactory(win, false);
     }
     o.radius = c.render.radius;
+    o.provenance = "input: " + c.in.input + "\n";
+    return o;
+}
+
+int runConvert(const Command& c) {
+    probeWritable(c.output);
+    if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
+    ConvertOptions o = convertOptions(c);
     o.nanToZero = c.nan == "zero";
     o.zstdLevel = c.zstdLevel;
     o.progress = Progress::wanted(c.quiet);
-    o.provenance = "input: " + c.in.input + "\n";
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
@@ -214,16 +220,7 @@ int runRender(const Command& c) {
             std::string path;
             ~Remove() { std::filesystem::remove(path); }
         } cleanup{tmp};
-        ConvertOptions o;
-        o.w = WChoice::parse(c.in.w);
-        if (o.w.kind == WChoice::File) {
-            InputOptions win = c.in;
-            win.input = o.w.path;
-            o.openW = inputFactory(win, false);
-        }
-        o.radius = c.render.radius;
-        o.provenance = "input: " + c.in.input + "\n";
-        convertToPvb(inputFactory(c.in, c.timeSeries), tmp, o);
+        convertToPvb(inputFactory(c.in, c.timeSeries), tmp, convertOptions(c));
         verbose(c, "converted for the device in " + fmt("%.3f s", since(t0)));
         img = renderContainer(c, PvbFile(tmp), true);
     } else {

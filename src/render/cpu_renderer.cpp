@@ -15,13 +15,7 @@ namespace pv {
 Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
                 RenderStats* stats, bool progress) {
     auto start = std::chrono::steady_clock::now();
-    Image img;
-    img.width = p.width;
-    img.height = p.height;
-    std::size_t n = std::size_t(p.width) * p.height;
-    img.rgba.resize(n * 4);
-    img.cls.resize(n);
-    img.depth.resize(n);
+    Image img(p.width, p.height);
     tbb::combinable<RenderStats> partial;
     Progress bar("render", std::size_t(p.height), progress);
     tbb::parallel_for(tbb::blocked_range2d<int>(0, p.height, 8, 0, p.width, 32), [&](const tbb::blocked_range2d<int>& r) {
@@ -30,13 +24,7 @@ Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk
         for (int y = r.rows().begin(); y != r.rows().end(); ++y)
             for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
                 pvk::pv_pixel px = pvk::pv_trace(&src, grid, p, p.cam_pos, pvk::pv_camera_ray(p, x, y), rs);
-                std::size_t i = std::size_t(y) * p.width + x;
-                img.rgba[i * 4 + 0] = pixelByte(px.rgba.x);
-                img.rgba[i * 4 + 1] = pixelByte(px.rgba.y);
-                img.rgba[i * 4 + 2] = pixelByte(px.rgba.z);
-                img.rgba[i * 4 + 3] = 255;
-                img.cls[i] = std::uint8_t(px.cls);
-                img.depth[i] = px.depth;
+                img.set(std::size_t(y) * p.width + x, px.rgba, px.cls, px.depth);
             }
         RenderStats& acc = partial.local();
         acc.samples += std::uint64_t(rs.samples);

@@ -157,21 +157,8 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
 
     std::vector<pvk::pv_out_pixel> out(n);
     m.pixels.read(out.data(), pixelBytes);
-    Image img;
-    img.width = params.width;
-    img.height = params.height;
-    img.rgba.resize(n * 4);
-    img.cls.resize(n);
-    img.depth.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const pvk::pv_out_pixel& px = out[i];
-        img.rgba[i * 4 + 0] = pixelByte(px.rgba.x);
-        img.rgba[i * 4 + 1] = pixelByte(px.rgba.y);
-        img.rgba[i * 4 + 2] = pixelByte(px.rgba.z);
-        img.rgba[i * 4 + 3] = 255;
-        img.cls[i] = std::uint8_t(px.cls);
-        img.depth[i] = px.depth;
-    }
+    Image img(params.width, params.height);
+    for (std::size_t i = 0; i < n; ++i) img.set(i, out[i].rgba, out[i].cls, out[i].depth);
     return img;
 }
 
