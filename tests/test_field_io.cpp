@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "test_bytes.h"
 #include <csignal>
 #include <cmath>
 #include <cstdint>
@@ -45,26 +47,9 @@ struct TempDir {
     }
 };
 
-void writeBytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-}
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-template <class T>
-std::string bytesOf(const std::vector<T>& v, bool bigEndian) {
-    std::string out;
-    for (T x : v) {
-        char b[sizeof(T)];
-        std::memcpy(b, &x, sizeof(T));  // tests run on little-endian hosts
-        if (bigEndian) std::reverse(b, b + sizeof(T));
-        out.append(b, sizeof(T));
-    }
-    return out;
-}
+using pvtest::bytesOf;
+using pvtest::readBytes;
+using pvtest::writeBytes;
 
 pv::Grid sampleGrid(pv::Dims dims, int comps) {
     pv::Lattice l{dims, {0.1, -2.5, 1.0 / 3.0}, {0.1, 0.25, 2.0 / 3.0}};

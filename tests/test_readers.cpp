@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <catch2/catch.hpp>
+
+#include "test_bytes.h"
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -40,26 +42,9 @@ struct TempDir {
     std::string file(const std::string& name) const { return (path / name).string(); }
 };
 
-void writeBytes(const std::string& path, const std::string& bytes) {
-    std::ofstream(path, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
-}
-
-std::string readBytes(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-template <class T>
-std::string bytesOf(const std::vector<T>& v, bool bigEndian) {
-    std::string out;
-    for (T x : v) {
-        char b[sizeof(T)];
-        std::memcpy(b, &x, sizeof(T));  // tests run on little-endian hosts
-        if (bigEndian) std::reverse(b, b + sizeof(T));
-        out.append(b, sizeof(T));
-    }
-    return out;
-}
+using pvtest::bytesOf;
+using pvtest::readBytes;
+using pvtest::writeBytes;
 
 std::string gzipOf(const std::string& data) {
     z_stream z{};
