@@ -111,10 +111,6 @@ def sig(x, n=3):
     return "–" if x is None else f"{x:.{n}g}" if abs(x) < 1000 else f"{x:,.0f}"
 
 
-def ratio(a, b):
-    return a / b if a and b else None
-
-
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -136,6 +132,9 @@ def machine_line(runs):
     dev = m.get("vulkan_device")
     drv = m.get("vulkan_driver")
     devtxt = f"CPU (TBB) and Vulkan on {dev}" if dev and dev != "none" else "CPU (TBB); no Vulkan device"
+    t1 = runs.get("table1", (None, None))[1]
+    if t1 and not t1["vulkan"]["available"] and dev and dev != "none":
+        devtxt = f"CPU (TBB); Vulkan not run ({t1['vulkan'].get('why', '')}) though {dev} is present"
     drvtxt = f", driver {drv}" if drv and drv != "none" else ""
     return f"**Machine:** {m['cpu']}, {m['threads']} threads; device: {devtxt}{drvtxt}; host `{m['host']}`, {m['date']}."
 
