@@ -12,13 +12,7 @@ import sys
 import tempfile
 import time
 
-
-def reexec_with_debian_python():
-    # python3-vtk9 installs into Debian's interpreter; a pyenv or venv python3 earlier on PATH cannot see it.
-    deb = "/usr/bin/python3"
-    if os.path.realpath(sys.executable) != os.path.realpath(deb) and os.path.exists(deb) and not os.environ.get("PVBENCH_REEXEC"):
-        os.environ["PVBENCH_REEXEC"] = "1"
-        os.execv(deb, [deb] + sys.argv)
+from pvbench_python import reexec_with_debian_python
 
 
 try:

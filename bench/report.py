@@ -8,14 +8,7 @@ import subprocess
 import sys
 import time
 
-
-def reexec_with_debian_python():
-    # python3-matplotlib and python3-vtk9 install into Debian's interpreter; a pyenv or venv python3 earlier on
-    # PATH cannot import them, so hand over to /usr/bin/python3 once.
-    deb = "/usr/bin/python3"
-    if os.path.realpath(sys.executable) != os.path.realpath(deb) and os.path.exists(deb) and not os.environ.get("PVBENCH_REEXEC"):
-        os.environ["PVBENCH_REEXEC"] = "1"
-        os.execv(deb, [deb] + sys.argv)
+from pvbench_python import reexec_with_debian_python
 
 
 try:

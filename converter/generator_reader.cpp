@@ -41,16 +41,7 @@ private:
 }  // namespace
 
 std::unique_ptr<VolumeReader> openGenerator(const std::string& name, Dims dims, double time) {
-    const GeneratorInfo* info = findGenerator(name);
-    if (!info) throw Error("unknown data set '" + name + "'");
-    if (dims[0] == 0 && dims[1] == 0 && dims[2] == 0) dims = info->defaultDims;
-    for (int a = 0; a < 3; ++a)
-        if (dims[a] < 2) throw Error("dims must be at least 2 in every axis");
-    Lattice L;
-    L.dims = dims;
-    L.origin = info->lo;
-    for (int a = 0; a < 3; ++a) L.spacing[a] = (info->hi[a] - info->lo[a]) / (dims[a] - 1);
-    return std::make_unique<GeneratorReader>(name, L, time);
+    return std::make_unique<GeneratorReader>(name, generatorLattice(name, dims), time);
 }
 
 }  // namespace pv

@@ -133,15 +133,23 @@ Vec3d evaluate(const std::string& name, const Vec3d& x, double time) {
     throw Error("unknown data set '" + name + "'");
 }
 
-Grid generate(const std::string& name, Dims dims, double time) {
+Lattice generatorLattice(const std::string& name, Dims dims) {
     const GeneratorInfo* info = findGenerator(name);
     if (!info) throw Error("unknown data set '" + name + "'");
     if (dims[0] == 0 && dims[1] == 0 && dims[2] == 0) dims = info->defaultDims;
-    checkDims(dims, 3);
+    for (int a = 0; a < 3; ++a)
+        if (dims[a] < 2) throw Error("dims must be at least 2 in every axis");
     Lattice L;
     L.dims = dims;
     L.origin = info->lo;
     for (int a = 0; a < 3; ++a) L.spacing[a] = (info->hi[a] - info->lo[a]) / (dims[a] - 1);
+    return L;
+}
+
+Grid generate(const std::string& name, Dims dims, double time) {
+    const Lattice L = generatorLattice(name, dims);
+    dims = L.dims;
+    checkDims(dims, 3);
     Grid g(L, 3);
     tbb::parallel_for(tbb::blocked_range<int>(0, dims[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
