@@ -44,6 +44,10 @@ int pv_probe(uint f, ivec3 c, out int on) {
     return 1;
 }
 
+// Everything is resident here.
+int pv_require(uint f, ivec3 lo, ivec3 hi, float key) { return 1; }
+int pv_take_miss(uint f) { return 0; }
+
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     if (px.x >= params.width || px.y >= params.height) return;

@@ -5,12 +5,19 @@
 //   pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 cell)   the context scalar at the cell's corners
 //   int pv_probe(pv_field_t f, ivec3 cell, out int on)   1 inside an allocated leaf (on = the mask bit), else
 //                                               the edge in cells of the empty tile or node holding the cell
+//   int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key)   1 when the bricks of every leaf holding a cell
+//                                               of [lo, hi] are resident; else requests the missing ones with
+//                                               priority key (smaller first) and returns 0. In-core: always 1.
+//   int pv_take_miss(pv_field_t f)             1 when a cell load since the last call found its brick paged
+//                                               out (and requested it); clears the flag. In-core: always 0.
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
 PV_INLINE int pv_mask_at(pv_field_t f, ivec3 c);
 PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
 PV_INLINE int pv_probe(pv_field_t f, ivec3 c, PV_OUT(int) on);
+PV_INLINE int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key);
+PV_INLINE int pv_take_miss(pv_field_t f);
 
 // How the march skips empty space (the --skip option).
 const int PV_SKIP_NONE = 0;  // Newton at every sample: the paper's "w/o filter"
@@ -48,6 +55,22 @@ struct pv_ray_stats {
     int samples;  // sample positions visited inside the grid
     int seeds;    // Newton descents started
     int hits;     // descents that ended in a tube hit
+};
+
+// Where a ray stands: everything pv_trace_run needs to resume it exactly where it stopped (out-of-core
+// rendering suspends a ray that needs a brick the pool lacks, and resumes it once the brick is loaded).
+const int PV_RAY_MARCH = 0;  // looking for the nearest tube; i is the next sample
+const int PV_RAY_DVR = 1;    // compositing the context volume in front of it; i is the next DVR sample
+const int PV_RAY_DONE = 2;
+
+struct pv_ray_state {
+    int phase;     // PV_RAY_*
+    int i;
+    float best;    // ray parameter of the nearest tube hit so far (1e30: none)
+    int best_cls;
+    vec3 best_n;
+    vec3 col;      // context colour composited so far (premultiplied)
+    float alpha;
 };
 
 struct pv_pixel {
@@ -143,76 +166,127 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
     return th;
 }
 
-// Marches one ray front to back: finds the nearest tube hit, then composites the context volume up to it.
-PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d,
-                            PV_INOUT(pv_ray_stats) stats) {
-    pv_pixel px;
-    px.rgba = vec4(p.background, 1.0f);
-    px.cls = PV_CLASS_NONE;
-    px.depth = -1.0f;
-    float t0, t1;
-    if (!pv_ray_box(o, d, p.box_lo, p.box_hi, t0, t1)) return px;
+PV_INLINE pv_ray_state pv_ray_begin() {
+    pv_ray_state s;
+    s.phase = PV_RAY_MARCH;
+    s.i = 0;
+    s.best = 1e30f;
+    s.best_cls = PV_CLASS_NONE;
+    s.best_n = vec3(0.0f);
+    s.col = vec3(0.0f);
+    s.alpha = 0.0f;
+    return s;
+}
 
-    // A hit found from a seed at t lies no nearer than t - reach_back, so once the march passes
-    // best + reach_back no later seed can win: that is this loop's early termination.
-    float half_len = max(p.radius, p.voxel);
-    float reach_back = p.newton.max_wander + sqrt(p.radius * p.radius + half_len * half_len);
-    float best = 1e30f;
-    vec3 best_n = vec3(0.0f);
-    int best_cls = PV_CLASS_NONE;
+// Asks for the bricks a Newton descent seeded at x can read: the cells within max_wander of the seed. Asking
+// for all of them at once lets one pass load a sample's whole neighbourhood, so every suspended sample can
+// complete once its requests are served, however small the pool.
+PV_INLINE int pv_require_reach(pv_field_t field, pv_grid g, pv_render_params p, vec3 x, float key) {
+    vec3 w = vec3(p.newton.max_wander);
+    ivec3 top = g.dims - ivec3(2);
+    ivec3 lo = clamp(ivec3(floor((x - w - g.origin) * g.inv_spacing)), ivec3(0), top);
+    ivec3 hi = clamp(ivec3(floor((x + w - g.origin) * g.inv_spacing)), ivec3(0), top);
+    return pv_require(field, lo, hi, key);
+}
+
+// Marches one ray front to back: finds the nearest tube hit, then composites the context volume up to it.
+// Returns 1 once the ray is done, or 0 when it needs bricks that are not resident: then s holds where to
+// resume, and the sample it stopped at is redone from scratch, so a resumed ray computes exactly what an
+// uninterrupted one does. Work counters count completed samples only, so they too match the in-core frame.
+PV_INLINE int pv_trace_run(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d,
+                           PV_INOUT(pv_ray_state) s, PV_INOUT(pv_ray_stats) stats) {
+    float t0, t1;
+    if (s.phase == PV_RAY_DONE) return 1;
+    if (!pv_ray_box(o, d, p.box_lo, p.box_hi, t0, t1)) {
+        s.phase = PV_RAY_DONE;
+        return 1;
+    }
     int nsteps = int((t1 - t0) / p.step) + 1;
-    int i = 0;
-    while (i < nsteps) {
-        float t = t0 + (float(i) + 0.5f) * p.step;
-        if (t > t1 || t > best + reach_back) break;
-        vec3 x = o + d * t;
-        ivec3 cell;
-        vec3 lt;
-        if (!pv_locate(g, x, cell, lt)) { ++i; continue; }
-        int on = 1;
-        if (p.skip == PV_SKIP_HDDA) {
-            int dim = pv_probe(field, cell, on);
-            if (dim > 1) { i = pv_skip_node(g, o, d, t0, p.step, i, cell, dim); continue; }
-        } else if (p.skip == PV_SKIP_MASK) {
-            on = pv_mask_at(field, cell);
+
+    if (s.phase == PV_RAY_MARCH) {
+        // A hit found from a seed at t lies no nearer than t - reach_back, so once the march passes
+        // best + reach_back no later seed can win: that is this loop's early termination.
+        float half_len = max(p.radius, p.voxel);
+        float reach_back = p.newton.max_wander + sqrt(p.radius * p.radius + half_len * half_len);
+        while (s.i < nsteps) {
+            float t = t0 + (float(s.i) + 0.5f) * p.step;
+            if (t > t1 || t > s.best + reach_back) break;
+            vec3 x = o + d * t;
+            ivec3 cell;
+            vec3 lt;
+            if (!pv_locate(g, x, cell, lt)) { ++s.i; continue; }
+            int on = 1;
+            if (p.skip == PV_SKIP_HDDA) {
+                int dim = pv_probe(field, cell, on);
+                if (dim > 1) { s.i = pv_skip_node(g, o, d, t0, p.step, s.i, cell, dim); continue; }
+            } else if (p.skip == PV_SKIP_MASK) {
+                on = pv_mask_at(field, cell);
+            }
+            if (on != 0) {
+                if (pv_require_reach(field, g, p, x, t) == 0) return 0;
+                vec3 n;
+                int cls;
+                float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
+                // A load outside the requested reach (which the wander bound rules out) still stays exact.
+                if (pv_take_miss(field) != 0) return 0;
+                stats.seeds += 1;
+                if (th >= 0.0f) {
+                    stats.hits += 1;
+                    if (th < s.best) { s.best = th; s.best_n = n; s.best_cls = cls; }
+                }
+            }
+            stats.samples += 1;
+            ++s.i;
         }
-        ++i;
-        stats.samples += 1;
-        if (on == 0) continue;
-        stats.seeds += 1;
-        vec3 n;
-        int cls;
-        float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
-        if (th < 0.0f) continue;
-        stats.hits += 1;
-        if (th < best) { best = th; best_n = n; best_cls = cls; }
+        s.phase = PV_RAY_DVR;
+        s.i = 0;
     }
 
-    vec3 col = vec3(0.0f);
-    float alpha = 0.0f;
     if (p.dvr != 0) {
-        float tend = min(best, t1);
+        float tend = min(s.best, t1);
         float step_vox = p.step / p.voxel;
-        for (int n = 0; n < nsteps && alpha < 0.99f; ++n) {
-            float t = t0 + (float(n) + 0.5f) * p.step;
+        while (s.i < nsteps && s.alpha < 0.99f) {
+            float t = t0 + (float(s.i) + 0.5f) * p.step;
             if (t > tend) break;
             ivec3 cell;
             vec3 lt;
-            if (!pv_locate(g, o + d * t, cell, lt)) continue;
-            vec4 s = pv_context_tf(p, pv_scalar_trilinear(pv_load_scalar_cell(field, cell), lt), step_vox);
-            col += vec3(s.x, s.y, s.z) * ((1.0f - alpha) * s.w);
-            alpha += (1.0f - alpha) * s.w;
+            if (pv_locate(g, o + d * t, cell, lt)) {
+                if (pv_require(field, cell, cell, t) == 0) return 0;
+                vec4 c = pv_context_tf(p, pv_scalar_trilinear(pv_load_scalar_cell(field, cell), lt), step_vox);
+                s.col += vec3(c.x, c.y, c.z) * ((1.0f - s.alpha) * c.w);
+                s.alpha += (1.0f - s.alpha) * c.w;
+            }
+            ++s.i;
         }
     }
-    if (best_cls != PV_CLASS_NONE) {
-        col += pv_shade(pv_class_color(best_cls), best_n, d) * (1.0f - alpha);
+    s.phase = PV_RAY_DONE;
+    return 1;
+}
+
+// The pixel of a finished ray: the visible tube shaded over the composited context and the background.
+PV_INLINE pv_pixel pv_ray_pixel(pv_render_params p, pv_ray_state s, vec3 d) {
+    pv_pixel px;
+    vec3 col = s.col;
+    float alpha = s.alpha;
+    px.cls = PV_CLASS_NONE;
+    px.depth = -1.0f;
+    if (s.best_cls != PV_CLASS_NONE) {
+        col += pv_shade(pv_class_color(s.best_cls), s.best_n, d) * (1.0f - alpha);
         alpha = 1.0f;
-        px.cls = best_cls;
-        px.depth = best;
+        px.cls = s.best_cls;
+        px.depth = s.best;
     }
     col += p.background * (1.0f - alpha);
     px.rgba = vec4(col, 1.0f);
     return px;
+}
+
+// One ray start to finish over data that is all resident.
+PV_INLINE pv_pixel pv_trace(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d,
+                            PV_INOUT(pv_ray_stats) stats) {
+    pv_ray_state s = pv_ray_begin();
+    pv_trace_run(field, g, p, o, d, s, stats);
+    return pv_ray_pixel(p, s, d);
 }
 
 #endif  // PV_RAYCAST_H

@@ -1,4 +1,5 @@
-// The Vulkan PV ray caster: the shared kernel and ray loop over PNanoVDB topology and a pool of bricks.
+// The Vulkan PV ray caster: the shared kernel and ray loop over PNanoVDB topology and a pool of bricks, in-core
+// (every brick resident) or out-of-core (in passes that page bricks in on request).
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #extension GL_EXT_scalar_block_layout : require
@@ -23,13 +24,35 @@ layout(buffer_reference, scalar) readonly buffer Pool { float f[]; };
 layout(std430, binding = PV_BINDING_PAGES) readonly buffer Pages { int page_slot[]; };
 layout(scalar, binding = PV_BINDING_FRAME) readonly buffer Frame { pv_frame frame; };
 layout(scalar, binding = PV_BINDING_PIXELS) writeonly buffer Pixels { pv_out_pixel pixels[]; };
-layout(std430, binding = PV_BINDING_STATS) buffer Stats { uint stat_samples; uint stat_seeds; uint stat_hits; };
+layout(std430, binding = PV_BINDING_STATS) buffer Stats { uint stat[PV_STAT_COUNT]; };
+layout(scalar, binding = PV_BINDING_STATE) buffer States { pv_ray_state ray_state[]; };
+layout(std430, binding = PV_BINDING_REQUESTS) buffer Requests { uint request_key[]; };
+layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 
-// The pool slot of the cell's brick (-1 when the container holds no leaf there) and the cell's mask bit.
-int pv_slot(ivec3 c, out int is_on) {
+// Out-of-core: set when a cell load found its brick paged out (pv_take_miss reads and clears it).
+int pv_missed = 0;
+
+// The leaf holding the cell (-1 when the container has none) and, through `slot`, its pool slot: -1 while
+// an out-of-core frame has the brick paged out.
+int pv_leaf_of(ivec3 c, out int is_on, out int slot) {
     int leaf;
     pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, is_on);
-    return leaf < 0 ? -1 : page_slot[leaf];
+    slot = leaf < 0 ? -1 : page_slot[leaf];
+    return leaf;
+}
+
+// A request for the leaf's brick: the host serves the smallest keys (nearest samples) first.
+void pv_request(int leaf, float key) { atomicMin(request_key[leaf], floatBitsToUint(max(key, 0.0f))); }
+
+// The pool slot of the cell's brick, or -1 (no leaf there, or paged out: then the brick is requested).
+int pv_slot(ivec3 c, out int is_on) {
+    int slot;
+    int leaf = pv_leaf_of(c, is_on, slot);
+    if (leaf >= 0 && slot < 0) {
+        pv_request(leaf, 0.0f);
+        pv_missed = 1;
+    }
+    return slot;
 }
 
 int pv_node(ivec3 c, int n) {
@@ -54,8 +77,9 @@ pv_cell pv_load_cell(uint f, ivec3 c) {
 }
 
 int pv_mask_at(uint f, ivec3 c) {
+    int leaf;
     int is_on;
-    pv_slot(c, is_on);
+    pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, is_on);
     return is_on;
 }
 
@@ -74,21 +98,68 @@ int pv_probe(uint f, ivec3 c, out int on) {
     return pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, on);
 }
 
+int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
+    if (frame.paged == 0) return 1;
+    ivec3 a = lo >> 3, b = hi >> 3;
+    int ready = 1;
+    for (int z = a.z; z <= b.z; ++z)
+        for (int y = a.y; y <= b.y; ++y)
+            for (int x = a.x; x <= b.x; ++x) {
+                int is_on, slot;
+                int leaf = pv_leaf_of(ivec3(x, y, z) * 8, is_on, slot);
+                if (leaf < 0) continue;
+                if (slot < 0) ready = 0;
+                else atomicMax(slot_usage[slot], uint(frame.pass));
+            }
+    if (ready != 0) return 1;
+    // Request the whole neighbourhood, resident leaves too: the host pins those, so that once the missing
+    // ones arrive the sample finds all of its bricks together (core/brick_pager.h).
+    for (int z = a.z; z <= b.z; ++z)
+        for (int y = a.y; y <= b.y; ++y)
+            for (int x = a.x; x <= b.x; ++x) {
+                int is_on, slot;
+                int leaf = pv_leaf_of(ivec3(x, y, z) * 8, is_on, slot);
+                if (leaf >= 0) pv_request(leaf, key);
+            }
+    return 0;
+}
+
+int pv_take_miss(uint f) {
+    int m = pv_missed;
+    pv_missed = 0;
+    return m;
+}
+
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     pv_render_params p = frame.params;
     if (px.x >= p.width || px.y >= p.height) return;
+    uint si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
+    pv_ray_state s;
+    if (frame.resume != 0) {
+        s = ray_state[si];
+        if (s.phase == PV_RAY_DONE) return;
+    } else {
+        s = pv_ray_begin();
+    }
     pv_ray_stats stats;
     stats.samples = 0;
     stats.seeds = 0;
     stats.hits = 0;
-    pv_pixel r = pv_trace(0u, frame.grid, p, p.cam_pos, pv_camera_ray(p, px.x, px.y), stats);
-    pv_out_pixel o;
-    o.rgba = r.rgba;
-    o.cls = r.cls;
-    o.depth = r.depth;
-    pixels[px.y * p.width + px.x] = o;
-    atomicAdd(stat_samples, uint(stats.samples));
-    atomicAdd(stat_seeds, uint(stats.seeds));
-    atomicAdd(stat_hits, uint(stats.hits));
+    vec3 d = pv_camera_ray(p, px.x, px.y);
+    int done = pv_trace_run(0u, frame.grid, p, p.cam_pos, d, s, stats);
+    if (frame.paged != 0) ray_state[si] = s;
+    if (done != 0) {
+        pv_pixel r = pv_ray_pixel(p, s, d);
+        pv_out_pixel o;
+        o.rgba = r.rgba;
+        o.cls = r.cls;
+        o.depth = r.depth;
+        pixels[px.y * p.width + px.x] = o;
+    } else {
+        atomicAdd(stat[PV_STAT_WAITING], 1u);
+    }
+    atomicAdd(stat[PV_STAT_SAMPLES], uint(stats.samples));
+    atomicAdd(stat[PV_STAT_SEEDS], uint(stats.seeds));
+    atomicAdd(stat[PV_STAT_HITS], uint(stats.hits));
 }

@@ -12,6 +12,7 @@
 
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
+#include "core/brick_pager.h"
 #include "core/error.h"
 #include "core/pvb_file.h"
 #include "core/sparse_source.h"
@@ -156,6 +157,59 @@ TEST_CASE("vulkan matches the cpu backend on moving-center", "[vulkan]") {
 TEST_CASE("vulkan matches the cpu backend on tornado", "[vulkan]") { checkDataSet("tornado", {48, 48, 48}, 500); }
 TEST_CASE("vulkan matches the cpu backend on abc", "[vulkan]") { checkDataSet("abc", {40, 40, 40}, 1000); }
 TEST_CASE("vulkan matches the cpu backend on borromean", "[vulkan]") { checkDataSet("borromean", {40, 40, 40}, 2000); }
+
+// Out-of-core Vulkan frames against the in-core Vulkan frame on the same device: the same shader and data,
+// so the same bytes, whatever the pool size; and the same paging decisions as the CPU backend's pager.
+void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOptions& o, bool forceStaging) {
+    requireVulkan();
+    DataSet ds(name, dims);
+    pvk::pv_render_params p = ds.params(o);
+    pv::VulkanRenderer vk(withValidation(0, forceStaging));
+    pv::uploadContainer(vk, *ds.file);
+    pv::RenderStats rs;
+    pv::Image ref = vk.render(ds.src->grid(), p, &rs);
+    std::size_t tubes = 0;
+    for (auto c : ref.cls) tubes += c != pvk::PV_CLASS_NONE;
+    REQUIRE(tubes >= 50);
+    const std::size_t leaves = ds.file->leafCount();
+    const std::size_t tiny = std::max<std::size_t>(16, pv::bricksPerSample(p.newton.max_wander, ds.file->info().lattice));
+    for (std::size_t slots : {leaves, leaves * 35 / 100, leaves * 12 / 100, tiny}) {
+        INFO(name << ": pool of " << slots << " slots for " << leaves << " bricks");
+        pv::BrickPager pager(*ds.file, slots, 4u << 20);
+        vk.uploadPaged(ds.file->maskBytes(), slots);
+        pv::RenderStats ps;
+        pv::Image img = vk.renderPaged(ds.src->grid(), p, pager, &ps);
+        INFO(pager.stats().json());
+        std::size_t diff = 0;
+        for (std::size_t i = 0; i < ref.rgba.size(); ++i) diff += ref.rgba[i] != img.rgba[i];
+        for (std::size_t i = 0; i < ref.cls.size(); ++i) diff += ref.cls[i] != img.cls[i] || ref.depth[i] != img.depth[i];
+        CHECK(diff == 0);
+        CHECK(ps.samples == rs.samples);
+        CHECK(ps.seeds == rs.seeds);
+        CHECK(ps.hits == rs.hits);
+        CHECK(pager.stats().passes >= 2);
+        if (slots == leaves) CHECK(pager.stats().loaded == pager.stats().distinct);
+        if (slots < leaves) CHECK(pager.stats().loaded > slots);
+    }
+    // The in-core path still works after out-of-core frames replaced its buffers.
+    pv::uploadContainer(vk, *ds.file);
+    pv::Image again = vk.render(ds.src->grid(), p);
+    CHECK(again.rgba == ref.rgba);
+    INFO(joined(vk.validationMessages()));
+    CHECK(vk.validationMessages().empty());
+}
+
+TEST_CASE("vulkan out-of-core frames equal the in-core frame byte for byte at every pool size", "[vulkan]") {
+    pv::RenderOptions o;
+    o.width = 96;
+    o.height = 72;
+    o.dvr = true;
+    checkPagedPools("stuart", {64, 48, 40}, o, false);
+    o.dvr = false;
+    o.spheres = true;
+    o.skip = pvk::PV_SKIP_MASK;
+    checkPagedPools("tornado", {48, 48, 48}, o, true);  // staged brick uploads (discrete-GPU path)
+}
 
 TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's depth", "[vulkan]") {
     requireVulkan();

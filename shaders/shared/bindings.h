@@ -6,7 +6,16 @@
 #define PV_BINDING_PAGES 1      // int per leaf: the pool slot holding its brick, -1 when absent
 #define PV_BINDING_FRAME 2      // pv_frame: grid, render parameters and the pool's device address
 #define PV_BINDING_PIXELS 3     // pv_out_pixel per pixel
-#define PV_BINDING_STATS 4      // three uint counters: samples, seeds, hits
+#define PV_BINDING_STATS 4      // uint counters: samples, seeds, hits, rays suspended (PV_STAT_*)
+#define PV_BINDING_STATE 5      // pv_ray_state per pixel of the band (out-of-core passes)
+#define PV_BINDING_REQUESTS 6   // uint per leaf: smallest priority key of a request this pass, ~0u for none
+#define PV_BINDING_USAGE 7      // uint per pool slot: the last pass that read it (LRU eviction)
+
+#define PV_STAT_SAMPLES 0
+#define PV_STAT_SEEDS 1
+#define PV_STAT_HITS 2
+#define PV_STAT_WAITING 3
+#define PV_STAT_COUNT 4
 
 #define PV_WORKGROUP_X 8
 #define PV_WORKGROUP_Y 8

@@ -23,6 +23,11 @@ public:
     // 1 where the cell's leaf is allocated (then `on` is its mask bit), else the edge in cells of the empty
     // node holding it (and `on` is 0): one topology descent answers both questions.
     virtual int probe(ivec3 c, int& on) const = 0;
+    // Out-of-core sources page bricks in on demand (render/paged_source.h); in-core ones hold them all.
+    // require: 1 when every leaf brick holding a cell of [lo, hi] is resident, else 0 after requesting the
+    // missing ones with priority `key`. takeMiss: whether a cell load hit a paged-out brick since the last call.
+    virtual int require(ivec3 /*lo*/, ivec3 /*hi*/, float /*key*/) const { return 1; }
+    virtual int takeMiss() const { return 0; }
 };
 
 typedef const FieldSource* pv_field_t;
@@ -32,6 +37,8 @@ inline pv_cell pv_load_cell(pv_field_t f, ivec3 c);
 inline int pv_mask_at(pv_field_t f, ivec3 c);
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
 inline int pv_probe(pv_field_t f, ivec3 c, int& on);
+inline int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key);
+inline int pv_take_miss(pv_field_t f);
 
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
@@ -42,6 +49,8 @@ inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
 inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
 inline int pv_probe(pv_field_t f, ivec3 c, int& on) { return f->probe(c, on); }
+inline int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key) { return f->require(lo, hi, key); }
+inline int pv_take_miss(pv_field_t f) { return f->takeMiss(); }
 
 }  // namespace pvk
 
@@ -68,7 +77,8 @@ static_assert(sizeof(vec3) == 12 && sizeof(ivec3) == 12 && sizeof(vec4) == 16, "
 static_assert(sizeof(pv_grid) == 48, "pv_grid layout changed");
 static_assert(sizeof(pv_newton_params) == 20, "pv_newton_params layout changed");
 static_assert(sizeof(pv_render_params) == 152, "pv_render_params layout changed");
-static_assert(sizeof(pv_frame) == 208, "pv_frame layout changed");
+static_assert(sizeof(pv_frame) == 224, "pv_frame layout changed");
+static_assert(sizeof(pv_ray_state) == 44, "pv_ray_state layout changed");
 static_assert(sizeof(pv_out_pixel) == 24, "pv_out_pixel layout changed");
 static_assert(PV_BRICK_FLOATS == 8 * PV_BRICK_NODES && PV_BRICK_NODES == PV_BRICK_DIM * PV_BRICK_DIM * PV_BRICK_DIM,
               "brick constants disagree");

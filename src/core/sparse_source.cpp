@@ -10,10 +10,34 @@
 
 namespace pv {
 
-SparseSource::SparseSource(const PvbFile& file, bool progress) : file_(file) {
+pnanovdb_buf_t maskBuffer(const PvbFile& file) {
     // PNanoVDB reads the grid as 32-bit words; the handle's host buffer is suitably aligned.
-    buf_ = pnanovdb_make_buf(const_cast<std::uint32_t*>(reinterpret_cast<const std::uint32_t*>(&file.mask())),
+    return pnanovdb_make_buf(const_cast<std::uint32_t*>(reinterpret_cast<const std::uint32_t*>(&file.mask())),
                              file.header().maskSize / 4);
+}
+
+pvk::pv_cell cellFromBrick(const float* b, pvk::ivec3 c) {
+    pvk::pv_cell r;
+    r.ok = 1;
+    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
+    for (int n = 0; n < 8; ++n) {
+        int q = Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+        r.v[n] = pvk::vec3(b[q], b[kBrickNodes + q], b[2 * kBrickNodes + q]);
+        r.w[n] = pvk::vec3(b[3 * kBrickNodes + q], b[4 * kBrickNodes + q], b[5 * kBrickNodes + q]);
+    }
+    return r;
+}
+
+pvk::pv_scalar_cell scalarsFromBrick(const float* b, pvk::ivec3 c) {
+    pvk::pv_scalar_cell r;
+    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
+    for (int n = 0; n < 8; ++n)
+        r.s[n] = b ? b[6 * kBrickNodes + Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1))] : 0.f;
+    return r;
+}
+
+SparseSource::SparseSource(const PvbFile& file, bool progress) : file_(file) {
+    buf_ = maskBuffer(file);
     bricks_.resize(file.leafCount());
     Progress bar("decode", bricks_.size(), progress);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bricks_.size()), [&](const tbb::blocked_range<std::size_t>& r) {
@@ -34,18 +58,14 @@ int SparseSource::probe(pvk::ivec3 c, int& on) const {
 }
 
 pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
-    pvk::pv_cell r;
     int active;
     const Brick* b = brickFor(c, active);
-    r.ok = b ? 1 : 0;
-    if (!b) return r;
-    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
-    for (int n = 0; n < 8; ++n) {
-        int q = Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
-        r.v[n] = pvk::vec3(b->channel(0)[q], b->channel(1)[q], b->channel(2)[q]);
-        r.w[n] = pvk::vec3(b->channel(3)[q], b->channel(4)[q], b->channel(5)[q]);
+    if (!b) {
+        pvk::pv_cell r;
+        r.ok = 0;
+        return r;
     }
-    return r;
+    return cellFromBrick(b->data.data(), c);
 }
 
 int SparseSource::mask(pvk::ivec3 c) const {
@@ -55,13 +75,9 @@ int SparseSource::mask(pvk::ivec3 c) const {
 }
 
 pvk::pv_scalar_cell SparseSource::scalars(pvk::ivec3 c) const {
-    pvk::pv_scalar_cell r;
     int active;
     const Brick* b = brickFor(c, active);
-    int i = c.x & 7, j = c.y & 7, k = c.z & 7;
-    for (int n = 0; n < 8; ++n)
-        r.s[n] = b ? b->channel(6)[Brick::node(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1))] : 0.f;
-    return r;
+    return scalarsFromBrick(b ? b->data.data() : nullptr, c);
 }
 
 pvk::pv_grid SparseSource::grid() const { return toKernelGrid(file_.info().lattice); }

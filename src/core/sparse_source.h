@@ -9,6 +9,15 @@
 
 namespace pv {
 
+// The container's Mask grid as PNanoVDB sees it (32-bit words, grid at offset 0).
+pnanovdb_buf_t maskBuffer(const PvbFile& file);
+
+// Cell c's corner values from the decoded brick of its leaf (kBrickFloats floats), as the kernel wants them;
+// every source that serves bricks (in-core or paged) shares these, so all read nodes identically.
+pvk::pv_cell cellFromBrick(const float* brick, pvk::ivec3 c);
+// The context scalar at c's corners; zeros when brick is null (no leaf there).
+pvk::pv_scalar_cell scalarsFromBrick(const float* brick, pvk::ivec3 c);
+
 // Decodes every brick once (in parallel) and serves cells from them: the in-core sparse path.
 // Cells whose leaf the container does not hold come back with ok = 0, which the kernel treats as outside.
 class SparseSource final : public pvk::FieldSource {

@@ -22,13 +22,6 @@ int findMemoryType(const VkPhysicalDeviceMemoryProperties& mp, std::uint32_t bit
     return -1;
 }
 
-VkDeviceSize largestDeviceHeap(const VkPhysicalDeviceMemoryProperties& mp) {
-    VkDeviceSize best = 0;
-    for (std::uint32_t i = 0; i < mp.memoryHeapCount; ++i)
-        if (mp.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) best = std::max(best, mp.memoryHeaps[i].size);
-    return best;
-}
-
 int chooseMemoryType(const VkPhysicalDeviceMemoryProperties& mp, std::uint32_t bits, VulkanBuffer::Memory memory) {
     const VkMemoryPropertyFlags host = VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT;
     if (memory == VulkanBuffer::Memory::HostVisible) {
@@ -43,6 +36,13 @@ int chooseMemoryType(const VkPhysicalDeviceMemoryProperties& mp, std::uint32_t b
 }
 
 }  // namespace
+
+VkDeviceSize largestDeviceHeap(const VkPhysicalDeviceMemoryProperties& mp) {
+    VkDeviceSize best = 0;
+    for (std::uint32_t i = 0; i < mp.memoryHeapCount; ++i)
+        if (mp.memoryHeaps[i].flags & VK_MEMORY_HEAP_DEVICE_LOCAL_BIT) best = std::max(best, mp.memoryHeaps[i].size);
+    return best;
+}
 
 std::string formatBytes(std::uint64_t bytes) {
     char s[32];
@@ -175,6 +175,41 @@ void VulkanBuffer::write(const void* src, VkDeviceSize bytes, VkDeviceSize offse
         });
         done += n;
     }
+}
+
+void VulkanBuffer::writeRegions(const void* src, const std::vector<VkBufferCopy>& regions) {
+    for (const VkBufferCopy& r : regions) checkRange(r.size, r.dstOffset);
+    const char* from = static_cast<const char*>(src);
+    if (map_) {
+        for (const VkBufferCopy& r : regions) std::memcpy(static_cast<char*>(map_) + r.dstOffset, from + r.srcOffset, std::size_t(r.size));
+        return;
+    }
+    VulkanBuffer staging;
+    std::vector<VkBufferCopy> batch;
+    VkDeviceSize used = 0;
+    auto flush = [&] {
+        if (batch.empty()) return;
+        ctx_->submitAndWait([&](VkCommandBuffer cmd) {
+            vkCmdCopyBuffer(cmd, staging.buffer_, buffer_, std::uint32_t(batch.size()), batch.data());
+            VkMemoryBarrier mb{};
+            mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+            mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+            mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+            vkCmdPipelineBarrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 0, 1, &mb, 0,
+                                 nullptr, 0, nullptr);
+        });
+        batch.clear();
+        used = 0;
+    };
+    for (const VkBufferCopy& r : regions) {
+        if (r.size > kStagingChunk) throw Error("internal: a scattered write region exceeds the staging chunk");
+        if (used + r.size > kStagingChunk) flush();
+        if (!staging) staging = VulkanBuffer(*ctx_, kStagingChunk, 0, Memory::HostVisible, "the staging buffer for " + what_);
+        std::memcpy(static_cast<char*>(staging.map_) + used, from + r.srcOffset, std::size_t(r.size));
+        batch.push_back(VkBufferCopy{used, r.dstOffset, r.size});
+        used += r.size;
+    }
+    flush();
 }
 
 void VulkanBuffer::read(void* dst, VkDeviceSize bytes, VkDeviceSize offset) const {

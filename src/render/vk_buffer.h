@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "render/vk_context.h"
 
@@ -34,6 +35,9 @@ public:
     // Copies host data in (directly when mapped, else through a staging buffer and a waited submit). The
     // device must not be using the buffer; later commands on the queue see the data.
     void write(const void* src, VkDeviceSize bytes, VkDeviceSize offset = 0);
+    // Scattered write: region r copies r.size bytes from src + r.srcOffset to r.dstOffset, all in one staged
+    // submit per 64 MiB rather than one per region (brick loads into pool slots).
+    void writeRegions(const void* src, const std::vector<VkBufferCopy>& regions);
     // Copies device data out; earlier commands' writes must have been made visible to transfer and host reads.
     void read(void* dst, VkDeviceSize bytes, VkDeviceSize offset = 0) const;
 
@@ -49,6 +53,9 @@ private:
     bool cached_ = false;  // host reads of the mapping are fast (not write-combined)
     std::string what_;
 };
+
+// The size of the largest device-local memory heap.
+VkDeviceSize largestDeviceHeap(const VkPhysicalDeviceMemoryProperties& mp);
 
 // "1.5 GiB", "12.0 MiB", "512 B": sizes in error messages.
 std::string formatBytes(std::uint64_t bytes);

@@ -14,8 +14,8 @@ extern const std::size_t kRenderSpirv_words;
 namespace pv {
 
 namespace {
-constexpr std::uint32_t kBindings[] = {PV_BINDING_MASK, PV_BINDING_PAGES, PV_BINDING_FRAME, PV_BINDING_PIXELS,
-                                       PV_BINDING_STATS};
+constexpr std::uint32_t kBindings[] = {PV_BINDING_MASK,  PV_BINDING_PAGES, PV_BINDING_FRAME,    PV_BINDING_PIXELS,
+                                       PV_BINDING_STATS, PV_BINDING_STATE, PV_BINDING_REQUESTS, PV_BINDING_USAGE};
 constexpr std::uint32_t kBindingCount = sizeof(kBindings) / sizeof(kBindings[0]);
 }  // namespace
 
@@ -93,8 +93,8 @@ void VulkanPipeline::destroy() {
     module_ = VK_NULL_HANDLE;
 }
 
-void VulkanPipeline::bind(VkBuffer mask, VkBuffer pages, VkBuffer frame, VkBuffer pixels, VkBuffer stats) {
-    const VkBuffer buffers[kBindingCount] = {mask, pages, frame, pixels, stats};
+void VulkanPipeline::bind(const PipelineBuffers& b) {
+    const VkBuffer buffers[kBindingCount] = {b.mask, b.pages, b.frame, b.pixels, b.stats, b.state, b.requests, b.usage};
     VkDescriptorBufferInfo info[kBindingCount];
     VkWriteDescriptorSet w[kBindingCount]{};
     for (std::uint32_t i = 0; i < kBindingCount; ++i) {

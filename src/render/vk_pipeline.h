@@ -6,6 +6,11 @@
 
 namespace pv {
 
+// The buffers behind the bindings of shaders/shared/bindings.h.
+struct PipelineBuffers {
+    VkBuffer mask, pages, frame, pixels, stats, state, requests, usage;
+};
+
 class VulkanPipeline {
 public:
     explicit VulkanPipeline(const VulkanContext& ctx);
@@ -13,8 +18,8 @@ public:
     VulkanPipeline(const VulkanPipeline&) = delete;
     VulkanPipeline& operator=(const VulkanPipeline&) = delete;
 
-    // Points the set's five storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
-    void bind(VkBuffer mask, VkBuffer pages, VkBuffer frame, VkBuffer pixels, VkBuffer stats);
+    // Points the set's storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
+    void bind(const PipelineBuffers& b);
     // Binds pipeline and set into `cmd`.
     void record(VkCommandBuffer cmd) const;
 

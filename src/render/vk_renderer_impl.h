@@ -4,6 +4,7 @@
 #include "render/vk_context.h"
 #include "render/vk_pipeline.h"
 #include "render/vulkan_renderer.h"
+#include "shaders/shared/bindings.h"
 
 namespace pv {
 
@@ -11,9 +12,25 @@ struct VulkanRenderer::Impl {
     explicit Impl(const VulkanOptions& o);
     ~Impl();
 
+    // Image rows per dispatch: a multiple of the workgroup height, small enough that a band neither holds the
+    // queue for long nor overflows its 32-bit counters.
+    int rowsPerBand(const pvk::pv_render_params& p) const;
+    // Sizes the pixel buffer for the frame and rebinds the descriptor set if a buffer changed.
+    void preparePixels(const pvk::pv_render_params& params);
+    // Records, submits and waits for one band's dispatch (requests are reset first when paged); adds the
+    // band's counters (PV_STAT_*) to `counters`.
+    void dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]);
+    // The frame block for rows from y0 on; paged frames also carry their pass number and resume flag.
+    void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass, bool resume);
+    // Reads the pixel records back into an image.
+    Image readImage(const pvk::pv_render_params& params) const;
+
     VulkanContext ctx;
     VulkanPipeline pipeline;
-    VulkanBuffer mask, pages, pool;  // set by upload()
+    VulkanBuffer mask, pages, pool;  // set by upload() or uploadPaged()
+    VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core
+    bool paged = false;
+    std::uint32_t pass = 0;  // out-of-core passes so far (the usage marks' clock)
     VulkanBuffer frame, stats, pixels;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;

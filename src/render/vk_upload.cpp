@@ -33,28 +33,24 @@ std::uint32_t maskLeafCount(const std::vector<std::uint8_t>& bytes) {
     return pnanovdb_tree_get_node_count_leaf(buf, pnanovdb_grid_get_tree(buf, grid));
 }
 
-}  // namespace
-
-void VulkanRenderer::upload(const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& pageTable,
-                            const float* pool, std::size_t poolFloats) {
-    Impl& m = *impl_;
+// The mask grid's leaf count, after the checks every upload makes.
+std::uint32_t checkedMask(const std::vector<std::uint8_t>& maskGrid) {
     // PNanoVDB addresses the grid with 32-bit byte offsets; the descriptor limit is usually far lower anyway.
     if (maskGrid.size() >= (std::uint64_t(1) << 32)) throw Error("the mask grid exceeds the 4 GiB that PNanoVDB can address");
-    std::uint32_t leaves = maskLeafCount(maskGrid);
-    if (pageTable.size() != leaves)
-        throw Error("the page table has " + std::to_string(pageTable.size()) + " entries for " + std::to_string(leaves) + " leaves");
-    if (poolFloats % std::size_t(kBrickFloats) != 0) throw Error("the brick pool is not a whole number of bricks");
-    if (poolFloats >= kMaxPoolFloats)
-        throw Error("the brick pool (" + formatBytes(std::uint64_t(poolFloats) * 4) + ") exceeds the " +
-                    formatBytes(kMaxPoolFloats * 4) + " that render.comp's 32-bit indices reach");
-    const std::int64_t slots = std::int64_t(poolFloats / std::size_t(kBrickFloats));
-    for (std::int32_t s : pageTable)
-        if (s < -1 || s >= slots)
-            throw Error("the page table names pool slot " + std::to_string(s) + " of " + std::to_string(slots));
-    checkDescriptorRange(m.ctx, maskGrid.size(), "the mask grid");
-    checkDescriptorRange(m.ctx, pageTable.size() * sizeof(std::int32_t), "the page table");
+    return maskLeafCount(maskGrid);
+}
 
-    // Drop the old data first so both versions never need device memory at once.
+void checkPoolFloats(std::uint64_t poolFloats) {
+    if (poolFloats >= kMaxPoolFloats)
+        throw Error("the brick pool (" + formatBytes(poolFloats * 4) + ") exceeds the " + formatBytes(kMaxPoolFloats * 4) +
+                    " that render.comp's 32-bit indices reach");
+}
+
+// Replaces topology and page table, dropping all old data first so both versions never need device memory at
+// once; the caller creates the pool next.
+void replaceTopology(VulkanRenderer::Impl& m, const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& table) {
+    checkDescriptorRange(m.ctx, maskGrid.size(), "the mask grid");
+    checkDescriptorRange(m.ctx, table.size() * sizeof(std::int32_t), "the page table");
     m.mask = VulkanBuffer();
     m.pages = VulkanBuffer();
     m.pool = VulkanBuffer();
@@ -62,16 +58,57 @@ void VulkanRenderer::upload(const std::vector<std::uint8_t>& maskGrid, const std
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
     m.mask = VulkanBuffer(m.ctx, maskGrid.size(), storage, VulkanBuffer::Memory::DeviceLocal, "the mask grid");
     m.mask.write(maskGrid.data(), maskGrid.size());
-    m.pages = VulkanBuffer(m.ctx, pageTable.size() * sizeof(std::int32_t), storage, VulkanBuffer::Memory::DeviceLocal,
+    m.pages = VulkanBuffer(m.ctx, table.size() * sizeof(std::int32_t), storage, VulkanBuffer::Memory::DeviceLocal,
                            "the page table");
-    m.pages.write(pageTable.data(), pageTable.size() * sizeof(std::int32_t));
+    m.pages.write(table.data(), table.size() * sizeof(std::int32_t));
+}
+
+}  // namespace
+
+void VulkanRenderer::upload(const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& pageTable,
+                            const float* pool, std::size_t poolFloats) {
+    Impl& m = *impl_;
+    const std::uint32_t leaves = checkedMask(maskGrid);
+    if (pageTable.size() != leaves)
+        throw Error("the page table has " + std::to_string(pageTable.size()) + " entries for " + std::to_string(leaves) + " leaves");
+    if (poolFloats % std::size_t(kBrickFloats) != 0) throw Error("the brick pool is not a whole number of bricks");
+    checkPoolFloats(poolFloats);
+    const std::int64_t slots = std::int64_t(poolFloats / std::size_t(kBrickFloats));
+    for (std::int32_t s : pageTable)
+        if (s < -1 || s >= slots)
+            throw Error("the page table names pool slot " + std::to_string(s) + " of " + std::to_string(slots));
+    replaceTopology(m, maskGrid, pageTable);
     // The pool is no descriptor: render.comp reads it through its device address, so its size is not capped
     // by maxStorageBufferRange (128 MiB on lavapipe).
     VulkanBuffer p(m.ctx, poolFloats * sizeof(float), VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
                    VulkanBuffer::Memory::DeviceLocal, "the brick pool");
     p.write(pool, poolFloats * sizeof(float));
     m.pool = std::move(p);
+    m.paged = false;
     if (m.log) m.log("Vulkan upload: " + std::to_string(leaves) + " leaves, pool " + formatBytes(poolFloats * sizeof(float)));
+}
+
+void VulkanRenderer::uploadPaged(const std::vector<std::uint8_t>& maskGrid, std::size_t slots) {
+    Impl& m = *impl_;
+    const std::uint32_t leaves = checkedMask(maskGrid);
+    if (slots == 0) throw Error("internal: an out-of-core pool needs slots");
+    checkPoolFloats(std::uint64_t(slots) * kBrickFloats);
+    checkDescriptorRange(m.ctx, VkDeviceSize(slots) * 4, "the usage marks");
+    // Nothing is resident yet; one entry at least, since a buffer cannot be empty.
+    replaceTopology(m, maskGrid, std::vector<std::int32_t>(std::max<std::uint32_t>(leaves, 1), -1));
+    const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+    const VkDeviceSize tableBytes = m.pages.size();
+    m.requests = VulkanBuffer(m.ctx, tableBytes, storage, VulkanBuffer::Memory::DeviceLocal, "the brick requests");
+    m.usage = VulkanBuffer(m.ctx, VkDeviceSize(slots) * 4, storage, VulkanBuffer::Memory::DeviceLocal, "the usage marks");
+    std::vector<std::uint32_t> zero(slots, 0);
+    m.usage.write(zero.data(), VkDeviceSize(slots) * 4);
+    m.pool = VulkanBuffer(m.ctx, VkDeviceSize(slots) * kBrickFloats * sizeof(float), VK_BUFFER_USAGE_SHADER_DEVICE_ADDRESS_BIT,
+                          VulkanBuffer::Memory::DeviceLocal, "the brick pool");
+    m.paged = true;
+    m.pass = 0;
+    if (m.log)
+        m.log("Vulkan out-of-core: " + std::to_string(leaves) + " leaves, pool of " + std::to_string(slots) + " slots (" +
+              formatBytes(std::uint64_t(slots) * kBrickFloats * sizeof(float)) + ")");
 }
 
 void uploadContainer(VulkanRenderer& r, const PvbFile& file) {

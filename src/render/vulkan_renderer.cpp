@@ -18,9 +18,11 @@ namespace {
 // one very long dispatch (desktop GPUs reset after about 2 s).
 constexpr std::int64_t kBandPixels = std::int64_t(1) << 18;
 
-// Rows per band, a multiple of the workgroup height. Each band's 32-bit counters are read and cleared after
-// it, so a band's rays must not be able to count 2^31 samples between them.
-int rowsPerBand(const pvk::pv_render_params& p, int forced) {
+}  // namespace
+
+// Each band's 32-bit counters are read and cleared after it, so its rays must not count 2^31 samples.
+int VulkanRenderer::Impl::rowsPerBand(const pvk::pv_render_params& p) const {
+    const int forced = bandRows;
     if (forced > 0) return (forced + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y * PV_WORKGROUP_Y;
     pvk::vec3 ext = p.box_hi - p.box_lo;
     double diag = std::sqrt(double(ext.x) * ext.x + double(ext.y) * ext.y + double(ext.z) * ext.z);
@@ -31,6 +33,8 @@ int rowsPerBand(const pvk::pv_render_params& p, int forced) {
     rows = rows / PV_WORKGROUP_Y * PV_WORKGROUP_Y;
     return std::max(rows, PV_WORKGROUP_Y);
 }
+
+namespace {
 
 void barrier(VkCommandBuffer cmd, VkPipelineStageFlags srcStage, VkAccessFlags src, VkPipelineStageFlags dstStage,
              VkAccessFlags dst) {
@@ -55,8 +59,12 @@ VulkanContext::Options contextOptions(const VulkanOptions& o) {
 VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), bandRows(o.bandRows), log(o.log) {
     frame = VulkanBuffer(ctx, sizeof(pvk::pv_frame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                          "the frame block");
-    stats = VulkanBuffer(ctx, 3 * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+    stats = VulkanBuffer(ctx, PV_STAT_COUNT * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                          VulkanBuffer::Memory::DeviceLocal, "the ray counters");
+    // In-core frames never touch these, but every binding needs a valid buffer.
+    state = VulkanBuffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the ray states");
+    requests = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the brick requests");
+    usage = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the usage marks");
     VkCommandBufferAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     ai.commandPool = ctx.commandPool();
@@ -87,79 +95,101 @@ std::string VulkanRenderer::driverName() const {
 
 std::vector<std::string> VulkanRenderer::validationMessages() const { return impl_->ctx.messages(); }
 
-Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
-    Impl& m = *impl_;
-    if (!m.pool) throw Error("internal: VulkanRenderer::render called before upload");
+void VulkanRenderer::Impl::preparePixels(const pvk::pv_render_params& params) {
+    if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
     const std::size_t n = std::size_t(params.width) * std::size_t(params.height);
     const VkDeviceSize pixelBytes = VkDeviceSize(n) * sizeof(pvk::pv_out_pixel);
-    checkDescriptorRange(m.ctx, pixelBytes,
+    checkDescriptorRange(ctx, pixelBytes,
                          "the pixel records of a " + std::to_string(params.width) + "x" + std::to_string(params.height) + " image");
-    if (!m.pixels || m.pixels.size() < pixelBytes) {
-        m.pixels = VulkanBuffer(m.ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
-                                "the pixel records");
-        m.rebind = true;
+    if (!pixels || pixels.size() < pixelBytes) {
+        pixels = VulkanBuffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                              "the pixel records");
+        rebind = true;
     }
-    if (m.rebind) {
-        m.pipeline.bind(m.mask.handle(), m.pages.handle(), m.frame.handle(), m.pixels.handle(), m.stats.handle());
-        m.rebind = false;
+    if (rebind) {
+        pipeline.bind(PipelineBuffers{mask.handle(), pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
+                                      state.handle(), requests.handle(), usage.handle()});
+        rebind = false;
     }
+}
 
+void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int passNo,
+                                      bool resume) {
     pvk::pv_frame f{};
     f.grid = grid;
     f.params = params;
-    VkDeviceAddress pool = m.pool.address();
-    f.pool_lo = std::uint32_t(pool & 0xffffffffu);
-    f.pool_hi = std::uint32_t(pool >> 32);
-    m.frame.write(&f, sizeof f);
+    VkDeviceAddress a = pool.address();
+    f.pool_lo = std::uint32_t(a & 0xffffffffu);
+    f.pool_hi = std::uint32_t(a >> 32);
+    f.paged = paged ? 1 : 0;
+    f.pass = passNo;
+    f.resume = resume ? 1 : 0;
+    f.band_y0 = y0;
+    frame.write(&f, sizeof f);
+}
 
-    const int rows = rowsPerBand(params, m.bandRows);
-    const std::uint32_t groupsX = std::uint32_t((params.width + PV_WORKGROUP_X - 1) / PV_WORKGROUP_X);
-    RenderStats total;
+void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]) {
+    const std::uint32_t groupsX = std::uint32_t((width + PV_WORKGROUP_X - 1) / PV_WORKGROUP_X);
+    PV_VK_CHECK(vkResetCommandBuffer(cmd, 0));
+    VkCommandBufferBeginInfo bi{};
+    bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
+    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    PV_VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
+    vkCmdFillBuffer(cmd, stats.handle(), 0, VK_WHOLE_SIZE, 0);
+    // The host has read the previous pass's requests; each pass records its own.
+    if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
+    barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
+            VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
+    pipeline.record(cmd);
+    vkCmdDispatchBase(cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
+                      std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
+    // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a
+    // staging copy; the next band's fills are transfer writes after these shader writes.
+    barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
+            VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
+            VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
+    PV_VK_CHECK(vkEndCommandBuffer(cmd));
+    VkSubmitInfo si{};
+    si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    PV_VK_CHECK(vkQueueSubmit(ctx.queue(), 1, &si, fence));
+    PV_VK_CHECK(vkWaitForFences(ctx.device(), 1, &fence, VK_TRUE, UINT64_MAX));
+    PV_VK_CHECK(vkResetFences(ctx.device(), 1, &fence));
+    std::uint32_t c[PV_STAT_COUNT];
+    stats.read(c, sizeof c);
+    for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];
+}
+
+Image VulkanRenderer::Impl::readImage(const pvk::pv_render_params& params) const {
+    const std::size_t n = std::size_t(params.width) * std::size_t(params.height);
+    std::vector<pvk::pv_out_pixel> out(n);
+    pixels.read(out.data(), VkDeviceSize(n) * sizeof(pvk::pv_out_pixel));
+    Image img(params.width, params.height);
+    for (std::size_t i = 0; i < n; ++i) img.set(i, out[i].rgba, out[i].cls, out[i].depth);
+    return img;
+}
+
+Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
+    Impl& m = *impl_;
+    if (m.paged) throw Error("internal: VulkanRenderer::render needs in-core data (upload), not uploadPaged");
+    m.preparePixels(params);
+    m.writeFrame(grid, params, 0, 0, false);
+    const int rows = m.rowsPerBand(params);
+    std::uint64_t counters[PV_STAT_COUNT] = {};
     auto start = std::chrono::steady_clock::now();
-    for (int y0 = 0; y0 < params.height; y0 += rows) {
-        const int bandHeight = std::min(rows, params.height - y0);
-        PV_VK_CHECK(vkResetCommandBuffer(m.cmd, 0));
-        VkCommandBufferBeginInfo bi{};
-        bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
-        bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-        PV_VK_CHECK(vkBeginCommandBuffer(m.cmd, &bi));
-        vkCmdFillBuffer(m.cmd, m.stats.handle(), 0, VK_WHOLE_SIZE, 0);
-        barrier(m.cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
-                VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-        m.pipeline.record(m.cmd);
-        vkCmdDispatchBase(m.cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
-                          std::uint32_t((bandHeight + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
-        // Counters and pixels go to the host either directly (mapped memory) or through a staging copy; the
-        // next band's fill of the counters is a transfer write after these shader writes.
-        barrier(m.cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
-                VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_HOST_BIT,
-                VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_HOST_READ_BIT);
-        PV_VK_CHECK(vkEndCommandBuffer(m.cmd));
-        VkSubmitInfo si{};
-        si.sType = VK_STRUCTURE_TYPE_SUBMIT_INFO;
-        si.commandBufferCount = 1;
-        si.pCommandBuffers = &m.cmd;
-        PV_VK_CHECK(vkQueueSubmit(m.ctx.queue(), 1, &si, m.fence));
-        PV_VK_CHECK(vkWaitForFences(m.ctx.device(), 1, &m.fence, VK_TRUE, UINT64_MAX));
-        PV_VK_CHECK(vkResetFences(m.ctx.device(), 1, &m.fence));
-        std::uint32_t counters[3];
-        m.stats.read(counters, sizeof counters);
-        total.samples += counters[0];
-        total.seeds += counters[1];
-        total.hits += counters[2];
-    }
+    for (int y0 = 0; y0 < params.height; y0 += rows) m.dispatchBand(y0, std::min(rows, params.height - y0), params.width, counters);
+    RenderStats total;
+    total.samples = counters[PV_STAT_SAMPLES];
+    total.seeds = counters[PV_STAT_SEEDS];
+    total.hits = counters[PV_STAT_HITS];
     total.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (stats) *stats = total;
     if (m.log)
         m.log("Vulkan frame " + std::to_string(params.width) + "x" + std::to_string(params.height) + ": " +
               std::to_string((params.height + rows - 1) / rows) + " band(s), " + std::to_string(total.seconds) + " s");
-
-    std::vector<pvk::pv_out_pixel> out(n);
-    m.pixels.read(out.data(), pixelBytes);
-    Image img(params.width, params.height);
-    for (std::size_t i = 0; i < n; ++i) img.set(i, out[i].rgba, out[i].cls, out[i].depth);
-    return img;
+    return m.readImage(params);
 }
 
 std::vector<std::string> listVulkanDevices() {

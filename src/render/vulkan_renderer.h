@@ -12,6 +12,7 @@
 namespace pv {
 
 class PvbFile;
+class BrickPager;
 
 struct VulkanOptions {
     std::string device;       // "" = default (discrete, else integrated, else any), or an index, or a name substring
@@ -38,6 +39,17 @@ public:
 
     // Renders one frame with the uploaded data; stats get the counters and seconds = dispatch wall time.
     Image render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats = nullptr);
+
+    // Out-of-core: uploads the topology and allocates a pool of `slots` bricks with none resident yet.
+    void uploadPaged(const std::vector<std::uint8_t>& maskGrid, std::size_t slots);
+    // Renders an out-of-core frame in passes (render/vk_paged.cpp): rays needing absent bricks suspend, `pager`
+    // picks what to load, and the suspended rays resume, until none waits. Stats and pager.stats() get the
+    // counters and times; the image equals the in-core render's byte for byte.
+    Image renderPaged(const pvk::pv_grid& grid, const pvk::pv_render_params& params, BrickPager& pager,
+                      RenderStats* stats = nullptr);
+
+    // The largest device-local memory heap: what the default --vram-budget is taken from.
+    std::uint64_t deviceHeapBytes() const;
 
     // Validation warnings and errors so far (empty without validation).
     std::vector<std::string> validationMessages() const;

@@ -1,0 +1,205 @@
+// The CPU out-of-core frame loop and its FieldSource over the brick pool.
+#include "render/paged_cpu_renderer.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/combinable.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <memory>
+
+#include "core/brick_codec.h"
+#include "core/error.h"
+#include "core/progress.h"
+#include "core/pvb_file.h"
+#include "core/sparse_source.h"
+
+namespace pv {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+constexpr std::uint32_t kNoRequest = 0xffffffffu;
+
+// What every ray of a pass reads and records: written by the host only between passes.
+struct PoolState {
+    pnanovdb_buf_t topo;
+    const std::int32_t* pageTable = nullptr;
+    const float* pool = nullptr;
+    std::unique_ptr<std::atomic<std::uint32_t>[]> requests;  // per leaf: smallest key this pass
+    std::unique_ptr<std::atomic<std::uint32_t>[]> usage;     // per slot: last pass that read it
+    std::uint32_t pass = 0;
+
+    void request(int leaf, float key) {
+        // Non-negative floats order like their bit patterns, as in render.comp's atomicMin.
+        float k = key > 0.f ? key : 0.f;
+        std::uint32_t bits;
+        std::memcpy(&bits, &k, sizeof bits);
+        std::atomic<std::uint32_t>& r = requests[std::size_t(leaf)];
+        std::uint32_t cur = r.load(std::memory_order_relaxed);
+        while (bits < cur && !r.compare_exchange_weak(cur, bits, std::memory_order_relaxed)) {
+        }
+    }
+};
+
+// The kernel's view of the pool for one worker: the miss flag is per worker, like render.comp's pv_missed.
+class PagedView final : public pvk::FieldSource {
+public:
+    explicit PagedView(PoolState& s) : s_(s) {}
+
+    pvk::pv_cell cell(pvk::ivec3 c) const override {
+        int on;
+        const float* b = brick(c, on);
+        if (b) return cellFromBrick(b, c);
+        pvk::pv_cell r;
+        r.ok = 0;
+        return r;
+    }
+    int mask(pvk::ivec3 c) const override {
+        int leaf, on;
+        pvk::pv_topo_lookup(s_.topo, c, leaf, on);
+        return on;
+    }
+    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override {
+        int on;
+        return scalarsFromBrick(brick(c, on), c);
+    }
+    int probe(pvk::ivec3 c, int& on) const override {
+        int leaf;
+        return pvk::pv_topo_lookup(s_.topo, c, leaf, on);
+    }
+    int require(pvk::ivec3 lo, pvk::ivec3 hi, float key) const override {
+        int ready = 1;
+        forLeaves(lo, hi, [&](int leaf) {
+            std::int32_t slot = s_.pageTable[leaf];
+            if (slot < 0) ready = 0;
+            else s_.usage[std::size_t(slot)].store(s_.pass, std::memory_order_relaxed);
+        });
+        if (ready) return 1;
+        // The whole neighbourhood, resident leaves too: the pager pins those (core/brick_pager.h).
+        forLeaves(lo, hi, [&](int leaf) { s_.request(leaf, key); });
+        return 0;
+    }
+    int takeMiss() const override {
+        int m = missed_;
+        missed_ = 0;
+        return m;
+    }
+
+private:
+    template <class F>
+    void forLeaves(pvk::ivec3 lo, pvk::ivec3 hi, F f) const {
+        for (int z = lo.z >> 3; z <= hi.z >> 3; ++z)
+            for (int y = lo.y >> 3; y <= hi.y >> 3; ++y)
+                for (int x = lo.x >> 3; x <= hi.x >> 3; ++x) {
+                    int leaf, on;
+                    pvk::pv_topo_lookup(s_.topo, pvk::ivec3(x * 8, y * 8, z * 8), leaf, on);
+                    if (leaf >= 0) f(leaf);
+                }
+    }
+    const float* brick(pvk::ivec3 c, int& on) const {
+        int leaf;
+        pvk::pv_topo_lookup(s_.topo, c, leaf, on);
+        if (leaf < 0) return nullptr;
+        std::int32_t slot = s_.pageTable[leaf];
+        if (slot >= 0) return s_.pool + std::size_t(slot) * kBrickFloats;
+        s_.request(leaf, 0.f);
+        missed_ = 1;
+        return nullptr;
+    }
+
+    PoolState& s_;
+    mutable int missed_ = 0;
+};
+
+}  // namespace
+
+Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::pv_render_params& p, BrickPager& pager,
+                     RenderStats* stats, bool progress) {
+    auto start = Clock::now();
+    const std::size_t slots = pager.slots(), leaves = file.leafCount();
+    if (pager.pageTable().size() != leaves) throw Error("internal: the pager belongs to another container");
+    PagingStats& ps = pager.stats();
+    ps.paged = true;
+
+    std::vector<float> pool(slots * std::size_t(kBrickFloats));
+    PoolState st;
+    st.topo = maskBuffer(file);
+    st.pool = pool.data();
+    st.requests = std::make_unique<std::atomic<std::uint32_t>[]>(leaves);
+    st.usage = std::make_unique<std::atomic<std::uint32_t>[]>(slots);
+    for (std::size_t i = 0; i < leaves; ++i) st.requests[i].store(kNoRequest, std::memory_order_relaxed);
+    for (std::size_t i = 0; i < slots; ++i) st.usage[i].store(0, std::memory_order_relaxed);
+
+    const std::size_t npix = std::size_t(p.width) * std::size_t(p.height);
+    Image img(p.width, p.height);
+    std::vector<pvk::pv_ray_state> state(npix, pvk::pv_ray_begin());
+    std::vector<std::uint32_t> waiting(npix);
+    for (std::size_t i = 0; i < npix; ++i) waiting[i] = std::uint32_t(i);
+    std::vector<std::uint8_t> still(npix);
+    tbb::combinable<RenderStats> partial;
+    Progress bar("render", npix, progress);
+
+    while (!waiting.empty()) {
+        st.pageTable = pager.pageTable().data();
+        st.pass = std::uint32_t(++ps.passes);
+        auto t = Clock::now();
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, waiting.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+            PagedView view(st);
+            pvk::pv_ray_stats rs;
+            rs.samples = rs.seeds = rs.hits = 0;
+            std::size_t finished = 0;
+            for (std::size_t w = r.begin(); w != r.end(); ++w) {
+                const std::uint32_t i = waiting[w];
+                const int x = int(i % std::uint32_t(p.width)), y = int(i / std::uint32_t(p.width));
+                const pvk::vec3 d = pvk::pv_camera_ray(p, x, y);
+                const int done = pvk::pv_trace_run(&view, grid, p, p.cam_pos, d, state[i], rs);
+                still[i] = done ? 0 : 1;
+                if (!done) continue;
+                pvk::pv_pixel px = pvk::pv_ray_pixel(p, state[i], d);
+                img.set(i, px.rgba, px.cls, px.depth);
+                ++finished;
+            }
+            RenderStats& acc = partial.local();
+            acc.samples += std::uint64_t(rs.samples);
+            acc.seeds += std::uint64_t(rs.seeds);
+            acc.hits += std::uint64_t(rs.hits);
+            bar.add(finished);
+        });
+        ps.dispatchSeconds += since(t);
+        std::size_t kept = 0;
+        for (std::uint32_t i : waiting)
+            if (still[i]) waiting[kept++] = i;
+        waiting.resize(kept);
+        if (waiting.empty()) break;
+
+        std::vector<BrickRequest> requests;
+        for (std::uint32_t leaf = 0; leaf < leaves; ++leaf) {
+            std::uint32_t k = st.requests[leaf].exchange(kNoRequest, std::memory_order_relaxed);
+            if (k != kNoRequest) requests.push_back(BrickRequest{k, leaf});
+        }
+        if (requests.empty()) throw Error("internal: " + std::to_string(kept) + " rays wait without requesting a brick");
+        std::vector<std::uint32_t> usage(slots);
+        for (std::size_t s = 0; s < slots; ++s) usage[s] = st.usage[s].load(std::memory_order_relaxed);
+        const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, st.pass);
+        // The pool is host memory here: bricks decode straight into their slots.
+        pager.fetch(loads, [&](std::size_t i) { return pool.data() + std::size_t(loads[i].slot) * kBrickFloats; });
+        ps.bytesUploaded += std::uint64_t(loads.size()) * kBrickFloats * sizeof(float);
+    }
+    if (stats) {
+        *stats = RenderStats{};
+        partial.combine_each([&](const RenderStats& s) {
+            stats->samples += s.samples;
+            stats->seeds += s.seeds;
+            stats->hits += s.hits;
+        });
+        stats->seconds = since(start);
+    }
+    return img;
+}
+
+}  // namespace pv

@@ -1,0 +1,100 @@
+// Out-of-core frames on Vulkan: per row band, dispatch passes until no ray waits, paging bricks in between.
+#include <algorithm>
+#include <chrono>
+
+#include "core/brick_codec.h"
+#include "core/brick_pager.h"
+#include "core/error.h"
+#include "render/vk_renderer_impl.h"
+
+namespace pv {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Bricks decoded per upload batch: bounds the host staging copy to about 96 MiB however large the pool.
+constexpr std::size_t kBatchBricks = 4096;
+
+}  // namespace
+
+std::uint64_t VulkanRenderer::deviceHeapBytes() const { return largestDeviceHeap(impl_->ctx.memory()); }
+
+Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render_params& params, BrickPager& pager,
+                                  RenderStats* stats) {
+    Impl& m = *impl_;
+    if (!m.paged) throw Error("internal: VulkanRenderer::renderPaged needs uploadPaged first");
+    const std::size_t slots = pager.slots();
+    const std::size_t leaves = pager.pageTable().size();
+    if (m.usage.size() != VkDeviceSize(slots) * 4) throw Error("internal: the pager's slot count differs from the pool's");
+    PagingStats& ps = pager.stats();
+    ps.paged = true;
+
+    const int rows = m.rowsPerBand(params);
+    const VkDeviceSize stateBytes = VkDeviceSize(rows) * VkDeviceSize(params.width) * sizeof(pvk::pv_ray_state);
+    checkDescriptorRange(m.ctx, stateBytes, "the ray states of a band");
+    if (m.state.size() < stateBytes) {
+        m.state = VulkanBuffer(m.ctx, stateBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                               "the ray states");
+        m.rebind = true;
+    }
+    m.preparePixels(params);
+
+    std::uint64_t counters[PV_STAT_COUNT] = {};
+    std::vector<std::uint32_t> keys(leaves), usage(slots);
+    std::vector<float> staging;
+    auto start = Clock::now();
+    for (int y0 = 0; y0 < params.height; y0 += rows) {
+        const int bandRows = std::min(rows, params.height - y0);
+        for (bool resume = false;; resume = true) {
+            m.writeFrame(grid, params, y0, int(++m.pass), resume);
+            std::uint64_t c[PV_STAT_COUNT] = {};
+            auto t = Clock::now();
+            m.dispatchBand(y0, bandRows, params.width, c);
+            ps.dispatchSeconds += since(t);
+            ++ps.passes;
+            for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];
+            if (c[PV_STAT_WAITING] == 0) break;
+
+            m.requests.read(keys.data(), keys.size() * 4);
+            m.usage.read(usage.data(), usage.size() * 4);
+            std::vector<BrickRequest> requests;
+            for (std::uint32_t leaf = 0; leaf < leaves; ++leaf)
+                if (keys[leaf] != 0xffffffffu) requests.push_back(BrickRequest{keys[leaf], leaf});
+            if (requests.empty())
+                throw Error("internal: " + std::to_string(c[PV_STAT_WAITING]) + " rays wait without requesting a brick");
+            const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, m.pass);
+
+            for (std::size_t b0 = 0; b0 < loads.size(); b0 += kBatchBricks) {
+                const std::size_t nb = std::min(kBatchBricks, loads.size() - b0);
+                std::vector<BrickPager::Load> batch(loads.begin() + std::ptrdiff_t(b0), loads.begin() + std::ptrdiff_t(b0 + nb));
+                staging.resize(nb * kBrickFloats);
+                pager.fetch(batch, [&](std::size_t i) { return staging.data() + i * kBrickFloats; });
+                auto tu = Clock::now();
+                std::vector<VkBufferCopy> regions(nb);
+                const VkDeviceSize brickBytes = VkDeviceSize(kBrickFloats) * sizeof(float);
+                for (std::size_t i = 0; i < nb; ++i) regions[i] = VkBufferCopy{i * brickBytes, batch[i].slot * brickBytes, brickBytes};
+                m.pool.writeRegions(staging.data(), regions);
+                ps.bytesUploaded += nb * brickBytes;
+                ps.uploadSeconds += since(tu);
+            }
+            auto tp = Clock::now();
+            m.pages.write(pager.pageTable().data(), leaves * sizeof(std::int32_t));
+            ps.bytesUploaded += leaves * sizeof(std::int32_t);
+            ps.uploadSeconds += since(tp);
+        }
+    }
+    if (stats) {
+        stats->samples = counters[PV_STAT_SAMPLES];
+        stats->seeds = counters[PV_STAT_SEEDS];
+        stats->hits = counters[PV_STAT_HITS];
+        stats->seconds = since(start);
+    }
+    if (m.log)
+        m.log("Vulkan out-of-core frame: " + std::to_string(ps.passes) + " passes, " + std::to_string(ps.loaded) +
+              " bricks loaded (" + std::to_string(ps.distinct) + " distinct)");
+    return m.readImage(params);
+}
+
+}  // namespace pv
