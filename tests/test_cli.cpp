@@ -3,6 +3,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -191,6 +192,40 @@ TEST_CASE("convert, info and container renders through the CLI", "[cli]") {
     Run e = pvcast(s, "extract " + (s / "mc.pvb") + " -o " + (s / "mc.vtk"));
     CHECK(e.status == 0);
     CHECK(e.out.find("1 lines (1 vortex corelines") != std::string::npos);
+}
+
+TEST_CASE("render --vram-budget pages bricks out-of-core and writes the in-core image", "[cli]") {
+    Scratch s;
+    REQUIRE(pvcast(s, "convert tornado --dims 48 48 48 -q -o " + (s / "t.pvb")).status == 0);
+    const std::string base = "render " + (s / "t.pvb") + " --backend cpu --width 64 --height 64 ";
+    Run in = pvcast(s, base + "-o " + (s / "in.png") + " --stats-json " + (s / "in.json"));
+    INFO(in.err);
+    REQUIRE(in.status == 0);
+    CHECK(slurp(s / "in.json").find("\"paged\": false") != std::string::npos);
+    // 3 MiB: the frame's buffers and a 1 MiB allowance take about 2.2 MiB, which leaves some 35 of the bricks.
+    Run out = pvcast(s, base + "--vram-budget 3 --host-cache 0 -v -o " + (s / "out.png") + " --stats-json " + (s / "out.json"));
+    INFO(out.err);
+    REQUIRE(out.status == 0);
+    CHECK(out.err.find("paging: ") != std::string::npos);
+    CHECK(out.err.find("reload factor") != std::string::npos);
+    const std::string json = slurp(s / "out.json");
+    INFO(json);
+    CHECK(json.find("\"paged\": true") != std::string::npos);
+    CHECK(json.find("\"cache_hits\": 0,") != std::string::npos);
+    CHECK(json.find("\"passes\": 1,") == std::string::npos);
+    CHECK(slurp(s / "out.png") == slurp(s / "in.png"));
+    // Too small for even one sample's bricks: one line naming the budget that would work, no image.
+    Run tiny = pvcast(s, base + "--vram-budget 0.5 -o " + (s / "tiny.png"));
+    CHECK(tiny.status != 0);
+    CHECK(tiny.err.find("--vram-budget 0.5 MiB leaves room for 0 bricks; this frame needs at least") != std::string::npos);
+    CHECK(std::count(tiny.err.begin(), tiny.err.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(s / "tiny.png"));
+    Run neg = pvcast(s, base + "--vram-budget -3 -o " + (s / "neg.png"));
+    CHECK(neg.status != 0);
+    Run badStats = pvcast(s, base + "-o " + (s / "x.png") + " --stats-json " + (s / "missing-dir/x.json"));
+    CHECK(badStats.status != 0);
+    CHECK(badStats.err.find("cannot write") != std::string::npos);
+    CHECK_FALSE(fs::exists(s / "x.png"));
 }
 
 TEST_CASE("bad containers and inputs to convert get one line and leave nothing", "[cli]") {

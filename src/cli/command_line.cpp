@@ -108,6 +108,13 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
         ->capture_default_str();
     render_->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");
     render_->add_flag("--list-devices", cmd_.listDevices, "print the Vulkan devices and exit");
+    render_->add_option("--vram-budget", cmd_.vramBudgetMiB,
+                        "MiB of device memory for bricks, topology and buffers; beyond it bricks are paged in on "
+                        "demand (default: the device heap less a margin; CPU: half the RAM)")
+        ->check(CLI::PositiveNumber);
+    render_->add_option("--host-cache", cmd_.hostCacheMiB, "MiB of decoded bricks kept on the host when paging")
+        ->check(CLI::NonNegativeNumber);
+    render_->add_option("--stats-json", cmd_.statsJson, "write work and paging counters of the frame to this JSON file");
     addVerbosity(render_, cmd_);
 }
 

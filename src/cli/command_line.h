@@ -44,6 +44,9 @@ struct Command {
     std::string backend = "auto";  // vulkan, cpu or auto (Vulkan when a device opens, else the CPU)
     std::string device;            // Vulkan device index or name substring
     bool listDevices = false;
+    double vramBudgetMiB = 0;      // device memory for bricks, topology and buffers; 0 = from the device heap
+    double hostCacheMiB = 256;     // decoded bricks kept on the host between loads (out-of-core)
+    std::string statsJson;         // render: write paging and work counters here
 };
 
 class CommandLine {

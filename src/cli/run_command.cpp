@@ -20,7 +20,10 @@
 #include "core/sparse_source.h"
 #include "core/topology.h"
 #include "core/vtk_write.h"
+#include "core/brick_pager.h"
 #include "render/cpu_renderer.h"
+#include "render/memory_budget.h"
+#include "render/paged_cpu_renderer.h"
 #include "render/vulkan_renderer.h"
 
 #include <tbb/info.h>
@@ -143,14 +146,67 @@ int runExtract(const Command& c) {
     return 0;
 }
 
-Image renderWith(const Command& c, const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk::pv_render_params& p) {
-    RenderStats st;
-    Image img = renderCpu(src, g, p, &st, Progress::wanted(c.quiet));
-    verbose(c, "render (cpu, " + std::to_string(tbb::info::default_concurrency()) + " threads): " + fmt("%.3f s", st.seconds) +
-                   ", " + std::to_string(st.samples) + " samples, " + std::to_string(st.seeds) + " Newton seeds, " +
-                   std::to_string(st.hits) + " tube hits");
-    return img;
+void reportWork(const Command& c, const std::string& backend, const RenderStats& st) {
+    verbose(c, "render (" + backend + "): " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
+                   std::to_string(st.seeds) + " Newton seeds, " + std::to_string(st.hits) + " tube hits");
 }
+
+void reportPaging(const Command& c, const PagingStats& ps) {
+    if (!ps.paged) return;
+    verbose(c, "paging: " + std::to_string(ps.passes) + " passes, " + std::to_string(ps.requested) + " bricks requested, " +
+                   std::to_string(ps.loaded) + " loaded (" + std::to_string(ps.distinct) + " distinct, reload factor " +
+                   fmt("%.3f", ps.reloadFactor()) + ", " + std::to_string(ps.cacheHits) + " from the host cache)");
+    verbose(c, "paging: " + fmt("%.1f MiB", double(ps.bytesDecoded) / (1 << 20)) + " decoded, " +
+                   fmt("%.1f MiB", double(ps.bytesUploaded) / (1 << 20)) + " uploaded; decode " +
+                   fmt("%.3f s", ps.decodeSeconds) + ", upload " + fmt("%.3f s", ps.uploadSeconds) + ", dispatch " +
+                   fmt("%.3f s", ps.dispatchSeconds));
+}
+
+// What --stats-json gets: the frame's work counters, the memory plan and the paging figures.
+struct FrameReport {
+    std::string backend;
+    RenderStats work;
+    PoolPlan plan;
+    PagingStats paging;
+};
+
+void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const FrameReport& r) {
+    if (c.statsJson.empty()) return;
+    char head[512];
+    std::snprintf(head, sizeof head,
+                  "{\"backend\": \"%s\", \"width\": %d, \"height\": %d, \"seconds\": %.6f, \"samples\": %llu, "
+                  "\"seeds\": %llu, \"hits\": %llu, \"budget_bytes\": %llu, \"overhead_bytes\": %llu, ",
+                  r.backend.c_str(), p.width, p.height, r.work.seconds, static_cast<unsigned long long>(r.work.samples),
+                  static_cast<unsigned long long>(r.work.seeds), static_cast<unsigned long long>(r.work.hits),
+                  static_cast<unsigned long long>(r.plan.budget), static_cast<unsigned long long>(r.plan.overhead));
+    writeFileAtomically(c.statsJson, std::string(head) + "\"paging\": " + r.paging.json() + "}\n");
+}
+
+// Bricks are paged only when the container's bricks do not fit the budget beside the frame's other buffers.
+PoolPlan planFrame(const Command& c, const PvbFile& file, const pvk::pv_render_params& p, std::uint64_t defaultBudget,
+                   std::size_t statePixels) {
+    const std::uint64_t budget = c.vramBudgetMiB > 0 ? std::uint64_t(c.vramBudgetMiB * double(1 << 20)) : defaultBudget;
+    const std::uint64_t overhead = frameOverheadBytes(file.leafCount(), file.header().maskSize, p.width, p.height, statePixels);
+    PoolPlan plan = planPool(budget, overhead, file.leafCount(), bricksPerSample(p.newton.max_wander, file.info().lattice));
+    verbose(c, "memory: budget " + fmt("%.1f MiB", double(budget) / (1 << 20)) + ", " +
+                   (plan.inCore ? "every brick resident (" + std::to_string(file.leafCount()) + ")"
+                                : "paging " + std::to_string(file.leafCount()) + " bricks through " +
+                                      std::to_string(plan.slots) + " pool slots"));
+    return plan;
+}
+
+// An in-core frame in paging terms: every brick loaded once.
+PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan) {
+    PagingStats s;
+    s.slots = plan.slots;
+    s.leaves = file.leafCount();
+    s.passes = 1;
+    s.loaded = s.distinct = s.leaves;
+    s.bytesDecoded = s.bytesUploaded = std::uint64_t(s.leaves) * kBrickFloats * sizeof(float);
+    return s;
+}
+
+std::uint64_t hostCacheBytes(const Command& c) { return std::uint64_t(c.hostCacheMiB * double(1 << 20)); }
 
 // Whether this render runs on Vulkan: always for --backend vulkan (failing loudly), never for cpu. auto takes
 // a GPU when one opens. A CPU implementation such as lavapipe renders 7-18x slower than the CPU backend on the
@@ -168,19 +224,28 @@ bool useVulkan(const Command& c) {
     return false;
 }
 
-Image renderVulkan(const Command& c, const PvbFile& file, const pvk::pv_render_params& p) {
+Image renderVulkan(const Command& c, const PvbFile& file, const pvk::pv_render_params& p, FrameReport& r) {
     VulkanOptions vo;
     vo.device = c.device;
     if (c.verbose && !c.quiet) vo.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     VulkanRenderer vk(vo);
     verbose(c, "vulkan device: " + vk.deviceName() + " (driver " + vk.driverName() + ")");
+    r.backend = "vulkan";
+    r.plan = planFrame(c, file, p, defaultDeviceBudget(vk.deviceHeapBytes()), (std::size_t(1) << 18) + std::size_t(p.width) * 8);
+    r.paging = inCoreStats(file, r.plan);
+    const pvk::pv_grid g = toKernelGrid(file.info().lattice);
     auto t = Clock::now();
-    uploadContainer(vk, file);
-    verbose(c, "upload: " + std::to_string(file.leafCount()) + " bricks in " + fmt("%.3f s", since(t)));
-    RenderStats st;
-    Image img = vk.render(toKernelGrid(file.info().lattice), p, &st);
-    verbose(c, "render (vulkan): " + fmt("%.3f s", st.seconds) + ", " + std::to_string(st.samples) + " samples, " +
-                   std::to_string(st.seeds) + " Newton seeds, " + std::to_string(st.hits) + " tube hits");
+    Image img;
+    if (r.plan.inCore) {
+        uploadContainer(vk, file);
+        verbose(c, "upload: " + std::to_string(file.leafCount()) + " bricks in " + fmt("%.3f s", since(t)));
+        img = vk.render(g, p, &r.work);
+    } else {
+        BrickPager pager(file, r.plan.slots, hostCacheBytes(c));
+        vk.uploadPaged(file.maskBytes(), r.plan.slots);
+        img = vk.renderPaged(g, p, pager, &r.work);
+        r.paging = pager.stats();
+    }
     return img;
 }
 
@@ -192,11 +257,30 @@ Image renderContainer(const Command& c, const PvbFile& file, bool vulkan) {
         std::fprintf(stderr, "pvcast: note: --radius %g exceeds the container's %g; tubes may be cut where the mask ends\n",
                      o.radius, file.info().radius);
     pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, file.info().fScale, file.info().contextMax);
-    if (vulkan) return renderVulkan(c, file, p);
-    auto t0 = Clock::now();
-    SparseSource src(file, Progress::wanted(c.quiet));
-    verbose(c, "container: " + std::to_string(file.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t0)));
-    return renderWith(c, src, src.grid(), p);
+    FrameReport r;
+    Image img;
+    if (vulkan) {
+        img = renderVulkan(c, file, p, r);
+    } else {
+        r.backend = "cpu";
+        r.plan = planFrame(c, file, p, defaultHostBudget(), std::size_t(p.width) * std::size_t(p.height));
+        r.paging = inCoreStats(file, r.plan);
+        const pvk::pv_grid g = toKernelGrid(file.info().lattice);
+        if (r.plan.inCore) {
+            auto t0 = Clock::now();
+            SparseSource src(file, Progress::wanted(c.quiet));
+            verbose(c, "container: " + std::to_string(file.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t0)));
+            img = renderCpu(src, g, p, &r.work, Progress::wanted(c.quiet));
+        } else {
+            BrickPager pager(file, r.plan.slots, hostCacheBytes(c));
+            img = renderCpuPaged(file, g, p, pager, &r.work, Progress::wanted(c.quiet));
+            r.paging = pager.stats();
+        }
+    }
+    reportWork(c, r.backend == "cpu" ? "cpu, " + std::to_string(tbb::info::default_concurrency()) + " threads" : r.backend, r.work);
+    reportPaging(c, r.paging);
+    writeStatsJson(c, p, r);
+    return img;
 }
 
 int runRender(const Command& c) {
@@ -205,6 +289,7 @@ int runRender(const Command& c) {
         return 0;
     }
     probeWritable(c.output);
+    if (!c.statsJson.empty()) probeWritable(c.statsJson);
     // Open the input before choosing a backend, so bad input fails with its own single line.
     if (!isContainer(c)) inputFactory(c.in, c.timeSeries)();
     bool vulkan = useVulkan(c);
@@ -232,7 +317,11 @@ int runRender(const Command& c) {
         verbose(c, "mask: " + fmt("%.3f s", since(t1)) + ", active fraction " + fmt("%.4f", mask.activeFraction) +
                        " (before dilation " + fmt("%.4f", mask.rawFraction) + ")");
         DenseSource src(fs, &mask);
-        img = renderWith(c, src, src.grid(), p);
+        FrameReport r;
+        r.backend = "cpu";
+        img = renderCpu(src, src.grid(), p, &r.work, Progress::wanted(c.quiet));
+        reportWork(c, "cpu, " + std::to_string(tbb::info::default_concurrency()) + " threads", r.work);
+        writeStatsJson(c, p, r);
     }
     writePng(c.output, img.width, img.height, img.rgba);
     say(c, "wrote " + std::to_string(img.width) + "x" + std::to_string(img.height) + " image to " + c.output);
