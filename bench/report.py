@@ -38,6 +38,7 @@ def benchmarks(build, quick):
         ("peer_vtk", [sys.executable, os.path.join(HERE, "peer_vtk.py"), "--build", build] + q),
         ("foundation", [b("pvcast-bench-foundation"), "--all"] + (["--dims", "64", "--size", "256"] if quick else [])),
         ("convert", [b("pvcast-bench-convert"), "--sizes", "64,128" if quick else "128,256,512"]),
+        ("outofcore", [b("pvcast-bench-outofcore")] + (["--quick"] if quick else ["--sizes", "256,512"])),
     ]
 
 
@@ -77,7 +78,7 @@ def run_all(build, quick, out, only):
 
 def load_existing(out, runs):
     """With --no-run, re-render the Markdown from the JSON already in the directory."""
-    for name in ("table1", "adaptive", "peer_vtk", "foundation", "convert"):
+    for name in ("table1", "adaptive", "peer_vtk", "foundation", "convert", "outofcore"):
         p = os.path.join(out, name + ".json")
         if os.path.exists(p):
             with open(p) as f:
@@ -416,6 +417,18 @@ def section_convert(d):
         ["Grid", "Input MB", "Seconds", "MB/s", "Peak RSS MB", "Active cells", "Compression", ".pvb MB"], rows)
 
 
+def section_outofcore(d):
+    rows = [[f"{r['dims']}³", f(r["container_mib"], 1), "in-core" if r["budget_mib"] is None else f"{r['budget_mib']:g} MiB",
+             f(r["bricks"]), f(r["slots"]), f(r["passes"]), f(r["bricks_loaded"]), f(r["reload_factor"], 3),
+             f(r["seconds"], 2), f(r["ratio_to_in_core"], 2), f(r["peak_rss_mib"], 0),
+             "yes" if r["identical_to_in_core"] else "**no**"] for r in d["runs"]]
+    return (f"## Out-of-core ({d['data_set']}, {d['width']}×{d['height']}, {d['backend']} backend, far view, hdda)\n\n"
+            "Each frame runs in its own `pvcast render` process (seconds = its wall time, decoding included; "
+            "peak RSS from wait4). Ratio = seconds / in-core seconds of the same grid in the same run.\n\n" + table(
+                ["Grid", ".pvb MiB", "Budget", "Bricks", "Slots", "Passes", "Loaded", "Reload", "Seconds", "× in-core",
+                 "Peak RSS MiB", "Same bytes"], rows))
+
+
 def write_markdown(out, runs, quick, total, note=None):
     plots = []
     md = ["# pvcast benchmark results", machine_line(runs),
@@ -428,7 +441,7 @@ def write_markdown(out, runs, quick, total, note=None):
         md.append("**Failed:** " + "; ".join(f"{n} ({e.get('error', 'exit ' + str(e['exit']))})" for n, e in failed))
     builders = [("table1", lambda d: section_table1(d, plots, out)), ("peer_vtk", section_peer),
                 ("adaptive", lambda d: section_adaptive(d, plots, out)), ("foundation", section_foundation),
-                ("convert", section_convert)]
+                ("convert", section_convert), ("outofcore", section_outofcore)]
     for name, build in builders:
         if name in runs and runs[name][1] is not None:
             try:
