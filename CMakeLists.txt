@@ -56,7 +56,7 @@ endforeach()
 enable_testing()
 include(Catch)
 file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
-list(REMOVE_ITEM PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp)
+list(REMOVE_ITEM PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
@@ -72,6 +72,12 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp)
   target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
   catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 endif()
+
+# The Gerris reader's tests run a tiny real simulation; without gerris2D that one exits 77 (skipped, visibly).
+add_executable(pvcast-gerris-tests tests/test_gerris.cpp)
+target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
+target_link_libraries(pvcast-gerris-tests PRIVATE pvcore Catch2::Catch2WithMain)
+catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
 
 # Shaders: compiled by glslc with its depfile (editing any shared header recompiles them), then embedded in
 # the library as uint32_t arrays. kernel_check proves the dense includer compiles too.

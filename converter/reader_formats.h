@@ -16,6 +16,7 @@ std::unique_ptr<VolumeReader> openNrrdVolume(const std::string& path, Shape shap
 std::unique_ptr<VolumeReader> openVtkLegacyVolume(const std::string& path, const ReaderOptions& opts, Shape shape);
 std::unique_ptr<VolumeReader> openVtiVolume(const std::string& path, const ReaderOptions& opts, Shape shape);
 std::unique_ptr<VolumeReader> openVdbVolume(const std::string& path, const ReaderOptions& opts, Shape shape);
+std::unique_ptr<VolumeReader> openGerrisVolume(const std::string& path, const ReaderOptions& opts, Shape shape);
 
 // openVolume with the shape made explicit (openVolume itself asks for a Volume).
 std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const ReaderOptions& opts, Shape shape);

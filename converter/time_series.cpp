@@ -1,6 +1,7 @@
 // 2D time series: frames (u, v) stacked into the 3D space-time field (u, v, 1), frame k as z-slice k.
 #include <cmath>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "converter/reader_formats.h"
@@ -21,7 +22,7 @@ std::string latticeText(const Lattice& l) {
 
 class TimeSeriesReader : public VolumeReader {
 public:
-    TimeSeriesReader(const std::vector<std::string>& frames, const ReaderOptions& opts);
+    TimeSeriesReader(const std::vector<std::string>& frames, FrameOpener open, const ReaderOptions& opts);
     void readSlices(int k0, int k1, float* out) override;
 
 private:
@@ -29,32 +30,46 @@ private:
     std::unique_ptr<VolumeReader> openFrame(std::size_t k) const;
 
     std::vector<std::string> frames_;
+    FrameOpener open_;
     ReaderOptions opts_;
     Lattice frameLattice_;
     int frameComponents_ = 0;
     std::vector<float> scratch_;
 };
 
-TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, const ReaderOptions& opts)
-    : frames_(frames), opts_(opts) {
+TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, FrameOpener open, const ReaderOptions& opts)
+    : frames_(frames), open_(std::move(open)), opts_(opts) {
     if (frames.size() < 2)
         throw Error("a 2D time series needs at least 2 frames, got " + std::to_string(frames.size()));
     if (frames.size() > std::size_t(1) << 30) throw Error("a 2D time series of " + std::to_string(frames.size()) + " frames is too long");
     if (!(std::isfinite(opts.dt) && opts.dt > 0))
         throw Error("time series: dt is " + numberText(opts.dt) + "; it must be positive and finite");
     path_ = frames[0];
-    auto first = openAnyVolume(frames[0], opts_, Shape::Frame);
+    auto first = open_(0);
     frameLattice_ = first->lattice();
     frameComponents_ = first->components();
     if (frameComponents_ != 2 && frameComponents_ != 3)
         throw Error("frame '" + frames[0] + "' has " + std::to_string(frameComponents_) +
                     " components per node; a 2D frame needs 2 (u, v) or 3 (u, v, ignored)");
     const std::string kind = first->description();
+    const double t0 = first->time();
     first.reset();
-    for (std::size_t k = 1; k < frames.size(); ++k) openFrame(k);  // validates every frame up front
+    double tPrev = t0;
+    for (std::size_t k = 1; k < frames.size(); ++k) {  // validates every frame up front
+        const double t = openFrame(k)->time();
+        if (std::isnan(t0) != std::isnan(t))
+            throw Error("frame '" + frames[k] + (std::isnan(t) ? "' records no time but frame '" : "' records a time but frame '") +
+                        frames[0] + (std::isnan(t) ? "' does" : "' does not"));
+        // Frames that know their time must agree with dt, or a and b would be scaled wrongly without a word.
+        if (!std::isnan(t) && !(std::abs(t - tPrev - opts.dt) <= 1e-3 * opts.dt))
+            throw Error("frame '" + frames[k] + "' is at t = " + numberText(t) + ", " + numberText(t - tPrev) +
+                        " after the frame before it, but the time step (--dt) is " + numberText(opts.dt));
+        tPrev = t;
+    }
 
     lattice_.dims = {frameLattice_.dims[0], frameLattice_.dims[1], int(frames.size())};
     lattice_.origin = frameLattice_.origin;
+    if (!std::isnan(t0)) lattice_.origin[2] = t0;
     lattice_.spacing = {frameLattice_.spacing[0], frameLattice_.spacing[1], opts.dt};
     components_ = 3;
     checkLattice(frames[0], lattice_, 3, Shape::Volume);
@@ -62,7 +77,7 @@ TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, const
 }
 
 std::unique_ptr<VolumeReader> TimeSeriesReader::openFrame(std::size_t k) const {
-    auto r = openAnyVolume(frames_[k], opts_, Shape::Frame);
+    auto r = open_(k);
     if (!r->lattice().sameAs(frameLattice_))
         throw Error("frame '" + frames_[k] + "' has " + latticeText(r->lattice()) + " but frame '" + frames_[0] +
                     "' has " + latticeText(frameLattice_));
@@ -91,7 +106,14 @@ void TimeSeriesReader::readSlices(int k0, int k1, float* out) {
 }  // namespace
 
 std::unique_ptr<VolumeReader> openTimeSeries(const std::vector<std::string>& framePaths, const ReaderOptions& opts) {
-    return std::make_unique<TimeSeriesReader>(framePaths, opts);
+    return openFrameStack(framePaths, [framePaths, opts](std::size_t k) {
+        return openAnyVolume(framePaths[k], opts, Shape::Frame);
+    }, opts);
+}
+
+std::unique_ptr<VolumeReader> openFrameStack(const std::vector<std::string>& names, FrameOpener open,
+                                             const ReaderOptions& opts) {
+    return std::make_unique<TimeSeriesReader>(names, std::move(open), opts);
 }
 
 }  // namespace pv

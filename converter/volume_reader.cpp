@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "converter/gerris_location.h"
 #include "converter/input_file.h"
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
@@ -42,7 +43,7 @@ void checkLattice(const std::string& path, const Lattice& l, int components, Sha
 
 namespace {
 
-enum class Format { Raw, Nrrd, VtkLegacy, Vti, Vdb, Unknown };
+enum class Format { Raw, Nrrd, VtkLegacy, Vti, Vdb, Gerris, Unknown };
 
 Format byExtension(const std::string& path) {
     const std::string ext = text::lower(std::filesystem::path(path).extension().string());
@@ -65,6 +66,7 @@ Format byContent(const std::string& path) {
         return Format::Vti;
     // OpenVDB files start with the 64-bit magic number 0x56444220 (" BDV" little-endian).
     if (n >= 8 && std::memcmp(head, "\x20\x42\x44\x56\0\0\0\0", 8) == 0) return Format::Vdb;
+    if (looksLikeGerrisLocation(s)) return Format::Gerris;
     return Format::Unknown;
 }
 
@@ -73,6 +75,7 @@ Format byContent(const std::string& path) {
 std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
     Format f = byExtension(path);
     if (f == Format::Unknown) f = byContent(path);
+    else if (f == Format::Raw && byContent(path) == Format::Gerris) f = Format::Gerris;  // solver output named .dat
     if (f == Format::Unknown && opts.haveDims) f = Format::Raw;
     switch (f) {
         case Format::Raw: return openRawVolume(path, opts, shape);
@@ -80,10 +83,11 @@ std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const Reade
         case Format::VtkLegacy: return openVtkLegacyVolume(path, opts, shape);
         case Format::Vti: return openVtiVolume(path, opts, shape);
         case Format::Vdb: return openVdbVolume(path, opts, shape);
+        case Format::Gerris: return openGerrisVolume(path, opts, shape);
         case Format::Unknown: break;
     }
     throw Error("'" + path +
-                "': unknown input format (expected .raw with --dims, .nhdr/.nrrd, .vtk, .vti or .vdb)");
+                "': unknown input format (expected .raw with --dims, .nhdr/.nrrd, .vtk, .vti, .vdb or Gerris OutputLocation text)");
 }
 
 std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts) {

@@ -1,5 +1,7 @@
 // Streaming field readers for the converter: open any supported input, then read it a few z-slices at a time.
 #pragma once
+#include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,6 +32,8 @@ public:
     int components() const { return components_; }
     // What was opened, for logs: e.g. "NRRD float little-endian gzip".
     const std::string& description() const { return description_; }
+    // The simulation time of a 2D frame whose file records it (Gerris); NaN otherwise.
+    double time() const { return time_; }
 
     // Reads z-slices [k0, k1) into out: components() floats per node, x fastest, then y, then z.
     // Calls should come with non-decreasing k0: sequential decoders (gzip, ASCII) serve a backward
@@ -44,6 +48,7 @@ protected:
     int components_ = 3;
     std::string description_;
     std::string path_;  // the file named in error messages
+    double time_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Opens raw (.raw/.bin/.dat or any file when dims are given), NRRD (.nhdr/.nrrd), legacy VTK (.vtk),
@@ -58,7 +63,14 @@ std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOp
 // space-time field v = (u, v, 1): frame k becomes z-slice k, with z spacing opts.dt, starting at frame 0's
 // z origin. All frames must share one lattice. Frames are opened again as their slices are read, so only
 // one frame's reader is alive at a time.
+// Frames that record their time (Gerris) must be opts.dt apart, and the time axis then starts at frame 0's time.
 std::unique_ptr<VolumeReader> openTimeSeries(const std::vector<std::string>& framePaths, const ReaderOptions& opts);
+
+// The same stacking over frames from any source: open(k) returns frame k's reader, names[k] is its name in
+// messages (a file with several time steps serves them this way).
+using FrameOpener = std::function<std::unique_ptr<VolumeReader>(std::size_t k)>;
+std::unique_ptr<VolumeReader> openFrameStack(const std::vector<std::string>& names, FrameOpener open,
+                                             const ReaderOptions& opts);
 
 // A glob(3) pattern, a comma-separated list, or "@file" naming a text file with one path per line
 // ('#' starts a comment; relative paths are relative to that file's directory); sorted naturally, so

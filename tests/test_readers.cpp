@@ -28,20 +28,7 @@ namespace {
 // Committed fixtures written by tests/make_vti_fixtures.py, found next to this source file.
 const fs::path kFixtures = fs::path(__FILE__).parent_path() / "data" / "vti";
 
-struct TempDir {
-    fs::path path;
-    TempDir() {
-        std::random_device rd;
-        path = fs::temp_directory_path() / ("pvcast-readers-test-" + std::to_string(rd()) + std::to_string(rd()));
-        fs::create_directories(path);
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
+using pvtest::TempDir;
 using pvtest::bytesOf;
 using pvtest::readBytes;
 using pvtest::writeBytes;

@@ -12,7 +12,7 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
                      std::vector<double>& origin) {
     std::string names;
     for (const auto& g : generators()) names += (names.empty() ? "" : ", ") + g.name;
-    sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: .pvb, .nhdr/.nrrd, .vtk, .vti, .vdb, or raw (with --dims)")
+    sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: .pvb, .nhdr/.nrrd, .vtk, .vti, .vdb, Gerris OutputLocation text, or raw (with --dims)")
         ;
     sub->add_option("--dims", dims, "NX NY NZ: resolution of a data set, or of a raw file")->expected(3);
     sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
