@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -19,6 +20,12 @@ using pvbench::Obj;
 
 struct Args {
     std::vector<std::string> datasets{"stuart", "borromean", "tornado", "moving-center", "abc"};
+    // Simulated 2D flows, stacked into space-time: NAME=GLOB:DT (e.g. the cylinder data set's frames).
+    struct Series {
+        std::string name, glob;
+        double dt;
+    };
+    std::vector<Series> series;
     int dims = 128;
     int size = 1000;  // the paper's 1000 x 1000
     int repeat = 3;
@@ -45,10 +52,19 @@ Args parse(int argc, char** argv) {
         else if (s == "--no-sparse") a.sparse = false;
         else if (s == "--no-vulkan") a.vulkan = false;
         else if (s == "--tmp") a.tmp = next();
+        else if (s == "--time-series") {
+            const std::string spec = next();
+            const std::size_t eq = spec.find('='), colon = spec.rfind(':');
+            if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+                throw std::runtime_error("--time-series wants NAME=GLOB:DT, got " + spec);
+            a.series.push_back({spec.substr(0, eq), spec.substr(eq + 1, colon - eq - 1), std::stod(spec.substr(colon + 1))});
+        }
         else if (s == "--help" || s == "-h") {
             std::printf(
                 "usage: pvcast-bench-table1 [--datasets a,b,..] [--dims N] [--size PIXELS] [--repeat K] [--quick]\n"
                 "                           [--long SECONDS] [--no-sparse] [--no-vulkan] [--tmp DIR]\n"
+                "                           [--time-series NAME=GLOB:DT ...]\n"
+                "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder-380x47=DIR/loc-*.txt:0.1)\n"
                 "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
                 "  --quick: 64^3, 128x128, 2 repeats, --long 1 (explicit options still win)\n");
             std::exit(0);
@@ -69,11 +85,12 @@ double since(std::chrono::steady_clock::time_point t) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-// Table 1 of Witschi & Günther (VIS 2020), for the two data sets this project generates too.
+// Table 1 of Witschi & Günther (VIS 2020), for the data sets this project generates or simulates too.
 std::string paperJson() {
-    auto row = [](const char* name, double base, double filter, double farW, double farWo, double closeW, double closeWo) {
+    auto row = [](const char* name, const char* dims, double base, double filter, double farW, double farWo, double closeW,
+                  double closeWo) {
         Obj o;
-        o.str("dataset", name).raw("dims", "[128, 128, 128]").num("baseline_seconds", base).num("filter_seconds", filter);
+        o.str("dataset", name).raw("dims", dims).num("baseline_seconds", base).num("filter_seconds", filter);
         o.num("far_fps_with_filter", farW).num("far_fps_without_filter", farWo);
         o.num("close_fps_with_filter", closeW).num("close_fps_without_filter", closeWo);
         o.num("far_filter_speedup", farW / farWo, "%.3f").num("close_filter_speedup", closeW / closeWo, "%.3f");
@@ -85,16 +102,19 @@ std::string paperJson() {
     p.str("hardware", "Intel Core i7-8700K (6 cores, 3.7 GHz), NVIDIA RTX 2080 Ti (11 GB)");
     p.str("settings", "1000x1000, 10 sectional Newton iterations, half-voxel step, v || a, no DVR or LIC");
     p.str("filter_means", "w/ filter = Newton seeded only in mask cells (our skip mask); w/o = every sample (our skip none)");
-    p.raw("rows", pvbench::jarr({row("stuart", 0.70, 0.07, 11.71, 2.60, 16.15, 3.84),
-                                 row("borromean", 0.87, 0.07, 10.91, 4.17, 7.85, 2.51)},
+    p.raw("rows", pvbench::jarr({row("stuart", "[128, 128, 128]", 0.70, 0.07, 11.71, 2.60, 16.15, 3.84),
+                                 row("borromean", "[128, 128, 128]", 0.87, 0.07, 10.91, 4.17, 7.85, 2.51),
+                                 row("cylinder", "[380, 47, 100]", 1.52, 0.18, 20.73, 7.89, 13.17, 3.98)},
                                 ",\n    "));
     return p.json();
 }
 
-std::string benchOne(const std::string& name, const Args& a, pvbench::VulkanBench& vk) {
-    pv::Dims dims{a.dims, a.dims, a.dims};
+// One data set: `load` gives v whole for the dense path, `open` a fresh reader of it for the converter.
+std::string benchOne(const std::string& name, const std::function<pv::Grid()>& load, const pv::ReaderFactory& open,
+                     const Args& a, pvbench::VulkanBench& vk) {
     auto t0 = std::chrono::steady_clock::now();
-    pv::FieldSet fs = pv::deriveFields(pv::generate(name, dims), pv::WChoice::parse("a"));
+    pv::FieldSet fs = pv::deriveFields(load(), pv::WChoice::parse("a"));
+    const pv::Dims dims = fs.v.lattice.dims;
     double fieldsS = since(t0);
 
     pv::RenderOptions o;
@@ -113,8 +133,8 @@ std::string benchOne(const std::string& name, const Args& a, pvbench::VulkanBenc
     double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractLines(fs, pv::computeFaceFlags(fs), eo); });
     pv::PvMask mask;
     double filterS = pvbench::medianSeconds(baseRepeat, [&] { mask = pv::computeMask(fs, radius); });
-    std::fprintf(stderr, "table1: %s %d^3: fields %.2f s, baseline %.3f s (%zu lines), filter %.3f s\n", name.c_str(),
-                 a.dims, fieldsS, baseS, lines.lines.size(), filterS);
+    std::fprintf(stderr, "table1: %s %dx%dx%d: fields %.2f s, baseline %.3f s (%zu lines), filter %.3f s\n", name.c_str(),
+                 dims[0], dims[1], dims[2], fieldsS, baseS, lines.lines.size(), filterS);
 
     Obj r;
     r.str("dataset", name).raw("dims", pvbench::jdims(dims));
@@ -136,7 +156,7 @@ std::string benchOne(const std::string& name, const Args& a, pvbench::VulkanBenc
     if (a.sparse || vk.available()) {
         pv::ConvertOptions co;
         co.radius = radius;
-        pv::ConvertStats cs = pv::convertToPvb([&] { return pv::openGenerator(name, dims, 0.0); }, pvbPath, co);
+        pv::ConvertStats cs = pv::convertToPvb(open, pvbPath, co);
         auto t1 = std::chrono::steady_clock::now();
         file = std::make_unique<pv::PvbFile>(pvbPath);
         sparse = std::make_unique<pv::SparseSource>(*file);
@@ -259,9 +279,26 @@ int main(int argc, char** argv) {
                     pvbench::machineJsonWithVulkan(vk).c_str(), vk.json().c_str(), settings.json().c_str(),
                     paperJson().c_str());
         std::fflush(stdout);
-        for (std::size_t i = 0; i < a.datasets.size(); ++i) {
-            if (!pv::findGenerator(a.datasets[i])) throw std::runtime_error("unknown data set " + a.datasets[i]);
-            std::printf("  %s%s\n", benchOne(a.datasets[i], a, vk).c_str(), i + 1 < a.datasets.size() ? "," : "");
+        const std::size_t total = a.datasets.size() + a.series.size();
+        for (std::size_t i = 0; i < total; ++i) {
+            std::string name;
+            pv::ReaderFactory open;
+            std::function<pv::Grid()> load;
+            if (i < a.datasets.size()) {
+                name = a.datasets[i];
+                if (!pv::findGenerator(name)) throw std::runtime_error("unknown data set " + name);
+                const pv::Dims dims{a.dims, a.dims, a.dims};
+                open = [name, dims] { return pv::openGenerator(name, dims, 0.0); };
+                load = [name, dims] { return pv::generate(name, dims); };
+            } else {
+                const auto& s = a.series[i - a.datasets.size()];
+                name = s.name;
+                pv::ReaderOptions ro;
+                ro.dt = s.dt;
+                open = [frames = pv::expandFrameList(s.glob), ro] { return pv::openTimeSeries(frames, ro); };
+                load = [open] { return pv::readVolume(*open()); };
+            }
+            std::printf("  %s%s\n", benchOne(name, load, open, a, vk).c_str(), i + 1 < total ? "," : "");
             std::fflush(stdout);
         }
         std::printf("]}\n");

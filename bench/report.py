@@ -32,8 +32,14 @@ def benchmarks(build, quick):
     """(name, argv) of every benchmark; --quick picks sizes that finish in minutes on two cores."""
     b = lambda exe: os.path.join(build, "bin", exe)
     q = ["--quick"] if quick else []
+    # CYLINDER rows come from the simulated data sets that `./run dataset cylinder [--size 380x47]` leaves here.
+    cyl = []
+    for size in ("640x80", "380x47"):
+        work = os.path.join(build, "datasets", f"cylinder-{size}-level6")
+        if os.path.exists(os.path.join(work, "complete")):
+            cyl += ["--time-series", f"cylinder-{size}={work}/loc-*.txt:0.1"]
     return [
-        ("table1", [b("pvcast-bench-table1")] + q),
+        ("table1", [b("pvcast-bench-table1")] + q + cyl),
         ("adaptive", [b("pvcast-bench-adaptive")] + q),
         ("peer_vtk", [sys.executable, os.path.join(HERE, "peer_vtk.py"), "--build", build] + q),
         ("foundation", [b("pvcast-bench-foundation"), "--all"] + (["--dims", "64", "--size", "256"] if quick else [])),
@@ -134,6 +140,18 @@ def machine_line(runs):
 
 # ---- sections --------------------------------------------------------------------------------------------------
 
+def paper_rows(d):
+    """The paper's row for each result: by name, and the simulated cylinder-NXxNY runs under the paper's cylinder."""
+    rows = {r["dataset"]: r for r in d["paper"]["rows"]}
+    out = {}
+    for r in d["results"]:
+        name = r["dataset"]
+        key = "cylinder" if name.startswith("cylinder") else name
+        if key in rows:
+            out[name] = rows[key]
+    return out
+
+
 def section_table1(d, plots, out):
     s = d["settings"]
     md = ["## Table 1 on this machine",
@@ -145,7 +163,7 @@ def section_table1(d, plots, out):
           "in mask cells, every sample visited); `hdda` also jumps over empty leaves and nodes; \"w/o\" is `none`."]
     if not d["vulkan"]["available"]:
         md.append(f"Vulkan columns: not run — {d['vulkan'].get('why', 'unavailable')}.")
-    paper = {r["dataset"]: r for r in d["paper"]["rows"]}
+    paper = paper_rows(d)
     rows = []
     for r in d["results"]:
         far, close = (frames_of(v) for v in r["views"])
@@ -157,11 +175,13 @@ def section_table1(d, plots, out):
                      sig(fps(close, "cpu-dense", "none"))])
         if r["dataset"] in paper:
             p = paper[r["dataset"]]
-            rows.append([f"*{r['dataset']} — paper†*", "128×128×128", f(p["baseline_seconds"]), f(p["filter_seconds"]),
+            rows.append([f"*{r['dataset']} — paper†*", "×".join(str(x) for x in p["dims"]), f(p["baseline_seconds"]),
+                         f(p["filter_seconds"]),
                          f(p["far_fps_with_filter"]), "–", f(p["far_fps_without_filter"]),
                          f(p["close_fps_with_filter"]), "–", f(p["close_fps_without_filter"])])
     md.append("### CPU backend, dense fields (fps)")
-    md.append(f"† {PAPER_LABEL}. The paper's grid is 128³ at 1000×1000 whatever this run's sizes are.")
+    md.append(f"† {PAPER_LABEL}. The paper's grids (its Grid column) at 1000×1000, whatever this run's sizes are; "
+              "its CYLINDER is its own simulation, ours a Gerris run of the same set-up (./run dataset cylinder).")
     md.append(table(["Data set", "Grid", "PV baseline s", "Filter s", "Far w/ filter (mask)", "Far hdda", "Far w/o (none)",
                      "Close w/ filter (mask)", "Close hdda", "Close w/o (none)"], rows))
 
