@@ -201,6 +201,31 @@ PV_INLINE bool pv_face_may_vanish_vw(vec3 v[4], vec3 w[4]) {
     return true;
 }
 
+// The face test over all six faces of one cell: false when every face is culled, so no PV line can cross the
+// cell. Each face's corners are taken in mask.cpp's faceCorners order (normal axis a, in-face axes ua < va, corner
+// c at offset (c & 1) along ua and (c >> 1) along va), so the verdict is bit for bit the mask's raw cell flag.
+PV_INLINE bool pv_cell_may_hold_line(pv_cell c) {
+    for (int a = 0; a < 3; ++a) {
+        int ua = a == 0 ? 1 : 0;
+        int va = a == 2 ? 1 : 2;
+        for (int side = 0; side < 2; ++side) {
+            vec3 v[4];
+            vec3 w[4];
+            for (int k = 0; k < 4; ++k) {
+                ivec3 o = ivec3(0);
+                o[a] = side;
+                o[ua] = k & 1;
+                o[va] = k >> 1;
+                int n = o.x + 2 * o.y + 4 * o.z;
+                v[k] = c.v[n];
+                w[k] = c.w[n];
+            }
+            if (pv_face_may_vanish_vw(v, w)) return true;
+        }
+    }
+    return false;
+}
+
 // Evaluates the patch at face coordinates (u, v) in [0,1]^2.
 PV_INLINE vec3 pv_face_eval(pv_face_bez p, float u, float v) {
     float bu[3], bv[3];
@@ -326,11 +351,38 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
     r.x = x;
     r.residual = res;
     if (res > np.accept) return r;
+    // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
+    // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
+    // An angle test would reject genuine lines too, since w = a vanishes on the Stuart lines. So the root must
+    // lie in a cell the conservative face test admits: then every root the unfiltered march accepts is one the
+    // filter can reach. A rejected candidate step may have left another cell loaded, hence the reload.
+    ivec3 rc;
+    vec3 rt;
+    pv_locate(g, x, rc, rt);
+    if (rc != cell) { cell = rc; cd = pv_load_cell(field, rc); }
+    if (cd.ok == 0 || !pv_cell_may_hold_line(cd)) return r;
     r.tangent = pv_tangent(d);
     if (dot(r.tangent, r.tangent) <= 0.0f) return r;
     r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);
     r.ok = 1;
     return r;
+}
+
+// True when the seed's cell lies within ceil(radius / spacing) cells of the root's cell along every axis: a seed
+// accounts only for lines that pass within the tube radius of it, counted in whole cells as the mask's dilation
+// counts them (mask.cpp computeMask). Together with the face test in pv_newton this makes every seed that yields
+// a root one the dilated mask marks, so --skip none, mask and hdda give the same image. The float reach is
+// rounded down by 1e-4 so that it never exceeds the mask's (double precision) dilation.
+PV_INLINE bool pv_seed_captures(pv_grid g, vec3 seed, vec3 root, float radius) {
+    ivec3 sc, rc;
+    vec3 t;
+    pv_locate(g, seed, sc, t);
+    pv_locate(g, root, rc, t);
+    for (int a = 0; a < 3; ++a) {
+        int reach = int(ceil(radius * g.inv_spacing[a] - 1e-4f));
+        if (abs(sc[a] - rc[a]) > reach) return false;
+    }
+    return true;
 }
 
 // ---------------------------------------------------------------- ray-tube intersection
