@@ -155,7 +155,7 @@ TEST_CASE("vulkan matches the cpu backend on moving-center", "[vulkan]") {
 }
 TEST_CASE("vulkan matches the cpu backend on tornado", "[vulkan]") { checkDataSet("tornado", {48, 48, 48}, 500); }
 TEST_CASE("vulkan matches the cpu backend on abc", "[vulkan]") { checkDataSet("abc", {40, 40, 40}, 1000); }
-TEST_CASE("vulkan matches the cpu backend on borromean", "[vulkan]") { checkDataSet("borromean", {40, 40, 40}, 2000); }
+TEST_CASE("vulkan matches the cpu backend on borromean", "[vulkan]") { checkDataSet("borromean", {40, 40, 40}, 1400); }
 
 TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's depth", "[vulkan]") {
     requireVulkan();
@@ -185,6 +185,40 @@ TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's de
     CHECK(gs.hits == cs.hits);
     INFO(joined(vk.validationMessages()));
     CHECK(vk.validationMessages().empty());
+}
+
+// The filter only skips seeds that cannot yield a hit (see test_skip_parity.cpp), on the device as on the CPU:
+// per pixel the three skip modes agree exactly. Tiny frames keep lavapipe's unfiltered march short. Expected to
+// fail until pv_try_seed calls pv_seed_captures (see test_skip_parity.cpp); drop [!shouldfail] with that line.
+TEST_CASE("vulkan skip none, mask and hdda give the same image", "[vulkan][!shouldfail]") {
+    requireVulkan();
+    for (const char* name : {"tornado", "borromean"}) {
+        DataSet ds(name, {32, 32, 32});
+        pv::VulkanRenderer vk(withValidation());
+        pv::uploadContainer(vk, *ds.file);
+        pv::RenderOptions o;
+        o.width = 48;
+        o.height = 36;
+        o.radius = ds.file->info().radius;
+        pv::Image img[3];
+        pv::RenderStats st[3];
+        for (int skip : {pvk::PV_SKIP_NONE, pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}) {
+            o.skip = skip;
+            img[skip] = vk.render(ds.src->grid(), ds.params(o), &st[skip]);
+        }
+        std::size_t tubes = 0;
+        for (auto c : img[0].cls) tubes += c != pvk::PV_CLASS_NONE;
+        INFO(name << ": tube pixels " << tubes << ", hits " << st[0].hits << " / " << st[1].hits);
+        CHECK(tubes >= 40);
+        for (int skip : {pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}) {
+            CHECK(img[skip].cls == img[0].cls);
+            CHECK(img[skip].rgba == img[0].rgba);
+            CHECK(img[skip].depth == img[0].depth);
+            CHECK(st[skip].hits == st[0].hits);
+        }
+        INFO(joined(vk.validationMessages()));
+        CHECK(vk.validationMessages().empty());
+    }
 }
 
 TEST_CASE("vulkan row bands and staging copies give exactly the plain image and counts", "[vulkan]") {

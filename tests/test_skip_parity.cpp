@@ -1,0 +1,121 @@
+// Tests that --skip none, mask and hdda agree: the kernel's acceptance rules that make the filter exact, and the images.
+#include <catch2/catch.hpp>
+
+#include <random>
+#include <string>
+
+#include "core/dense_source.h"
+#include "core/generators.h"
+#include "core/mask.h"
+#include "render/cpu_renderer.h"
+#include "render/render_options.h"
+
+namespace {
+
+pv::FieldSet field(const std::string& name, int n) {
+    return pv::deriveFields(pv::generate(name, {n, n, n}), pv::WChoice::parse("a"));
+}
+
+pvk::ivec3 cellOf(const pvk::pv_grid& g, pvk::vec3 x) {
+    pvk::ivec3 c;
+    pvk::vec3 t;
+    pvk::pv_locate(g, x, c, t);
+    return c;
+}
+
+// The filter is exact when (1) every root Newton accepts lies in a cell the raw face mask admits and (2) every
+// seed that captures its root lies in the dilated mask. Both are checked from random seeds all over the domain,
+// which is where the unfiltered march seeds, against the real mask builder.
+void checkAcceptance(const std::string& name, int minCaptured) {
+    pv::FieldSet fs = field(name, 40);
+    pv::RenderOptions o;
+    pvk::pv_render_params p = pv::makeRenderParams(o, fs);
+    pv::PvMask raw = pv::computeMask(fs, 0.0);
+    pv::PvMask mask = pv::computeMask(fs, p.radius);
+    pv::DenseSource src(fs, nullptr);
+    pvk::pv_grid g = src.grid();
+    const pv::Lattice& L = fs.v.lattice;
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> u(0.f, 1.f);
+    int accepted = 0, captured = 0, outsideRaw = 0, capturedOutsideMask = 0;
+    for (int n = 0; n < 20000; ++n) {
+        pvk::vec3 x;
+        for (int a = 0; a < 3; ++a) x[a] = float(L.origin[a] + u(rng) * (L.upper()[a] - L.origin[a]));
+        pvk::pv_root r = pvk::pv_newton(&src, g, p.newton, x);
+        if (r.ok == 0) continue;
+        ++accepted;
+        pvk::ivec3 rc = cellOf(g, r.x);
+        outsideRaw += !raw.at(rc.x, rc.y, rc.z);
+        if (!pvk::pv_seed_captures(g, x, r.x, p.radius)) continue;
+        ++captured;
+        pvk::ivec3 sc = cellOf(g, x);
+        capturedOutsideMask += !mask.at(sc.x, sc.y, sc.z);
+    }
+    INFO(name << ": accepted " << accepted << ", captured " << captured);
+    CHECK(outsideRaw == 0);
+    CHECK(capturedOutsideMask == 0);
+    // Not vacuous: enough seeds found a root near them.
+    CHECK(captured >= minCaptured);
+}
+
+struct Frame {
+    pv::Image img;
+    pv::RenderStats stats;
+};
+
+Frame render(const pv::FieldSet& fs, const pv::PvMask& mask, pv::RenderOptions o, int skip) {
+    o.skip = skip;
+    pv::DenseSource src(fs, &mask);
+    Frame f;
+    f.img = pv::renderCpu(src, src.grid(), pv::makeRenderParams(o, fs), &f.stats);
+    return f;
+}
+
+int differing(const pv::Image& a, const pv::Image& b) {
+    int n = 0;
+    for (std::size_t i = 0; i < a.cls.size(); ++i) {
+        bool d = a.cls[i] != b.cls[i] || a.depth[i] != b.depth[i];
+        for (int c = 0; c < 4; ++c) d = d || a.rgba[i * 4 + c] != b.rgba[i * 4 + c];
+        n += d;
+    }
+    return n;
+}
+
+// Per pixel, class, colour and depth must be identical: the filter only skips seeds that cannot yield a hit.
+void checkImages(const std::string& name, int dims, int minTubes) {
+    pv::FieldSet fs = field(name, dims);
+    pv::RenderOptions o;
+    o.width = 72;
+    o.height = 60;
+    pv::PvMask mask = pv::computeMask(fs, pv::tubeRadius(o, fs.v.lattice));
+    Frame none = render(fs, mask, o, pvk::PV_SKIP_NONE);
+    Frame masked = render(fs, mask, o, pvk::PV_SKIP_MASK);
+    Frame hdda = render(fs, mask, o, pvk::PV_SKIP_HDDA);
+    int tubes = 0;
+    for (auto c : none.img.cls) tubes += c != pvk::PV_CLASS_NONE;
+    INFO(name << ": tube pixels " << tubes << ", seeds none " << none.stats.seeds << " mask " << masked.stats.seeds);
+    CHECK(differing(none.img, masked.img) == 0);
+    CHECK(differing(masked.img, hdda.img) == 0);
+    CHECK(none.stats.hits == masked.stats.hits);
+    CHECK(tubes >= minTubes);
+    // The comparison must compare something: the filter skips most seeds.
+    CHECK(masked.stats.seeds * 2 < none.stats.seeds);
+}
+
+}  // namespace
+
+TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: stuart", "[skip]") { checkAcceptance("stuart", 200); }
+TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: tornado", "[skip]") { checkAcceptance("tornado", 200); }
+TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: abc", "[skip]") { checkAcceptance("abc", 200); }
+TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: borromean", "[skip]") {
+    checkAcceptance("borromean", 200);
+}
+
+// Expected to fail until pv_try_seed (pv_raycast.h) rejects roots its seed does not capture:
+//     if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
+// Without it seeds outside the mask still wander onto real lines under --skip none. Drop [!shouldfail] with that line.
+TEST_CASE("skip none, mask and hdda give the same image: stuart", "[skip][!shouldfail]") { checkImages("stuart", 48, 60); }
+TEST_CASE("skip none, mask and hdda give the same image: moving-center", "[skip][!shouldfail]") { checkImages("moving-center", 40, 40); }
+TEST_CASE("skip none, mask and hdda give the same image: tornado", "[skip][!shouldfail]") { checkImages("tornado", 48, 100); }
+TEST_CASE("skip none, mask and hdda give the same image: abc", "[skip][!shouldfail]") { checkImages("abc", 40, 250); }
+TEST_CASE("skip none, mask and hdda give the same image: borromean", "[skip][!shouldfail]") { checkImages("borromean", 48, 150); }
