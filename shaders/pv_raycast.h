@@ -154,7 +154,9 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
                             float t1, PV_OUT(vec3) n, PV_OUT(int) cls) {
     pv_root r = pv_newton(field, g, p.newton, x);
     cls = PV_CLASS_NONE;
-    if (r.ok == 0) return -1.0f;
+    // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
+    // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
+    if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
     // Roots stay within newton.max_wander of the seed, which keeps early termination exact (see pv_trace).
     if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
     if (r.swirl < p.min_swirl) return -1.0f;

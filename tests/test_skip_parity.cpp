@@ -111,11 +111,10 @@ TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: 
     checkAcceptance("borromean", 200);
 }
 
-// Expected to fail until pv_try_seed (pv_raycast.h) rejects roots its seed does not capture:
-//     if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
-// Without it seeds outside the mask still wander onto real lines under --skip none. Drop [!shouldfail] with that line.
-TEST_CASE("skip none, mask and hdda give the same image: stuart", "[skip][!shouldfail]") { checkImages("stuart", 48, 60); }
-TEST_CASE("skip none, mask and hdda give the same image: moving-center", "[skip][!shouldfail]") { checkImages("moving-center", 40, 40); }
-TEST_CASE("skip none, mask and hdda give the same image: tornado", "[skip][!shouldfail]") { checkImages("tornado", 48, 100); }
-TEST_CASE("skip none, mask and hdda give the same image: abc", "[skip][!shouldfail]") { checkImages("abc", 40, 250); }
-TEST_CASE("skip none, mask and hdda give the same image: borromean", "[skip][!shouldfail]") { checkImages("borromean", 48, 150); }
+// Exact per-pixel agreement needs both halves: accepted roots lie in admitted cells (pv_newton), and pv_try_seed
+// rejects roots its seed does not capture, so seeds outside the mask cannot wander onto real lines under none.
+TEST_CASE("skip none, mask and hdda give the same image: stuart", "[skip]") { checkImages("stuart", 48, 60); }
+TEST_CASE("skip none, mask and hdda give the same image: moving-center", "[skip]") { checkImages("moving-center", 40, 40); }
+TEST_CASE("skip none, mask and hdda give the same image: tornado", "[skip]") { checkImages("tornado", 48, 100); }
+TEST_CASE("skip none, mask and hdda give the same image: abc", "[skip]") { checkImages("abc", 40, 250); }
+TEST_CASE("skip none, mask and hdda give the same image: borromean", "[skip]") { checkImages("borromean", 48, 150); }

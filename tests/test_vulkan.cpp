@@ -242,9 +242,8 @@ TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's de
 }
 
 // The filter only skips seeds that cannot yield a hit (see test_skip_parity.cpp), on the device as on the CPU:
-// per pixel the three skip modes agree exactly. Tiny frames keep lavapipe's unfiltered march short. Expected to
-// fail until pv_try_seed calls pv_seed_captures (see test_skip_parity.cpp); drop [!shouldfail] with that line.
-TEST_CASE("vulkan skip none, mask and hdda give the same image", "[vulkan][!shouldfail]") {
+// per pixel the three skip modes agree exactly. Tiny frames keep lavapipe's unfiltered march short.
+TEST_CASE("vulkan skip none, mask and hdda give the same image", "[vulkan]") {
     requireVulkan();
     for (const char* name : {"tornado", "borromean"}) {
         DataSet ds(name, {32, 32, 32});
