@@ -155,7 +155,7 @@ void main() {
         o.rgba = r.rgba;
         o.cls = r.cls;
         o.depth = r.depth;
-        pixels[px.y * p.width + px.x] = o;
+        pixels[si] = o;
     } else {
         atomicAdd(stat[PV_STAT_WAITING], 1u);
     }

@@ -301,7 +301,7 @@ TEST_CASE("vulkan row bands and staging copies give exactly the plain image and 
     CHECK(whole.validationMessages().empty());
 }
 
-TEST_CASE("vulkan refuses inconsistent uploads and oversized images", "[vulkan]") {
+TEST_CASE("vulkan refuses inconsistent uploads", "[vulkan]") {
     requireVulkan();
     DataSet ds("moving-center", {16, 16, 16});
     pv::VulkanRenderer vk(withValidation());
@@ -318,14 +318,6 @@ TEST_CASE("vulkan refuses inconsistent uploads and oversized images", "[vulkan]"
     CHECK_THROWS_AS(vk.upload(mask, pages, pool.data(), pool.size() - 1), pv::Error);
     std::vector<std::uint8_t> notAGrid(mask.size(), 0);
     CHECK_THROWS_AS(vk.upload(notAGrid, pages, pool.data(), pool.size()), pv::Error);
-    // Pixel records are one descriptor: an image just over maxStorageBufferRange is refused before any dispatch.
-    VkDeviceSize range = pv::VulkanContext(pv::VulkanContext::Options{}).limits().maxStorageBufferRange;
-    int side = int(std::sqrt(double(range) / sizeof(pvk::pv_out_pixel))) + 2;
-    if (side <= 16384) {
-        pv::RenderOptions o;
-        o.width = o.height = side;
-        CHECK_THROWS_WITH(vk.render(ds.src->grid(), ds.params(o)), Catch::Contains("maxStorageBufferRange"));
-    }
     CHECK(vk.validationMessages().empty());
 }
 

@@ -5,7 +5,7 @@
 #define PV_BINDING_MASK 0       // the NanoVDB Mask grid, read through PNanoVDB (uint words)
 #define PV_BINDING_PAGES 1      // int per leaf: the pool slot holding its brick, -1 when absent
 #define PV_BINDING_FRAME 2      // pv_frame: grid, render parameters and the pool's device address
-#define PV_BINDING_PIXELS 3     // pv_out_pixel per pixel
+#define PV_BINDING_PIXELS 3     // pv_out_pixel per pixel of the band (rows from pv_frame.band_y0)
 #define PV_BINDING_STATS 4      // uint counters: samples, seeds, hits, rays suspended (PV_STAT_*)
 #define PV_BINDING_STATE 5      // pv_ray_state per pixel of the band (out-of-core passes)
 #define PV_BINDING_REQUESTS 6   // uint per leaf: smallest priority key of a request this pass, ~0u for none

@@ -44,6 +44,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
     std::uint64_t counters[PV_STAT_COUNT] = {};
     std::vector<std::uint32_t> keys(leaves), usage(slots);
     std::vector<float> staging;
+    Image img(params.width, params.height);
     auto start = Clock::now();
     for (int y0 = 0; y0 < params.height; y0 += rows) {
         const int bandRows = std::min(rows, params.height - y0);
@@ -84,6 +85,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
             ps.bytesUploaded += leaves * sizeof(std::int32_t);
             ps.uploadSeconds += since(tp);
         }
+        m.readBand(params, y0, bandRows, img);
     }
     if (stats) {
         stats->samples = counters[PV_STAT_SAMPLES];
@@ -94,7 +96,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
     if (m.log)
         m.log("Vulkan out-of-core frame: " + std::to_string(ps.passes) + " passes, " + std::to_string(ps.loaded) +
               " bricks loaded (" + std::to_string(ps.distinct) + " distinct)");
-    return m.readImage(params);
+    return img;
 }
 
 }  // namespace pv

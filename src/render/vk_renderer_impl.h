@@ -22,8 +22,8 @@ struct VulkanRenderer::Impl {
     void dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]);
     // The frame block for rows from y0 on; paged frames also carry their pass number and resume flag.
     void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass, bool resume);
-    // Reads the pixel records back into an image.
-    Image readImage(const pvk::pv_render_params& params) const;
+    // Reads the band's pixel records back into rows y0 .. y0 + rows - 1 of the image.
+    void readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const;
 
     VulkanContext ctx;
     VulkanPipeline pipeline;

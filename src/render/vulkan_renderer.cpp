@@ -98,12 +98,11 @@ std::vector<std::string> VulkanRenderer::validationMessages() const { return imp
 void VulkanRenderer::Impl::preparePixels(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
-    const std::size_t n = std::size_t(params.width) * std::size_t(params.height);
-    const VkDeviceSize pixelBytes = VkDeviceSize(n) * sizeof(pvk::pv_out_pixel);
-    checkDescriptorRange(ctx, pixelBytes,
-                         "the pixel records of a " + std::to_string(params.width) + "x" + std::to_string(params.height) + " image");
-    if (!pixels || pixels.size() < pixelBytes) {
-        pixels = VulkanBuffer(ctx, pixelBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+    // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
+    const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
+    checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
+    if (!pixels || pixels.size() < bandBytes) {
+        pixels = VulkanBuffer(ctx, bandBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                               "the pixel records");
         rebind = true;
     }
@@ -162,24 +161,27 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];
 }
 
-Image VulkanRenderer::Impl::readImage(const pvk::pv_render_params& params) const {
-    const std::size_t n = std::size_t(params.width) * std::size_t(params.height);
+void VulkanRenderer::Impl::readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const {
+    const std::size_t n = std::size_t(params.width) * std::size_t(rows), first = std::size_t(y0) * std::size_t(params.width);
     std::vector<pvk::pv_out_pixel> out(n);
     pixels.read(out.data(), VkDeviceSize(n) * sizeof(pvk::pv_out_pixel));
-    Image img(params.width, params.height);
-    for (std::size_t i = 0; i < n; ++i) img.set(i, out[i].rgba, out[i].cls, out[i].depth);
-    return img;
+    for (std::size_t i = 0; i < n; ++i) img.set(first + i, out[i].rgba, out[i].cls, out[i].depth);
 }
 
 Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
     Impl& m = *impl_;
     if (m.paged) throw Error("internal: VulkanRenderer::render needs in-core data (upload), not uploadPaged");
     m.preparePixels(params);
-    m.writeFrame(grid, params, 0, 0, false);
     const int rows = m.rowsPerBand(params);
     std::uint64_t counters[PV_STAT_COUNT] = {};
+    Image img(params.width, params.height);
     auto start = std::chrono::steady_clock::now();
-    for (int y0 = 0; y0 < params.height; y0 += rows) m.dispatchBand(y0, std::min(rows, params.height - y0), params.width, counters);
+    for (int y0 = 0; y0 < params.height; y0 += rows) {
+        const int bandRows = std::min(rows, params.height - y0);
+        m.writeFrame(grid, params, y0, 0, false);
+        m.dispatchBand(y0, bandRows, params.width, counters);
+        m.readBand(params, y0, bandRows, img);
+    }
     RenderStats total;
     total.samples = counters[PV_STAT_SAMPLES];
     total.seeds = counters[PV_STAT_SEEDS];
@@ -189,7 +191,7 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
     if (m.log)
         m.log("Vulkan frame " + std::to_string(params.width) + "x" + std::to_string(params.height) + ": " +
               std::to_string((params.height + rows - 1) / rows) + " band(s), " + std::to_string(total.seconds) + " s");
-    return m.readImage(params);
+    return img;
 }
 
 std::vector<std::string> listVulkanDevices() {
