@@ -4,10 +4,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
-#include "core/kernel.h"
+#include "core/jacobian_rows.h"
 
 namespace pv {
 
@@ -29,58 +30,26 @@ double rmsNorm(const Grid& g) {
     return std::sqrt(sum / double(g.lattice.nodeCount()));
 }
 
-// d/dx_a of component c at node (i,j,k), fourth order everywhere: central inside, one-sided (biased) stencils
-// on and next to the border. Second-order differences put the Stuart lines 0.04 voxel off (0.06 where a line
-// leaves the domain); fourth order brings that under 0.01. Axes shorter than 5 nodes fall back to second order.
-// p points at the value at the node, s is the stride in floats between neighbours along the axis,
-// i the node's index along it and n the axis length.
-inline float derivative(const float* p, std::ptrdiff_t s, int i, int n, double h) {
-    auto f = [&](int off) { return double(p[off * s]); };
-    double d;
-    if (n < 5) {
-        if (i >= 1 && i <= n - 2) d = (f(1) - f(-1)) / (2 * h);
-        else if (n == 2) d = (i == 0 ? f(1) - f(0) : f(0) - f(-1)) / h;
-        else if (i == 0) d = (-3 * f(0) + 4 * f(1) - f(2)) / (2 * h);
-        else d = (3 * f(0) - 4 * f(-1) + f(-2)) / (2 * h);
-    } else if (i >= 2 && i <= n - 3) {
-        d = (f(-2) - 8 * f(-1) + 8 * f(1) - f(2)) / (12 * h);
-    } else if (i == 0) {
-        d = (-25 * f(0) + 48 * f(1) - 36 * f(2) + 16 * f(3) - 3 * f(4)) / (12 * h);
-    } else if (i == 1) {
-        d = (-3 * f(-1) - 10 * f(0) + 18 * f(1) - 6 * f(2) + f(3)) / (12 * h);
-    } else if (i == n - 1) {
-        d = (25 * f(0) - 48 * f(-1) + 36 * f(-2) - 16 * f(-3) + 3 * f(-4)) / (12 * h);
-    } else {
-        d = (3 * f(1) + 10 * f(0) - 18 * f(-1) + 6 * f(-2) - f(-3)) / (12 * h);
-    }
-    return float(d);
-}
-
 }  // namespace
 
-double sliceSumSquares(const Grid& g, int k) {
-    std::size_t plane = std::size_t(g.dims()[0]) * g.dims()[1];
-    const float* p = g.data.data() + std::size_t(k) * plane * g.components;
+double sumSquares(const float* p, std::size_t n) {
     double acc = 0;
-    for (std::size_t i = 0; i < plane * std::size_t(g.components); ++i) acc += double(p[i]) * p[i];
+    for (std::size_t i = 0; i < n; ++i) acc += double(p[i]) * p[i];
     return acc;
+}
+
+double sliceSumSquares(const Grid& g, int k) {
+    std::size_t plane = std::size_t(g.dims()[0]) * g.dims()[1] * std::size_t(g.components);
+    return sumSquares(g.data.data() + std::size_t(k) * plane, plane);
 }
 
 Grid jacobian(const Grid& v) {
     if (v.components != 3) throw Error("the Jacobian needs a 3-component field");
     Grid J(v.lattice, 9);
     const Dims& n = v.lattice.dims;
-    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * n[0], std::ptrdiff_t(3) * n[0] * n[1]};
+    const FieldBox box = FieldBox::of(v);
     forEachSlab(n[2], [&](int k) {
-        for (int j = 0; j < n[1]; ++j)
-            for (int i = 0; i < n[0]; ++i) {
-                const int ijk[3] = {i, j, k};
-                const float* p = v.at(i, j, k);
-                float* out = J.at(i, j, k);
-                for (int c = 0; c < 3; ++c)
-                    for (int a = 0; a < 3; ++a)
-                        out[c * 3 + a] = derivative(p + c, stride[a], ijk[a], n[a], v.lattice.spacing[a]);
-            }
+        for (int j = 0; j < n[1]; ++j) jacobianRow(box, v.lattice.spacing, j, k, 0, n[0], J.at(0, j, k));
     });
     return J;
 }
@@ -90,12 +59,8 @@ Grid multiply(const Grid& m, const Grid& v) {
     Grid r(v.lattice, 3);
     std::size_t n = v.lattice.nodeCount();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& rg) {
-        for (std::size_t i = rg.begin(); i != rg.end(); ++i) {
-            const float* M = m.data.data() + i * 9;
-            const float* x = v.data.data() + i * 3;
-            float* o = r.data.data() + i * 3;
-            for (int c = 0; c < 3; ++c) o[c] = M[c * 3] * x[0] + M[c * 3 + 1] * x[1] + M[c * 3 + 2] * x[2];
-        }
+        for (std::size_t i = rg.begin(); i != rg.end(); ++i)
+            jacobianTimes(m.data.data() + i * 9, v.data.data() + i * 3, r.data.data() + i * 3);
     });
     return r;
 }
@@ -104,11 +69,7 @@ Grid vorticityMagnitude(const Grid& J) {
     Grid r(J.lattice, 1);
     std::size_t n = J.lattice.nodeCount();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& rg) {
-        for (std::size_t i = rg.begin(); i != rg.end(); ++i) {
-            const float* M = J.data.data() + i * 9;
-            float wx = M[7] - M[5], wy = M[2] - M[6], wz = M[3] - M[1];
-            r.data[i] = std::sqrt(wx * wx + wy * wy + wz * wz);
-        }
+        for (std::size_t i = rg.begin(); i != rg.end(); ++i) r.data[i] = vorticityOf(J.data.data() + i * 9);
     });
     return r;
 }
@@ -117,14 +78,7 @@ Grid swirlingStrength(const Grid& J) {
     Grid r(J.lattice, 1);
     std::size_t n = J.lattice.nodeCount();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n), [&](const tbb::blocked_range<std::size_t>& rg) {
-        for (std::size_t i = rg.begin(); i != rg.end(); ++i) {
-            const float* M = J.data.data() + i * 9;
-            // The kernel takes J by columns dv/dx_j.
-            pvk::vec3 c0(M[0], M[3], M[6]), c1(M[1], M[4], M[7]), c2(M[2], M[5], M[8]);
-            float swirl = 0;
-            pvk::pv_classify(c0, c1, c2, swirl);
-            r.data[i] = swirl;
-        }
+        for (std::size_t i = rg.begin(); i != rg.end(); ++i) r.data[i] = swirlOf(J.data.data() + i * 9);
     });
     return r;
 }
@@ -145,20 +99,61 @@ std::string WChoice::name() const {
     }
 }
 
+void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
+               int i0, int i1, float* w, float* context, float* swirl) {
+    const int count = i1 - i0;
+    thread_local std::vector<float> Jv, Ja;
+    Jv.resize(std::size_t(9) * count);
+    jacobianRow(v, spacing, j, k, i0, i1, Jv.data());
+    const float* p = v.at(i0, j, k);
+    if (kind == WChoice::Jerk) {
+        Ja.resize(std::size_t(9) * count);
+        jacobianRow(*second, spacing, j, k, i0, i1, Ja.data());
+        for (int q = 0; q < count; ++q) jacobianTimes(&Ja[std::size_t(9) * q], p + 3 * q, w + 3 * q);
+    } else if (kind == WChoice::File) {
+        const float* u = second->at(i0, j, k);
+        std::copy(u, u + 3 * count, w);
+    } else {
+        for (int q = 0; q < count; ++q) jacobianTimes(&Jv[std::size_t(9) * q], p + 3 * q, w + 3 * q);
+    }
+    if (context)
+        for (int q = 0; q < count; ++q) context[q] = vorticityOf(&Jv[std::size_t(9) * q]);
+    if (swirl)
+        for (int q = 0; q < count; ++q) swirl[q] = swirlOf(&Jv[std::size_t(9) * q]);
+}
+
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl) {
-    Derived d;
-    Grid J = jacobian(v);
-    d.context = vorticityMagnitude(J);
-    if (withSwirl) d.swirl = swirlingStrength(J);
+    const Lattice& L = v.lattice;
+    const Dims& n = L.dims;
+    if (v.components != 3) throw Error("the Jacobian needs a 3-component field");
+    Grid a;
+    const FieldBox* second = nullptr;
+    FieldBox secondBox;
     if (w.kind == WChoice::File) {
         if (!userW) throw Error("w file '" + w.path + "' was not loaded");
         if (userW->components != 3) throw Error("w file '" + w.path + "' must hold a 3-component field");
-        if (!userW->lattice.sameAs(v.lattice)) throw Error("w file '" + w.path + "' is not on the lattice of v");
-        d.w = *userW;
-    } else {
-        Grid a = multiply(J, v);
-        d.w = (w.kind == WChoice::Acceleration) ? std::move(a) : multiply(jacobian(a), v);
+        if (!userW->lattice.sameAs(L)) throw Error("w file '" + w.path + "' is not on the lattice of v");
+        secondBox = FieldBox::of(*userW);
+        second = &secondBox;
+    } else if (w.kind == WChoice::Jerk) {
+        a = Grid(L, 3);
+        forEachSlab(n[2], [&](int k) {
+            for (int j = 0; j < n[1]; ++j)
+                deriveRow(FieldBox::of(v), nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], a.at(0, j, k),
+                          nullptr, nullptr);
+        });
+        secondBox = FieldBox::of(a);
+        second = &secondBox;
     }
+    Derived d;
+    d.w = Grid(L, 3);
+    d.context = Grid(L, 1);
+    if (withSwirl) d.swirl = Grid(L, 1);
+    forEachSlab(n[2], [&](int k) {
+        for (int j = 0; j < n[1]; ++j)
+            deriveRow(FieldBox::of(v), second, w.kind, L.spacing, j, k, 0, n[0], d.w.at(0, j, k), d.context.at(0, j, k),
+                      withSwirl ? d.swirl.at(0, j, k) : nullptr);
+    });
     return d;
 }
 

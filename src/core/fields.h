@@ -3,6 +3,7 @@
 #include <string>
 
 #include "core/grid.h"
+#include "core/jacobian_rows.h"
 
 namespace pv {
 
@@ -20,6 +21,8 @@ Grid swirlingStrength(const Grid& J);
 
 // Sum of squares of every component in z-slice k: the building block of the residual scale fScale.
 double sliceSumSquares(const Grid& g, int k);
+// The same sum over n floats, in order: what the converter adds up per streamed plane.
+double sumSquares(const float* p, std::size_t n);
 
 // Which second field w the PV problem v || w uses.
 struct WChoice {
@@ -38,12 +41,18 @@ struct FieldSet {
     double contextMax = 1;
 };
 
-// w, vorticity magnitude and (optionally) swirling strength of v, without the whole-grid statistics:
-// what the streaming converter needs per tile.
+// w, vorticity magnitude and (optionally) swirling strength of v, without the whole-grid statistics.
 struct Derived {
     Grid w, context, swirl;
 };
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl);
+
+// The derived fields of nodes [i0, i1) of row (j, k), one row at a time: the one derivation code the dense path
+// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b and the
+// user's w for w = file (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
+// node to w; context and swirl (1 per node) may be null.
+void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
+               int i0, int i1, float* w, float* context, float* swirl);
 
 // Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice).
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
