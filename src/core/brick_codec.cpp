@@ -6,14 +6,32 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 
 #include "core/error.h"
 
 namespace pv {
 
+namespace {
+
+// One compression context per thread, reused: ZSTD_compress would allocate and clear a fresh one for every
+// brick, which cost more than compressing the 23 KB itself. The frames are the same bytes either way.
+struct CCtxDeleter {
+    void operator()(ZSTD_CCtx* c) const { ZSTD_freeCCtx(c); }
+};
+
+ZSTD_CCtx* threadContext() {
+    thread_local std::unique_ptr<ZSTD_CCtx, CCtxDeleter> ctx(ZSTD_createCCtx());
+    if (!ctx) throw Error("zstd: cannot create a compression context");
+    return ctx.get();
+}
+
+}  // namespace
+
 std::string encodeBrick(const Brick& b, int level) {
     const std::size_t bytes = std::size_t(kBrickFloats) * sizeof(float);
-    std::string shuffled(bytes, '\0');
+    thread_local std::string shuffled;
+    shuffled.resize(bytes);
     const auto* src = reinterpret_cast<const unsigned char*>(b.data.data());
     for (int c = 0; c < kBrickChannels; ++c) {
         const unsigned char* plane = src + std::size_t(c) * kBrickNodes * 4;
@@ -22,7 +40,7 @@ std::string encodeBrick(const Brick& b, int level) {
             for (int n = 0; n < kBrickNodes; ++n) dst[byte * kBrickNodes + n] = char(plane[n * 4 + byte]);
     }
     std::string out(ZSTD_compressBound(bytes), '\0');
-    std::size_t n = ZSTD_compress(&out[0], out.size(), shuffled.data(), bytes, level);
+    std::size_t n = ZSTD_compressCCtx(threadContext(), &out[0], out.size(), shuffled.data(), bytes, level);
     if (ZSTD_isError(n)) throw Error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
     out.resize(n);
     return out;
