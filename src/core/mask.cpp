@@ -51,6 +51,28 @@ std::size_t FaceFlags::faceIndex(int axis, int i, int j, int k) const {
     return (std::size_t(k) * ny + j) * nx + i;
 }
 
+void faceRow(const FieldBox& v, const FieldBox& w, int axis, int i0, int j, int k, int count, std::uint8_t* out) {
+    int ua, va;
+    faceAxes(axis, ua, va);
+    // A face's corners are its base node plus the node strides of its two in-face axes, in floats.
+    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * v.size[0], std::ptrdiff_t(3) * v.size[0] * v.size[1]};
+    const std::ptrdiff_t wstride[3] = {3, std::ptrdiff_t(3) * w.size[0], std::ptrdiff_t(3) * w.size[0] * w.size[1]};
+    const std::ptrdiff_t off[4] = {0, stride[ua], stride[va], stride[ua] + stride[va]};
+    const std::ptrdiff_t woff[4] = {0, wstride[ua], wstride[va], wstride[ua] + wstride[va]};
+    const float* V = v.at(i0, j, k);
+    const float* W = w.at(i0, j, k);
+    for (int q = 0; q < count; ++q, V += 3, W += 3) {
+        pvk::vec3 cv[4], cw[4];
+        for (int c = 0; c < 4; ++c) {
+            const float* pv = V + off[c];
+            const float* pw = W + woff[c];
+            cv[c] = pvk::vec3(pv[0], pv[1], pv[2]);
+            cw[c] = pvk::vec3(pw[0], pw[1], pw[2]);
+        }
+        out[q] = pvk::pv_face_may_vanish_vw(cv, cw) ? 1 : 0;
+    }
+}
+
 FaceFlags computeFaceFlags(const FieldSet& fs) {
     FaceFlags ff;
     ff.dims = fs.v.dims();
@@ -60,32 +82,13 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
         for (int b = 0; b < 3; ++b) count *= std::size_t(b == a ? n[b] : n[b] - 1);
         ff.flags[a].assign(count, 0);
     }
-    // Node strides in floats; a face's corners are its base node plus the strides of its two in-face axes.
-    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * n[0], std::ptrdiff_t(3) * n[0] * n[1]};
-    const float* V = fs.v.data.data();
-    const float* W = fs.w.data.data();
+    const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     tbb::parallel_for(tbb::blocked_range<int>(0, n[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
             for (int a = 0; a < 3; ++a) {
                 if (a != 2 && k >= n[2] - 1) continue;
-                int ua, va;
-                faceAxes(a, ua, va);
-                const std::ptrdiff_t off[4] = {0, stride[ua], stride[va], stride[ua] + stride[va]};
                 int hi[2] = {a == 0 ? n[0] : n[0] - 1, a == 1 ? n[1] : n[1] - 1};
-                std::uint8_t* out = ff.flags[a].data() + ff.faceIndex(a, 0, 0, k);
-                for (int j = 0; j < hi[1]; ++j) {
-                    std::ptrdiff_t base = std::ptrdiff_t(k) * stride[2] + std::ptrdiff_t(j) * stride[1];
-                    for (int i = 0; i < hi[0]; ++i, base += 3) {
-                        pvk::vec3 v[4], w[4];
-                        for (int c = 0; c < 4; ++c) {
-                            const float* pv = V + base + off[c];
-                            const float* pw = W + base + off[c];
-                            v[c] = pvk::vec3(pv[0], pv[1], pv[2]);
-                            w[c] = pvk::vec3(pw[0], pw[1], pw[2]);
-                        }
-                        *out++ = pvk::pv_face_may_vanish_vw(v, w) ? 1 : 0;
-                    }
-                }
+                for (int j = 0; j < hi[1]; ++j) faceRow(v, w, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
             }
     });
     return ff;

@@ -26,6 +26,10 @@ struct FaceFlags {
 
 FaceFlags computeFaceFlags(const FieldSet& fs);
 
+// The flags of `count` faces with normal `axis` along x from node (i0, j, k): out[q] for the face at (i0 + q, j, k).
+// v and w may be boxes of the lattice (the streaming converter's windows); they must hold every corner.
+void faceRow(const FieldBox& v, const FieldBox& w, int axis, int i0, int j, int k, int count, std::uint8_t* out);
+
 struct PvMask {
     Dims cells{0, 0, 0};                // dims - 1
     std::vector<std::uint8_t> active;   // per cell, x fastest: 1 = may hold (or lie within a radius of) a PV line

@@ -57,6 +57,13 @@ void TopologyBuilder::activate(int i, int j, int k) { impl_->acc.setValueOn(open
 
 void TopologyBuilder::touchLeaf(int i, int j, int k) { impl_->acc.touchLeaf(openvdb::Coord(i, j, k)); }
 
+void TopologyBuilder::activateLeaf(int i, int j, int k, const std::uint64_t words[8]) {
+    using Mask = openvdb::MaskGrid::TreeType::LeafNodeType::NodeMaskType;
+    static_assert(Mask::WORD_COUNT == 8, "an OpenVDB leaf mask of 512 bits in 64-bit words");
+    Mask& m = impl_->acc.touchLeaf(openvdb::Coord(i, j, k))->getValueMask();
+    for (int x = 0; x < 8; ++x) m.template getWord<Mask::Word>(openvdb::Index(x)) |= words[x];
+}
+
 std::vector<std::uint8_t> TopologyBuilder::finish() {
     // Only MaskGrid -> openToNanoVDB makes a NanoVDB Mask grid in 10.0.1 (GridBuilder refuses mask leaves).
     return bytesOf(nanovdb::openToNanoVDB(*impl_->grid));

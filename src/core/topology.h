@@ -20,6 +20,9 @@ public:
     ~TopologyBuilder();
     void activate(int i, int j, int k);   // a cell where Newton may be seeded
     void touchLeaf(int i, int j, int k);  // make sure the leaf holding cell (i,j,k) exists, without activating it
+    // Activates cells of the leaf at origin (i,j,k) (multiples of 8) at once: bit (y * 8 + z) of words[x] is
+    // cell (i+x, j+y, k+z), OpenVDB's own leaf order, so a leaf costs 8 word ORs instead of 512 tree walks.
+    void activateLeaf(int i, int j, int k, const std::uint64_t words[8]);
     // The NanoVDB Mask grid "mask" (index-to-world transform from the lattice), as its raw buffer.
     std::vector<std::uint8_t> finish();
 
