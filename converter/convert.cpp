@@ -1,17 +1,19 @@
-// Streaming conversion to .pvb: pass 1 builds the PV mask slab by slab, pass 2 re-reads and writes the bricks.
+// Streaming conversion to .pvb: pass 1 streams the PV mask into the topology, pass 2 re-reads and writes the bricks.
 #include "converter/convert.h"
 
 #include <tbb/blocked_range.h>
-#include <tbb/enumerable_thread_specific.h>
+#include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <mutex>
+#include <optional>
 
+#include "converter/mask_stream.h"
+#include "converter/plane_window.h"
 #include "core/brick_codec.h"
+#include "core/cell_bits.h"
 #include "core/error.h"
 #include "core/mask.h"
 #include "core/progress.h"
@@ -26,127 +28,86 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// Tiles of 8 x 8 leaves in x and y: small enough for two threads to share a slab evenly.
-constexpr int kTileCells = 64;
-
-// Copies the node box [lo, hi) of g (which starts at node zOffset in z) into a grid of its own.
-Grid cropNodes(const Grid& g, const int lo[3], const int hi[3], int zOffset, const Lattice& whole) {
-    Lattice L;
-    for (int a = 0; a < 3; ++a) {
-        L.dims[a] = hi[a] - lo[a];
-        L.spacing[a] = whole.spacing[a];
-        L.origin[a] = whole.origin[a] + lo[a] * whole.spacing[a];
-    }
-    Grid out(L, g.components);
-    for (int k = lo[2]; k < hi[2]; ++k)
-        for (int j = lo[1]; j < hi[1]; ++j) {
-            const float* src = g.at(lo[0], j, k - zOffset);
-            std::copy(src, src + std::size_t(hi[0] - lo[0]) * g.components, out.at(0, j - lo[1], k - lo[2]));
-        }
-    return out;
+// The planes of v that deriving w on node planes [c0, c1) reads: the stencils' reach, twice for b = (grad a) v.
+void vPlanes(int c0, int c1, int n, WChoice::Kind kind, int& lo, int& hi) {
+    stencilReach(c0, c1, n, lo, hi);
+    if (kind == WChoice::Jerk) stencilReach(lo, hi, n, lo, hi);
 }
 
-// One slab of full xy planes of v (and of a user w), nodes [z0, z1) of the lattice.
-struct Slab {
-    int z0 = 0, z1 = 0;
-    Grid v, w;
-};
-
+// The input readers and the plane windows they fill: v, and the user's w for w = file.
 class SlabReader {
 public:
-    SlabReader(const ReaderFactory& openV, const ConvertOptions& o, ConvertStats& st)
-        : v_(openV()), opts_(o), stats_(st) {
-        if (v_->components() != 3)
-            throw Error("the input holds " + std::to_string(v_->components()) + " components per node; a velocity field needs 3");
+    SlabReader(const ReaderFactory& openV, const ConvertOptions& o, ConvertStats& st, int capacity)
+        : vr_(openV()), stats_(st) {
+        if (vr_->components() != 3)
+            throw Error("the input holds " + std::to_string(vr_->components()) + " components per node; a velocity field needs 3");
         if (o.w.kind == WChoice::File) {
-            w_ = o.openW();
-            if (w_->components() != 3) throw Error("w file '" + o.w.path + "' must hold a 3-component field");
-            if (!w_->lattice().sameAs(v_->lattice())) throw Error("w file '" + o.w.path + "' is not on the lattice of v");
+            wr_ = o.openW();
+            if (wr_->components() != 3) throw Error("w file '" + o.w.path + "' must hold a 3-component field");
+            if (!wr_->lattice().sameAs(vr_->lattice())) throw Error("w file '" + o.w.path + "' is not on the lattice of v");
         }
+        v_.emplace(lattice().dims, capacity);
+        if (wr_) w_.emplace(lattice().dims, capacity);
     }
-    const Lattice& lattice() const { return v_->lattice(); }
+    const Lattice& lattice() const { return vr_->lattice(); }
+    const PlaneWindow& v() const { return *v_; }
+    const PlaneWindow* w() const { return w_ ? &*w_ : nullptr; }
 
-    // Nodes [z0, z1), reusing what the previous slab already holds (slabs overlap by their halos).
-    void read(int z0, int z1, Slab& s) {
+    // Holds node planes [z0, z1), reading only the planes the previous range did not hold (slabs overlap).
+    void slide(int z0, int z1) {
         auto t = Clock::now();
-        Lattice L = lattice();
-        L.dims[2] = z1 - z0;
-        L.origin[2] = lattice().origin[2] + z0 * lattice().spacing[2];
-        Slab next;
-        next.z0 = z0;
-        next.z1 = z1;
-        next.v = Grid(L, 3);
-        if (w_) next.w = Grid(L, 3);
-        std::size_t plane = std::size_t(L.dims[0]) * L.dims[1] * 3;
-        int reuse0 = std::max(z0, s.z0), reuse1 = std::min(z1, s.z1);
-        if (s.v.data.empty() || reuse0 >= reuse1) reuse0 = reuse1 = z0;
-        for (int k = reuse0; k < reuse1; ++k) {
-            std::copy_n(s.v.at(0, 0, k - s.z0), plane, next.v.at(0, 0, k - z0));
-            if (w_) std::copy_n(s.w.at(0, 0, k - s.z0), plane, next.w.at(0, 0, k - z0));
-        }
-        int from = reuse1 > reuse0 ? reuse1 : z0;
+        int from = v_->slide(z0, z1);
+        if (w_) w_->slide(z0, z1);
         if (from < z1) {
-            v_->readSlices(from, z1, next.v.at(0, 0, from - z0));
-            if (w_) w_->readSlices(from, z1, next.w.at(0, 0, from - z0));
-            stats_.inputBytes += std::uint64_t(z1 - from) * plane * sizeof(float) * (w_ ? 2 : 1);
-            sanitize(next.v, from - z0, plane);
-            if (w_) sanitize(next.w, from - z0, plane);
+            std::size_t floats = std::size_t(z1 - from) * v_->planeFloats();
+            vr_->readSlices(from, z1, v_->plane(from));
+            sanitize(v_->plane(from), floats);
+            if (wr_) {
+                wr_->readSlices(from, z1, w_->plane(from));
+                sanitize(w_->plane(from), floats);
+            }
+            stats_.inputBytes += floats * sizeof(float) * (wr_ ? 2 : 1);
         }
-        s = std::move(next);
         stats_.readSeconds += since(t);
     }
 
 private:
-    void sanitize(Grid& g, int k0, std::size_t plane) {
+    void sanitize(float* p, std::size_t n) {
         std::uint64_t bad = 0;
-        for (std::size_t i = std::size_t(k0) * plane; i < g.data.size(); ++i)
-            if (!std::isfinite(g.data[i])) {
+        for (std::size_t i = 0; i < n; ++i)
+            if (!std::isfinite(p[i])) {
                 ++bad;
-                g.data[i] = 0.f;
+                p[i] = 0.f;
             }
-        nonFinite_ += bad;
-        stats_.nonFinite = nonFinite_;
+        stats_.nonFinite += bad;
     }
 
-    std::unique_ptr<VolumeReader> v_, w_;
-    const ConvertOptions& opts_;
+    std::unique_ptr<VolumeReader> vr_, wr_;
+    std::optional<PlaneWindow> v_, w_;
     ConvertStats& stats_;
-    std::uint64_t nonFinite_ = 0;
 };
-
-// The derivative halo in nodes: a = Jv needs 2 (fourth-order stencils), b = (grad a) v needs 4.
-int haloFor(const WChoice& w) { return w.kind == WChoice::Jerk ? 4 : 2; }
-
-// Derived fields of one tile: the node box [lo, hi) plus its halo, clipped to the lattice.
-struct TileFields {
-    Grid v;
-    Derived d;
-    int lo[3];  // first node of the haloed box
-};
-
-TileFields deriveTile(const Slab& s, const Lattice& whole, const WChoice& w, const int lo[3], const int hi[3], int halo,
-                      bool withSwirl) {
-    TileFields t;
-    int hlo[3], hhi[3];
-    for (int a = 0; a < 2; ++a) {
-        hlo[a] = std::max(0, lo[a] - halo);
-        hhi[a] = std::min(whole.dims[a], hi[a] + halo);
-    }
-    hlo[2] = s.z0;
-    hhi[2] = s.z1;
-    t.v = cropNodes(s.v, hlo, hhi, s.z0, whole);
-    Grid user;
-    if (w.kind == WChoice::File) user = cropNodes(s.w, hlo, hhi, s.z0, whole);
-    t.d = deriveLocal(t.v, w, w.kind == WChoice::File ? &user : nullptr, withSwirl);
-    std::copy(hlo, hlo + 3, t.lo);
-    return t;
-}
 
 struct LeafGrid {
     Dims n;  // leaves per axis
     std::size_t index(int i, int j, int k) const { return (std::size_t(k) * n[1] + j) * n[0] + i; }
     std::size_t count() const { return std::size_t(n[0]) * n[1] * n[2]; }
 };
+
+// A run of consecutive bricks along x in one leaf row: derived together, so neighbours share their node planes.
+struct BrickRun {
+    int lj, li0, li1;
+};
+constexpr int kMaxRun = 8;
+
+// Row-parallel loop over the (j, k) node rows of [j0, j1) x [k0, k1).
+template <class F>
+void forRows(int j0, int j1, int k0, int k1, F&& f) {
+    const int nj = j1 - j0;
+    if (nj <= 0 || k1 <= k0) return;
+    tbb::parallel_for(tbb::blocked_range<int>(0, nj * (k1 - k0)), [&](const tbb::blocked_range<int>& r) {
+        for (int q = r.begin(); q != r.end(); ++q) f(j0 + q % nj, k0 + q / nj);
+    });
+}
 
 }  // namespace
 
@@ -155,133 +116,127 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     ConvertStats st;
     { AtomicFile probe(outPath); }  // fail before any work when the output cannot be written
 
-    SlabReader reader1(openV, opts, st);
+    // 9 node planes, 2 (a) or 4 (b) on either side, and the one-sided stencils' extra reach at the lattice end.
+    const int capacity = kLeafDim + 1 + 2 * (opts.w.kind == WChoice::Jerk ? 4 : 2) + 4;
+    SlabReader reader1(openV, opts, st, capacity);
     const Lattice L = reader1.lattice();
     const Dims& n = L.dims;
-    // The converter streams v and w but keeps a byte per cell; refuse lattices whose mask cannot be held.
-    checkDims(n, 1);
+    // Only the dims check: memory is bounded by the slab windows, not by the lattice's size.
+    checkDims(n, 1, ~std::size_t(0));
     const Dims cells{n[0] - 1, n[1] - 1, n[2] - 1};
-    // A byte per cell: the only full-size structure the converter holds (1 GiB at 1024^3).
-    std::size_t cellCount = std::size_t(cells[0]) * cells[1] * cells[2];
-    std::vector<std::uint8_t> mask(cellCount, 0);
-    auto cellIndex = [&](int i, int j, int k) { return (std::size_t(k) * cells[1] + j) * cells[0] + i; };
-    const int halo = haloFor(opts.w);
+    const std::size_t cellCount = std::size_t(cells[0]) * cells[1] * cells[2];
     const int rows = (cells[2] + kLeafDim - 1) / kLeafDim;
-    const int tilesX = (cells[0] + kTileCells - 1) / kTileCells, tilesY = (cells[1] + kTileCells - 1) / kTileCells;
+    const WChoice::Kind kind = opts.w.kind;
     std::vector<double> sumV(std::size_t(n[2]), 0.0), sumW(std::size_t(n[2]), 0.0);
-    std::atomic<float> contextMax{0.f};
+    tbb::combinable<float> contextMax([] { return 0.f; });
     Progress bar("convert", std::size_t(2 * rows), opts.progress);
 
-    // Leaf row r owns cells [8r, 8r+8) and nodes [8r, 8r+8) (the last row also the last node plane); it needs
-    // the nodes up to 8r+8 for its cells and `halo` more on each side for the derivatives.
-    auto rowNodes = [&](int r, int& z0, int& z1, int& own0, int& own1) {
-        own0 = r * kLeafDim;
-        own1 = std::min(n[2], (r + 1) * kLeafDim + (r == rows - 1 ? 1 : 0));
-        own1 = std::min(own1, std::min(n[2], own0 + kLeafDim + 1));
-        z0 = std::max(0, own0 - halo);
-        z1 = std::min(n[2], std::min(n[2] - 1, (r + 1) * kLeafDim) + 1 + halo);
-    };
+    double radius = opts.radius > 0 ? opts.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
+    Dims dil;
+    for (int a = 0; a < 3; ++a) dil[a] = int(std::ceil(radius / L.spacing[a] - 1e-9));
+    LeafGrid lg{{(cells[0] + 7) / 8, (cells[1] + 7) / 8, (cells[2] + 7) / 8}};
+    std::vector<std::uint8_t> leafOn(lg.count(), 0);
+    TopologyBuilder topo(L);
+    MaskStream maskStream(cells, dil, topo, leafOn);
 
-    // Tile (tx, ty) of a leaf row starting at node own0: its node box, one node past its cells in each axis.
-    auto tileBox = [&](int tx, int ty, int own0, int lo[3], int hi[3]) {
-        lo[0] = tx * kTileCells;
-        lo[1] = ty * kTileCells;
-        lo[2] = own0;
-        hi[0] = std::min(n[0], lo[0] + kTileCells + 1);
-        hi[1] = std::min(n[1], lo[1] + kTileCells + 1);
-        hi[2] = std::min(n[2], own0 + kLeafDim + 1);
-    };
-
-    // ---- pass 1: face flags, raw cell mask, residual scale and context maximum.
-    Slab slab;
-    Grid planeW;
+    // ---- pass 1: w plane by plane, face flags, the raw cell mask streamed through the dilation.
+    // Leaf row r owns cell planes [8r, 8r + 8) and needs w on node planes [8r, 8r + 9); the planes below 8r + 1
+    // were derived by the previous row, and so were the z-faces of plane 8r.
+    PlaneWindow wWin(n, kLeafDim + 1);
+    std::optional<PlaneWindow> aWin;  // a = Jv for w = b, with the 2-plane margin b's stencils read
+    if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 4);
+    std::vector<BitPlane> fx(kLeafDim, BitPlane(n[0], n[1] - 1)), fy(kLeafDim, BitPlane(n[0], n[1]));
+    std::vector<BitPlane> fz(kLeafDim + 1, BitPlane(n[0], n[1] - 1));
     for (int r = 0; r < rows; ++r) {
-        int z0, z1, own0, own1;
-        rowNodes(r, z0, z1, own0, own1);
-        reader1.read(z0, z1, slab);
+        const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
+        const int wFrom = r == 0 ? 0 : own0 + 1;
+        int z0, z1;
+        vPlanes(wFrom, nodeEnd, n[2], kind, z0, z1);
+        reader1.slide(std::min(z0, own0), z1);
         auto t = Clock::now();
-        int ownEnd = (r == rows - 1) ? n[2] : r * kLeafDim + kLeafDim;
-        // w over the owned node planes, assembled from the tiles, so its slice sums run over whole planes.
-        Lattice pl = L;
-        pl.dims[2] = ownEnd - own0;
-        planeW = Grid(pl, 3);
-        std::mutex maxLock;
-        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& tr) {
-            for (int ti = tr.begin(); ti != tr.end(); ++ti) {
-                int tx = ti % tilesX, ty = ti / tilesX, lo[3], hi[3];
-                tileBox(tx, ty, own0, lo, hi);
-                TileFields tf = deriveTile(slab, L, opts.w, lo, hi, halo, false);
-                // The tile's own cells: faces of the core node box only, so every face is tested by one tile.
-                int clo[3] = {lo[0] - tf.lo[0], lo[1] - tf.lo[1], lo[2] - tf.lo[2]};
-                int chi[3] = {hi[0] - tf.lo[0], hi[1] - tf.lo[1], hi[2] - tf.lo[2]};
-                FieldSet core;
-                core.v = cropNodes(tf.v, clo, chi, 0, tf.v.lattice);
-                core.w = cropNodes(tf.d.w, clo, chi, 0, tf.v.lattice);
-                PvMask m = computeMask(core, 0.0);
-                for (int k = 0; k < m.cells[2]; ++k)
-                    for (int j = 0; j < m.cells[1]; ++j)
-                        for (int i = 0; i < m.cells[0]; ++i)
-                            if (m.at(i, j, k)) mask[cellIndex(lo[0] + i, lo[1] + j, lo[2] + k)] = 1;
-                // Owned nodes of this tile: up to the next tile's first node, the lattice end for the last.
-                int oxe = (tx == tilesX - 1) ? n[0] : lo[0] + kTileCells, oye = (ty == tilesY - 1) ? n[1] : lo[1] + kTileCells;
-                float cmax = 0.f;
-                for (int k = own0; k < ownEnd; ++k)
-                    for (int j = lo[1]; j < oye; ++j)
-                        for (int i = lo[0]; i < oxe; ++i) {
-                            const float* w = tf.d.w.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2]);
-                            std::copy(w, w + 3, planeW.at(i, j, k - own0));
-                            cmax = std::max(cmax, tf.d.context.at(i - tf.lo[0], j - tf.lo[1], k - tf.lo[2])[0]);
-                        }
-                std::lock_guard<std::mutex> lock(maxLock);
-                contextMax = std::max(contextMax.load(), cmax);
+        const FieldBox vbox = reader1.v().box();
+        FieldBox second;
+        if (kind == WChoice::File) second = reader1.w()->box();
+        if (aWin) {
+            int a0, a1;
+            stencilReach(wFrom, nodeEnd, n[2], a0, a1);
+            int from = aWin->slide(a0, a1);
+            forRows(0, n[1], from, a1, [&](int j, int k) {
+                deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], aWin->at(0, j, k), nullptr, nullptr);
+            });
+            second = aWin->box();
+        }
+        wWin.slide(own0, nodeEnd);
+        forRows(0, n[1], wFrom, nodeEnd, [&](int j, int k) {
+            thread_local std::vector<float> ctx;
+            ctx.resize(std::size_t(n[0]));
+            deriveRow(vbox, &second, kind, L.spacing, j, k, 0, n[0], wWin.at(0, j, k), ctx.data(), nullptr);
+            float& m = contextMax.local();
+            for (float c : ctx) m = std::max(m, c);
+        });
+        tbb::parallel_for(wFrom, nodeEnd, [&](int k) {
+            sumV[std::size_t(k)] = sumSquares(reader1.v().plane(k), wWin.planeFloats());
+            sumW[std::size_t(k)] = sumSquares(wWin.plane(k), wWin.planeFloats());
+        });
+        st.deriveSeconds += since(t);
+
+        t = Clock::now();
+        const FieldBox wbox = wWin.box();
+        if (r > 0) std::swap(fz[0], fz[kLeafDim]);
+        // Faces with normal x and y at node planes [own0, cellEnd), with normal z at [wFrom, nodeEnd).
+        forRows(0, n[1], own0, nodeEnd, [&](int j, int k) {
+            thread_local std::vector<std::uint8_t> flags;
+            flags.resize(std::size_t(n[0]));
+            if (k < cellEnd && j < cells[1]) {
+                faceRow(vbox, wbox, 0, 0, j, k, n[0], flags.data());
+                packBits(flags.data(), n[0], fx[std::size_t(k - own0)].row(j));
+            }
+            if (k < cellEnd) {
+                faceRow(vbox, wbox, 1, 0, j, k, cells[0], flags.data());
+                packBits(flags.data(), cells[0], fy[std::size_t(k - own0)].row(j));
+            }
+            if (k >= wFrom && j < cells[1]) {
+                faceRow(vbox, wbox, 2, 0, j, k, cells[0], flags.data());
+                packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
             }
         });
-        for (int k = own0; k < ownEnd; ++k) {
-            sumV[std::size_t(k)] = sliceSumSquares(slab.v, k - slab.z0);
-            sumW[std::size_t(k)] = sliceSumSquares(planeW, k - own0);
+        // A cell is active when any of its six faces may vanish.
+        for (int k = own0; k < cellEnd; ++k) {
+            BitPlane c(cells[0], cells[1]);
+            const BitPlane &X = fx[std::size_t(k - own0)], &Y = fy[std::size_t(k - own0)];
+            const BitPlane &Z0 = fz[std::size_t(k - own0)], &Z1 = fz[std::size_t(k - own0 + 1)];
+            const std::uint64_t tail = (cells[0] & 63) ? (std::uint64_t(1) << (cells[0] & 63)) - 1 : ~std::uint64_t(0);
+            tbb::parallel_for(0, cells[1], [&](int j) {
+                thread_local std::vector<std::uint64_t> next;
+                next.resize(std::size_t(X.words));
+                shiftDown1(X.row(j), X.words, next.data());
+                std::uint64_t* o = c.row(j);
+                for (int w = 0; w < c.words; ++w)
+                    o[w] = X.row(j)[w] | next[std::size_t(w)] | Y.row(j)[w] | Y.row(j + 1)[w] | Z0.row(j)[w] | Z1.row(j)[w];
+                o[c.words - 1] &= tail;
+            });
+            maskStream.push(std::move(c));
         }
-        st.deriveSeconds += since(t);
+        st.maskSeconds += since(t);
         bar.add(1);
     }
     if (st.nonFinite > 0 && !opts.nanToZero)
         throw Error("the input contains " + std::to_string(st.nonFinite) + " NaN/Inf values; refusing (--nan zero replaces them by 0)");
 
     auto tm = Clock::now();
-    double radius = opts.radius > 0 ? opts.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
-    Dims dil;
-    for (int a = 0; a < 3; ++a) dil[a] = int(std::ceil(radius / L.spacing[a] - 1e-9));
-    dilateBox(mask, cells, dil);
     // Halo leaves: every leaf a descent seeded in an active cell can wander into.
     double wander = newtonWander(radius, L);
-    LeafGrid lg{{(cells[0] + 7) / 8, (cells[1] + 7) / 8, (cells[2] + 7) / 8}};
-    std::vector<std::uint8_t> leafOn(lg.count(), 0);
-    std::uint64_t activeCells = 0;
-    for (int k = 0; k < cells[2]; ++k)
-        for (int j = 0; j < cells[1]; ++j)
-            for (int i = 0; i < cells[0]; ++i)
-                if (mask[cellIndex(i, j, k)]) {
-                    ++activeCells;
-                    leafOn[lg.index(i / 8, j / 8, k / 8)] = 1;
-                }
     std::uint64_t activeLeaves = 0;
     for (auto x : leafOn) activeLeaves += x;
     Dims leafHalo;
     for (int a = 0; a < 3; ++a) leafHalo[a] = (int(std::ceil(wander / L.spacing[a])) + 1 + 7) / 8;
     std::vector<std::uint8_t> dataLeaf = leafOn;
     dilateBox(dataLeaf, lg.n, leafHalo);
-
-    TopologyBuilder topo(L);
-    for (int k = 0; k < cells[2]; ++k)
-        for (int j = 0; j < cells[1]; ++j)
-            for (int i = 0; i < cells[0]; ++i)
-                if (mask[cellIndex(i, j, k)]) topo.activate(i, j, k);
     for (int k = 0; k < lg.n[2]; ++k)
         for (int j = 0; j < lg.n[1]; ++j)
             for (int i = 0; i < lg.n[0]; ++i)
                 if (dataLeaf[lg.index(i, j, k)]) topo.touchLeaf(i * 8, j * 8, k * 8);
     std::vector<std::uint8_t> maskBuffer = topo.finish();
-    mask.clear();
-    mask.shrink_to_fit();
     // The leaf order of the NanoVDB grid decides brick numbers.
     std::vector<std::int32_t> leafIndex(lg.count(), -1);
     std::size_t leafCount = 0;
@@ -299,65 +254,102 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     }
     st.maskSeconds += since(tm);
 
-    // ---- pass 2: bricks for every leaf of the topology.
+    // ---- pass 2: bricks for every leaf of the topology, derived run by run and compressed where derived.
     PvbWriter writer(outPath, leafCount);
-    SlabReader reader2(openV, opts, st);
-    Slab slab2;
+    SlabReader reader2(openV, opts, st, capacity);
     for (int r = 0; r < rows; ++r) {
-        int z0, z1, own0, own1;
-        rowNodes(r, z0, z1, own0, own1);
-        bool any = false;
-        for (int j = 0; j < lg.n[1] && !any; ++j)
-            for (int i = 0; i < lg.n[0] && !any; ++i) any = leafIndex[lg.index(i, j, r)] >= 0;
-        if (!any) {
+        const int own0 = r * kLeafDim, nodeEnd = std::min(n[2], own0 + kLeafDim + 1);
+        std::vector<BrickRun> runs;
+        for (int lj = 0; lj < lg.n[1]; ++lj)
+            for (int li = 0; li < lg.n[0];) {
+                if (leafIndex[lg.index(li, lj, r)] < 0) {
+                    ++li;
+                    continue;
+                }
+                int end = li;
+                while (end < lg.n[0] && end - li < kMaxRun && leafIndex[lg.index(end, lj, r)] >= 0) ++end;
+                runs.push_back({lj, li, end});
+                li = end;
+            }
+        if (runs.empty()) {
             bar.add(1);
             continue;
         }
-        reader2.read(z0, z1, slab2);
+        int z0, z1;
+        vPlanes(own0, nodeEnd, n[2], kind, z0, z1);
+        reader2.slide(z0, z1);
         auto t = Clock::now();
-        std::atomic<double> compressTime{0};
-        tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY), [&](const tbb::blocked_range<int>& tr) {
-            for (int ti = tr.begin(); ti != tr.end(); ++ti) {
-                int tx = ti % tilesX, ty = ti / tilesX, lo[3], hi[3];
-                tileBox(tx, ty, own0, lo, hi);
-                bool tileAny = false;
-                for (int lj = lo[1] / 8; lj < std::min(lg.n[1], (lo[1] + kTileCells) / 8) && !tileAny; ++lj)
-                    for (int li = lo[0] / 8; li < std::min(lg.n[0], (lo[0] + kTileCells) / 8) && !tileAny; ++li)
-                        tileAny = leafIndex[lg.index(li, lj, r)] >= 0;
-                if (!tileAny) continue;
-                TileFields tf = deriveTile(slab2, L, opts.w, lo, hi, halo, true);
-                for (int lj = lo[1] / 8; lj < std::min(lg.n[1], (lo[1] + kTileCells) / 8); ++lj)
-                    for (int li = lo[0] / 8; li < std::min(lg.n[0], (lo[0] + kTileCells) / 8); ++li) {
-                        std::int32_t idx = leafIndex[lg.index(li, lj, r)];
-                        if (idx < 0) continue;
-                        Brick b;
-                        for (int k = 0; k < kBrickDim; ++k)
-                            for (int j = 0; j < kBrickDim; ++j)
-                                for (int i = 0; i < kBrickDim; ++i) {
-                                    int gi = li * 8 + i, gj = lj * 8 + j, gk = r * 8 + k;
-                                    if (gi >= n[0] || gj >= n[1] || gk >= n[2]) continue;
-                                    int q = Brick::node(i, j, k);
-                                    int x = gi - tf.lo[0], y = gj - tf.lo[1], z = gk - tf.lo[2];
-                                    const float* v = tf.v.at(x, y, z);
-                                    const float* w = tf.d.w.at(x, y, z);
-                                    for (int c = 0; c < 3; ++c) {
-                                        b.channel(c)[q] = v[c];
-                                        b.channel(3 + c)[q] = w[c];
-                                    }
-                                    b.channel(6)[q] = tf.d.context.at(x, y, z)[0];
-                                    b.channel(7)[q] = tf.d.swirl.at(x, y, z)[0];
-                                }
-                        auto tc = Clock::now();
-                        std::string frame = encodeBrick(b, opts.zstdLevel);
-                        writer.writeBrick(std::size_t(idx), frame);
-                        double dt = since(tc), cur = compressTime.load();
-                        while (!compressTime.compare_exchange_weak(cur, cur + dt)) {}
+        const FieldBox vbox = reader2.v().box();
+        tbb::combinable<double> deriveTime([] { return 0.0; }), compressTime([] { return 0.0; });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 1), [&](const tbb::blocked_range<std::size_t>& rr) {
+            thread_local std::vector<float> aBuf, wBuf, cBuf, sBuf;
+            thread_local Brick b;
+            for (std::size_t ri = rr.begin(); ri != rr.end(); ++ri) {
+                auto td = Clock::now();
+                const BrickRun& run = runs[ri];
+                const int lo[3] = {run.li0 * 8, run.lj * 8, own0};
+                const int hi[3] = {std::min(n[0], run.li1 * 8 + 1), std::min(n[1], run.lj * 8 + 9), nodeEnd};
+                const int sx = hi[0] - lo[0], sy = hi[1] - lo[1];
+                FieldBox second;
+                if (kind == WChoice::File) second = reader2.w()->box();
+                if (kind == WChoice::Jerk) {
+                    // a on the run's box plus what b's stencils read around it.
+                    Dims alo, asz;
+                    for (int a = 0; a < 3; ++a) {
+                        int ahi;
+                        stencilReach(lo[a], hi[a], n[a], alo[a], ahi);
+                        asz[a] = ahi - alo[a];
                     }
+                    aBuf.resize(std::size_t(asz[0]) * asz[1] * asz[2] * 3);
+                    second = FieldBox{aBuf.data(), alo, asz, n};
+                    float* out = aBuf.data();
+                    for (int k = alo[2]; k < alo[2] + asz[2]; ++k)
+                        for (int j = alo[1]; j < alo[1] + asz[1]; ++j, out += 3 * asz[0])
+                            deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, alo[0], alo[0] + asz[0], out,
+                                      nullptr, nullptr);
+                }
+                std::size_t nodes = std::size_t(sx) * sy * (hi[2] - lo[2]);
+                wBuf.resize(3 * nodes);
+                cBuf.resize(nodes);
+                sBuf.resize(nodes);
+                auto local = [&](int i, int j, int k) { return (std::size_t(k - lo[2]) * sy + (j - lo[1])) * sx + (i - lo[0]); };
+                for (int k = lo[2]; k < hi[2]; ++k)
+                    for (int j = lo[1]; j < hi[1]; ++j) {
+                        std::size_t q = local(lo[0], j, k);
+                        deriveRow(vbox, &second, kind, L.spacing, j, k, lo[0], hi[0], &wBuf[3 * q], &cBuf[q], &sBuf[q]);
+                    }
+                for (int li = run.li0; li < run.li1; ++li) {
+                    for (int k = 0; k < kBrickDim; ++k)
+                        for (int j = 0; j < kBrickDim; ++j)
+                            for (int i = 0; i < kBrickDim; ++i) {
+                                int gi = li * 8 + i, gj = run.lj * 8 + j, gk = own0 + k;
+                                int q = Brick::node(i, j, k);
+                                if (gi >= n[0] || gj >= n[1] || gk >= n[2]) {
+                                    for (int c = 0; c < kBrickChannels; ++c) b.channel(c)[q] = 0.f;
+                                    continue;
+                                }
+                                const float* v = vbox.at(gi, gj, gk);
+                                std::size_t m = local(gi, gj, gk);
+                                for (int c = 0; c < 3; ++c) {
+                                    b.channel(c)[q] = v[c];
+                                    b.channel(3 + c)[q] = wBuf[3 * m + std::size_t(c)];
+                                }
+                                b.channel(6)[q] = cBuf[m];
+                                b.channel(7)[q] = sBuf[m];
+                            }
+                    auto tc = Clock::now();
+                    deriveTime.local() += std::chrono::duration<double>(tc - td).count();
+                    writer.writeBrick(std::size_t(leafIndex[lg.index(li, run.lj, r)]), encodeBrick(b, opts.zstdLevel));
+                    td = Clock::now();
+                    compressTime.local() += std::chrono::duration<double>(td - tc).count();
+                }
             }
         });
-        double total = since(t);
-        st.compressSeconds += compressTime.load() / 2.0;  // summed over two workers: report wall-clock share
-        st.deriveSeconds += total - compressTime.load() / 2.0;
+        // The workers' summed times, shared out over this row's wall-clock time.
+        double total = since(t), d = deriveTime.combine(std::plus<double>()), c = compressTime.combine(std::plus<double>());
+        double share = d + c > 0 ? c / (d + c) : 0.0;
+        st.compressSeconds += total * share;
+        st.deriveSeconds += total * (1 - share);
         bar.add(1);
     }
 
@@ -370,14 +362,15 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     sw = std::sqrt(sw / double(L.nodeCount()));
     PvbInfo info;
     info.lattice = L;
-    info.wKind = opts.w.kind == WChoice::Acceleration ? 0 : (opts.w.kind == WChoice::Jerk ? 1 : 2);
+    info.wKind = kind == WChoice::Acceleration ? 0 : (kind == WChoice::Jerk ? 1 : 2);
     info.radius = radius;
     info.wander = wander;
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
-    float cm = contextMax.load();
+    float cm = contextMax.combine([](float x, float y) { return std::max(x, y); });
     info.contextMax = cm > 0 ? cm : 1.0;
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(radius) +
                       "\npvcast: " + PV_VERSION + "\n";
+    const std::uint64_t activeCells = maskStream.activeCells();
     writer.finish(info, maskBuffer, activeCells);
 
     st.leaves = leafCount;

@@ -53,7 +53,9 @@ TEST_CASE("every brick value equals the dense field, and sparse renders equal de
         const char* w;
     };
     for (Case c : {Case{"stuart", {64, 48, 40}, "a"}, Case{"moving-center", {40, 40, 40}, "b"},
-                   Case{"tornado", {48, 48, 48}, "a"}, Case{"abc", {40, 40, 40}, "a"}}) {
+                   Case{"tornado", {48, 48, 48}, "a"}, Case{"abc", {40, 40, 40}, "a"},
+                   // A last leaf row of one cell plane: the one-sided stencils there reach 4 planes back.
+                   Case{"moving-center", {33, 21, 42}, "b"}, Case{"stuart", {37, 26, 34}, "a"}}) {
         INFO(c.name << " w = " << c.w);
         std::string path = convert(t, c.name, c.dims, c.w);
         pv::FieldSet dense = pv::deriveFields(pv::generate(c.name, c.dims), pv::WChoice::parse(c.w));
