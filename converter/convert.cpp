@@ -147,6 +147,9 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 4);
     std::vector<BitPlane> fx(kLeafDim, BitPlane(n[0], n[1] - 1)), fy(kLeafDim, BitPlane(n[0], n[1]));
     std::vector<BitPlane> fz(kLeafDim + 1, BitPlane(n[0], n[1] - 1));
+    // Sign codes of f = v x w on the node planes [own0, nodeEnd), beside wWin.
+    const std::size_t planeNodes = std::size_t(n[0]) * n[1];
+    std::vector<std::uint8_t> codeWin(planeNodes * (kLeafDim + 1));
     for (int r = 0; r < rows; ++r) {
         const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
         const int wFrom = r == 0 ? 0 : own0 + 1;
@@ -167,10 +170,13 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
             second = aWin->box();
         }
         wWin.slide(own0, nodeEnd);
+        if (r > 0) std::copy_n(&codeWin[planeNodes * kLeafDim], planeNodes, codeWin.begin());
+        const CodeBox codes{codeWin.data(), {0, 0, own0}, {n[0], n[1], nodeEnd - own0}};
         forRows(0, n[1], wFrom, nodeEnd, [&](int j, int k) {
             thread_local std::vector<float> ctx;
             ctx.resize(std::size_t(n[0]));
             deriveRow(vbox, &second, kind, L.spacing, j, k, 0, n[0], wWin.at(0, j, k), ctx.data(), nullptr);
+            signCodeRow(vbox.at(0, j, k), wWin.at(0, j, k), n[0], &codeWin[planeNodes * std::size_t(k - own0) + std::size_t(j) * n[0]]);
             float& m = contextMax.local();
             for (float c : ctx) m = std::max(m, c);
         });
@@ -188,15 +194,15 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
             thread_local std::vector<std::uint8_t> flags;
             flags.resize(std::size_t(n[0]));
             if (k < cellEnd && j < cells[1]) {
-                faceRow(vbox, wbox, 0, 0, j, k, n[0], flags.data());
+                faceRow(vbox, wbox, codes, 0, 0, j, k, n[0], flags.data());
                 packBits(flags.data(), n[0], fx[std::size_t(k - own0)].row(j));
             }
             if (k < cellEnd) {
-                faceRow(vbox, wbox, 1, 0, j, k, cells[0], flags.data());
+                faceRow(vbox, wbox, codes, 1, 0, j, k, cells[0], flags.data());
                 packBits(flags.data(), cells[0], fy[std::size_t(k - own0)].row(j));
             }
             if (k >= wFrom && j < cells[1]) {
-                faceRow(vbox, wbox, 2, 0, j, k, cells[0], flags.data());
+                faceRow(vbox, wbox, codes, 2, 0, j, k, cells[0], flags.data());
                 packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
             }
         });

@@ -186,19 +186,36 @@ PV_INLINE bool pv_face_may_vanish(pv_face_bez p) {
     return true;
 }
 
+// Sign code of f = v x w at one node: bit k when f_k > 0, bit 3 + k when f_k < 0. The AND of a face's four corner
+// codes has bit k or bit 3 + k exactly when component k's corners share a strict sign; a mesh computes each node's
+// code once instead of once per face corner.
+PV_INLINE int pv_sign_code(vec3 v, vec3 w) {
+    int code = 0;
+    for (int k = 0; k < 3; ++k) {
+        float c = pv_cross_k(v, w, k);
+        if (c > 0.0f) code |= 1 << k;
+        if (c < 0.0f) code |= 8 << k;
+    }
+    return code;
+}
+
+// pv_face_may_vanish_vw for a face whose four corner codes AND to `code`: only a component whose corners are
+// one-signed can be one-signed on the face, so only those get the nine-point hull test (code 0: none).
+// The components are spelled out so that k is a constant in each pv_face_component: the C++ compiler then drops
+// pv_cross_k's branches (a third off the face test's time on the CPU).
+PV_INLINE bool pv_face_may_vanish_coded(int code, vec3 v[4], vec3 w[4]) {
+    if ((code & 9) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 0))) return false;
+    if ((code & 18) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 1))) return false;
+    if ((code & 36) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 2))) return false;
+    return true;
+}
+
 // The same verdict as pv_face_may_vanish(pv_face_control_points(v, w)), but a component whose four corners
 // already differ in sign is skipped without building its other control points: most faces are decided by
 // the corners of their first one-signed component, which is what makes the mask cheap.
 PV_INLINE bool pv_face_may_vanish_vw(vec3 v[4], vec3 w[4]) {
-    for (int k = 0; k < 3; ++k) {
-        float c0 = pv_cross_k(v[0], w[0], k), c1 = pv_cross_k(v[1], w[1], k);
-        float c2 = pv_cross_k(v[2], w[2], k), c3 = pv_cross_k(v[3], w[3], k);
-        bool pos = c0 > 0.0f && c1 > 0.0f && c2 > 0.0f && c3 > 0.0f;
-        bool neg = c0 < 0.0f && c1 < 0.0f && c2 < 0.0f && c3 < 0.0f;
-        if (!pos && !neg) continue;
-        if (pv_bez9_one_signed(pv_face_component(v, w, k))) return false;
-    }
-    return true;
+    int code = pv_sign_code(v[0], w[0]) & pv_sign_code(v[1], w[1]) & pv_sign_code(v[2], w[2]) & pv_sign_code(v[3], w[3]);
+    return pv_face_may_vanish_coded(code, v, w);
 }
 
 // Evaluates the patch at face coordinates (u, v) in [0,1]^2.

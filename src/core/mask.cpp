@@ -51,25 +51,44 @@ std::size_t FaceFlags::faceIndex(int axis, int i, int j, int k) const {
     return (std::size_t(k) * ny + j) * nx + i;
 }
 
-void faceRow(const FieldBox& v, const FieldBox& w, int axis, int i0, int j, int k, int count, std::uint8_t* out) {
+void signCodeRow(const float* v, const float* w, int count, std::uint8_t* out) {
+    for (int q = 0; q < count; ++q, v += 3, w += 3)
+        out[q] = std::uint8_t(pvk::pv_sign_code(pvk::vec3(v[0], v[1], v[2]), pvk::vec3(w[0], w[1], w[2])));
+}
+
+void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axis, int i0, int j, int k, int count,
+             std::uint8_t* out) {
     int ua, va;
     faceAxes(axis, ua, va);
-    // A face's corners are its base node plus the node strides of its two in-face axes, in floats.
-    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * v.size[0], std::ptrdiff_t(3) * v.size[0] * v.size[1]};
-    const std::ptrdiff_t wstride[3] = {3, std::ptrdiff_t(3) * w.size[0], std::ptrdiff_t(3) * w.size[0] * w.size[1]};
-    const std::ptrdiff_t off[4] = {0, stride[ua], stride[va], stride[ua] + stride[va]};
-    const std::ptrdiff_t woff[4] = {0, wstride[ua], wstride[va], wstride[ua] + wstride[va]};
+    // A face's corners are its base node plus the node strides of its two in-face axes.
+    const std::ptrdiff_t cs[3] = {1, std::ptrdiff_t(codes.size[0]), std::ptrdiff_t(codes.size[0]) * codes.size[1]};
+    const std::ptrdiff_t vs[3] = {3, std::ptrdiff_t(3) * v.size[0], std::ptrdiff_t(3) * v.size[0] * v.size[1]};
+    const std::ptrdiff_t ws[3] = {3, std::ptrdiff_t(3) * w.size[0], std::ptrdiff_t(3) * w.size[0] * w.size[1]};
+    const std::uint8_t* C = codes.at(i0, j, k);
+    const std::ptrdiff_t c1 = cs[ua], c2 = cs[va], c3 = cs[ua] + cs[va];
+    // The corner codes' AND for the whole row first: a plain byte loop, and most faces are decided by it or by
+    // one component's hull test.
+    thread_local std::vector<std::uint8_t> faceCode;
+    faceCode.resize(std::size_t(count));
+    for (int q = 0; q < count; ++q) faceCode[std::size_t(q)] = C[q] & C[q + c1] & C[q + c2] & C[q + c3];
+    const std::ptrdiff_t voff[4] = {0, vs[ua], vs[va], vs[ua] + vs[va]};
+    const std::ptrdiff_t woff[4] = {0, ws[ua], ws[va], ws[ua] + ws[va]};
     const float* V = v.at(i0, j, k);
     const float* W = w.at(i0, j, k);
-    for (int q = 0; q < count; ++q, V += 3, W += 3) {
+    for (int q = 0; q < count; ++q) {
+        int code = faceCode[std::size_t(q)];
+        if (code == 0) {
+            out[q] = 1;
+            continue;
+        }
         pvk::vec3 cv[4], cw[4];
         for (int c = 0; c < 4; ++c) {
-            const float* pv = V + off[c];
-            const float* pw = W + woff[c];
+            const float* pv = V + 3 * q + voff[c];
+            const float* pw = W + 3 * q + woff[c];
             cv[c] = pvk::vec3(pv[0], pv[1], pv[2]);
             cw[c] = pvk::vec3(pw[0], pw[1], pw[2]);
         }
-        out[q] = pvk::pv_face_may_vanish_vw(cv, cw) ? 1 : 0;
+        out[q] = pvk::pv_face_may_vanish_coded(code, cv, cw) ? 1 : 0;
     }
 }
 
@@ -83,12 +102,17 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
         ff.flags[a].assign(count, 0);
     }
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
+    std::vector<std::uint8_t> codeData(fs.v.lattice.nodeCount());
+    tbb::parallel_for(0, n[2], [&](int k) {
+        for (int j = 0; j < n[1]; ++j) signCodeRow(v.at(0, j, k), w.at(0, j, k), n[0], &codeData[fs.v.lattice.index(0, j, k)]);
+    });
+    const CodeBox codes{codeData.data(), {0, 0, 0}, n};
     tbb::parallel_for(tbb::blocked_range<int>(0, n[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
             for (int a = 0; a < 3; ++a) {
                 if (a != 2 && k >= n[2] - 1) continue;
                 int hi[2] = {a == 0 ? n[0] : n[0] - 1, a == 1 ? n[1] : n[1] - 1};
-                for (int j = 0; j < hi[1]; ++j) faceRow(v, w, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
+                for (int j = 0; j < hi[1]; ++j) faceRow(v, w, codes, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
             }
     });
     return ff;

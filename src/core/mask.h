@@ -26,9 +26,23 @@ struct FaceFlags {
 
 FaceFlags computeFaceFlags(const FieldSet& fs);
 
+// Per-node sign codes of f = v x w (pvk::pv_sign_code), one byte per node, laid out like a FieldBox.
+struct CodeBox {
+    const std::uint8_t* data = nullptr;
+    Dims lo{0, 0, 0}, size{0, 0, 0};
+    const std::uint8_t* at(int i, int j, int k) const {
+        return data + (std::size_t(k - lo[2]) * std::size_t(size[1]) + std::size_t(j - lo[1])) * std::size_t(size[0]) +
+               std::size_t(i - lo[0]);
+    }
+};
+
+// The sign codes of `count` consecutive nodes, from their v and w (3 floats each).
+void signCodeRow(const float* v, const float* w, int count, std::uint8_t* out);
+
 // The flags of `count` faces with normal `axis` along x from node (i0, j, k): out[q] for the face at (i0 + q, j, k).
-// v and w may be boxes of the lattice (the streaming converter's windows); they must hold every corner.
-void faceRow(const FieldBox& v, const FieldBox& w, int axis, int i0, int j, int k, int count, std::uint8_t* out);
+// v, w and their codes may be boxes of the lattice (the streaming converter's windows) holding every corner.
+void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axis, int i0, int j, int k, int count,
+             std::uint8_t* out);
 
 struct PvMask {
     Dims cells{0, 0, 0};                // dims - 1
