@@ -73,12 +73,13 @@ public:
 
 private:
     void sanitize(float* p, std::size_t n) {
+        // Count by the exponent bits first, a loop the compiler vectorises; replace only when there is any.
         std::uint64_t bad = 0;
+        const auto* bits = reinterpret_cast<const std::uint32_t*>(p);
+        for (std::size_t i = 0; i < n; ++i) bad += (bits[i] & 0x7f800000u) == 0x7f800000u;
+        if (bad == 0) return;
         for (std::size_t i = 0; i < n; ++i)
-            if (!std::isfinite(p[i])) {
-                ++bad;
-                p[i] = 0.f;
-            }
+            if (!std::isfinite(p[i])) p[i] = 0.f;
         stats_.nonFinite += bad;
     }
 
@@ -118,8 +119,8 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
 
     // 9 node planes, 2 (a) or 4 (b) on either side, and the one-sided stencils' extra reach at the lattice end.
     const int capacity = kLeafDim + 1 + 2 * (opts.w.kind == WChoice::Jerk ? 4 : 2) + 4;
-    SlabReader reader1(openV, opts, st, capacity);
-    const Lattice L = reader1.lattice();
+    auto reader1 = std::make_unique<SlabReader>(openV, opts, st, capacity);
+    const Lattice L = reader1->lattice();
     const Dims& n = L.dims;
     // Only the dims check: memory is bounded by the slab windows, not by the lattice's size.
     checkDims(n, 1, ~std::size_t(0));
@@ -142,90 +143,94 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     // ---- pass 1: w plane by plane, face flags, the raw cell mask streamed through the dilation.
     // Leaf row r owns cell planes [8r, 8r + 8) and needs w on node planes [8r, 8r + 9); the planes below 8r + 1
     // were derived by the previous row, and so were the z-faces of plane 8r.
-    PlaneWindow wWin(n, kLeafDim + 1);
-    std::optional<PlaneWindow> aWin;  // a = Jv for w = b, with the 2-plane margin b's stencils read
-    if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 4);
-    std::vector<BitPlane> fx(kLeafDim, BitPlane(n[0], n[1] - 1)), fy(kLeafDim, BitPlane(n[0], n[1]));
-    std::vector<BitPlane> fz(kLeafDim + 1, BitPlane(n[0], n[1] - 1));
-    // Sign codes of f = v x w on the node planes [own0, nodeEnd), beside wWin.
-    const std::size_t planeNodes = std::size_t(n[0]) * n[1];
-    std::vector<std::uint8_t> codeWin(planeNodes * (kLeafDim + 1));
-    for (int r = 0; r < rows; ++r) {
-        const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
-        const int wFrom = r == 0 ? 0 : own0 + 1;
-        int z0, z1;
-        vPlanes(wFrom, nodeEnd, n[2], kind, z0, z1);
-        reader1.slide(std::min(z0, own0), z1);
-        auto t = Clock::now();
-        const FieldBox vbox = reader1.v().box();
-        FieldBox second;
-        if (kind == WChoice::File) second = reader1.w()->box();
-        if (aWin) {
-            int a0, a1;
-            stencilReach(wFrom, nodeEnd, n[2], a0, a1);
-            int from = aWin->slide(a0, a1);
-            forRows(0, n[1], from, a1, [&](int j, int k) {
-                deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], aWin->at(0, j, k), nullptr, nullptr);
+    // Its buffers live in this block, so pass 2's reader does not sit on top of them.
+    {
+        PlaneWindow wWin(n, kLeafDim + 1);
+        std::optional<PlaneWindow> aWin;  // a = Jv for w = b, with the margin b's stencils read
+        if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 4);
+        std::vector<BitPlane> fx(kLeafDim, BitPlane(n[0], n[1] - 1)), fy(kLeafDim, BitPlane(n[0], n[1]));
+        std::vector<BitPlane> fz(kLeafDim + 1, BitPlane(n[0], n[1] - 1));
+        // Sign codes of f = v x w on the node planes [own0, nodeEnd), beside wWin.
+        const std::size_t planeNodes = std::size_t(n[0]) * n[1];
+        std::vector<std::uint8_t> codeWin(planeNodes * (kLeafDim + 1));
+        for (int r = 0; r < rows; ++r) {
+            const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
+            const int wFrom = r == 0 ? 0 : own0 + 1;
+            int z0, z1;
+            vPlanes(wFrom, nodeEnd, n[2], kind, z0, z1);
+            reader1->slide(std::min(z0, own0), z1);
+            auto t = Clock::now();
+            const FieldBox vbox = reader1->v().box();
+            FieldBox second;
+            if (kind == WChoice::File) second = reader1->w()->box();
+            if (aWin) {
+                int a0, a1;
+                stencilReach(wFrom, nodeEnd, n[2], a0, a1);
+                int from = aWin->slide(a0, a1);
+                forRows(0, n[1], from, a1, [&](int j, int k) {
+                    deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], aWin->at(0, j, k), nullptr, nullptr);
+                });
+                second = aWin->box();
+            }
+            wWin.slide(own0, nodeEnd);
+            if (r > 0) std::copy_n(&codeWin[planeNodes * kLeafDim], planeNodes, codeWin.begin());
+            const CodeBox codes{codeWin.data(), {0, 0, own0}, {n[0], n[1], nodeEnd - own0}};
+            forRows(0, n[1], wFrom, nodeEnd, [&](int j, int k) {
+                thread_local std::vector<float> ctx;
+                ctx.resize(std::size_t(n[0]));
+                deriveRow(vbox, &second, kind, L.spacing, j, k, 0, n[0], wWin.at(0, j, k), ctx.data(), nullptr);
+                signCodeRow(vbox.at(0, j, k), wWin.at(0, j, k), n[0], &codeWin[planeNodes * std::size_t(k - own0) + std::size_t(j) * n[0]]);
+                float& m = contextMax.local();
+                for (float c : ctx) m = std::max(m, c);
             });
-            second = aWin->box();
-        }
-        wWin.slide(own0, nodeEnd);
-        if (r > 0) std::copy_n(&codeWin[planeNodes * kLeafDim], planeNodes, codeWin.begin());
-        const CodeBox codes{codeWin.data(), {0, 0, own0}, {n[0], n[1], nodeEnd - own0}};
-        forRows(0, n[1], wFrom, nodeEnd, [&](int j, int k) {
-            thread_local std::vector<float> ctx;
-            ctx.resize(std::size_t(n[0]));
-            deriveRow(vbox, &second, kind, L.spacing, j, k, 0, n[0], wWin.at(0, j, k), ctx.data(), nullptr);
-            signCodeRow(vbox.at(0, j, k), wWin.at(0, j, k), n[0], &codeWin[planeNodes * std::size_t(k - own0) + std::size_t(j) * n[0]]);
-            float& m = contextMax.local();
-            for (float c : ctx) m = std::max(m, c);
-        });
-        tbb::parallel_for(wFrom, nodeEnd, [&](int k) {
-            sumV[std::size_t(k)] = sumSquares(reader1.v().plane(k), wWin.planeFloats());
-            sumW[std::size_t(k)] = sumSquares(wWin.plane(k), wWin.planeFloats());
-        });
-        st.deriveSeconds += since(t);
+            tbb::parallel_for(wFrom, nodeEnd, [&](int k) {
+                sumV[std::size_t(k)] = sumSquares(reader1->v().plane(k), wWin.planeFloats());
+                sumW[std::size_t(k)] = sumSquares(wWin.plane(k), wWin.planeFloats());
+            });
+            st.deriveSeconds += since(t);
 
-        t = Clock::now();
-        const FieldBox wbox = wWin.box();
-        if (r > 0) std::swap(fz[0], fz[kLeafDim]);
-        // Faces with normal x and y at node planes [own0, cellEnd), with normal z at [wFrom, nodeEnd).
-        forRows(0, n[1], own0, nodeEnd, [&](int j, int k) {
-            thread_local std::vector<std::uint8_t> flags;
-            flags.resize(std::size_t(n[0]));
-            if (k < cellEnd && j < cells[1]) {
-                faceRow(vbox, wbox, codes, 0, 0, j, k, n[0], flags.data());
-                packBits(flags.data(), n[0], fx[std::size_t(k - own0)].row(j));
-            }
-            if (k < cellEnd) {
-                faceRow(vbox, wbox, codes, 1, 0, j, k, cells[0], flags.data());
-                packBits(flags.data(), cells[0], fy[std::size_t(k - own0)].row(j));
-            }
-            if (k >= wFrom && j < cells[1]) {
-                faceRow(vbox, wbox, codes, 2, 0, j, k, cells[0], flags.data());
-                packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
-            }
-        });
-        // A cell is active when any of its six faces may vanish.
-        for (int k = own0; k < cellEnd; ++k) {
-            BitPlane c(cells[0], cells[1]);
-            const BitPlane &X = fx[std::size_t(k - own0)], &Y = fy[std::size_t(k - own0)];
-            const BitPlane &Z0 = fz[std::size_t(k - own0)], &Z1 = fz[std::size_t(k - own0 + 1)];
-            const std::uint64_t tail = (cells[0] & 63) ? (std::uint64_t(1) << (cells[0] & 63)) - 1 : ~std::uint64_t(0);
-            tbb::parallel_for(0, cells[1], [&](int j) {
-                thread_local std::vector<std::uint64_t> next;
-                next.resize(std::size_t(X.words));
-                shiftDown1(X.row(j), X.words, next.data());
-                std::uint64_t* o = c.row(j);
-                for (int w = 0; w < c.words; ++w)
-                    o[w] = X.row(j)[w] | next[std::size_t(w)] | Y.row(j)[w] | Y.row(j + 1)[w] | Z0.row(j)[w] | Z1.row(j)[w];
-                o[c.words - 1] &= tail;
+            t = Clock::now();
+            const FieldBox wbox = wWin.box();
+            if (r > 0) std::swap(fz[0], fz[kLeafDim]);
+            // Faces with normal x and y at node planes [own0, cellEnd), with normal z at [wFrom, nodeEnd).
+            forRows(0, n[1], own0, nodeEnd, [&](int j, int k) {
+                thread_local std::vector<std::uint8_t> flags;
+                flags.resize(std::size_t(n[0]));
+                if (k < cellEnd && j < cells[1]) {
+                    faceRow(vbox, wbox, codes, 0, 0, j, k, n[0], flags.data());
+                    packBits(flags.data(), n[0], fx[std::size_t(k - own0)].row(j));
+                }
+                if (k < cellEnd) {
+                    faceRow(vbox, wbox, codes, 1, 0, j, k, cells[0], flags.data());
+                    packBits(flags.data(), cells[0], fy[std::size_t(k - own0)].row(j));
+                }
+                if (k >= wFrom && j < cells[1]) {
+                    faceRow(vbox, wbox, codes, 2, 0, j, k, cells[0], flags.data());
+                    packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
+                }
             });
-            maskStream.push(std::move(c));
+            // A cell is active when any of its six faces may vanish.
+            for (int k = own0; k < cellEnd; ++k) {
+                BitPlane c(cells[0], cells[1]);
+                const BitPlane &X = fx[std::size_t(k - own0)], &Y = fy[std::size_t(k - own0)];
+                const BitPlane &Z0 = fz[std::size_t(k - own0)], &Z1 = fz[std::size_t(k - own0 + 1)];
+                const std::uint64_t tail = (cells[0] & 63) ? (std::uint64_t(1) << (cells[0] & 63)) - 1 : ~std::uint64_t(0);
+                tbb::parallel_for(0, cells[1], [&](int j) {
+                    thread_local std::vector<std::uint64_t> next;
+                    next.resize(std::size_t(X.words));
+                    shiftDown1(X.row(j), X.words, next.data());
+                    std::uint64_t* o = c.row(j);
+                    for (int w = 0; w < c.words; ++w)
+                        o[w] = X.row(j)[w] | next[std::size_t(w)] | Y.row(j)[w] | Y.row(j + 1)[w] | Z0.row(j)[w] | Z1.row(j)[w];
+                    o[c.words - 1] &= tail;
+                });
+                maskStream.push(std::move(c));
+            }
+            st.maskSeconds += since(t);
+            bar.add(1);
         }
-        st.maskSeconds += since(t);
-        bar.add(1);
     }
+    reader1.reset();
     if (st.nonFinite > 0 && !opts.nanToZero)
         throw Error("the input contains " + std::to_string(st.nonFinite) + " NaN/Inf values; refusing (--nan zero replaces them by 0)");
 
