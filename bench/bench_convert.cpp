@@ -31,8 +31,19 @@ void writeRawInput(const std::string& name, int n, const std::string& path) {
     out.commit();
 }
 
+// The 1-minute load average before a run: on a shared machine it says how far the figures are from idle ones.
+double loadAverage() {
+    double l = -1;
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+        if (std::fscanf(f, "%lf", &l) != 1) l = -1;
+        std::fclose(f);
+    }
+    return l;
+}
+
 // Converts in a child process so getrusage reports this conversion's own peak RSS.
 std::string convertOnce(const std::string& raw, int n, const std::string& pvb) {
+    const double load = loadAverage();
     int fds[2];
     if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
     pid_t pid = fork();
@@ -53,11 +64,11 @@ std::string convertOnce(const std::string& raw, int n, const std::string& pvb) {
             "{\"dims\": %d, \"input_mb\": %.1f, \"seconds\": %.3f, \"input_mb_per_s\": %.1f, \"peak_rss_mb\": %.1f, "
             "\"read_s\": %.3f, \"derive_s\": %.3f, \"mask_s\": %.3f, \"compress_s\": %.3f, \"bricks\": %llu, "
             "\"active_leaves\": %llu, \"active_leaf_fraction\": %.5f, \"active_cell_fraction\": %.5f, "
-            "\"compression_ratio\": %.3f, \"pvb_mb\": %.1f}",
+            "\"compression_ratio\": %.3f, \"pvb_mb\": %.1f, \"load_avg_before\": %.2f}",
             n, double(n) * n * n * 12 / 1e6, st.totalSeconds, double(n) * n * n * 12 / 1e6 / st.totalSeconds,
             ru.ru_maxrss / 1024.0, st.readSeconds, st.deriveSeconds, st.maskSeconds, st.compressSeconds,
             (unsigned long long)st.leaves, (unsigned long long)st.activeLeaves, double(st.activeLeaves) / double(st.totalLeaves),
-            st.activeFraction, double(f.header().rawBrickBytes) / double(f.compressedBytes()), f.fileBytes() / 1e6);
+            st.activeFraction, double(f.header().rawBrickBytes) / double(f.compressedBytes()), f.fileBytes() / 1e6, load);
         if (write(fds[1], buf, std::size_t(len)) != len) _exit(2);
         _exit(0);
     }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <optional>
 
+#include "converter/brick_run.h"
 #include "converter/mask_stream.h"
 #include "converter/plane_window.h"
 #include "core/brick_codec.h"
@@ -94,10 +95,7 @@ struct LeafGrid {
     std::size_t count() const { return std::size_t(n[0]) * n[1] * n[2]; }
 };
 
-// A run of consecutive bricks along x in one leaf row: derived together, so neighbours share their node planes.
-struct BrickRun {
-    int lj, li0, li1;
-};
+// Bricks per run at most: long enough to share planes, short enough to balance two threads.
 constexpr int kMaxRun = 8;
 
 // Row-parallel loop over the (j, k) node rows of [j0, j1) x [k0, k1).
@@ -117,8 +115,9 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     ConvertStats st;
     { AtomicFile probe(outPath); }  // fail before any work when the output cannot be written
 
-    // 9 node planes, 2 (a) or 4 (b) on either side, and the one-sided stencils' extra reach at the lattice end.
-    const int capacity = kLeafDim + 1 + 2 * (opts.w.kind == WChoice::Jerk ? 4 : 2) + 4;
+    // 9 node planes and 2 (a) or 4 (b) on either side; the one-sided stencils' longer reach only occurs where the
+    // lattice's end clips the range, so it never needs more.
+    const int capacity = kLeafDim + 1 + 2 * (opts.w.kind == WChoice::Jerk ? 4 : 2);
     auto reader1 = std::make_unique<SlabReader>(openV, opts, st, capacity);
     const Lattice L = reader1->lattice();
     const Dims& n = L.dims;
@@ -291,63 +290,17 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         reader2.slide(z0, z1);
         auto t = Clock::now();
         const FieldBox vbox = reader2.v().box();
+        const FieldBox userBox = reader2.w() ? reader2.w()->box() : FieldBox{};
         tbb::combinable<double> deriveTime([] { return 0.0; }), compressTime([] { return 0.0; });
         tbb::parallel_for(tbb::blocked_range<std::size_t>(0, runs.size(), 1), [&](const tbb::blocked_range<std::size_t>& rr) {
-            thread_local std::vector<float> aBuf, wBuf, cBuf, sBuf;
+            thread_local RunDeriver deriver;
             thread_local Brick b;
             for (std::size_t ri = rr.begin(); ri != rr.end(); ++ri) {
                 auto td = Clock::now();
                 const BrickRun& run = runs[ri];
-                const int lo[3] = {run.li0 * 8, run.lj * 8, own0};
-                const int hi[3] = {std::min(n[0], run.li1 * 8 + 1), std::min(n[1], run.lj * 8 + 9), nodeEnd};
-                const int sx = hi[0] - lo[0], sy = hi[1] - lo[1];
-                FieldBox second;
-                if (kind == WChoice::File) second = reader2.w()->box();
-                if (kind == WChoice::Jerk) {
-                    // a on the run's box plus what b's stencils read around it.
-                    Dims alo, asz;
-                    for (int a = 0; a < 3; ++a) {
-                        int ahi;
-                        stencilReach(lo[a], hi[a], n[a], alo[a], ahi);
-                        asz[a] = ahi - alo[a];
-                    }
-                    aBuf.resize(std::size_t(asz[0]) * asz[1] * asz[2] * 3);
-                    second = FieldBox{aBuf.data(), alo, asz, n};
-                    float* out = aBuf.data();
-                    for (int k = alo[2]; k < alo[2] + asz[2]; ++k)
-                        for (int j = alo[1]; j < alo[1] + asz[1]; ++j, out += 3 * asz[0])
-                            deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, alo[0], alo[0] + asz[0], out,
-                                      nullptr, nullptr);
-                }
-                std::size_t nodes = std::size_t(sx) * sy * (hi[2] - lo[2]);
-                wBuf.resize(3 * nodes);
-                cBuf.resize(nodes);
-                sBuf.resize(nodes);
-                auto local = [&](int i, int j, int k) { return (std::size_t(k - lo[2]) * sy + (j - lo[1])) * sx + (i - lo[0]); };
-                for (int k = lo[2]; k < hi[2]; ++k)
-                    for (int j = lo[1]; j < hi[1]; ++j) {
-                        std::size_t q = local(lo[0], j, k);
-                        deriveRow(vbox, &second, kind, L.spacing, j, k, lo[0], hi[0], &wBuf[3 * q], &cBuf[q], &sBuf[q]);
-                    }
+                deriver.derive(vbox, reader2.w() ? &userBox : nullptr, kind, L.spacing, run, own0);
                 for (int li = run.li0; li < run.li1; ++li) {
-                    for (int k = 0; k < kBrickDim; ++k)
-                        for (int j = 0; j < kBrickDim; ++j)
-                            for (int i = 0; i < kBrickDim; ++i) {
-                                int gi = li * 8 + i, gj = run.lj * 8 + j, gk = own0 + k;
-                                int q = Brick::node(i, j, k);
-                                if (gi >= n[0] || gj >= n[1] || gk >= n[2]) {
-                                    for (int c = 0; c < kBrickChannels; ++c) b.channel(c)[q] = 0.f;
-                                    continue;
-                                }
-                                const float* v = vbox.at(gi, gj, gk);
-                                std::size_t m = local(gi, gj, gk);
-                                for (int c = 0; c < 3; ++c) {
-                                    b.channel(c)[q] = v[c];
-                                    b.channel(3 + c)[q] = wBuf[3 * m + std::size_t(c)];
-                                }
-                                b.channel(6)[q] = cBuf[m];
-                                b.channel(7)[q] = sBuf[m];
-                            }
+                    deriver.fill(vbox, li, b);
                     auto tc = Clock::now();
                     deriveTime.local() += std::chrono::duration<double>(tc - td).count();
                     writer.writeBrick(std::size_t(leafIndex[lg.index(li, run.lj, r)]), encodeBrick(b, opts.zstdLevel));
