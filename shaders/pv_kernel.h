@@ -141,19 +141,32 @@ PV_INLINE float pv_cross_k(vec3 a, vec3 b, int k) {
 
 // The product of two degree-1 Bernstein polynomials is B_a1 B_a2 = (C(1,a1) C(1,a2) / C(2,a1+a2)) B_(a1+a2):
 // corners take cr(v_ab, w_ab), edge midpoints the mean of two cross terms, the centre the mean of four.
-PV_INLINE pv_bez9 pv_face_component(vec3 v[4], vec3 w[4], int k) {
-    pv_bez9 p;
-    p.c[0] = pv_cross_k(v[0], w[0], k);
-    p.c[2] = pv_cross_k(v[1], w[1], k);
-    p.c[6] = pv_cross_k(v[2], w[2], k);
-    p.c[8] = pv_cross_k(v[3], w[3], k);
+// The five control points that are not corners (1, 3, 4, 5, 7); the corners are the cross products at the nodes.
+PV_INLINE void pv_face_inner(vec3 v[4], vec3 w[4], int k, PV_INOUT(pv_bez9) p) {
     p.c[1] = 0.5f * (pv_cross_k(v[0], w[1], k) + pv_cross_k(v[1], w[0], k));
     p.c[3] = 0.5f * (pv_cross_k(v[0], w[2], k) + pv_cross_k(v[2], w[0], k));
     p.c[5] = 0.5f * (pv_cross_k(v[1], w[3], k) + pv_cross_k(v[3], w[1], k));
     p.c[7] = 0.5f * (pv_cross_k(v[2], w[3], k) + pv_cross_k(v[3], w[2], k));
     p.c[4] = 0.25f * ((pv_cross_k(v[0], w[3], k) + pv_cross_k(v[3], w[0], k)) +
                       (pv_cross_k(v[1], w[2], k) + pv_cross_k(v[2], w[1], k)));
+}
+
+PV_INLINE pv_bez9 pv_face_component(vec3 v[4], vec3 w[4], int k) {
+    pv_bez9 p;
+    p.c[0] = pv_cross_k(v[0], w[0], k);
+    p.c[2] = pv_cross_k(v[1], w[1], k);
+    p.c[6] = pv_cross_k(v[2], w[2], k);
+    p.c[8] = pv_cross_k(v[3], w[3], k);
+    pv_face_inner(v, w, k, p);
     return p;
+}
+
+// For a component whose four corners all have the sign s (1 or -1): whether its inner control points have it too,
+// which is then the whole hull test (pv_bez9_one_signed) without recomputing the corners.
+PV_INLINE bool pv_face_inner_signed(vec3 v[4], vec3 w[4], int k, float s) {
+    pv_bez9 p;
+    pv_face_inner(v, w, k, p);
+    return s * p.c[1] > 0.0f && s * p.c[3] > 0.0f && s * p.c[4] > 0.0f && s * p.c[5] > 0.0f && s * p.c[7] > 0.0f;
 }
 
 PV_INLINE pv_face_bez pv_face_control_points(vec3 v[4], vec3 w[4]) {
@@ -200,13 +213,13 @@ PV_INLINE int pv_sign_code(vec3 v, vec3 w) {
 }
 
 // pv_face_may_vanish_vw for a face whose four corner codes AND to `code`: only a component whose corners are
-// one-signed can be one-signed on the face, so only those get the nine-point hull test (code 0: none).
-// The components are spelled out so that k is a constant in each pv_face_component: the C++ compiler then drops
+// one-signed can be one-signed on the face, so only those get the hull test, on their inner points (code 0: none).
+// The components are spelled out so that k is a constant in each test: the C++ compiler then drops
 // pv_cross_k's branches (a third off the face test's time on the CPU).
 PV_INLINE bool pv_face_may_vanish_coded(int code, vec3 v[4], vec3 w[4]) {
-    if ((code & 9) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 0))) return false;
-    if ((code & 18) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 1))) return false;
-    if ((code & 36) != 0 && pv_bez9_one_signed(pv_face_component(v, w, 2))) return false;
+    if ((code & 9) != 0 && pv_face_inner_signed(v, w, 0, (code & 1) != 0 ? 1.0f : -1.0f)) return false;
+    if ((code & 18) != 0 && pv_face_inner_signed(v, w, 1, (code & 2) != 0 ? 1.0f : -1.0f)) return false;
+    if ((code & 36) != 0 && pv_face_inner_signed(v, w, 2, (code & 4) != 0 ? 1.0f : -1.0f)) return false;
     return true;
 }
 
