@@ -33,9 +33,14 @@ double rmsNorm(const Grid& g) {
 }  // namespace
 
 double sumSquares(const float* p, std::size_t n) {
-    double acc = 0;
-    for (std::size_t i = 0; i < n; ++i) acc += double(p[i]) * p[i];
-    return acc;
+    // Four running sums: one add chain was latency-bound (seconds at 1024^3). The order is fixed, so the dense
+    // path and the converter, which share this function, still agree to the bit.
+    double acc[4] = {0, 0, 0, 0};
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4)
+        for (int q = 0; q < 4; ++q) acc[q] += double(p[i + q]) * p[i + q];
+    for (; i < n; ++i) acc[0] += double(p[i]) * p[i];
+    return (acc[0] + acc[1]) + (acc[2] + acc[3]);
 }
 
 double sliceSumSquares(const Grid& g, int k) {
