@@ -13,6 +13,7 @@
 #include "converter/brick_run.h"
 #include "converter/mask_stream.h"
 #include "converter/plane_window.h"
+#include "converter/slab_reader.h"
 #include "core/brick_codec.h"
 #include "core/cell_bits.h"
 #include "core/error.h"
@@ -34,60 +35,6 @@ void vPlanes(int c0, int c1, int n, WChoice::Kind kind, int& lo, int& hi) {
     stencilReach(c0, c1, n, lo, hi);
     if (kind == WChoice::Jerk) stencilReach(lo, hi, n, lo, hi);
 }
-
-// The input readers and the plane windows they fill: v, and the user's w for w = file.
-class SlabReader {
-public:
-    SlabReader(const ReaderFactory& openV, const ConvertOptions& o, ConvertStats& st, int capacity)
-        : vr_(openV()), stats_(st) {
-        if (vr_->components() != 3)
-            throw Error("the input holds " + std::to_string(vr_->components()) + " components per node; a velocity field needs 3");
-        if (o.w.kind == WChoice::File) {
-            wr_ = o.openW();
-            if (wr_->components() != 3) throw Error("w file '" + o.w.path + "' must hold a 3-component field");
-            if (!wr_->lattice().sameAs(vr_->lattice())) throw Error("w file '" + o.w.path + "' is not on the lattice of v");
-        }
-        v_.emplace(lattice().dims, capacity);
-        if (wr_) w_.emplace(lattice().dims, capacity);
-    }
-    const Lattice& lattice() const { return vr_->lattice(); }
-    const PlaneWindow& v() const { return *v_; }
-    const PlaneWindow* w() const { return w_ ? &*w_ : nullptr; }
-
-    // Holds node planes [z0, z1), reading only the planes the previous range did not hold (slabs overlap).
-    void slide(int z0, int z1) {
-        auto t = Clock::now();
-        int from = v_->slide(z0, z1);
-        if (w_) w_->slide(z0, z1);
-        if (from < z1) {
-            std::size_t floats = std::size_t(z1 - from) * v_->planeFloats();
-            vr_->readSlices(from, z1, v_->plane(from));
-            sanitize(v_->plane(from), floats);
-            if (wr_) {
-                wr_->readSlices(from, z1, w_->plane(from));
-                sanitize(w_->plane(from), floats);
-            }
-            stats_.inputBytes += floats * sizeof(float) * (wr_ ? 2 : 1);
-        }
-        stats_.readSeconds += since(t);
-    }
-
-private:
-    void sanitize(float* p, std::size_t n) {
-        // Count by the exponent bits first, a loop the compiler vectorises; replace only when there is any.
-        std::uint64_t bad = 0;
-        const auto* bits = reinterpret_cast<const std::uint32_t*>(p);
-        for (std::size_t i = 0; i < n; ++i) bad += (bits[i] & 0x7f800000u) == 0x7f800000u;
-        if (bad == 0) return;
-        for (std::size_t i = 0; i < n; ++i)
-            if (!std::isfinite(p[i])) p[i] = 0.f;
-        stats_.nonFinite += bad;
-    }
-
-    std::unique_ptr<VolumeReader> vr_, wr_;
-    std::optional<PlaneWindow> v_, w_;
-    ConvertStats& stats_;
-};
 
 struct LeafGrid {
     Dims n;  // leaves per axis
@@ -139,6 +86,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     TopologyBuilder topo(L);
     MaskStream maskStream(cells, dil, topo, leafOn);
 
+    // The v planes a leaf row needs: pass 1 derives w on [8r + 1, 8r + 9) (row 0 from 0) and tests faces from 8r.
+    auto pass1Planes = [&](int r, int& z0, int& z1) {
+        const int own0 = r * kLeafDim, nodeEnd = std::min(cells[2], own0 + kLeafDim) + 1;
+        vPlanes(r == 0 ? 0 : own0 + 1, nodeEnd, n[2], kind, z0, z1);
+        z0 = std::min(z0, own0);
+    };
     // ---- pass 1: w plane by plane, face flags, the raw cell mask streamed through the dilation.
     // Leaf row r owns cell planes [8r, 8r + 8) and needs w on node planes [8r, 8r + 9); the planes below 8r + 1
     // were derived by the previous row, and so were the z-faces of plane 8r.
@@ -156,8 +109,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
             const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
             const int wFrom = r == 0 ? 0 : own0 + 1;
             int z0, z1;
-            vPlanes(wFrom, nodeEnd, n[2], kind, z0, z1);
-            reader1->slide(std::min(z0, own0), z1);
+            pass1Planes(r, z0, z1);
+            reader1->slide(z0, z1);
+            if (r + 1 < rows) {
+                pass1Planes(r + 1, z0, z1);
+                reader1->prefetch(z0, z1);
+            }
             auto t = Clock::now();
             const FieldBox vbox = reader1->v().box();
             FieldBox second;
@@ -267,6 +224,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     // ---- pass 2: bricks for every leaf of the topology, derived run by run and compressed where derived.
     PvbWriter writer(outPath, leafCount);
     SlabReader reader2(openV, opts, st, capacity);
+    auto rowHasBricks = [&](int r) {
+        for (int lj = 0; lj < lg.n[1]; ++lj)
+            for (int li = 0; li < lg.n[0]; ++li)
+                if (leafIndex[lg.index(li, lj, r)] >= 0) return true;
+        return false;
+    };
     for (int r = 0; r < rows; ++r) {
         const int own0 = r * kLeafDim, nodeEnd = std::min(n[2], own0 + kLeafDim + 1);
         std::vector<BrickRun> runs;
@@ -288,6 +251,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         int z0, z1;
         vPlanes(own0, nodeEnd, n[2], kind, z0, z1);
         reader2.slide(z0, z1);
+        for (int next = r + 1; next < rows; ++next)
+            if (rowHasBricks(next)) {
+                vPlanes(next * kLeafDim, std::min(n[2], next * kLeafDim + kLeafDim + 1), n[2], kind, z0, z1);
+                reader2.prefetch(z0, z1);
+                break;
+            }
         auto t = Clock::now();
         const FieldBox vbox = reader2.v().box();
         const FieldBox userBox = reader2.w() ? reader2.w()->box() : FieldBox{};

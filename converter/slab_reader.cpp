@@ -1,0 +1,94 @@
+// Slab input: planes the window lacks come from a read-ahead buffer filled while the previous slab was processed.
+#include "converter/slab_reader.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+// Counts non-finite values by their exponent bits first, a loop the compiler vectorises; replaces them by 0
+// only when there is any.
+std::uint64_t sanitize(float* p, std::size_t n) {
+    std::uint64_t bad = 0;
+    const auto* bits = reinterpret_cast<const std::uint32_t*>(p);
+    for (std::size_t i = 0; i < n; ++i) bad += (bits[i] & 0x7f800000u) == 0x7f800000u;
+    if (bad > 0)
+        for (std::size_t i = 0; i < n; ++i)
+            if (!std::isfinite(p[i])) p[i] = 0.f;
+    return bad;
+}
+
+}  // namespace
+
+SlabReader::SlabReader(const ReaderFactory& openV, const ConvertOptions& o, ConvertStats& st, int capacity)
+    : vr_(openV()), stats_(st) {
+    if (vr_->components() != 3)
+        throw Error("the input holds " + std::to_string(vr_->components()) + " components per node; a velocity field needs 3");
+    if (o.w.kind == WChoice::File) {
+        wr_ = o.openW();
+        if (wr_->components() != 3) throw Error("w file '" + o.w.path + "' must hold a 3-component field");
+        if (!wr_->lattice().sameAs(vr_->lattice())) throw Error("w file '" + o.w.path + "' is not on the lattice of v");
+    }
+    v_.emplace(lattice().dims, capacity);
+    if (wr_) w_.emplace(lattice().dims, capacity);
+}
+
+SlabReader::~SlabReader() {
+    if (pending_.valid()) pending_.wait();
+}
+
+SlabReader::Staged SlabReader::readInto(int from, int to, float* v, float* w) {
+    Staged s{from, to, 0};
+    const std::size_t floats = std::size_t(to - from) * v_->planeFloats();
+    vr_->readSlices(from, to, v);
+    s.nonFinite += sanitize(v, floats);
+    if (wr_) {
+        wr_->readSlices(from, to, w);
+        s.nonFinite += sanitize(w, floats);
+    }
+    return s;
+}
+
+void SlabReader::prefetch(int z0, int z1) {
+    if (pending_.valid()) return;
+    const int from = std::max(z0, v_->z1());
+    if (from >= z1) return;
+    const std::size_t floats = std::size_t(z1 - from) * v_->planeFloats();
+    stageV_.resize(floats);
+    if (wr_) stageW_.resize(floats);
+    pending_ = std::async(std::launch::async, [this, from, z1] { return readInto(from, z1, stageV_.data(), stageW_.data()); });
+}
+
+void SlabReader::slide(int z0, int z1) {
+    auto t = std::chrono::steady_clock::now();
+    const int from = v_->slide(z0, z1);
+    if (w_) w_->slide(z0, z1);
+    int done = from;  // planes [from, done) are in place
+    if (pending_.valid()) {
+        Staged s = pending_.get();
+        // The staged planes are used where they are the ones this range starts with; otherwise read again.
+        if (s.from == from && s.to <= z1) {
+            const std::size_t floats = std::size_t(s.to - s.from) * v_->planeFloats();
+            std::memcpy(v_->plane(from), stageV_.data(), floats * sizeof(float));
+            if (w_) std::memcpy(w_->plane(from), stageW_.data(), floats * sizeof(float));
+            stats_.nonFinite += s.nonFinite;
+            stats_.inputBytes += floats * sizeof(float) * (wr_ ? 2 : 1);
+            done = s.to;
+        }
+    }
+    if (done < z1) {
+        Staged s = readInto(done, z1, v_->plane(done), w_ ? w_->plane(done) : nullptr);
+        stats_.nonFinite += s.nonFinite;
+        stats_.inputBytes += std::size_t(z1 - done) * v_->planeFloats() * sizeof(float) * (wr_ ? 2 : 1);
+    }
+    // What the pipeline waited for: the read ahead's remainder, the copy and any direct read.
+    stats_.readSeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+}  // namespace pv
