@@ -31,8 +31,9 @@ struct ConvertStats {
     double activeFraction = 0;
 };
 
-// Reads the input twice (mask, then bricks), a slab of leaf rows at a time, so memory stays bounded by the slab
-// plus a byte per cell; the factory opens a fresh reader for each pass.
+// Reads the input twice (mask, then bricks), one leaf row of z-planes at a time, so memory stays bounded by a few
+// windows of whole xy planes (O(nx ny)) plus a byte per leaf: the cell mask is streamed into the topology a bit per
+// cell. The factory opens a fresh reader for each pass.
 ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath, const ConvertOptions& opts);
 
 }  // namespace pv
