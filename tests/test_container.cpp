@@ -9,6 +9,7 @@
 
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
+#include "converter/volume_reader.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/extract.h"
@@ -43,6 +44,32 @@ pv::Image renderImage(const pvk::FieldSource& src, const pvk::pv_grid& g, const 
     return pv::renderCpu(src, g, p);
 }
 
+// Values of v, w and vorticity in the container's bricks that differ from the dense fields, over every brick node
+// inside the lattice.
+std::size_t brickMismatches(const pv::PvbFile& file, const pv::FieldSet& dense) {
+    const pv::Dims& dims = dense.v.dims();
+    const auto* leaves = file.mask().tree().getFirstLeaf();
+    std::size_t mismatches = 0;
+    for (std::size_t n = 0; n < file.leafCount(); ++n) {
+        pv::Brick b;
+        file.readBrick(n, b);
+        auto o = leaves[n].origin();
+        for (int k = 0; k < pv::kBrickDim; ++k)
+            for (int j = 0; j < pv::kBrickDim; ++j)
+                for (int i = 0; i < pv::kBrickDim; ++i) {
+                    int x = o[0] + i, y = o[1] + j, z = o[2] + k;
+                    if (x >= dims[0] || y >= dims[1] || z >= dims[2]) continue;
+                    int q = pv::Brick::node(i, j, k);
+                    for (int a = 0; a < 3; ++a) {
+                        mismatches += b.channel(a)[q] != dense.v.at(x, y, z)[a];
+                        mismatches += b.channel(3 + a)[q] != dense.w.at(x, y, z)[a];
+                    }
+                    mismatches += b.channel(6)[q] != dense.context.at(x, y, z)[0];
+                }
+    }
+    return mismatches;
+}
+
 }  // namespace
 
 TEST_CASE("every brick value equals the dense field, and sparse renders equal dense ones", "[container]") {
@@ -64,26 +91,7 @@ TEST_CASE("every brick value equals the dense field, and sparse renders equal de
         CHECK(file.info().contextMax == Approx(dense.contextMax).epsilon(0));
         pv::SparseSource src(file);
         // Round trip: every node of every brick inside the lattice.
-        const auto* leaves = file.mask().tree().getFirstLeaf();
-        std::size_t mismatches = 0;
-        for (std::size_t n = 0; n < file.leafCount(); ++n) {
-            pv::Brick b;
-            file.readBrick(n, b);
-            auto o = leaves[n].origin();
-            for (int k = 0; k < pv::kBrickDim; ++k)
-                for (int j = 0; j < pv::kBrickDim; ++j)
-                    for (int i = 0; i < pv::kBrickDim; ++i) {
-                        int x = o[0] + i, y = o[1] + j, z = o[2] + k;
-                        if (x >= c.dims[0] || y >= c.dims[1] || z >= c.dims[2]) continue;
-                        int q = pv::Brick::node(i, j, k);
-                        for (int a = 0; a < 3; ++a) {
-                            mismatches += b.channel(a)[q] != dense.v.at(x, y, z)[a];
-                            mismatches += b.channel(3 + a)[q] != dense.w.at(x, y, z)[a];
-                        }
-                        mismatches += b.channel(6)[q] != dense.context.at(x, y, z)[0];
-                    }
-        }
-        CHECK(mismatches == 0);
+        CHECK(brickMismatches(file, dense) == 0);
         // The container's mask is the dense mask.
         pv::RenderOptions o;
         o.width = 160;
@@ -203,4 +211,32 @@ TEST_CASE("a failed conversion leaves no output behind", "[container]") {
                     pv::Error);
     CHECK_FALSE(fs::exists(t / "missing"));
     for (const auto& e : fs::directory_iterator(t.dir)) CHECK(e.path().string().find(".tmp") == std::string::npos);
+}
+
+TEST_CASE("with w from a file, bricks hold that w, v and the vorticity exactly", "[container]") {
+    TempDir t;
+    const pv::Dims dims{30, 27, 35};
+    pv::Grid v = pv::generate("stuart", dims);
+    // Any field on v's lattice serves as w; b of the same v makes the expected values easy to get.
+    pv::FieldSet dense = pv::deriveFields(v, pv::WChoice::parse("b"));
+    std::string wPath = t / "w.raw";
+    {
+        std::ofstream f(wPath, std::ios::binary);
+        f.write(reinterpret_cast<const char*>(dense.w.data.data()), std::streamsize(dense.w.data.size() * sizeof(float)));
+    }
+    pv::ReaderOptions ro;
+    ro.dims = dims;
+    ro.haveDims = true;
+    ro.origin = v.lattice.origin;
+    ro.spacing = v.lattice.spacing;
+    pv::ConvertOptions o;
+    o.w = pv::WChoice::parse(wPath);
+    o.openW = [&] { return pv::openVolume(wPath, ro); };
+    std::string out = t / "file-w.pvb";
+    pv::convertToPvb([&] { return pv::openGenerator("stuart", dims, 0.0); }, out, o);
+    pv::PvbFile file(out);
+    CHECK(file.info().wKind == 2);
+    CHECK(file.info().fScale == dense.fScale);
+    CHECK(file.leafCount() > 0);
+    CHECK(brickMismatches(file, dense) == 0);
 }
