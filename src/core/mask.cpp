@@ -51,6 +51,47 @@ std::size_t FaceFlags::faceIndex(int axis, int i, int j, int k) const {
     return (std::size_t(k) * ny + j) * nx + i;
 }
 
+void signCodeRow(const float* v, const float* w, int count, std::uint8_t* out) {
+    for (int q = 0; q < count; ++q, v += 3, w += 3)
+        out[q] = std::uint8_t(pvk::pv_sign_code(pvk::vec3(v[0], v[1], v[2]), pvk::vec3(w[0], w[1], w[2])));
+}
+
+void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axis, int i0, int j, int k, int count,
+             std::uint8_t* out) {
+    int ua, va;
+    faceAxes(axis, ua, va);
+    // A face's corners are its base node plus the node strides of its two in-face axes.
+    const std::ptrdiff_t cs[3] = {1, std::ptrdiff_t(codes.size[0]), std::ptrdiff_t(codes.size[0]) * codes.size[1]};
+    const std::ptrdiff_t vs[3] = {3, std::ptrdiff_t(3) * v.size[0], std::ptrdiff_t(3) * v.size[0] * v.size[1]};
+    const std::ptrdiff_t ws[3] = {3, std::ptrdiff_t(3) * w.size[0], std::ptrdiff_t(3) * w.size[0] * w.size[1]};
+    const std::uint8_t* C = codes.at(i0, j, k);
+    const std::ptrdiff_t c1 = cs[ua], c2 = cs[va], c3 = cs[ua] + cs[va];
+    // The corner codes' AND for the whole row first: a plain byte loop, and most faces are decided by it or by
+    // one component's hull test.
+    thread_local std::vector<std::uint8_t> faceCode;
+    faceCode.resize(std::size_t(count));
+    for (int q = 0; q < count; ++q) faceCode[std::size_t(q)] = C[q] & C[q + c1] & C[q + c2] & C[q + c3];
+    const std::ptrdiff_t voff[4] = {0, vs[ua], vs[va], vs[ua] + vs[va]};
+    const std::ptrdiff_t woff[4] = {0, ws[ua], ws[va], ws[ua] + ws[va]};
+    const float* V = v.at(i0, j, k);
+    const float* W = w.at(i0, j, k);
+    for (int q = 0; q < count; ++q) {
+        int code = faceCode[std::size_t(q)];
+        if (code == 0) {
+            out[q] = 1;
+            continue;
+        }
+        pvk::vec3 cv[4], cw[4];
+        for (int c = 0; c < 4; ++c) {
+            const float* pv = V + 3 * q + voff[c];
+            const float* pw = W + 3 * q + woff[c];
+            cv[c] = pvk::vec3(pv[0], pv[1], pv[2]);
+            cw[c] = pvk::vec3(pw[0], pw[1], pw[2]);
+        }
+        out[q] = pvk::pv_face_may_vanish_coded(code, cv, cw) ? 1 : 0;
+    }
+}
+
 FaceFlags computeFaceFlags(const FieldSet& fs) {
     FaceFlags ff;
     ff.dims = fs.v.dims();
@@ -60,32 +101,18 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
         for (int b = 0; b < 3; ++b) count *= std::size_t(b == a ? n[b] : n[b] - 1);
         ff.flags[a].assign(count, 0);
     }
-    // Node strides in floats; a face's corners are its base node plus the strides of its two in-face axes.
-    const std::ptrdiff_t stride[3] = {3, std::ptrdiff_t(3) * n[0], std::ptrdiff_t(3) * n[0] * n[1]};
-    const float* V = fs.v.data.data();
-    const float* W = fs.w.data.data();
+    const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
+    std::vector<std::uint8_t> codeData(fs.v.lattice.nodeCount());
+    tbb::parallel_for(0, n[2], [&](int k) {
+        for (int j = 0; j < n[1]; ++j) signCodeRow(v.at(0, j, k), w.at(0, j, k), n[0], &codeData[fs.v.lattice.index(0, j, k)]);
+    });
+    const CodeBox codes{codeData.data(), {0, 0, 0}, n};
     tbb::parallel_for(tbb::blocked_range<int>(0, n[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
             for (int a = 0; a < 3; ++a) {
                 if (a != 2 && k >= n[2] - 1) continue;
-                int ua, va;
-                faceAxes(a, ua, va);
-                const std::ptrdiff_t off[4] = {0, stride[ua], stride[va], stride[ua] + stride[va]};
                 int hi[2] = {a == 0 ? n[0] : n[0] - 1, a == 1 ? n[1] : n[1] - 1};
-                std::uint8_t* out = ff.flags[a].data() + ff.faceIndex(a, 0, 0, k);
-                for (int j = 0; j < hi[1]; ++j) {
-                    std::ptrdiff_t base = std::ptrdiff_t(k) * stride[2] + std::ptrdiff_t(j) * stride[1];
-                    for (int i = 0; i < hi[0]; ++i, base += 3) {
-                        pvk::vec3 v[4], w[4];
-                        for (int c = 0; c < 4; ++c) {
-                            const float* pv = V + base + off[c];
-                            const float* pw = W + base + off[c];
-                            v[c] = pvk::vec3(pv[0], pv[1], pv[2]);
-                            w[c] = pvk::vec3(pw[0], pw[1], pw[2]);
-                        }
-                        *out++ = pvk::pv_face_may_vanish_vw(v, w) ? 1 : 0;
-                    }
-                }
+                for (int j = 0; j < hi[1]; ++j) faceRow(v, w, codes, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
             }
     });
     return ff;
