@@ -1,5 +1,6 @@
-// Out-of-core benchmark: tornado containers rendered in-core and through fixed brick pools, each frame in its own
-// pvcast process so its peak RSS is its own; time ratios, passes, reload factor and image identity as JSON.
+// Out-of-core benchmark: tornado containers rendered in-core and through brick pools of fixed size (the budget
+// passed to pvcast is the pool plus the frame's other buffers), each frame in its own pvcast process so its peak
+// RSS is its own; time ratios, passes, reload factor and image identity as JSON.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,7 +13,9 @@
 #include <string>
 #include <vector>
 
+#include "core/pvb_file.h"
 #include "machine_info.h"
+#include "render/memory_budget.h"
 
 namespace fs = std::filesystem;
 
@@ -71,7 +74,7 @@ std::string pvcastPath() {
 int main(int argc, char** argv) {
     try {
         std::vector<int> sizes = {256, 512};
-        std::vector<double> budgets = {64, 256};
+        std::vector<double> pools = {64, 256};  // MiB of bricks
         int width = 1000, height = 1000;
         std::string backend = "cpu", dir = fs::temp_directory_path().string(), out;
         bool keep = false;
@@ -90,7 +93,7 @@ int main(int argc, char** argv) {
             if (a == "--sizes") {
                 sizes.clear();
                 for (double d : list(next())) sizes.push_back(int(d));
-            } else if (a == "--budgets") budgets = list(next());
+            } else if (a == "--pools") pools = list(next());
             else if (a == "--size") width = height = std::stoi(next());
             else if (a == "--backend") backend = next();
             else if (a == "--dir") dir = next();
@@ -98,10 +101,10 @@ int main(int argc, char** argv) {
             else if (a == "--json") out = next();
             else if (a == "--quick") {
                 sizes = {128, 256};
-                budgets = {16, 64};
+                pools = {8, 32};
                 width = height = 400;
             } else throw std::runtime_error("usage: pvcast-bench-outofcore [--quick] [--sizes 256,512,1024] "
-                                            "[--budgets 64,256] [--size 1000] [--backend cpu|vulkan] [--dir D] [--keep] [--json F]");
+                                            "[--pools 64,256] [--size 1000] [--backend cpu|vulkan] [--dir D] [--keep] [--json F]");
         }
         const std::string pvcast = pvcastPath();
         std::string rows;
@@ -115,9 +118,15 @@ int main(int argc, char** argv) {
                          conv.seconds, conv.peakRssMiB);
             std::string ref;
             double inCoreSeconds = 0;
+            std::uint64_t overhead;
+            {
+                pv::PvbFile f(pvb);
+                overhead = pv::frameOverheadBytes(f.leafCount(), f.header().maskSize, width, height);
+            }
             std::vector<double> configs = {0};
-            configs.insert(configs.end(), budgets.begin(), budgets.end());
-            for (double budget : configs) {
+            configs.insert(configs.end(), pools.begin(), pools.end());
+            for (double pool : configs) {
+                const double budget = pool > 0 ? pool + double(overhead) / (1 << 20) : 0;
                 const std::string png = (fs::path(dir) / "pvcast-ooc.png").string(), js = (fs::path(dir) / "pvcast-ooc.json").string();
                 std::vector<std::string> args = {pvcast, "render", pvb, "--backend", backend, "--width", std::to_string(width),
                                                  "--height", std::to_string(height), "-q", "--stats-json", js, "-o", png};
@@ -134,11 +143,12 @@ int main(int argc, char** argv) {
                 }
                 char row[1024];
                 std::snprintf(row, sizeof row,
-                              "{\"dims\": %d, \"budget_mib\": %s, \"paged\": %s, \"seconds\": %.3f, \"frame_seconds\": %.3f, "
+                              "{\"dims\": %d, \"pool_mib\": %s, \"budget_mib\": %s, \"paged\": %s, \"seconds\": %.3f, \"frame_seconds\": %.3f, "
                               "\"ratio_to_in_core\": %.3f, \"passes\": %d, \"bricks\": %d, \"slots\": %d, \"bricks_loaded\": %d, "
                               "\"reload_factor\": %.3f, \"decode_seconds\": %.3f, \"peak_rss_mib\": %.1f, "
                               "\"container_mib\": %.1f, \"identical_to_in_core\": %s}",
-                              n, budget > 0 ? std::to_string(budget).c_str() : "null", paged ? "true" : "false", r.seconds,
+                              n, pool > 0 ? std::to_string(pool).c_str() : "null",
+                              budget > 0 ? std::to_string(budget).c_str() : "null", paged ? "true" : "false", r.seconds,
                               field(stats, "seconds"), r.seconds / inCoreSeconds, int(field(stats, "passes")),
                               int(field(stats, "leaves")), int(field(stats, "slots")), int(field(stats, "bricks_loaded")),
                               field(stats, "reload_factor"), field(stats, "decode_seconds"), r.peakRssMiB, payloadMiB,

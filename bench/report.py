@@ -438,14 +438,15 @@ def section_convert(d):
 
 
 def section_outofcore(d):
-    rows = [[f"{r['dims']}³", f(r["container_mib"], 1), "in-core" if r["budget_mib"] is None else f"{r['budget_mib']:g} MiB",
+    rows = [[f"{r['dims']}³", f(r["container_mib"], 1), "in-core" if r.get("pool_mib") is None else f"{r['pool_mib']:g} MiB",
              f(r["bricks"]), f(r["slots"]), f(r["passes"]), f(r["bricks_loaded"]), f(r["reload_factor"], 3),
              f(r["seconds"], 2), f(r["ratio_to_in_core"], 2), f(r["peak_rss_mib"], 0),
              "yes" if r["identical_to_in_core"] else "**no**"] for r in d["runs"]]
     return (f"## Out-of-core ({d['data_set']}, {d['width']}×{d['height']}, {d['backend']} backend, far view, hdda)\n\n"
             "Each frame runs in its own `pvcast render` process (seconds = its wall time, decoding included; "
-            "peak RSS from wait4). Ratio = seconds / in-core seconds of the same grid in the same run.\n\n" + table(
-                ["Grid", ".pvb MiB", "Budget", "Bricks", "Slots", "Passes", "Loaded", "Reload", "Seconds", "× in-core",
+            "peak RSS from wait4; the budget passed is the pool plus the frame's other buffers). Ratio = seconds / "
+            "in-core seconds of the same grid in the same run.\n\n" + table(
+                ["Grid", ".pvb MiB", "Pool", "Bricks", "Slots", "Passes", "Loaded", "Reload", "Seconds", "× in-core",
                  "Peak RSS MiB", "Same bytes"], rows))
 
 

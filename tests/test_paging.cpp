@@ -77,7 +77,8 @@ void checkPools(const Container& c, const pv::RenderOptions& o, std::size_t minT
     // 16 slots, or the fewest that guarantee progress where a descent's reach spans more leaves (anisotropic
     // spacing: Stuart's reach is 24 leaves at this size).
     const std::size_t tiny = std::max<std::size_t>(16, pv::bricksPerSample(p.newton.max_wander, c.file->info().lattice));
-    for (std::size_t slots : {leaves, leaves * 35 / 100, leaves * 12 / 100, tiny}) {
+    for (std::size_t want : {leaves, leaves * 35 / 100, leaves * 12 / 100, tiny}) {
+        const std::size_t slots = std::max(want, tiny);
         INFO("pool of " << slots << " slots for " << leaves << " bricks");
         pv::BrickPager pager(*c.file, slots, 8u << 20);
         pv::RenderStats ps;
@@ -119,6 +120,13 @@ TEST_CASE("paged cpu frames equal the in-core frame byte for byte at every pool 
         o.skip = pvk::PV_SKIP_MASK;
         o.spheres = true;
         checkPools(c, o, 200);
+    }
+    SECTION("abc, an image of two row bands") {
+        Container c("abc", {32, 32, 32});
+        pv::RenderOptions o;
+        o.width = 520;
+        o.height = 520;
+        checkPools(c, o, 2000);
     }
     SECTION("abc, none: every sample seeds, also outside the mask") {
         Container c("abc", {40, 40, 40});

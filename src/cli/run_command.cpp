@@ -183,10 +183,9 @@ void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const Fram
 }
 
 // Bricks are paged only when the container's bricks do not fit the budget beside the frame's other buffers.
-PoolPlan planFrame(const Command& c, const PvbFile& file, const pvk::pv_render_params& p, std::uint64_t defaultBudget,
-                   std::size_t statePixels) {
+PoolPlan planFrame(const Command& c, const PvbFile& file, const pvk::pv_render_params& p, std::uint64_t defaultBudget) {
     const std::uint64_t budget = c.vramBudgetMiB > 0 ? std::uint64_t(c.vramBudgetMiB * double(1 << 20)) : defaultBudget;
-    const std::uint64_t overhead = frameOverheadBytes(file.leafCount(), file.header().maskSize, p.width, p.height, statePixels);
+    const std::uint64_t overhead = frameOverheadBytes(file.leafCount(), file.header().maskSize, p.width, p.height);
     PoolPlan plan = planPool(budget, overhead, file.leafCount(), bricksPerSample(p.newton.max_wander, file.info().lattice));
     verbose(c, "memory: budget " + fmt("%.1f MiB", double(budget) / (1 << 20)) + ", " +
                    (plan.inCore ? "every brick resident (" + std::to_string(file.leafCount()) + ")"
@@ -231,7 +230,7 @@ Image renderVulkan(const Command& c, const PvbFile& file, const pvk::pv_render_p
     VulkanRenderer vk(vo);
     verbose(c, "vulkan device: " + vk.deviceName() + " (driver " + vk.driverName() + ")");
     r.backend = "vulkan";
-    r.plan = planFrame(c, file, p, defaultDeviceBudget(vk.deviceHeapBytes()), (std::size_t(1) << 18) + std::size_t(p.width) * 8);
+    r.plan = planFrame(c, file, p, defaultDeviceBudget(vk.deviceHeapBytes()));
     r.paging = inCoreStats(file, r.plan);
     const pvk::pv_grid g = toKernelGrid(file.info().lattice);
     auto t = Clock::now();
@@ -263,7 +262,7 @@ Image renderContainer(const Command& c, const PvbFile& file, bool vulkan) {
         img = renderVulkan(c, file, p, r);
     } else {
         r.backend = "cpu";
-        r.plan = planFrame(c, file, p, defaultHostBudget(), std::size_t(p.width) * std::size_t(p.height));
+        r.plan = planFrame(c, file, p, defaultHostBudget());
         r.paging = inCoreStats(file, r.plan);
         const pvk::pv_grid g = toKernelGrid(file.info().lattice);
         if (r.plan.inCore) {

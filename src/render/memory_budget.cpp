@@ -19,11 +19,17 @@ constexpr std::uint64_t kMiB = std::uint64_t(1) << 20;
 constexpr std::uint64_t kSlotBytes = std::uint64_t(kBrickFloats) * sizeof(float) + sizeof(std::uint32_t);
 }  // namespace
 
-std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height, std::size_t statePixels) {
-    const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+int bandRows(int width, int height, int granule) {
+    std::size_t rows = std::max<std::size_t>(kBandPixels / std::size_t(std::max(width, 1)), 1);
+    rows = std::min<std::size_t>(rows, std::size_t(std::max(height, 1)));
+    rows = (rows + std::size_t(granule) - 1) / std::size_t(granule) * std::size_t(granule);
+    return int(rows);
+}
+
+std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height) {
+    const std::uint64_t band = std::uint64_t(bandRows(width, height)) * std::uint64_t(width);
     return std::uint64_t(maskBytes) + 2 * std::uint64_t(leaves) * sizeof(std::int32_t) +
-           pixels * sizeof(pvk::pv_out_pixel) + std::min<std::uint64_t>(statePixels, pixels) * sizeof(pvk::pv_ray_state) +
-           kMiB;  // frame block, counters, alignment
+           band * (sizeof(pvk::pv_out_pixel) + sizeof(pvk::pv_ray_state)) + kMiB;  // + frame block, counters, alignment
 }
 
 PoolPlan planPool(std::uint64_t budget, std::uint64_t overhead, std::size_t leaves, std::size_t minSlots) {

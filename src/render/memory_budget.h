@@ -11,9 +11,16 @@ struct PoolPlan {
     std::uint64_t budget = 0, overhead = 0;  // bytes: the budget, and what besides the pool it must hold
 };
 
-// Bytes a frame needs besides the pool: topology, page table, request keys, pixel records, ray states
-// (for at most `statePixels` rays at once) and a usage mark per slot (counted with the slot).
-std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height, std::size_t statePixels);
+// Out-of-core frames (and every Vulkan frame) run in row bands of about this many pixels: a band's rays keep
+// their state and pixel records on the device, so those buffers do not grow with the image.
+constexpr std::size_t kBandPixels = std::size_t(1) << 18;
+
+// Rows per band for an image `width` wide: a multiple of `granule` (the workgroup height), at least one granule.
+int bandRows(int width, int height, int granule = 8);
+
+// Bytes a frame needs besides the pool: topology, page table, request keys, and the pixel records and ray
+// states of one band. The usage mark per slot is counted with the slot.
+std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height);
 
 // Splits `budget`: in-core when all `leaves` bricks fit beside the overhead, else as many slots as fit. Throws
 // pv::Error naming the smallest workable budget when fewer than `minSlots` (bricksPerSample) would fit.

@@ -15,6 +15,7 @@
 #include "core/progress.h"
 #include "core/pvb_file.h"
 #include "core/sparse_source.h"
+#include "render/memory_budget.h"
 
 namespace pv {
 
@@ -137,58 +138,67 @@ Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::p
 
     const std::size_t npix = std::size_t(p.width) * std::size_t(p.height);
     Image img(p.width, p.height);
-    std::vector<pvk::pv_ray_state> state(npix, pvk::pv_ray_begin());
-    std::vector<std::uint32_t> waiting(npix);
-    for (std::size_t i = 0; i < npix; ++i) waiting[i] = std::uint32_t(i);
-    std::vector<std::uint8_t> still(npix);
     tbb::combinable<RenderStats> partial;
     Progress bar("render", npix, progress);
+    // Row bands, as on the device: ray states exist for one band at a time, so they fit the budget's overhead.
+    const int rows = bandRows(p.width, p.height);
+    std::vector<pvk::pv_ray_state> state;
+    std::vector<std::uint32_t> waiting;
+    std::vector<std::uint8_t> still;
+    for (int y0 = 0; y0 < p.height; y0 += rows) {
+        const std::size_t first = std::size_t(y0) * std::size_t(p.width);
+        const std::size_t band = std::size_t(std::min(rows, p.height - y0)) * std::size_t(p.width);
+        state.assign(band, pvk::pv_ray_begin());
+        still.assign(band, 0);
+        waiting.resize(band);
+        for (std::size_t i = 0; i < band; ++i) waiting[i] = std::uint32_t(i);
+        while (!waiting.empty()) {
+            st.pageTable = pager.pageTable().data();
+            st.pass = std::uint32_t(++ps.passes);
+            auto t = Clock::now();
+            tbb::parallel_for(tbb::blocked_range<std::size_t>(0, waiting.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+                PagedView view(st);
+                pvk::pv_ray_stats rs;
+                rs.samples = rs.seeds = rs.hits = 0;
+                std::size_t finished = 0;
+                for (std::size_t w = r.begin(); w != r.end(); ++w) {
+                    const std::uint32_t i = waiting[w];
+                    const std::size_t pixel = first + i;
+                    const int x = int(pixel % std::size_t(p.width)), y = int(pixel / std::size_t(p.width));
+                    const pvk::vec3 d = pvk::pv_camera_ray(p, x, y);
+                    const int done = pvk::pv_trace_run(&view, grid, p, p.cam_pos, d, state[i], rs);
+                    still[i] = done ? 0 : 1;
+                    if (!done) continue;
+                    pvk::pv_pixel px = pvk::pv_ray_pixel(p, state[i], d);
+                    img.set(pixel, px.rgba, px.cls, px.depth);
+                    ++finished;
+                }
+                RenderStats& acc = partial.local();
+                acc.samples += std::uint64_t(rs.samples);
+                acc.seeds += std::uint64_t(rs.seeds);
+                acc.hits += std::uint64_t(rs.hits);
+                bar.add(finished);
+            });
+            ps.dispatchSeconds += since(t);
+            std::size_t kept = 0;
+            for (std::uint32_t i : waiting)
+                if (still[i]) waiting[kept++] = i;
+            waiting.resize(kept);
+            if (waiting.empty()) break;
 
-    while (!waiting.empty()) {
-        st.pageTable = pager.pageTable().data();
-        st.pass = std::uint32_t(++ps.passes);
-        auto t = Clock::now();
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, waiting.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
-            PagedView view(st);
-            pvk::pv_ray_stats rs;
-            rs.samples = rs.seeds = rs.hits = 0;
-            std::size_t finished = 0;
-            for (std::size_t w = r.begin(); w != r.end(); ++w) {
-                const std::uint32_t i = waiting[w];
-                const int x = int(i % std::uint32_t(p.width)), y = int(i / std::uint32_t(p.width));
-                const pvk::vec3 d = pvk::pv_camera_ray(p, x, y);
-                const int done = pvk::pv_trace_run(&view, grid, p, p.cam_pos, d, state[i], rs);
-                still[i] = done ? 0 : 1;
-                if (!done) continue;
-                pvk::pv_pixel px = pvk::pv_ray_pixel(p, state[i], d);
-                img.set(i, px.rgba, px.cls, px.depth);
-                ++finished;
+            std::vector<BrickRequest> requests;
+            for (std::uint32_t leaf = 0; leaf < leaves; ++leaf) {
+                std::uint32_t k = st.requests[leaf].exchange(kNoRequest, std::memory_order_relaxed);
+                if (k != kNoRequest) requests.push_back(BrickRequest{k, leaf});
             }
-            RenderStats& acc = partial.local();
-            acc.samples += std::uint64_t(rs.samples);
-            acc.seeds += std::uint64_t(rs.seeds);
-            acc.hits += std::uint64_t(rs.hits);
-            bar.add(finished);
-        });
-        ps.dispatchSeconds += since(t);
-        std::size_t kept = 0;
-        for (std::uint32_t i : waiting)
-            if (still[i]) waiting[kept++] = i;
-        waiting.resize(kept);
-        if (waiting.empty()) break;
-
-        std::vector<BrickRequest> requests;
-        for (std::uint32_t leaf = 0; leaf < leaves; ++leaf) {
-            std::uint32_t k = st.requests[leaf].exchange(kNoRequest, std::memory_order_relaxed);
-            if (k != kNoRequest) requests.push_back(BrickRequest{k, leaf});
+            if (requests.empty()) throw Error("internal: " + std::to_string(kept) + " rays wait without requesting a brick");
+            std::vector<std::uint32_t> usage(slots);
+            for (std::size_t s = 0; s < slots; ++s) usage[s] = st.usage[s].load(std::memory_order_relaxed);
+            const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, st.pass);
+            // The pool is host memory here: bricks decode straight into their slots.
+            pager.fetch(loads, [&](std::size_t i) { return pool.data() + std::size_t(loads[i].slot) * kBrickFloats; });
+            ps.bytesUploaded += std::uint64_t(loads.size()) * kBrickFloats * sizeof(float);
         }
-        if (requests.empty()) throw Error("internal: " + std::to_string(kept) + " rays wait without requesting a brick");
-        std::vector<std::uint32_t> usage(slots);
-        for (std::size_t s = 0; s < slots; ++s) usage[s] = st.usage[s].load(std::memory_order_relaxed);
-        const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, st.pass);
-        // The pool is host memory here: bricks decode straight into their slots.
-        pager.fetch(loads, [&](std::size_t i) { return pool.data() + std::size_t(loads[i].slot) * kBrickFloats; });
-        ps.bytesUploaded += std::uint64_t(loads.size()) * kBrickFloats * sizeof(float);
     }
     if (stats) {
         *stats = RenderStats{};

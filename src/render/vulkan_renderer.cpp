@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "render/memory_budget.h"
 #include "render/vk_check.h"
 #include "render/vk_renderer_impl.h"
 #include "shaders/shared/bindings.h"
@@ -14,9 +15,8 @@ namespace pv {
 
 namespace {
 
-// About 0.25 Mpixel per submit: a 512x512 frame is one band, yet a 16k x 16k frame never holds the queue for
-// one very long dispatch (desktop GPUs reset after about 2 s).
-constexpr std::int64_t kBandPixels = std::int64_t(1) << 18;
+// kBandPixels (render/memory_budget.h), about 0.25 Mpixel per submit: a 512x512 frame is one band, yet a
+// 16k x 16k frame never holds the queue for one very long dispatch (desktop GPUs reset after about 2 s).
 
 }  // namespace
 
