@@ -123,7 +123,7 @@ def frames_of(view):
 
 def machine_line(runs):
     m = None
-    for name in ("table1", "adaptive", "foundation", "convert", "peer_vtk"):
+    for name in ("table1", "adaptive", "foundation", "convert", "peer_vtk", "outofcore"):
         if name in runs and runs[name][1]:
             m = runs[name][1]["machine"]
             break
@@ -438,16 +438,20 @@ def section_convert(d):
 
 
 def section_outofcore(d):
+    frame0 = {r["dims"]: r["frame_seconds"] for r in d["runs"] if r.get("pool_mib") is None}
     rows = [[f"{r['dims']}³", f(r["container_mib"], 1), "in-core" if r.get("pool_mib") is None else f"{r['pool_mib']:g} MiB",
              f(r["bricks"]), f(r["slots"]), f(r["passes"]), f(r["bricks_loaded"]), f(r["reload_factor"], 3),
-             f(r["seconds"], 2), f(r["ratio_to_in_core"], 2), f(r["peak_rss_mib"], 0),
+             f(r["seconds"], 2), f(r["ratio_to_in_core"], 2), f(r["frame_seconds"], 2),
+             f(r["frame_seconds"] / frame0[r["dims"]], 2) if r["dims"] in frame0 else "–", f(r["peak_rss_mib"], 0),
              "yes" if r["identical_to_in_core"] else "**no**"] for r in d["runs"]]
     return (f"## Out-of-core ({d['data_set']}, {d['width']}×{d['height']}, {d['backend']} backend, far view, hdda)\n\n"
-            "Each frame runs in its own `pvcast render` process (seconds = its wall time, decoding included; "
-            "peak RSS from wait4; the budget passed is the pool plus the frame's other buffers). Ratio = seconds / "
-            "in-core seconds of the same grid in the same run.\n\n" + table(
+            "Each frame runs in its own `pvcast render` process: *seconds* is its wall time, including the in-core "
+            "frame's decoding of every brick; *frame* is the ray-casting time alone (for paged frames it includes "
+            "their decoding). Peak RSS from wait4; the budget passed is the pool plus the frame's other buffers. "
+            "Ratios are against the in-core frame of the same grid in the same run."
+            + (f" {d['note']}." if d.get("note") else "") + "\n\n" + table(
                 ["Grid", ".pvb MiB", "Pool", "Bricks", "Slots", "Passes", "Loaded", "Reload", "Seconds", "× in-core",
-                 "Peak RSS MiB", "Same bytes"], rows))
+                 "Frame s", "Frame × in-core", "Peak RSS MiB", "Same bytes"], rows))
 
 
 def write_markdown(out, runs, quick, total, note=None):
