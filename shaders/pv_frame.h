@@ -8,9 +8,8 @@ struct pv_frame {
     // Device address of the brick pool (float[]): buffer device address sidesteps the 128 MiB descriptor range.
     uint pool_lo;
     uint pool_hi;
-    // Out-of-core frames (render/vk_paged.cpp) run in passes: rays that need a brick the pool lacks record a
-    // request, save their pv_ray_state and stop; the next pass resumes them.
-    int paged;    // 1: page_slot < 0 means "not resident", so check residency and record requests
+    // Out-of-core frames (render/vk_paged.cpp, the PV_PAGED pipeline) run in passes: rays that need a brick
+    // the pool lacks record a request, save their pv_ray_state and stop; the next pass resumes them.
     int pass;     // this pass's number: the usage mark written for every slot a ray reads
     int resume;   // 1: start each ray from its saved state (rays already done return at once)
     int band_y0;  // the first image row of this dispatch: ray state is stored per band

@@ -29,6 +29,10 @@ layout(scalar, binding = PV_BINDING_STATE) buffer States { pv_ray_state ray_stat
 layout(std430, binding = PV_BINDING_REQUESTS) buffer Requests { uint request_key[]; };
 layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 
+// Specialised per pipeline (render/vk_pipeline.cpp): the in-core pipeline compiles every paging path away, so
+// out-of-core support costs in-core frames nothing.
+layout(constant_id = 0) const int PV_PAGED = 0;
+
 // Out-of-core: set when a cell load found its brick paged out (pv_take_miss reads and clears it).
 int pv_missed = 0;
 
@@ -48,7 +52,7 @@ void pv_request(int leaf, float key) { atomicMin(request_key[leaf], floatBitsToU
 int pv_slot(ivec3 c, out int is_on) {
     int slot;
     int leaf = pv_leaf_of(c, is_on, slot);
-    if (leaf >= 0 && slot < 0) {
+    if (PV_PAGED != 0 && leaf >= 0 && slot < 0) {
         pv_request(leaf, 0.0f);
         pv_missed = 1;
     }
@@ -99,7 +103,7 @@ int pv_probe(uint f, ivec3 c, out int on) {
 }
 
 int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
-    if (frame.paged == 0) return 1;
+    if (PV_PAGED == 0) return 1;
     ivec3 a = lo >> 3, b = hi >> 3;
     int ready = 1;
     for (int z = a.z; z <= b.z; ++z)
@@ -125,6 +129,7 @@ int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
 }
 
 int pv_take_miss(uint f) {
+    if (PV_PAGED == 0) return 0;
     int m = pv_missed;
     pv_missed = 0;
     return m;
@@ -136,7 +141,7 @@ void main() {
     if (px.x >= p.width || px.y >= p.height) return;
     uint si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
     pv_ray_state s;
-    if (frame.resume != 0) {
+    if (PV_PAGED != 0 && frame.resume != 0) {
         s = ray_state[si];
         if (s.phase == PV_RAY_DONE) return;
     } else {
@@ -148,7 +153,7 @@ void main() {
     stats.hits = 0;
     vec3 d = pv_camera_ray(p, px.x, px.y);
     int done = pv_trace_run(0u, frame.grid, p, p.cam_pos, d, s, stats);
-    if (frame.paged != 0) ray_state[si] = s;
+    if (PV_PAGED != 0) ray_state[si] = s;
     if (done != 0) {
         pv_pixel r = pv_ray_pixel(p, s, d);
         pv_out_pixel o;

@@ -47,16 +47,25 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         pli.pSetLayouts = &setLayout_;
         PV_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
 
-        VkComputePipelineCreateInfo ci{};
-        ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-        // Row bands are dispatched with a base workgroup, so gl_GlobalInvocationID stays the pixel coordinate.
-        ci.flags = VK_PIPELINE_CREATE_DISPATCH_BASE_BIT;
-        ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-        ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-        ci.stage.module = module_;
-        ci.stage.pName = "main";
-        ci.layout = layout_;
-        PV_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &pipeline_));
+        for (std::int32_t paged = 0; paged < 2; ++paged) {
+            const VkSpecializationMapEntry entry{0, 0, sizeof(std::int32_t)};  // constant_id 0: PV_PAGED
+            VkSpecializationInfo spec{};
+            spec.mapEntryCount = 1;
+            spec.pMapEntries = &entry;
+            spec.dataSize = sizeof paged;
+            spec.pData = &paged;
+            VkComputePipelineCreateInfo ci{};
+            ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+            // Row bands are dispatched with a base workgroup, so gl_GlobalInvocationID stays the pixel coordinate.
+            ci.flags = VK_PIPELINE_CREATE_DISPATCH_BASE_BIT;
+            ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+            ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+            ci.stage.module = module_;
+            ci.stage.pName = "main";
+            ci.stage.pSpecializationInfo = &spec;
+            ci.layout = layout_;
+            PV_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &pipelines_[paged]));
+        }
 
         VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount};
         VkDescriptorPoolCreateInfo dpi{};
@@ -82,12 +91,14 @@ VulkanPipeline::~VulkanPipeline() { destroy(); }
 void VulkanPipeline::destroy() {
     VkDevice dev = ctx_.device();
     if (descriptorPool_) vkDestroyDescriptorPool(dev, descriptorPool_, nullptr);  // frees the set with it
-    if (pipeline_) vkDestroyPipeline(dev, pipeline_, nullptr);
+    for (VkPipeline& p : pipelines_) {
+        if (p) vkDestroyPipeline(dev, p, nullptr);
+        p = VK_NULL_HANDLE;
+    }
     if (layout_) vkDestroyPipelineLayout(dev, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(dev, setLayout_, nullptr);
     if (module_) vkDestroyShaderModule(dev, module_, nullptr);
     descriptorPool_ = VK_NULL_HANDLE;
-    pipeline_ = VK_NULL_HANDLE;
     layout_ = VK_NULL_HANDLE;
     setLayout_ = VK_NULL_HANDLE;
     module_ = VK_NULL_HANDLE;
@@ -109,8 +120,8 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
     vkUpdateDescriptorSets(ctx_.device(), kBindingCount, w, 0, nullptr);
 }
 
-void VulkanPipeline::record(VkCommandBuffer cmd) const {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_);
+void VulkanPipeline::record(VkCommandBuffer cmd, bool paged) const {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[paged ? 1 : 0]);
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
 }
 

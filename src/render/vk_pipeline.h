@@ -20,8 +20,8 @@ public:
 
     // Points the set's storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
     void bind(const PipelineBuffers& b);
-    // Binds pipeline and set into `cmd`.
-    void record(VkCommandBuffer cmd) const;
+    // Binds the in-core or the out-of-core pipeline (render.comp specialised on PV_PAGED) and the set.
+    void record(VkCommandBuffer cmd, bool paged) const;
 
 private:
     void destroy();
@@ -30,7 +30,7 @@ private:
     VkShaderModule module_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipeline_ = VK_NULL_HANDLE;
+    VkPipeline pipelines_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // PV_PAGED = 0, 1
     VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

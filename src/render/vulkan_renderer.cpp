@@ -121,7 +121,6 @@ void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_re
     VkDeviceAddress a = pool.address();
     f.pool_lo = std::uint32_t(a & 0xffffffffu);
     f.pool_hi = std::uint32_t(a >> 32);
-    f.paged = paged ? 1 : 0;
     f.pass = passNo;
     f.resume = resume ? 1 : 0;
     f.band_y0 = y0;
@@ -140,7 +139,7 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    pipeline.record(cmd);
+    pipeline.record(cmd, paged);
     vkCmdDispatchBase(cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
                       std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
     // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a
