@@ -35,6 +35,11 @@ layout(constant_id = 0) const int PV_PAGED = 0;
 
 // Out-of-core: set when a cell load found its brick paged out (pv_take_miss reads and clears it).
 int pv_missed = 0;
+// Lazy residency (see PV_EAGER_LEAVES): the sample's key and the leaves its descent has read so far.
+int pv_lazy = 0;
+float pv_key = 0.0f;
+int pv_touched[PV_TOUCH_MAX];
+int pv_ntouched = 0;
 
 // The leaf holding the cell (-1 when the container has none) and, through `slot`, its pool slot: -1 while
 // an out-of-core frame has the brick paged out.
@@ -48,13 +53,25 @@ int pv_leaf_of(ivec3 c, out int is_on, out int slot) {
 // A request for the leaf's brick: the host serves the smallest keys (nearest samples) first.
 void pv_request(int leaf, float key) { atomicMin(request_key[leaf], floatBitsToUint(max(key, 0.0f))); }
 
+// A resident leaf a lazily tracked descent read: marked used, and remembered for pinning on a miss.
+void pv_touch(int leaf, int slot) {
+    atomicMax(slot_usage[slot], uint(frame.pass));
+    for (int i = 0; i < pv_ntouched; ++i)
+        if (pv_touched[i] == leaf) return;
+    if (pv_ntouched < PV_TOUCH_MAX) pv_touched[pv_ntouched++] = leaf;
+}
+
 // The pool slot of the cell's brick, or -1 (no leaf there, or paged out: then the brick is requested).
 int pv_slot(ivec3 c, out int is_on) {
     int slot;
     int leaf = pv_leaf_of(c, is_on, slot);
-    if (PV_PAGED != 0 && leaf >= 0 && slot < 0) {
-        pv_request(leaf, 0.0f);
-        pv_missed = 1;
+    if (PV_PAGED != 0 && leaf >= 0) {
+        if (slot < 0) {
+            pv_request(leaf, pv_lazy != 0 ? pv_key : 0.0f);
+            pv_missed = 1;
+        } else if (pv_lazy != 0) {
+            pv_touch(leaf, slot);
+        }
     }
     return slot;
 }
@@ -105,6 +122,13 @@ int pv_probe(uint f, ivec3 c, out int on) {
 int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
     if (PV_PAGED == 0) return 1;
     ivec3 a = lo >> 3, b = hi >> 3;
+    ivec3 n = b - a + ivec3(1);
+    pv_lazy = n.x * n.y * n.z > PV_EAGER_LEAVES ? 1 : 0;
+    if (pv_lazy != 0) {
+        pv_key = key;
+        pv_ntouched = 0;
+        return 1;
+    }
     int ready = 1;
     for (int z = a.z; z <= b.z; ++z)
         for (int y = a.y; y <= b.y; ++y)
@@ -132,6 +156,9 @@ int pv_take_miss(uint f) {
     if (PV_PAGED == 0) return 0;
     int m = pv_missed;
     pv_missed = 0;
+    // Pin what the descent read before the miss, so the redo finds those leaves and the missing one together.
+    if (m != 0 && pv_lazy != 0)
+        for (int i = 0; i < pv_ntouched; ++i) pv_request(pv_touched[i], pv_key);
     return m;
 }
 

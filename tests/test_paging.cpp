@@ -74,9 +74,8 @@ void checkPools(const Container& c, const pv::RenderOptions& o, std::size_t minT
     pv::Image ref = pv::renderCpu(in, in.grid(), p, &rs);
     REQUIRE(tubePixels(ref) >= minTubes);
     const std::size_t leaves = c.file->leafCount();
-    // 16 slots, or the fewest that guarantee progress where a descent's reach spans more leaves (anisotropic
-    // spacing: Stuart's reach is 24 leaves at this size).
-    const std::size_t tiny = std::max<std::size_t>(16, pv::bricksPerSample(p.newton.max_wander, c.file->info().lattice));
+    // 16 slots: Stuart's reach spans 24 leaves at this size (anisotropic spacing), so it pages lazily.
+    const std::size_t tiny = std::max<std::size_t>(16, pv::minPoolSlots(p.newton.max_wander, c.file->info().lattice));
     for (std::size_t want : {leaves, leaves * 35 / 100, leaves * 12 / 100, tiny}) {
         const std::size_t slots = std::max(want, tiny);
         INFO("pool of " << slots << " slots for " << leaves << " bricks");
@@ -191,7 +190,7 @@ TEST_CASE("a pool that cannot hold one sample's bricks is refused instead of loo
     CHECK_THROWS_AS(pv::BrickPager(*c.file, 0, 0), pv::Error);
 }
 
-TEST_CASE("bricksPerSample bounds the leaves within a descent's reach", "[paging]") {
+TEST_CASE("bricksPerSample bounds the leaves within a descent's reach; minPoolSlots the pool", "[paging]") {
     pv::Lattice L;
     L.dims = {128, 128, 128};
     L.spacing = {1, 1, 1};
@@ -199,6 +198,10 @@ TEST_CASE("bricksPerSample bounds the leaves within a descent's reach", "[paging
     CHECK(pv::bricksPerSample(4.0, L) == 27);   // 9 cells: three
     L.dims = {128, 128, 8};
     CHECK(pv::bricksPerSample(3.0, L) == 4);    // one leaf deep
+    // A reach of up to 8 leaves is requested whole; a wider one pages lazily and 16 slots suffice.
+    CHECK(pv::minPoolSlots(3.0, L) == 4);
+    L.dims = {128, 128, 128};
+    CHECK(pv::minPoolSlots(4.0, L) == 16);
 }
 
 TEST_CASE("the host brick cache keeps the most recently used bricks within its capacity", "[paging]") {

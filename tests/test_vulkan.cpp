@@ -172,7 +172,7 @@ void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOpt
     for (auto c : ref.cls) tubes += c != pvk::PV_CLASS_NONE;
     REQUIRE(tubes >= 50);
     const std::size_t leaves = ds.file->leafCount();
-    const std::size_t tiny = std::max<std::size_t>(16, pv::bricksPerSample(p.newton.max_wander, ds.file->info().lattice));
+    const std::size_t tiny = std::max<std::size_t>(16, pv::minPoolSlots(p.newton.max_wander, ds.file->info().lattice));
     for (std::size_t slots : {leaves, leaves * 35 / 100, leaves * 12 / 100, tiny}) {
         INFO(name << ": pool of " << slots << " slots for " << leaves << " bricks");
         pv::BrickPager pager(*ds.file, slots, 4u << 20);

@@ -11,6 +11,12 @@
 #define PV_BINDING_REQUESTS 6   // uint per leaf: smallest priority key of a request this pass, ~0u for none
 #define PV_BINDING_USAGE 7      // uint per pool slot: the last pass that read it (LRU eviction)
 
+// Out-of-core residency (render.comp and render/paged_cpu_renderer.cpp): a sample whose Newton reach spans at most
+// this many leaves requests them all up front; a wider reach (anisotropic grids) is tracked lazily instead: the
+// descent records the leaves it reads, and a miss requests the missing brick with those leaves pinned.
+#define PV_EAGER_LEAVES 8
+#define PV_TOUCH_MAX 32
+
 #define PV_STAT_SAMPLES 0
 #define PV_STAT_SEEDS 1
 #define PV_STAT_HITS 2

@@ -186,7 +186,7 @@ void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const Fram
 PoolPlan planFrame(const Command& c, const PvbFile& file, const pvk::pv_render_params& p, std::uint64_t defaultBudget) {
     const std::uint64_t budget = c.vramBudgetMiB > 0 ? std::uint64_t(c.vramBudgetMiB * double(1 << 20)) : defaultBudget;
     const std::uint64_t overhead = frameOverheadBytes(file.leafCount(), file.header().maskSize, p.width, p.height);
-    PoolPlan plan = planPool(budget, overhead, file.leafCount(), bricksPerSample(p.newton.max_wander, file.info().lattice));
+    PoolPlan plan = planPool(budget, overhead, file.leafCount(), minPoolSlots(p.newton.max_wander, file.info().lattice));
     verbose(c, "memory: budget " + fmt("%.1f MiB", double(budget) / (1 << 20)) + ", " +
                    (plan.inCore ? "every brick resident (" + std::to_string(file.leafCount()) + ")"
                                 : "paging " + std::to_string(file.leafCount()) + " bricks through " +

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "core/pvb_file.h"
+#include "shaders/shared/bindings.h"
 
 namespace pv {
 
@@ -39,6 +40,11 @@ std::size_t bricksPerSample(double wander, const Lattice& L) {
         n *= std::min(leaves, cap);
     }
     return n;
+}
+
+std::size_t minPoolSlots(double wander, const Lattice& L) {
+    const std::size_t n = bricksPerSample(wander, L);
+    return n <= PV_EAGER_LEAVES ? n : 16;
 }
 
 BrickPager::BrickPager(const PvbFile& file, std::size_t slots, std::uint64_t hostCacheBytes)

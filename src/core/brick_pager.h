@@ -37,8 +37,13 @@ struct BrickRequest {
 };
 
 // The largest number of bricks one sample can need at once: the leaves a Newton descent within `wander`
-// (world units) of its seed may touch. A pool needs at least this many slots to guarantee progress.
+// (world units) of its seed may touch.
 std::size_t bricksPerSample(double wander, const Lattice& L);
+
+// The fewest pool slots a frame needs: a reach of at most PV_EAGER_LEAVES leaves is requested whole, so all of
+// it must fit; a wider one is tracked lazily and needs only the leaves one descent actually reads, for which 16
+// slots leave room (a descent of 10 Newton steps reads a few).
+std::size_t minPoolSlots(double wander, const Lattice& L);
 
 class BrickPager {
 public:

@@ -74,6 +74,13 @@ public:
         return pvk::pv_topo_lookup(s_.topo, c, leaf, on);
     }
     int require(pvk::ivec3 lo, pvk::ivec3 hi, float key) const override {
+        const int n = ((hi.x >> 3) - (lo.x >> 3) + 1) * ((hi.y >> 3) - (lo.y >> 3) + 1) * ((hi.z >> 3) - (lo.z >> 3) + 1);
+        lazy_ = n > PV_EAGER_LEAVES;
+        if (lazy_) {
+            key_ = key;
+            ntouched_ = 0;
+            return 1;
+        }
         int ready = 1;
         forLeaves(lo, hi, [&](int leaf) {
             std::int32_t slot = s_.pageTable[leaf];
@@ -88,6 +95,9 @@ public:
     int takeMiss() const override {
         int m = missed_;
         missed_ = 0;
+        // Pin what the descent read before the miss, so the redo finds those leaves and the missing one together.
+        if (m && lazy_)
+            for (int i = 0; i < ntouched_; ++i) s_.request(touched_[i], key_);
         return m;
     }
 
@@ -107,14 +117,28 @@ private:
         pvk::pv_topo_lookup(s_.topo, c, leaf, on);
         if (leaf < 0) return nullptr;
         std::int32_t slot = s_.pageTable[leaf];
-        if (slot >= 0) return s_.pool + std::size_t(slot) * kBrickFloats;
-        s_.request(leaf, 0.f);
+        if (slot >= 0) {
+            if (lazy_) touch(leaf, slot);
+            return s_.pool + std::size_t(slot) * kBrickFloats;
+        }
+        s_.request(leaf, lazy_ ? key_ : 0.f);
         missed_ = 1;
         return nullptr;
     }
+    void touch(int leaf, std::int32_t slot) const {
+        s_.usage[std::size_t(slot)].store(s_.pass, std::memory_order_relaxed);
+        for (int i = 0; i < ntouched_; ++i)
+            if (touched_[i] == leaf) return;
+        if (ntouched_ < PV_TOUCH_MAX) touched_[ntouched_++] = leaf;
+    }
 
     PoolState& s_;
+    // Per worker, like render.comp's globals: the miss flag and the lazy residency state (PV_EAGER_LEAVES).
     mutable int missed_ = 0;
+    mutable bool lazy_ = false;
+    mutable float key_ = 0.f;
+    mutable int touched_[PV_TOUCH_MAX] = {};
+    mutable int ntouched_ = 0;
 };
 
 }  // namespace
