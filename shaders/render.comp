@@ -33,46 +33,30 @@ layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 // out-of-core support costs in-core frames nothing.
 layout(constant_id = 0) const int PV_PAGED = 0;
 
-// Out-of-core: set when a cell load found its brick paged out (pv_take_miss reads and clears it).
-int pv_missed = 0;
-// Lazy residency (see PV_EAGER_LEAVES): the sample's key and the leaves its descent has read so far.
-int pv_lazy = 0;
-float pv_key = 0.0f;
-int pv_touched[PV_TOUCH_MAX];
-int pv_ntouched = 0;
-
 // The leaf holding the cell (-1 when the container has none) and, through `slot`, its pool slot: -1 while
 // an out-of-core frame has the brick paged out.
-int pv_leaf_of(ivec3 c, out int is_on, out int slot) {
-    int leaf;
+int pv_page_leaf(uint f, ivec3 c, out int slot) {
+    int leaf, is_on;
     pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, is_on);
     slot = leaf < 0 ? -1 : page_slot[leaf];
     return leaf;
 }
 
-// A request for the leaf's brick: the host serves the smallest keys (nearest samples) first.
-void pv_request(int leaf, float key) { atomicMin(request_key[leaf], floatBitsToUint(max(key, 0.0f))); }
+// Non-negative floats order like their bit patterns: the host serves the smallest keys (nearest samples) first.
+void pv_page_request(uint f, int leaf, float key) { atomicMin(request_key[leaf], floatBitsToUint(max(key, 0.0f))); }
 
-// A resident leaf a lazily tracked descent read: marked used, and remembered for pinning on a miss.
-void pv_touch(int leaf, int slot) {
-    atomicMax(slot_usage[slot], uint(frame.pass));
-    for (int i = 0; i < pv_ntouched; ++i)
-        if (pv_touched[i] == leaf) return;
-    if (pv_ntouched < PV_TOUCH_MAX) pv_touched[pv_ntouched++] = leaf;
-}
+void pv_page_mark(uint f, int slot) { atomicMax(slot_usage[slot], uint(frame.pass)); }
 
-// The pool slot of the cell's brick, or -1 (no leaf there, or paged out: then the brick is requested).
-int pv_slot(ivec3 c, out int is_on) {
+#include "pv_paging.h"
+
+// This invocation's residency bookkeeping (out-of-core pipeline only).
+pv_page_track pv_track = pv_track_begin();
+
+// The pool slot of the cell's brick, or -1 (no leaf there, or paged out).
+int pv_slot(ivec3 c) {
+    if (PV_PAGED != 0) return pv_track_slot(0u, pv_track, c);
     int slot;
-    int leaf = pv_leaf_of(c, is_on, slot);
-    if (PV_PAGED != 0 && leaf >= 0) {
-        if (slot < 0) {
-            pv_request(leaf, pv_lazy != 0 ? pv_key : 0.0f);
-            pv_missed = 1;
-        } else if (pv_lazy != 0) {
-            pv_touch(leaf, slot);
-        }
-    }
+    pv_page_leaf(0u, c, slot);
     return slot;
 }
 
@@ -83,8 +67,7 @@ int pv_node(ivec3 c, int n) {
 
 pv_cell pv_load_cell(uint f, ivec3 c) {
     pv_cell r;
-    int is_on;
-    int slot = pv_slot(c, is_on);
+    int slot = pv_slot(c);
     r.ok = slot < 0 ? 0 : 1;
     if (slot < 0) return r;
     Pool pool = Pool(uvec2(frame.pool_lo, frame.pool_hi));
@@ -106,8 +89,7 @@ int pv_mask_at(uint f, ivec3 c) {
 
 pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     pv_scalar_cell r;
-    int is_on;
-    int slot = pv_slot(c, is_on);
+    int slot = pv_slot(c);
     Pool pool = Pool(uvec2(frame.pool_lo, frame.pool_hi));
     uint base = uint(slot) * uint(PV_BRICK_FLOATS) + uint(6 * PV_BRICK_NODES);
     for (int n = 0; n < 8; ++n) r.s[n] = slot < 0 ? 0.0f : pool.f[base + uint(pv_node(c, n))];
@@ -120,47 +102,10 @@ int pv_probe(uint f, ivec3 c, out int on) {
 }
 
 int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
-    if (PV_PAGED == 0) return 1;
-    ivec3 a = lo >> 3, b = hi >> 3;
-    ivec3 n = b - a + ivec3(1);
-    pv_lazy = n.x * n.y * n.z > PV_EAGER_LEAVES ? 1 : 0;
-    if (pv_lazy != 0) {
-        pv_key = key;
-        pv_ntouched = 0;
-        return 1;
-    }
-    int ready = 1;
-    for (int z = a.z; z <= b.z; ++z)
-        for (int y = a.y; y <= b.y; ++y)
-            for (int x = a.x; x <= b.x; ++x) {
-                int is_on, slot;
-                int leaf = pv_leaf_of(ivec3(x, y, z) * 8, is_on, slot);
-                if (leaf < 0) continue;
-                if (slot < 0) ready = 0;
-                else atomicMax(slot_usage[slot], uint(frame.pass));
-            }
-    if (ready != 0) return 1;
-    // Request the whole neighbourhood, resident leaves too: the host pins those, so that once the missing
-    // ones arrive the sample finds all of its bricks together (core/brick_pager.h).
-    for (int z = a.z; z <= b.z; ++z)
-        for (int y = a.y; y <= b.y; ++y)
-            for (int x = a.x; x <= b.x; ++x) {
-                int is_on, slot;
-                int leaf = pv_leaf_of(ivec3(x, y, z) * 8, is_on, slot);
-                if (leaf >= 0) pv_request(leaf, key);
-            }
-    return 0;
+    return PV_PAGED == 0 ? 1 : pv_track_require(f, pv_track, lo, hi, key);
 }
 
-int pv_take_miss(uint f) {
-    if (PV_PAGED == 0) return 0;
-    int m = pv_missed;
-    pv_missed = 0;
-    // Pin what the descent read before the miss, so the redo finds those leaves and the missing one together.
-    if (m != 0 && pv_lazy != 0)
-        for (int i = 0; i < pv_ntouched; ++i) pv_request(pv_touched[i], pv_key);
-    return m;
-}
+int pv_take_miss(uint f) { return PV_PAGED == 0 ? 0 : pv_track_take_miss(f, pv_track); }
 
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);

@@ -114,6 +114,17 @@ std::vector<BrickPager::Load> BrickPager::plan(std::vector<BrickRequest> request
     return loads;
 }
 
+std::vector<BrickPager::Load> BrickPager::planPass(const std::vector<std::uint32_t>& keys,
+                                                   const std::vector<std::uint32_t>& usage, std::uint32_t pass,
+                                                   std::uint64_t waiting) {
+    if (keys.size() != pageTable_.size()) throw Error("internal: request keys for " + std::to_string(keys.size()) + " leaves");
+    std::vector<BrickRequest> requests;
+    for (std::uint32_t leaf = 0; leaf < keys.size(); ++leaf)
+        if (keys[leaf] != kNoRequest) requests.push_back(BrickRequest{keys[leaf], leaf});
+    if (requests.empty()) throw Error("internal: " + std::to_string(waiting) + " rays wait without requesting a brick");
+    return plan(std::move(requests), usage, pass);
+}
+
 void BrickPager::fetch(const std::vector<Load>& loads, const std::function<float*(std::size_t)>& dst) {
     auto start = std::chrono::steady_clock::now();
     std::vector<std::size_t> misses;

@@ -30,6 +30,9 @@ struct PagingStats {
     std::string json() const;
 };
 
+// The per-leaf request key that means "not requested this pass" (rays keep the smallest key per leaf).
+constexpr std::uint32_t kNoRequest = 0xffffffffu;
+
 // A ray's request for a leaf's brick; key orders service (the ray parameter of the sample that needs it).
 struct BrickRequest {
     std::uint32_t key;
@@ -64,6 +67,10 @@ public:
     // `pass` is the number of the pass that made the requests, in the units of the usage marks. Updates the
     // page table and returns the bricks to copy into the pool.
     std::vector<Load> plan(std::vector<BrickRequest> requests, const std::vector<std::uint32_t>& usage, std::uint32_t pass);
+    // plan() over a pass's per-leaf request keys as the rays left them (kNoRequest = none), after which
+    // `waiting` rays are suspended; throws when they wait without having requested anything.
+    std::vector<Load> planPass(const std::vector<std::uint32_t>& keys, const std::vector<std::uint32_t>& usage,
+                               std::uint32_t pass, std::uint64_t waiting);
 
     // Decodes the bricks of `loads` (host cache first, then the file, in parallel) and hands brick i's
     // kBrickFloats floats to dst(i). Stats count the decode time.

@@ -28,6 +28,14 @@ public:
     // missing ones with priority `key`. takeMiss: whether a cell load hit a paged-out brick since the last call.
     virtual int require(ivec3 /*lo*/, ivec3 /*hi*/, float /*key*/) const { return 1; }
     virtual int takeMiss() const { return 0; }
+    // The primitives shaders/pv_paging.h runs on, for paged sources (which implement require and takeMiss with
+    // it): the leaf holding a cell and its pool slot, a brick request, a usage mark. Never called in-core.
+    virtual int pageLeaf(ivec3 /*c*/, int& slot) const {
+        slot = -1;
+        return -1;
+    }
+    virtual void pageRequest(int /*leaf*/, float /*key*/) const {}
+    virtual void pageMark(int /*slot*/) const {}
 };
 
 typedef const FieldSource* pv_field_t;
@@ -39,10 +47,14 @@ inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
 inline int pv_probe(pv_field_t f, ivec3 c, int& on);
 inline int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key);
 inline int pv_take_miss(pv_field_t f);
+inline int pv_page_leaf(pv_field_t f, ivec3 c, int& slot) { return f->pageLeaf(c, slot); }
+inline void pv_page_request(pv_field_t f, int leaf, float key) { f->pageRequest(leaf, key); }
+inline void pv_page_mark(pv_field_t f, int slot) { f->pageMark(slot); }
 
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
 #include "shaders/pv_topology.h"
+#include "shaders/pv_paging.h"
 #include "shaders/pv_frame.h"
 
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }

@@ -24,8 +24,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-constexpr std::uint32_t kNoRequest = 0xffffffffu;
-
 // What every ray of a pass reads and records: written by the host only between passes.
 struct PoolState {
     pnanovdb_buf_t topo;
@@ -47,14 +45,14 @@ struct PoolState {
     }
 };
 
-// The kernel's view of the pool for one worker: the miss flag is per worker, like render.comp's pv_missed.
+// The kernel's view of the pool for one worker: the residency logic is the shader's (shaders/pv_paging.h), over
+// this worker's own bookkeeping, as each shader invocation has its own.
 class PagedView final : public pvk::FieldSource {
 public:
-    explicit PagedView(PoolState& s) : s_(s) {}
+    explicit PagedView(PoolState& s) : s_(s), track_(pvk::pv_track_begin()) {}
 
     pvk::pv_cell cell(pvk::ivec3 c) const override {
-        int on;
-        const float* b = brick(c, on);
+        const float* b = brick(c);
         if (b) return cellFromBrick(b, c);
         pvk::pv_cell r;
         r.ok = 0;
@@ -65,80 +63,33 @@ public:
         pvk::pv_topo_lookup(s_.topo, c, leaf, on);
         return on;
     }
-    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override {
-        int on;
-        return scalarsFromBrick(brick(c, on), c);
-    }
+    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override { return scalarsFromBrick(brick(c), c); }
     int probe(pvk::ivec3 c, int& on) const override {
         int leaf;
         return pvk::pv_topo_lookup(s_.topo, c, leaf, on);
     }
     int require(pvk::ivec3 lo, pvk::ivec3 hi, float key) const override {
-        const int n = ((hi.x >> 3) - (lo.x >> 3) + 1) * ((hi.y >> 3) - (lo.y >> 3) + 1) * ((hi.z >> 3) - (lo.z >> 3) + 1);
-        lazy_ = n > PV_EAGER_LEAVES;
-        if (lazy_) {
-            key_ = key;
-            ntouched_ = 0;
-            return 1;
-        }
-        int ready = 1;
-        forLeaves(lo, hi, [&](int leaf) {
-            std::int32_t slot = s_.pageTable[leaf];
-            if (slot < 0) ready = 0;
-            else s_.usage[std::size_t(slot)].store(s_.pass, std::memory_order_relaxed);
-        });
-        if (ready) return 1;
-        // The whole neighbourhood, resident leaves too: the pager pins those (core/brick_pager.h).
-        forLeaves(lo, hi, [&](int leaf) { s_.request(leaf, key); });
-        return 0;
+        return pvk::pv_track_require(this, track_, lo, hi, key);
     }
-    int takeMiss() const override {
-        int m = missed_;
-        missed_ = 0;
-        // Pin what the descent read before the miss, so the redo finds those leaves and the missing one together.
-        if (m && lazy_)
-            for (int i = 0; i < ntouched_; ++i) s_.request(touched_[i], key_);
-        return m;
+    int takeMiss() const override { return pvk::pv_track_take_miss(this, track_); }
+
+    int pageLeaf(pvk::ivec3 c, int& slot) const override {
+        int leaf, on;
+        pvk::pv_topo_lookup(s_.topo, c, leaf, on);
+        slot = leaf < 0 ? -1 : s_.pageTable[leaf];
+        return leaf;
     }
+    void pageRequest(int leaf, float key) const override { s_.request(leaf, key); }
+    void pageMark(int slot) const override { s_.usage[std::size_t(slot)].store(s_.pass, std::memory_order_relaxed); }
 
 private:
-    template <class F>
-    void forLeaves(pvk::ivec3 lo, pvk::ivec3 hi, F f) const {
-        for (int z = lo.z >> 3; z <= hi.z >> 3; ++z)
-            for (int y = lo.y >> 3; y <= hi.y >> 3; ++y)
-                for (int x = lo.x >> 3; x <= hi.x >> 3; ++x) {
-                    int leaf, on;
-                    pvk::pv_topo_lookup(s_.topo, pvk::ivec3(x * 8, y * 8, z * 8), leaf, on);
-                    if (leaf >= 0) f(leaf);
-                }
-    }
-    const float* brick(pvk::ivec3 c, int& on) const {
-        int leaf;
-        pvk::pv_topo_lookup(s_.topo, c, leaf, on);
-        if (leaf < 0) return nullptr;
-        std::int32_t slot = s_.pageTable[leaf];
-        if (slot >= 0) {
-            if (lazy_) touch(leaf, slot);
-            return s_.pool + std::size_t(slot) * kBrickFloats;
-        }
-        s_.request(leaf, lazy_ ? key_ : 0.f);
-        missed_ = 1;
-        return nullptr;
-    }
-    void touch(int leaf, std::int32_t slot) const {
-        s_.usage[std::size_t(slot)].store(s_.pass, std::memory_order_relaxed);
-        for (int i = 0; i < ntouched_; ++i)
-            if (touched_[i] == leaf) return;
-        if (ntouched_ < PV_TOUCH_MAX) touched_[ntouched_++] = leaf;
+    const float* brick(pvk::ivec3 c) const {
+        const int slot = pvk::pv_track_slot(this, track_, c);
+        return slot < 0 ? nullptr : s_.pool + std::size_t(slot) * kBrickFloats;
     }
 
     PoolState& s_;
-    // Per worker, like render.comp's globals: the miss flag and the lazy residency state (PV_EAGER_LEAVES).
-    mutable int missed_ = 0;
-    mutable bool lazy_ = false;
-    mutable float key_ = 0.f;
-    mutable int touched_[PV_TOUCH_MAX] = {};
-    mutable int ntouched_ = 0;
+    mutable pvk::pv_page_track track_;
 };
 
 }  // namespace
@@ -169,6 +120,7 @@ Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::p
     std::vector<pvk::pv_ray_state> state;
     std::vector<std::uint32_t> waiting;
     std::vector<std::uint8_t> still;
+    std::vector<std::uint32_t> keys(leaves), usage(slots);
     for (int y0 = 0; y0 < p.height; y0 += rows) {
         const std::size_t first = std::size_t(y0) * std::size_t(p.width);
         const std::size_t band = std::size_t(std::min(rows, p.height - y0)) * std::size_t(p.width);
@@ -210,15 +162,10 @@ Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::p
             waiting.resize(kept);
             if (waiting.empty()) break;
 
-            std::vector<BrickRequest> requests;
-            for (std::uint32_t leaf = 0; leaf < leaves; ++leaf) {
-                std::uint32_t k = st.requests[leaf].exchange(kNoRequest, std::memory_order_relaxed);
-                if (k != kNoRequest) requests.push_back(BrickRequest{k, leaf});
-            }
-            if (requests.empty()) throw Error("internal: " + std::to_string(kept) + " rays wait without requesting a brick");
-            std::vector<std::uint32_t> usage(slots);
+            // Read and reset the keys, as the device backend's next pass does with a fill.
+            for (std::size_t leaf = 0; leaf < leaves; ++leaf) keys[leaf] = st.requests[leaf].exchange(kNoRequest, std::memory_order_relaxed);
             for (std::size_t s = 0; s < slots; ++s) usage[s] = st.usage[s].load(std::memory_order_relaxed);
-            const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, st.pass);
+            const std::vector<BrickPager::Load> loads = pager.planPass(keys, usage, st.pass, kept);
             // The pool is host memory here: bricks decode straight into their slots.
             pager.fetch(loads, [&](std::size_t i) { return pool.data() + std::size_t(loads[i].slot) * kBrickFloats; });
             ps.bytesUploaded += std::uint64_t(loads.size()) * kBrickFloats * sizeof(float);

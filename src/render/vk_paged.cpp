@@ -60,12 +60,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
 
             m.requests.read(keys.data(), keys.size() * 4);
             m.usage.read(usage.data(), usage.size() * 4);
-            std::vector<BrickRequest> requests;
-            for (std::uint32_t leaf = 0; leaf < leaves; ++leaf)
-                if (keys[leaf] != 0xffffffffu) requests.push_back(BrickRequest{keys[leaf], leaf});
-            if (requests.empty())
-                throw Error("internal: " + std::to_string(c[PV_STAT_WAITING]) + " rays wait without requesting a brick");
-            const std::vector<BrickPager::Load> loads = pager.plan(std::move(requests), usage, m.pass);
+            const std::vector<BrickPager::Load> loads = pager.planPass(keys, usage, m.pass, c[PV_STAT_WAITING]);
 
             for (std::size_t b0 = 0; b0 < loads.size(); b0 += kBatchBricks) {
                 const std::size_t nb = std::min(kBatchBricks, loads.size() - b0);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "core/brick_pager.h"
 #include "core/error.h"
 #include "render/memory_budget.h"
 #include "render/vk_check.h"
@@ -136,7 +137,7 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     PV_VK_CHECK(vkBeginCommandBuffer(cmd, &bi));
     vkCmdFillBuffer(cmd, stats.handle(), 0, VK_WHOLE_SIZE, 0);
     // The host has read the previous pass's requests; each pass records its own.
-    if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, 0xffffffffu);
+    if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, kNoRequest);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     pipeline.record(cmd, paged);
