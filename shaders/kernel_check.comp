@@ -39,10 +39,13 @@ pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     return r;
 }
 
-int pv_probe(uint f, ivec3 c, out int on) {
+int pv_probe(uint f, ivec3 c, out int on, out int node) {
     on = pv_mask_at(f, c);
+    node = 0;
     return 1;
 }
+
+int pv_node_bit(uint f, int node, ivec3 c) { return pv_mask_at(f, c); }
 
 // Everything is resident here.
 int pv_require(uint f, ivec3 lo, ivec3 hi, float key) { return 1; }

@@ -1,10 +1,11 @@
 // The per-ray loop of the implicit PV ray caster, shared by the GLSL shader and the C++ CPU backend.
 //
 // Needs pv_kernel.h and, from the includer:
-//   int pv_mask_at(pv_field_t f, ivec3 cell)               1 when the (dilated) PV mask marks the cell
 //   pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 cell)   the context scalar at the cell's corners
-//   int pv_probe(pv_field_t f, ivec3 cell, out int on)   1 inside an allocated leaf (on = the mask bit), else
-//                                               the edge in cells of the empty tile or node holding the cell
+//   int pv_probe(pv_field_t f, ivec3 cell, out int on, out int node)   1 inside an allocated leaf of 8^3 cells
+//                                               (on = the (dilated) PV mask bit, node = a handle on the leaf),
+//                                               else the edge in cells of the empty tile or node holding the cell
+//   int pv_node_bit(pv_field_t f, int node, ivec3 cell)   the mask bit of a cell in the leaf `node`
 //   int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key)   1 when the bricks of every leaf holding a cell
 //                                               of [lo, hi] are resident; else requests the missing ones with
 //                                               priority key (smaller first) and returns 0. In-core: always 1.
@@ -13,9 +14,9 @@
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
-PV_INLINE int pv_mask_at(pv_field_t f, ivec3 c);
 PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
-PV_INLINE int pv_probe(pv_field_t f, ivec3 c, PV_OUT(int) on);
+PV_INLINE int pv_probe(pv_field_t f, ivec3 c, PV_OUT(int) on, PV_OUT(int) node);
+PV_INLINE int pv_node_bit(pv_field_t f, int node, ivec3 c);
 PV_INLINE int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key);
 PV_INLINE int pv_take_miss(pv_field_t f);
 
@@ -148,6 +149,11 @@ PV_INLINE int pv_skip_node(pv_grid g, vec3 o, vec3 d, float t0, float step, int 
     return max(next, i + 1);
 }
 
+// Whether cells a and b (non-negative) lie in the same aligned block of edge ext, a power of two.
+PV_INLINE bool pv_same_block(ivec3 a, ivec3 b, int ext) {
+    return (a.x ^ b.x) < ext && (a.y ^ b.y) < ext && (a.z ^ b.z) < ext;
+}
+
 // Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1.
 // Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
 PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d, vec3 x, float t0,
@@ -210,32 +216,54 @@ PV_INLINE int pv_trace_run(pv_field_t field, pv_grid g, pv_render_params p, vec3
         // best + reach_back no later seed can win: that is this loop's early termination.
         float half_len = max(p.radius, p.voxel);
         float reach_back = p.newton.max_wander + sqrt(p.radius * p.radius + half_len * half_len);
+        // Three nested loops ("while-while", Aila & Laine 2009). The innermost walks the samples inside one
+        // topology node with a single mask read each; the middle one looks the next node up (and jumps over it
+        // when it is empty and skip is hdda); the outer one runs the descent at a sample that seeds. SIMD lanes
+        // that leave a loop wait at its exit for the rest, so a topology descent costs one pass per node and a
+        // Newton descent one per round of seeds, not one per sample. That matters most on lavapipe, which runs
+        // both sides of every branch under an execution mask and skips only loops that no lane continues.
         while (s.i < nsteps) {
-            float t = t0 + (float(s.i) + 0.5f) * p.step;
-            if (t > t1 || t > s.best + reach_back) break;
-            vec3 x = o + d * t;
-            ivec3 cell;
-            vec3 lt;
-            if (!pv_locate(g, x, cell, lt)) { ++s.i; continue; }
-            int on = 1;
-            if (p.skip == PV_SKIP_HDDA) {
-                int dim = pv_probe(field, cell, on);
-                if (dim > 1) { s.i = pv_skip_node(g, o, d, t0, p.step, s.i, cell, dim); continue; }
-            } else if (p.skip == PV_SKIP_MASK) {
-                on = pv_mask_at(field, cell);
-            }
-            if (on != 0) {
-                if (pv_require_reach(field, g, p, x, t) == 0) return 0;
-                vec3 n;
-                int cls;
-                float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
-                // A load outside the requested reach (which the wander bound rules out) still stays exact.
-                if (pv_take_miss(field) != 0) return 0;
-                stats.seeds += 1;
-                if (th >= 0.0f) {
-                    stats.hits += 1;
-                    if (th < s.best) { s.best = th; s.best_n = n; s.best_cls = cls; }
+            vec3 x = vec3(0.0f);
+            float t = 0.0f;
+            int seed = 0;
+            while (s.i < nsteps) {
+                t = t0 + (float(s.i) + 0.5f) * p.step;
+                if (t > t1 || t > s.best + reach_back) { s.i = nsteps; break; }
+                x = o + d * t;
+                ivec3 cell;
+                vec3 lt;
+                if (!pv_locate(g, x, cell, lt)) { ++s.i; continue; }
+                if (p.skip == PV_SKIP_NONE) { seed = 1; break; }
+                int on, node;
+                int dim = pv_probe(field, cell, on, node);
+                if (p.skip == PV_SKIP_HDDA && dim > 1) { s.i = pv_skip_node(g, o, d, t0, p.step, s.i, cell, dim); continue; }
+                // The samples in this node: a leaf's mask bits are one read each, an empty node has none set.
+                ivec3 home = cell;
+                int ext = dim == 1 ? 8 : dim;
+                while (true) {
+                    if (on != 0) { seed = 1; break; }
+                    stats.samples += 1;
+                    ++s.i;
+                    if (s.i >= nsteps) break;
+                    t = t0 + (float(s.i) + 0.5f) * p.step;
+                    if (t > t1 || t > s.best + reach_back) { s.i = nsteps; break; }
+                    x = o + d * t;
+                    if (!pv_locate(g, x, cell, lt) || !pv_same_block(cell, home, ext)) break;
+                    on = dim == 1 ? pv_node_bit(field, node, cell) : 0;
                 }
+                if (seed != 0) break;
+            }
+            if (seed == 0) break;
+            if (pv_require_reach(field, g, p, x, t) == 0) return 0;
+            vec3 n;
+            int cls;
+            float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
+            // A load outside the requested reach (which the wander bound rules out) still stays exact.
+            if (pv_take_miss(field) != 0) return 0;
+            stats.seeds += 1;
+            if (th >= 0.0f) {
+                stats.hits += 1;
+                if (th < s.best) { s.best = th; s.best_n = n; s.best_cls = cls; }
             }
             stats.samples += 1;
             ++s.i;

@@ -32,6 +32,8 @@ layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 // Specialised per pipeline (render/vk_pipeline.cpp): the in-core pipeline compiles every paging path away, so
 // out-of-core support costs in-core frames nothing.
 layout(constant_id = 0) const int PV_PAGED = 0;
+// The frame's skip mode (PV_SKIP_*; it overrides params.skip): each mode's march carries no code of the others.
+layout(constant_id = 1) const int PV_SKIP_MODE = PV_SKIP_HDDA;
 
 // The leaf holding the cell (-1 when the container has none) and, through `slot`, its pool slot: -1 while
 // an out-of-core frame has the brick paged out.
@@ -80,13 +82,6 @@ pv_cell pv_load_cell(uint f, ivec3 c) {
     return r;
 }
 
-int pv_mask_at(uint f, ivec3 c) {
-    int leaf;
-    int is_on;
-    pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, is_on);
-    return is_on;
-}
-
 pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     pv_scalar_cell r;
     int slot = pv_slot(c);
@@ -96,10 +91,12 @@ pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     return r;
 }
 
-int pv_probe(uint f, ivec3 c, out int on) {
+int pv_probe(uint f, ivec3 c, out int on, out int node) {
     int leaf;
-    return pv_topo_lookup(pnanovdb_buf_t(0u), c, leaf, on);
+    return pv_topo_find(pnanovdb_buf_t(0u), c, leaf, node, on);
 }
+
+int pv_node_bit(uint f, int node, ivec3 c) { return pv_topo_leaf_bit(pnanovdb_buf_t(0u), node, c); }
 
 int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
     return PV_PAGED == 0 ? 1 : pv_track_require(f, pv_track, lo, hi, key);
@@ -110,6 +107,7 @@ int pv_take_miss(uint f) { return PV_PAGED == 0 ? 0 : pv_track_take_miss(f, pv_t
 void main() {
     ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     pv_render_params p = frame.params;
+    p.skip = PV_SKIP_MODE;
     if (px.x >= p.width || px.y >= p.height) return;
     uint si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
     pv_ray_state s;

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
@@ -239,4 +240,87 @@ TEST_CASE("with w from a file, bricks hold that w, v and the vorticity exactly",
     CHECK(file.info().fScale == dense.fScale);
     CHECK(file.leafCount() > 0);
     CHECK(brickMismatches(file, dense) == 0);
+}
+
+// The march's topology queries (shaders/pv_topology.h) are a hand-written descent, so they are checked against
+// PNanoVDB's own read accessor and NanoVDB's C++ tree, cell by cell over a box.
+namespace {
+
+struct DescentCheck {
+    std::size_t cells = 0, wrong = 0, bitWrong = 0;
+    std::map<int, std::size_t> dims;  // how many cells ended at each node size
+};
+
+DescentCheck checkDescent(const nanovdb::NanoGrid<nanovdb::ValueMask>& grid, std::size_t bytes, pvk::ivec3 lo,
+                          pvk::ivec3 hi) {
+    pnanovdb_buf_t buf = pnanovdb_make_buf(const_cast<std::uint32_t*>(reinterpret_cast<const std::uint32_t*>(&grid)), bytes / 4);
+    const auto* firstLeaf = grid.tree().getFirstLeaf();
+    auto acc = grid.getAccessor();
+    DescentCheck r;
+    for (int k = lo.z; k < hi.z; ++k)
+        for (int j = lo.y; j < hi.y; ++j)
+            for (int i = lo.x; i < hi.x; ++i) {
+                pvk::ivec3 c(i, j, k);
+                int leaf, node, on;
+                int dim = pvk::pv_topo_find(buf, c, leaf, node, on);
+                pnanovdb_grid_handle_t gh{pnanovdb_address_null()};
+                pnanovdb_readaccessor_t ra;
+                pnanovdb_readaccessor_init(&ra, pnanovdb_tree_get_root(buf, pnanovdb_grid_get_tree(buf, gh)));
+                pnanovdb_coord_t ijk{i, j, k};
+                int refDim = int(pnanovdb_readaccessor_get_dim(PNANOVDB_GRID_TYPE_MASK, buf, &ra, &ijk));
+                int refOn = pnanovdb_readaccessor_is_active(PNANOVDB_GRID_TYPE_MASK, buf, &ra, &ijk) ? 1 : 0;
+                const auto* refLeaf = acc.probeLeaf(nanovdb::Coord(i, j, k));
+                int refIndex = refLeaf ? int(refLeaf - firstLeaf) : -1;
+                ++r.cells;
+                ++r.dims[dim];
+                r.wrong += dim != refDim || on != refOn || leaf != refIndex;
+                if (dim == 1) r.bitWrong += pvk::pv_topo_leaf_bit(buf, node, c) != refOn;
+            }
+    return r;
+}
+
+}  // namespace
+
+TEST_CASE("the one-pass topology descent answers as NanoVDB's accessors do", "[container]") {
+    SECTION("a topology with leaves, empty lower and upper nodes and several root tiles") {
+        pv::Lattice L;
+        L.dims = {9000, 300, 300};
+        pv::TopologyBuilder b(L);
+        const int cells[][3] = {{0, 0, 0}, {7, 7, 7}, {9, 3, 1}, {130, 2, 2}, {131, 2, 2}, {5000, 20, 20}, {8, 260, 17}};
+        for (const auto& c : cells) b.activate(c[0], c[1], c[2]);
+        b.touchLeaf(300, 140, 0);  // a leaf with no active cell
+        std::vector<std::uint8_t> bytes = b.finish();
+        const auto* grid = reinterpret_cast<const nanovdb::NanoGrid<nanovdb::ValueMask>*>(bytes.data());
+        // Boxes around each cell, one beyond the first root tile and one in negative space.
+        std::map<int, std::size_t> dims;
+        std::size_t wrong = 0, bitWrong = 0;
+        for (pvk::ivec3 at : {pvk::ivec3(-12, -12, -12), pvk::ivec3(120, -4, -4), pvk::ivec3(4090, 10, 10),
+                              pvk::ivec3(4990, 10, 10), pvk::ivec3(290, 130, -6), pvk::ivec3(0, 250, 10)}) {
+            DescentCheck r = checkDescent(*grid, bytes.size(), at, at + pvk::ivec3(24, 24, 24));
+            wrong += r.wrong;
+            bitWrong += r.bitWrong;
+            for (auto& kv : r.dims) dims[kv.first] += kv.second;
+        }
+        CHECK(wrong == 0);
+        CHECK(bitWrong == 0);
+        // Every level answered somewhere: leaves, empty leaf slots (8), lower nodes (128), root tiles (4096).
+        CHECK(dims.size() == 4);
+        CHECK(dims[1] > 0);
+        CHECK(dims[8] > 0);
+        CHECK(dims[128] > 0);
+        CHECK(dims[4096] > 0);
+    }
+    SECTION("converted containers") {
+        TempDir t;
+        for (const char* name : {"borromean", "tornado"}) {
+            INFO(name);
+            pv::PvbFile file(convert(t, name, {40, 36, 48}));
+            DescentCheck r = checkDescent(file.mask(), file.header().maskSize, pvk::ivec3(-9), pvk::ivec3(49, 45, 57));
+            CHECK(r.cells == std::size_t(58 * 54 * 66));
+            CHECK(r.dims[1] > 0);
+            CHECK(r.dims[1] < r.cells);
+            CHECK(r.wrong == 0);
+            CHECK(r.bitWrong == 0);
+        }
+    }
 }

@@ -58,8 +58,9 @@ public:
     pv_cell cell(ivec3) const override { return c; }
     int mask(ivec3) const override { return 1; }
     pv_scalar_cell scalars(ivec3) const override { return pv_scalar_cell{}; }
-    int probe(ivec3, int& on) const override {
+    int probe(ivec3, int& on, int& node) const override {
         on = 1;
+        node = 0;
         return 1;
     }
 };

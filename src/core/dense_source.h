@@ -30,8 +30,9 @@ public:
     }
 
     // Dense grids have no tree: 8^3 blocks without an active cell stand in for empty leaves.
-    int probe(pvk::ivec3 c, int& on) const override {
+    int probe(pvk::ivec3 c, int& on, int& node) const override {
         on = mask(c);
+        node = 0;
         if (!mask_) return 1;
         return blocks_[(std::size_t(c.z >> 3) * blockDims_[1] + (c.y >> 3)) * blockDims_[0] + (c.x >> 3)] ? 1 : 8;
     }

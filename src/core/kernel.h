@@ -20,9 +20,12 @@ public:
     virtual pv_cell cell(ivec3 c) const = 0;
     virtual int mask(ivec3 c) const = 0;
     virtual pv_scalar_cell scalars(ivec3 c) const = 0;
-    // 1 where the cell's leaf is allocated (then `on` is its mask bit), else the edge in cells of the empty
-    // node holding it (and `on` is 0): one topology descent answers both questions.
-    virtual int probe(ivec3 c, int& on) const = 0;
+    // 1 where the cell's leaf (an aligned block of 8^3 cells) is allocated, then `on` is its mask bit and
+    // `node` a handle for nodeBit; else the edge in cells of the empty node holding it (and `on` is 0): one
+    // topology descent answers both questions.
+    virtual int probe(ivec3 c, int& on, int& node) const = 0;
+    // The mask bit of cell c in the leaf `node` that probe returned: the ray march's cheap per-sample test.
+    virtual int nodeBit(int /*node*/, ivec3 c) const { return mask(c); }
     // Out-of-core sources page bricks in on demand (render/paged_source.h); in-core ones hold them all.
     // require: 1 when every leaf brick holding a cell of [lo, hi] is resident, else 0 after requesting the
     // missing ones with priority `key`. takeMiss: whether a cell load hit a paged-out brick since the last call.
@@ -42,9 +45,9 @@ typedef const FieldSource* pv_field_t;
 
 // The data access the kernel headers expect from their includer (the shader defines these over its buffers).
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c);
-inline int pv_mask_at(pv_field_t f, ivec3 c);
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
-inline int pv_probe(pv_field_t f, ivec3 c, int& on);
+inline int pv_probe(pv_field_t f, ivec3 c, int& on, int& node);
+inline int pv_node_bit(pv_field_t f, int node, ivec3 c);
 inline int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key);
 inline int pv_take_miss(pv_field_t f);
 inline int pv_page_leaf(pv_field_t f, ivec3 c, int& slot) { return f->pageLeaf(c, slot); }
@@ -58,9 +61,9 @@ inline void pv_page_mark(pv_field_t f, int slot) { f->pageMark(slot); }
 #include "shaders/pv_frame.h"
 
 inline pv_cell pv_load_cell(pv_field_t f, ivec3 c) { return f->cell(c); }
-inline int pv_mask_at(pv_field_t f, ivec3 c) { return f->mask(c); }
 inline pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c) { return f->scalars(c); }
-inline int pv_probe(pv_field_t f, ivec3 c, int& on) { return f->probe(c, on); }
+inline int pv_probe(pv_field_t f, ivec3 c, int& on, int& node) { return f->probe(c, on, node); }
+inline int pv_node_bit(pv_field_t f, int node, ivec3 c) { return f->nodeBit(node, c); }
 inline int pv_require(pv_field_t f, ivec3 lo, ivec3 hi, float key) { return f->require(lo, hi, key); }
 inline int pv_take_miss(pv_field_t f) { return f->takeMiss(); }
 

@@ -52,10 +52,12 @@ const Brick* SparseSource::brickFor(pvk::ivec3 c, int& active) const {
     return leaf >= 0 ? &bricks_[std::size_t(leaf)] : nullptr;
 }
 
-int SparseSource::probe(pvk::ivec3 c, int& on) const {
+int SparseSource::probe(pvk::ivec3 c, int& on, int& node) const {
     int leaf;
-    return pvk::pv_topo_lookup(buf_, c, leaf, on);
+    return pvk::pv_topo_find(buf_, c, leaf, node, on);
 }
+
+int SparseSource::nodeBit(int node, pvk::ivec3 c) const { return pvk::pv_topo_leaf_bit(buf_, node, c); }
 
 pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
     int active;

@@ -27,7 +27,8 @@ public:
     pvk::pv_cell cell(pvk::ivec3 c) const override;
     int mask(pvk::ivec3 c) const override;
     pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override;
-    int probe(pvk::ivec3 c, int& on) const override;
+    int probe(pvk::ivec3 c, int& on, int& node) const override;
+    int nodeBit(int node, pvk::ivec3 c) const override;
     pvk::pv_grid grid() const;
     const PvbFile& file() const { return file_; }
 

@@ -64,10 +64,11 @@ public:
         return on;
     }
     pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override { return scalarsFromBrick(brick(c), c); }
-    int probe(pvk::ivec3 c, int& on) const override {
+    int probe(pvk::ivec3 c, int& on, int& node) const override {
         int leaf;
-        return pvk::pv_topo_lookup(s_.topo, c, leaf, on);
+        return pvk::pv_topo_find(s_.topo, c, leaf, node, on);
     }
+    int nodeBit(int node, pvk::ivec3 c) const override { return pvk::pv_topo_leaf_bit(s_.topo, node, c); }
     int require(pvk::ivec3 lo, pvk::ivec3 hi, float key) const override {
         return pvk::pv_track_require(this, track_, lo, hi, key);
     }

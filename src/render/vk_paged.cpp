@@ -39,7 +39,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
                                "the ray states");
         m.rebind = true;
     }
-    m.preparePixels(params);
+    m.prepareFrame(params);
 
     std::uint64_t counters[PV_STAT_COUNT] = {};
     std::vector<std::uint32_t> keys(leaves), usage(slots);

@@ -1,7 +1,11 @@
 // Builds the compute pipeline from the SPIR-V embedded at build time (build/shaders/render_spv.cpp).
 #include "render/vk_pipeline.h"
 
+#include <chrono>
 #include <cstdint>
+#include <string>
+
+#include "core/error.h"
 
 #include "render/vk_check.h"
 #include "shaders/shared/bindings.h"
@@ -47,26 +51,6 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         pli.pSetLayouts = &setLayout_;
         PV_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
 
-        for (std::int32_t paged = 0; paged < 2; ++paged) {
-            const VkSpecializationMapEntry entry{0, 0, sizeof(std::int32_t)};  // constant_id 0: PV_PAGED
-            VkSpecializationInfo spec{};
-            spec.mapEntryCount = 1;
-            spec.pMapEntries = &entry;
-            spec.dataSize = sizeof paged;
-            spec.pData = &paged;
-            VkComputePipelineCreateInfo ci{};
-            ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
-            // Row bands are dispatched with a base workgroup, so gl_GlobalInvocationID stays the pixel coordinate.
-            ci.flags = VK_PIPELINE_CREATE_DISPATCH_BASE_BIT;
-            ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
-            ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-            ci.stage.module = module_;
-            ci.stage.pName = "main";
-            ci.stage.pSpecializationInfo = &spec;
-            ci.layout = layout_;
-            PV_VK_CHECK(vkCreateComputePipelines(dev, VK_NULL_HANDLE, 1, &ci, nullptr, &pipelines_[paged]));
-        }
-
         VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
@@ -91,10 +75,11 @@ VulkanPipeline::~VulkanPipeline() { destroy(); }
 void VulkanPipeline::destroy() {
     VkDevice dev = ctx_.device();
     if (descriptorPool_) vkDestroyDescriptorPool(dev, descriptorPool_, nullptr);  // frees the set with it
-    for (VkPipeline& p : pipelines_) {
-        if (p) vkDestroyPipeline(dev, p, nullptr);
-        p = VK_NULL_HANDLE;
-    }
+    for (auto& row : pipelines_)
+        for (VkPipeline& p : row) {
+            if (p) vkDestroyPipeline(dev, p, nullptr);
+            p = VK_NULL_HANDLE;
+        }
     if (layout_) vkDestroyPipelineLayout(dev, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(dev, setLayout_, nullptr);
     if (module_) vkDestroyShaderModule(dev, module_, nullptr);
@@ -120,8 +105,44 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
     vkUpdateDescriptorSets(ctx_.device(), kBindingCount, w, 0, nullptr);
 }
 
-void VulkanPipeline::record(VkCommandBuffer cmd, bool paged) const {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipelines_[paged ? 1 : 0]);
+// Specialisation lets the compiler drop the paths a frame cannot take. Out-of-core support then costs in-core
+// frames nothing, and the march of one skip mode carries no code of the others: that matters on lavapipe, which
+// runs every branch it cannot prove uniform under an execution mask.
+VkPipeline VulkanPipeline::variant(bool paged, int skip) {
+    if (skip < 0 || skip > 2) throw Error("internal: skip mode " + std::to_string(skip) + " has no pipeline");
+    VkPipeline& p = pipelines_[paged ? 1 : 0][skip];
+    if (p) return p;
+    const std::int32_t values[2] = {paged ? 1 : 0, skip};
+    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(std::int32_t)},                        // PV_PAGED
+                                                 {1, sizeof(std::int32_t), sizeof(std::int32_t)}};  // PV_SKIP_MODE
+    VkSpecializationInfo spec{};
+    spec.mapEntryCount = 2;
+    spec.pMapEntries = entries;
+    spec.dataSize = sizeof values;
+    spec.pData = values;
+    VkComputePipelineCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
+    // Row bands are dispatched with a base workgroup, so gl_GlobalInvocationID stays the pixel coordinate.
+    ci.flags = VK_PIPELINE_CREATE_DISPATCH_BASE_BIT;
+    ci.stage.sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+    ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    ci.stage.module = module_;
+    ci.stage.pName = "main";
+    ci.stage.pSpecializationInfo = &spec;
+    ci.layout = layout_;
+    PV_VK_CHECK(vkCreateComputePipelines(ctx_.device(), VK_NULL_HANDLE, 1, &ci, nullptr, &p));
+    return p;
+}
+
+double VulkanPipeline::prepare(bool paged, int skip) {
+    if (skip >= 0 && skip <= 2 && pipelines_[paged ? 1 : 0][skip]) return 0.0;
+    auto t0 = std::chrono::steady_clock::now();
+    variant(paged, skip);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, variant(paged, skip));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
 }
 

@@ -20,17 +20,22 @@ public:
 
     // Points the set's storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
     void bind(const PipelineBuffers& b);
-    // Binds the in-core or the out-of-core pipeline (render.comp specialised on PV_PAGED) and the set.
-    void record(VkCommandBuffer cmd, bool paged) const;
+    // Binds render.comp specialised on PV_PAGED (in-core or out-of-core) and PV_SKIP_MODE (pvk::PV_SKIP_*), and
+    // the set. Each variant is compiled on its first use.
+    void record(VkCommandBuffer cmd, bool paged, int skip);
+    // Compiles the variant now (a second or more on lavapipe), so that frame timings leave it out; returns the
+    // seconds it took, 0 when it was compiled before.
+    double prepare(bool paged, int skip);
 
 private:
     void destroy();
+    VkPipeline variant(bool paged, int skip);
 
     const VulkanContext& ctx_;
     VkShaderModule module_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipelines_[2] = {VK_NULL_HANDLE, VK_NULL_HANDLE};  // PV_PAGED = 0, 1
+    VkPipeline pipelines_[2][3] = {};  // [PV_PAGED][PV_SKIP_MODE]
     VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

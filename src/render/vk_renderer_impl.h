@@ -15,8 +15,9 @@ struct VulkanRenderer::Impl {
     // Image rows per dispatch: a multiple of the workgroup height, small enough that a band neither holds the
     // queue for long nor overflows its 32-bit counters.
     int rowsPerBand(const pvk::pv_render_params& p) const;
-    // Sizes the pixel buffer for the frame and rebinds the descriptor set if a buffer changed.
-    void preparePixels(const pvk::pv_render_params& params);
+    // Compiles the frame's pipeline variant if it is new, sizes the pixel buffer and rebinds the descriptor set if
+    // a buffer changed: everything a frame needs before its timing starts.
+    void prepareFrame(const pvk::pv_render_params& params);
     // Records, submits and waits for one band's dispatch (requests are reset first when paged); adds the
     // band's counters (PV_STAT_*) to `counters`.
     void dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]);
@@ -30,6 +31,7 @@ struct VulkanRenderer::Impl {
     VulkanBuffer mask, pages, pool;  // set by upload() or uploadPaged()
     VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core
     bool paged = false;
+    int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame
     std::uint32_t pass = 0;  // out-of-core passes so far (the usage marks' clock)
     VulkanBuffer frame, stats, pixels;
     VkCommandBuffer cmd = VK_NULL_HANDLE;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "core/brick_pager.h"
 #include "core/error.h"
@@ -96,9 +97,16 @@ std::string VulkanRenderer::driverName() const {
 
 std::vector<std::string> VulkanRenderer::validationMessages() const { return impl_->ctx.messages(); }
 
-void VulkanRenderer::Impl::preparePixels(const pvk::pv_render_params& params) {
+void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
+    const double compileS = pipeline.prepare(paged, params.skip);
+    if (compileS > 0 && log) {
+        char line[128];
+        std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s", paged ? "out-of-core" : "in-core",
+                      params.skip == pvk::PV_SKIP_NONE ? "none" : params.skip == pvk::PV_SKIP_MASK ? "mask" : "hdda", compileS);
+        log(line);
+    }
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
     const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
     checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
@@ -126,6 +134,7 @@ void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_re
     f.resume = resume ? 1 : 0;
     f.band_y0 = y0;
     frame.write(&f, sizeof f);
+    skip = params.skip;
 }
 
 void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]) {
@@ -140,7 +149,7 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, kNoRequest);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    pipeline.record(cmd, paged);
+    pipeline.record(cmd, paged, skip);
     vkCmdDispatchBase(cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
                       std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
     // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a
@@ -171,7 +180,7 @@ void VulkanRenderer::Impl::readBand(const pvk::pv_render_params& params, int y0,
 Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
     Impl& m = *impl_;
     if (m.paged) throw Error("internal: VulkanRenderer::render needs in-core data (upload), not uploadPaged");
-    m.preparePixels(params);
+    m.prepareFrame(params);
     const int rows = m.rowsPerBand(params);
     std::uint64_t counters[PV_STAT_COUNT] = {};
     Image img(params.width, params.height);
