@@ -349,6 +349,15 @@ PV_INLINE vec3 pv_newton_step(pv_fgrad d) {
 }
 
 // Descends from seed x0 onto a nearby PV line. Classifies the root by the eigenvalues of J there.
+//
+// Newton iterations with step halving: a full step can overshoot where f is far from linear, so up to four
+// steps (1, 1/2, 1/4, 1/8) are tried until one lowers |f|; none doing so ends the descent. The wander bound keeps
+// every sample near the seed, so a sparse source that holds the leaves around the active ones gives exactly the
+// dense answer.
+//
+// Every evaluation (the seed, each trial step, the final root) goes through the one pv_eval call of a single
+// flat loop: lavapipe runs each call site's cell load (48 reads) once per pass whether or not any lane needs it,
+// and GPU lanes at different iterations stay in step.
 PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0) {
     pv_root r;
     r.x = x0; r.tangent = vec3(0.0f); r.residual = 1e30f; r.ok = 0; r.cls = PV_CLASS_NONE; r.swirl = 0.0f;
@@ -356,41 +365,58 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
     pv_cell cd;
     pv_sample s;
     pv_fgrad d;
-    if (!pv_eval(field, g, x0, cell, cd, s, d)) return r;
     float inv_scale = 1.0f / np.f_scale;
-    float res = length(d.f) * inv_scale;
+    float res = 1e30f;
     vec3 x = x0;
-    for (int it = 0; it < np.iterations && res > np.tol; ++it) {
-        vec3 step = pv_newton_step(d);
-        bool improved = false;
-        // Step halving: a full Newton step can overshoot where f is far from linear.
-        for (int h = 0; h < 4 && !improved; ++h) {
-            vec3 xn = x + step;
-            pv_sample sn;
-            pv_fgrad dn;
-            // The wander bound keeps every sample near the seed, so a sparse source that holds the leaves
-            // around the active ones gives exactly the dense answer.
-            if (length(xn - x0) <= np.max_wander && pv_eval(field, g, xn, cell, cd, sn, dn)) {
-                float rn = length(dn.f) * inv_scale;
-                if (rn < res) { x = xn; s = sn; d = dn; res = rn; improved = true; }
-            }
-            step *= 0.5f;
+    vec3 xn = x0;        // the point this pass evaluates
+    vec3 step = vec3(0.0f);
+    int it = 0;          // Newton steps taken
+    int tries = 0;       // trial steps of the current iteration that failed to lower |f|
+    int phase = 0;       // 0: the seed; 1: a trial step; 2: the root's own cell, for the face test below
+    while (true) {
+        pv_sample sn;
+        pv_fgrad dn;
+        bool ok = (phase != 1 || length(xn - x0) <= np.max_wander) && pv_eval(field, g, xn, cell, cd, sn, dn);
+        if (phase == 2) {
+            if (!ok) return r;
+            break;
         }
-        if (!improved) break;
+        if (phase == 0) {
+            if (!ok) return r;
+            s = sn; d = dn; res = length(dn.f) * inv_scale;
+        } else {
+            float rn = ok ? length(dn.f) * inv_scale : 1e30f;
+            if (rn < res) {
+                x = xn; s = sn; d = dn; res = rn;
+                ++it;
+            } else if (++tries < 4) {
+                step *= 0.5f;
+                xn = x + step;
+                continue;
+            } else {
+                it = np.iterations;  // no trial step improved: stop
+            }
+        }
+        if (it < np.iterations && res > np.tol) {
+            step = pv_newton_step(d);
+            tries = 0;
+            xn = x + step;
+            phase = 1;
+            continue;
+        }
+        r.x = x;
+        r.residual = res;
+        if (res > np.accept) return r;
+        // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
+        // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
+        // An angle test would reject genuine lines too, since w = a vanishes on the Stuart lines. So the root
+        // must lie in a cell the conservative face test admits: then every root the unfiltered march accepts is
+        // one the filter can reach. A rejected trial step may have left another cell loaded, so the root's
+        // cell is evaluated once more (it reloads only when it differs).
+        xn = x;
+        phase = 2;
     }
-    r.x = x;
-    r.residual = res;
-    if (res > np.accept) return r;
-    // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
-    // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
-    // An angle test would reject genuine lines too, since w = a vanishes on the Stuart lines. So the root must
-    // lie in a cell the conservative face test admits: then every root the unfiltered march accepts is one the
-    // filter can reach. A rejected candidate step may have left another cell loaded, hence the reload.
-    ivec3 rc;
-    vec3 rt;
-    pv_locate(g, x, rc, rt);
-    if (rc != cell) { cell = rc; cd = pv_load_cell(field, rc); }
-    if (cd.ok == 0 || !pv_cell_may_hold_line(cd)) return r;
+    if (!pv_cell_may_hold_line(cd)) return r;
     r.tangent = pv_tangent(d);
     if (dot(r.tangent, r.tangent) <= 0.0f) return r;
     r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);

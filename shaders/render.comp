@@ -9,8 +9,18 @@
 #include "shared/bindings.h"
 layout(local_size_x = PV_WORKGROUP_X, local_size_y = PV_WORKGROUP_Y) in;
 
+// PNanoVDB reads the grid through our buffer access (its PNANOVDB_BUF_CUSTOM hook): texel fetches, which
+// lavapipe gathers for all lanes at once, where storage-buffer words are loaded lane by lane.
 #define PNANOVDB_GLSL
-layout(std430, binding = PV_BINDING_MASK) readonly buffer MaskGrid { uint pnanovdb_buf_data[]; };
+#define PNANOVDB_BUF_CUSTOM
+layout(binding = PV_BINDING_MASK) uniform usamplerBuffer pv_mask_words;
+#define pnanovdb_buf_t uint
+uint pnanovdb_buf_read_uint32(pnanovdb_buf_t buf, uint byte_offset) { return texelFetch(pv_mask_words, int(byte_offset >> 2u)).x; }
+uvec2 pnanovdb_buf_read_uint64(pnanovdb_buf_t buf, uint byte_offset) {
+    return uvec2(pnanovdb_buf_read_uint32(buf, byte_offset), pnanovdb_buf_read_uint32(buf, byte_offset + 4u));
+}
+#define pnanovdb_grid_type_t uint
+#define PNANOVDB_GRID_TYPE_GET(grid_typeIn, nameIn) pnanovdb_grid_type_constants[grid_typeIn].nameIn
 #include "nanovdb/PNanoVDB.h"
 
 #include "pv_dialect.h"

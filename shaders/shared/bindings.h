@@ -2,7 +2,7 @@
 #ifndef PV_BINDINGS_H
 #define PV_BINDINGS_H
 
-#define PV_BINDING_MASK 0       // the NanoVDB Mask grid, read through PNanoVDB (uint words)
+#define PV_BINDING_MASK 0       // the NanoVDB Mask grid, read through PNanoVDB (a uniform texel buffer of R32_UINT)
 #define PV_BINDING_PAGES 1      // int per leaf: the pool slot holding its brick, -1 when absent
 #define PV_BINDING_FRAME 2      // pv_frame: grid, render parameters and the pool's device address
 #define PV_BINDING_PIXELS 3     // pv_out_pixel per pixel of the band (rows from pv_frame.band_y0)

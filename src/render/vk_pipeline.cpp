@@ -35,7 +35,7 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         VkDescriptorSetLayoutBinding b[kBindingCount]{};
         for (std::uint32_t i = 0; i < kBindingCount; ++i) {
             b[i].binding = kBindings[i];
-            b[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            b[i].descriptorType = kBindings[i] == PV_BINDING_MASK ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             b[i].descriptorCount = 1;
             b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
         }
@@ -51,12 +51,12 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         pli.pSetLayouts = &setLayout_;
         PV_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
 
-        VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount - 1}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
         dpi.maxSets = 1;
-        dpi.poolSizeCount = 1;
-        dpi.pPoolSizes = &size;
+        dpi.poolSizeCount = 2;
+        dpi.pPoolSizes = sizes;
         PV_VK_CHECK(vkCreateDescriptorPool(dev, &dpi, nullptr, &descriptorPool_));
         VkDescriptorSetAllocateInfo ai{};
         ai.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
@@ -90,7 +90,7 @@ void VulkanPipeline::destroy() {
 }
 
 void VulkanPipeline::bind(const PipelineBuffers& b) {
-    const VkBuffer buffers[kBindingCount] = {b.mask, b.pages, b.frame, b.pixels, b.stats, b.state, b.requests, b.usage};
+    const VkBuffer buffers[kBindingCount] = {VK_NULL_HANDLE, b.pages, b.frame, b.pixels, b.stats, b.state, b.requests, b.usage};
     VkDescriptorBufferInfo info[kBindingCount];
     VkWriteDescriptorSet w[kBindingCount]{};
     for (std::uint32_t i = 0; i < kBindingCount; ++i) {
@@ -99,8 +99,13 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
         w[i].dstSet = set_;
         w[i].dstBinding = kBindings[i];
         w[i].descriptorCount = 1;
-        w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-        w[i].pBufferInfo = &info[i];
+        if (kBindings[i] == PV_BINDING_MASK) {
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
+            w[i].pTexelBufferView = &b.mask;
+        } else {
+            w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            w[i].pBufferInfo = &info[i];
+        }
     }
     vkUpdateDescriptorSets(ctx_.device(), kBindingCount, w, 0, nullptr);
 }

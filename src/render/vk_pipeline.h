@@ -8,7 +8,8 @@ namespace pv {
 
 // The buffers behind the bindings of shaders/shared/bindings.h.
 struct PipelineBuffers {
-    VkBuffer mask, pages, frame, pixels, stats, state, requests, usage;
+    VkBufferView mask;
+    VkBuffer pages, frame, pixels, stats, state, requests, usage;
 };
 
 class VulkanPipeline {

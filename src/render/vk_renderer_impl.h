@@ -29,6 +29,7 @@ struct VulkanRenderer::Impl {
     VulkanContext ctx;
     VulkanPipeline pipeline;
     VulkanBuffer mask, pages, pool;  // set by upload() or uploadPaged()
+    VkBufferView maskView = VK_NULL_HANDLE;  // mask as R32_UINT texels
     VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core
     bool paged = false;
     int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame

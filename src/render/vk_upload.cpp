@@ -9,6 +9,7 @@
 #include "core/brick_codec.h"
 #include "core/error.h"
 #include "core/pvb_file.h"
+#include "render/vk_check.h"
 #include "render/vk_renderer_impl.h"
 
 namespace pv {
@@ -49,15 +50,30 @@ void checkPoolFloats(std::uint64_t poolFloats) {
 // Replaces topology and page table, dropping all old data first so both versions never need device memory at
 // once; the caller creates the pool next.
 void replaceTopology(VulkanRenderer::Impl& m, const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& table) {
-    checkDescriptorRange(m.ctx, maskGrid.size(), "the mask grid");
+    const std::uint64_t maskTexels = maskGrid.size() / 4, texelLimit = m.ctx.limits().maxTexelBufferElements;
+    if (maskTexels > texelLimit)
+        throw Error("cannot bind the mask grid (" + formatBytes(maskGrid.size()) + ") as one texel buffer: this device's " +
+                    "maxTexelBufferElements is " + std::to_string(texelLimit));
     checkDescriptorRange(m.ctx, table.size() * sizeof(std::int32_t), "the page table");
+    if (m.maskView) vkDestroyBufferView(m.ctx.device(), m.maskView, nullptr);
+    m.maskView = VK_NULL_HANDLE;
     m.mask = VulkanBuffer();
     m.pages = VulkanBuffer();
     m.pool = VulkanBuffer();
     m.rebind = true;
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
-    m.mask = VulkanBuffer(m.ctx, maskGrid.size(), storage, VulkanBuffer::Memory::DeviceLocal, "the mask grid");
+    // A texel buffer, not a storage buffer: lavapipe fetches texels for all lanes at once but loads storage words
+    // lane by lane, and the topology descent is most of the march (Stuart 512^2: 10% of the frame).
+    m.mask = VulkanBuffer(m.ctx, maskGrid.size(), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                          "the mask grid");
     m.mask.write(maskGrid.data(), maskGrid.size());
+    VkBufferViewCreateInfo vi{};
+    vi.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+    vi.buffer = m.mask.handle();
+    vi.format = VK_FORMAT_R32_UINT;
+    vi.offset = 0;
+    vi.range = VK_WHOLE_SIZE;
+    PV_VK_CHECK(vkCreateBufferView(m.ctx.device(), &vi, nullptr, &m.maskView));
     m.pages = VulkanBuffer(m.ctx, table.size() * sizeof(std::int32_t), storage, VulkanBuffer::Memory::DeviceLocal,
                            "the page table");
     m.pages.write(table.data(), table.size() * sizeof(std::int32_t));

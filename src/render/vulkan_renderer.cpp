@@ -81,6 +81,7 @@ VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pip
 VulkanRenderer::Impl::~Impl() {
     // Every submit is waited for, but an exception may have left one in flight.
     vkDeviceWaitIdle(ctx.device());
+    if (maskView) vkDestroyBufferView(ctx.device(), maskView, nullptr);
     if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
     if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
 }
@@ -100,13 +101,8 @@ std::vector<std::string> VulkanRenderer::validationMessages() const { return imp
 void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
-    const double compileS = pipeline.prepare(paged, params.skip);
-    if (compileS > 0 && log) {
-        char line[128];
-        std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s", paged ? "out-of-core" : "in-core",
-                      params.skip == pvk::PV_SKIP_NONE ? "none" : params.skip == pvk::PV_SKIP_MASK ? "mask" : "hdda", compileS);
-        log(line);
-    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool fresh = pipeline.prepare(paged, params.skip) > 0;
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
     const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
     checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
@@ -116,9 +112,25 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         rebind = true;
     }
     if (rebind) {
-        pipeline.bind(PipelineBuffers{mask.handle(), pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
+        pipeline.bind(PipelineBuffers{maskView, pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
                                       state.handle(), requests.handle(), usage.handle()});
         rebind = false;
+    }
+    if (fresh) {
+        // lavapipe compiles a pipeline to machine code at its first dispatch (seconds, unless Mesa's shader cache
+        // holds it), so a dispatch whose rays all return at once (width 0) takes that out of the frame's time.
+        pvk::pv_frame idle{};
+        frame.write(&idle, sizeof idle);
+        skip = params.skip;
+        std::uint64_t unused[PV_STAT_COUNT] = {};
+        dispatchBand(0, PV_WORKGROUP_Y, PV_WORKGROUP_X, unused);
+        if (log) {
+            char line[128];
+            std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s", paged ? "out-of-core" : "in-core",
+                          params.skip == pvk::PV_SKIP_NONE ? "none" : params.skip == pvk::PV_SKIP_MASK ? "mask" : "hdda",
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            log(line);
+        }
     }
 }
 
