@@ -31,6 +31,7 @@ uvec2 pnanovdb_buf_read_uint64(pnanovdb_buf_t buf, uint byte_offset) {
 #include "pv_frame.h"
 
 layout(buffer_reference, scalar) readonly buffer Pool { float f[]; };
+layout(binding = PV_BINDING_POOL) uniform samplerBuffer pool_texels;
 layout(std430, binding = PV_BINDING_PAGES) readonly buffer Pages { int page_slot[]; };
 layout(scalar, binding = PV_BINDING_FRAME) readonly buffer Frame { pv_frame frame; };
 layout(scalar, binding = PV_BINDING_PIXELS) writeonly buffer Pixels { pv_out_pixel pixels[]; };
@@ -44,6 +45,14 @@ layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 layout(constant_id = 0) const int PV_PAGED = 0;
 // The frame's skip mode (PV_SKIP_*; it overrides params.skip): each mode's march carries no code of the others.
 layout(constant_id = 1) const int PV_SKIP_MODE = PV_SKIP_HDDA;
+// 1 when the pool fits one texel buffer: bricks are then fetched as texels (lavapipe gathers those for all lanes
+// at once), else through the pool's device address.
+layout(constant_id = 2) const int PV_POOL_TEXELS = 0;
+
+float pv_pool(uint q) {
+    if (PV_POOL_TEXELS != 0) return texelFetch(pool_texels, int(q)).x;
+    return Pool(uvec2(frame.pool_lo, frame.pool_hi)).f[q];
+}
 
 // The leaf holding the cell (-1 when the container has none) and, through `slot`, its pool slot: -1 while
 // an out-of-core frame has the brick paged out.
@@ -82,12 +91,12 @@ pv_cell pv_load_cell(uint f, ivec3 c) {
     int slot = pv_slot(c);
     r.ok = slot < 0 ? 0 : 1;
     if (slot < 0) return r;
-    Pool pool = Pool(uvec2(frame.pool_lo, frame.pool_hi));
-    uint base = uint(slot) * uint(PV_BRICK_FLOATS);
+    // max: lanes that lavapipe runs masked past the return above still fetch in bounds.
+    uint base = uint(max(slot, 0)) * uint(PV_BRICK_FLOATS);
     for (int n = 0; n < 8; ++n) {
         uint q = base + uint(pv_node(c, n));
-        r.v[n] = vec3(pool.f[q], pool.f[q + PV_BRICK_NODES], pool.f[q + 2 * PV_BRICK_NODES]);
-        r.w[n] = vec3(pool.f[q + 3 * PV_BRICK_NODES], pool.f[q + 4 * PV_BRICK_NODES], pool.f[q + 5 * PV_BRICK_NODES]);
+        r.v[n] = vec3(pv_pool(q), pv_pool(q + PV_BRICK_NODES), pv_pool(q + 2 * PV_BRICK_NODES));
+        r.w[n] = vec3(pv_pool(q + 3 * PV_BRICK_NODES), pv_pool(q + 4 * PV_BRICK_NODES), pv_pool(q + 5 * PV_BRICK_NODES));
     }
     return r;
 }
@@ -95,9 +104,8 @@ pv_cell pv_load_cell(uint f, ivec3 c) {
 pv_scalar_cell pv_load_scalar_cell(uint f, ivec3 c) {
     pv_scalar_cell r;
     int slot = pv_slot(c);
-    Pool pool = Pool(uvec2(frame.pool_lo, frame.pool_hi));
-    uint base = uint(slot) * uint(PV_BRICK_FLOATS) + uint(6 * PV_BRICK_NODES);
-    for (int n = 0; n < 8; ++n) r.s[n] = slot < 0 ? 0.0f : pool.f[base + uint(pv_node(c, n))];
+    uint base = uint(max(slot, 0)) * uint(PV_BRICK_FLOATS) + uint(6 * PV_BRICK_NODES);
+    for (int n = 0; n < 8; ++n) r.s[n] = slot < 0 ? 0.0f : pv_pool(base + uint(pv_node(c, n)));
     return r;
 }
 

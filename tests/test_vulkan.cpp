@@ -64,11 +64,12 @@ struct DataSet {
     }
 };
 
-pv::VulkanOptions withValidation(int bandRows = 0, bool forceStaging = false) {
+pv::VulkanOptions withValidation(int bandRows = 0, bool forceStaging = false, bool forcePoolAddress = false) {
     pv::VulkanOptions o;
     o.validation = true;
     o.bandRows = bandRows;
     o.forceStaging = forceStaging;
+    o.forcePoolAddress = forcePoolAddress;
     return o;
 }
 
@@ -164,10 +165,21 @@ void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOpt
     requireVulkan();
     DataSet ds(name, dims);
     pvk::pv_render_params p = ds.params(o);
-    pv::VulkanRenderer vk(withValidation(0, forceStaging));
+    // The staged run also reads its bricks through the pool's device address (the path of pools too large for one
+    // texel buffer); the other reads texels. Both must give the bytes of the texel path's in-core frame.
+    pv::VulkanRenderer vk(withValidation(0, forceStaging, forceStaging));
     pv::uploadContainer(vk, *ds.file);
     pv::RenderStats rs;
     pv::Image ref = vk.render(ds.src->grid(), p, &rs);
+    {
+        pv::VulkanRenderer texels(withValidation());
+        pv::uploadContainer(texels, *ds.file);
+        pv::Image t = texels.render(ds.src->grid(), p);
+        CHECK(t.rgba == ref.rgba);
+        CHECK(t.cls == ref.cls);
+        CHECK(t.depth == ref.depth);
+        CHECK(texels.validationMessages().empty());
+    }
     std::size_t tubes = 0;
     for (auto c : ref.cls) tubes += c != pvk::PV_CLASS_NONE;
     REQUIRE(tubes >= 50);
@@ -208,7 +220,7 @@ TEST_CASE("vulkan out-of-core frames equal the in-core frame byte for byte at ev
     o.dvr = false;
     o.spheres = true;
     o.skip = pvk::PV_SKIP_MASK;
-    checkPagedPools("tornado", {48, 48, 48}, o, true);  // staged brick uploads (discrete-GPU path)
+    checkPagedPools("tornado", {48, 48, 48}, o, true);  // staged brick uploads (discrete-GPU path), device-address reads
 }
 
 TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's depth", "[vulkan]") {

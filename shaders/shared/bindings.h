@@ -10,6 +10,7 @@
 #define PV_BINDING_STATE 5      // pv_ray_state per pixel of the band (out-of-core passes)
 #define PV_BINDING_REQUESTS 6   // uint per leaf: smallest priority key of a request this pass, ~0u for none
 #define PV_BINDING_USAGE 7      // uint per pool slot: the last pass that read it (LRU eviction)
+#define PV_BINDING_POOL 8       // the brick pool as R32_SFLOAT texels, when it fits one texel buffer (else a stub)
 
 // Out-of-core residency (render.comp and render/paged_cpu_renderer.cpp): a sample whose Newton reach spans at most
 // this many leaves requests them all up front; a wider reach (anisotropic grids) is tracked lazily instead: the

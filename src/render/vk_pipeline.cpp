@@ -19,7 +19,9 @@ namespace pv {
 
 namespace {
 constexpr std::uint32_t kBindings[] = {PV_BINDING_MASK,  PV_BINDING_PAGES, PV_BINDING_FRAME,    PV_BINDING_PIXELS,
-                                       PV_BINDING_STATS, PV_BINDING_STATE, PV_BINDING_REQUESTS, PV_BINDING_USAGE};
+                                       PV_BINDING_STATS, PV_BINDING_STATE, PV_BINDING_REQUESTS, PV_BINDING_USAGE,
+                                       PV_BINDING_POOL};
+constexpr bool isTexel(std::uint32_t binding) { return binding == PV_BINDING_MASK || binding == PV_BINDING_POOL; }
 constexpr std::uint32_t kBindingCount = sizeof(kBindings) / sizeof(kBindings[0]);
 }  // namespace
 
@@ -35,7 +37,7 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         VkDescriptorSetLayoutBinding b[kBindingCount]{};
         for (std::uint32_t i = 0; i < kBindingCount; ++i) {
             b[i].binding = kBindings[i];
-            b[i].descriptorType = kBindings[i] == PV_BINDING_MASK ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+            b[i].descriptorType = isTexel(kBindings[i]) ? VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             b[i].descriptorCount = 1;
             b[i].stageFlags = VK_SHADER_STAGE_COMPUTE_BIT;
         }
@@ -51,7 +53,7 @@ VulkanPipeline::VulkanPipeline(const VulkanContext& ctx) : ctx_(ctx) {
         pli.pSetLayouts = &setLayout_;
         PV_VK_CHECK(vkCreatePipelineLayout(dev, &pli, nullptr, &layout_));
 
-        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount - 1}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 1}};
+        VkDescriptorPoolSize sizes[2] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, kBindingCount - 2}, {VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER, 2}};
         VkDescriptorPoolCreateInfo dpi{};
         dpi.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
         dpi.maxSets = 1;
@@ -75,11 +77,12 @@ VulkanPipeline::~VulkanPipeline() { destroy(); }
 void VulkanPipeline::destroy() {
     VkDevice dev = ctx_.device();
     if (descriptorPool_) vkDestroyDescriptorPool(dev, descriptorPool_, nullptr);  // frees the set with it
-    for (auto& row : pipelines_)
-        for (VkPipeline& p : row) {
-            if (p) vkDestroyPipeline(dev, p, nullptr);
-            p = VK_NULL_HANDLE;
-        }
+    for (auto& bySkip : pipelines_)
+        for (auto& byPool : bySkip)
+            for (VkPipeline& p : byPool) {
+                if (p) vkDestroyPipeline(dev, p, nullptr);
+                p = VK_NULL_HANDLE;
+            }
     if (layout_) vkDestroyPipelineLayout(dev, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(dev, setLayout_, nullptr);
     if (module_) vkDestroyShaderModule(dev, module_, nullptr);
@@ -90,7 +93,8 @@ void VulkanPipeline::destroy() {
 }
 
 void VulkanPipeline::bind(const PipelineBuffers& b) {
-    const VkBuffer buffers[kBindingCount] = {VK_NULL_HANDLE, b.pages, b.frame, b.pixels, b.stats, b.state, b.requests, b.usage};
+    const VkBuffer buffers[kBindingCount] = {VK_NULL_HANDLE, b.pages, b.frame, b.pixels, b.stats, b.state, b.requests, b.usage,
+                                             VK_NULL_HANDLE};
     VkDescriptorBufferInfo info[kBindingCount];
     VkWriteDescriptorSet w[kBindingCount]{};
     for (std::uint32_t i = 0; i < kBindingCount; ++i) {
@@ -99,9 +103,9 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
         w[i].dstSet = set_;
         w[i].dstBinding = kBindings[i];
         w[i].descriptorCount = 1;
-        if (kBindings[i] == PV_BINDING_MASK) {
+        if (isTexel(kBindings[i])) {
             w[i].descriptorType = VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
-            w[i].pTexelBufferView = &b.mask;
+            w[i].pTexelBufferView = kBindings[i] == PV_BINDING_MASK ? &b.mask : &b.poolTexels;
         } else {
             w[i].descriptorType = VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
             w[i].pBufferInfo = &info[i];
@@ -113,15 +117,19 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
 // Specialisation lets the compiler drop the paths a frame cannot take. Out-of-core support then costs in-core
 // frames nothing, and the march of one skip mode carries no code of the others: that matters on lavapipe, which
 // runs every branch it cannot prove uniform under an execution mask.
-VkPipeline VulkanPipeline::variant(bool paged, int skip) {
+VkPipeline& VulkanPipeline::slot(bool paged, int skip, bool poolTexels) {
     if (skip < 0 || skip > 2) throw Error("internal: skip mode " + std::to_string(skip) + " has no pipeline");
-    VkPipeline& p = pipelines_[paged ? 1 : 0][skip];
+    return pipelines_[paged ? 1 : 0][skip][poolTexels ? 1 : 0];
+}
+
+VkPipeline VulkanPipeline::variant(bool paged, int skip, bool poolTexels) {
+    VkPipeline& p = slot(paged, skip, poolTexels);
     if (p) return p;
-    const std::int32_t values[2] = {paged ? 1 : 0, skip};
-    const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(std::int32_t)},                        // PV_PAGED
-                                                 {1, sizeof(std::int32_t), sizeof(std::int32_t)}};  // PV_SKIP_MODE
+    // constant_id 0 PV_PAGED, 1 PV_SKIP_MODE, 2 PV_POOL_TEXELS
+    const std::int32_t values[3] = {paged ? 1 : 0, skip, poolTexels ? 1 : 0};
+    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
     VkSpecializationInfo spec{};
-    spec.mapEntryCount = 2;
+    spec.mapEntryCount = 3;
     spec.pMapEntries = entries;
     spec.dataSize = sizeof values;
     spec.pData = values;
@@ -139,15 +147,15 @@ VkPipeline VulkanPipeline::variant(bool paged, int skip) {
     return p;
 }
 
-double VulkanPipeline::prepare(bool paged, int skip) {
-    if (skip >= 0 && skip <= 2 && pipelines_[paged ? 1 : 0][skip]) return 0.0;
+double VulkanPipeline::prepare(bool paged, int skip, bool poolTexels) {
+    if (slot(paged, skip, poolTexels)) return 0.0;
     auto t0 = std::chrono::steady_clock::now();
-    variant(paged, skip);
+    variant(paged, skip, poolTexels);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, variant(paged, skip));
+void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, variant(paged, skip, poolTexels));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
 }
 

@@ -8,7 +8,7 @@ namespace pv {
 
 // The buffers behind the bindings of shaders/shared/bindings.h.
 struct PipelineBuffers {
-    VkBufferView mask;
+    VkBufferView mask, poolTexels;
     VkBuffer pages, frame, pixels, stats, state, requests, usage;
 };
 
@@ -21,22 +21,24 @@ public:
 
     // Points the set's storage-buffer bindings (PV_BINDING_*) at whole buffers. The set must be idle.
     void bind(const PipelineBuffers& b);
-    // Binds render.comp specialised on PV_PAGED (in-core or out-of-core) and PV_SKIP_MODE (pvk::PV_SKIP_*), and
-    // the set. Each variant is compiled on its first use.
-    void record(VkCommandBuffer cmd, bool paged, int skip);
+    // Binds render.comp specialised on PV_PAGED (in-core or out-of-core), PV_SKIP_MODE (pvk::PV_SKIP_*) and
+    // PV_POOL_TEXELS (bricks read through the pool's texel view or its device address), and the set. Each variant
+    // is compiled on its first use.
+    void record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels);
     // Compiles the variant now (a second or more on lavapipe), so that frame timings leave it out; returns the
     // seconds it took, 0 when it was compiled before.
-    double prepare(bool paged, int skip);
+    double prepare(bool paged, int skip, bool poolTexels);
 
 private:
     void destroy();
-    VkPipeline variant(bool paged, int skip);
+    VkPipeline& slot(bool paged, int skip, bool poolTexels);
+    VkPipeline variant(bool paged, int skip, bool poolTexels);
 
     const VulkanContext& ctx_;
     VkShaderModule module_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipelines_[2][3] = {};  // [PV_PAGED][PV_SKIP_MODE]
+    VkPipeline pipelines_[2][3][2] = {};  // [PV_PAGED][PV_SKIP_MODE][PV_POOL_TEXELS]
     VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

@@ -30,6 +30,10 @@ struct VulkanRenderer::Impl {
     VulkanPipeline pipeline;
     VulkanBuffer mask, pages, pool;  // set by upload() or uploadPaged()
     VkBufferView maskView = VK_NULL_HANDLE;  // mask as R32_UINT texels
+    VkBufferView poolView = VK_NULL_HANDLE;  // pool (or poolStub) as R32_SFLOAT texels
+    VulkanBuffer poolStub;                   // what poolView shows when the pool exceeds maxTexelBufferElements
+    bool poolTexels = false;                 // render.comp reads bricks through poolView (else the device address)
+    bool forcePoolAddress = false;           // VulkanOptions::forcePoolAddress
     VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core
     bool paged = false;
     int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame

@@ -58,7 +58,7 @@ VulkanContext::Options contextOptions(const VulkanOptions& o) {
 
 }  // namespace
 
-VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), bandRows(o.bandRows), log(o.log) {
+VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), bandRows(o.bandRows), forcePoolAddress(o.forcePoolAddress), log(o.log) {
     frame = VulkanBuffer(ctx, sizeof(pvk::pv_frame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                          "the frame block");
     stats = VulkanBuffer(ctx, PV_STAT_COUNT * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -67,6 +67,7 @@ VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pip
     state = VulkanBuffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the ray states");
     requests = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the brick requests");
     usage = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the usage marks");
+    poolStub = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the pool stub");
     VkCommandBufferAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     ai.commandPool = ctx.commandPool();
@@ -82,6 +83,7 @@ VulkanRenderer::Impl::~Impl() {
     // Every submit is waited for, but an exception may have left one in flight.
     vkDeviceWaitIdle(ctx.device());
     if (maskView) vkDestroyBufferView(ctx.device(), maskView, nullptr);
+    if (poolView) vkDestroyBufferView(ctx.device(), poolView, nullptr);
     if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
     if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
 }
@@ -102,7 +104,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
     const auto t0 = std::chrono::steady_clock::now();
-    const bool fresh = pipeline.prepare(paged, params.skip) > 0;
+    const bool fresh = pipeline.prepare(paged, params.skip, poolTexels) > 0;
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
     const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
     checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
@@ -112,7 +114,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         rebind = true;
     }
     if (rebind) {
-        pipeline.bind(PipelineBuffers{maskView, pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
+        pipeline.bind(PipelineBuffers{maskView, poolView, pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
                                       state.handle(), requests.handle(), usage.handle()});
         rebind = false;
     }
@@ -161,7 +163,7 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, kNoRequest);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    pipeline.record(cmd, paged, skip);
+    pipeline.record(cmd, paged, skip, poolTexels);
     vkCmdDispatchBase(cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
                       std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
     // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a

@@ -20,6 +20,7 @@ struct VulkanOptions {
     std::function<void(const std::string&)> log;  // --verbose lines; null keeps the renderer silent
     int bandRows = 0;  // image rows per submit (rounded up to the workgroup height); 0 = automatic
     bool forceStaging = false;  // tests: upload and read back through staging copies even where memory is mappable
+    bool forcePoolAddress = false;  // tests: read bricks through the pool's device address, the large-pool path
 };
 
 class VulkanRenderer {
