@@ -121,7 +121,7 @@ inline std::string cameraJson(const pv::CameraSpec& c) {
     return o.json();
 }
 
-inline const char* skipName(int s) { return s == pvk::PV_SKIP_NONE ? "none" : s == pvk::PV_SKIP_MASK ? "mask" : "hdda"; }
+using pv::skipName;
 
 // ---- frames -----------------------------------------------------------------------------------------------------
 

@@ -26,6 +26,11 @@ struct RenderOptions {
 // The tube radius that `o` asks for on lattice L.
 double tubeRadius(const RenderOptions& o, const Lattice& L);
 
+// The --skip spelling of a pvk::PV_SKIP_* mode.
+inline const char* skipName(int skip) {
+    return skip == pvk::PV_SKIP_NONE ? "none" : skip == pvk::PV_SKIP_MASK ? "mask" : "hdda";
+}
+
 // How far a Newton descent may wander from its seed: the tube radius plus two voxels. The converter sizes
 // a container's halo leaves by it, so sparse renders reach exactly the data dense renders reach.
 double newtonWander(double radius, const Lattice& L);

@@ -106,6 +106,29 @@ VulkanBuffer::VulkanBuffer(const VulkanContext& ctx, VkDeviceSize size, VkBuffer
     }
 }
 
+VulkanTexelView::VulkanTexelView(const VulkanContext& ctx, const VulkanBuffer& buffer, VkFormat format) : ctx_(&ctx) {
+    VkBufferViewCreateInfo vi{};
+    vi.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
+    vi.buffer = buffer.handle();
+    vi.format = format;
+    vi.range = VK_WHOLE_SIZE;
+    PV_VK_CHECK(vkCreateBufferView(ctx.device(), &vi, nullptr, &view_));
+}
+
+VulkanTexelView& VulkanTexelView::operator=(VulkanTexelView&& o) noexcept {
+    if (this != &o) {
+        release();
+        std::swap(ctx_, o.ctx_);
+        std::swap(view_, o.view_);
+    }
+    return *this;
+}
+
+void VulkanTexelView::release() {
+    if (view_) vkDestroyBufferView(ctx_->device(), view_, nullptr);
+    view_ = VK_NULL_HANDLE;
+}
+
 VulkanBuffer::~VulkanBuffer() { release(); }
 
 VulkanBuffer::VulkanBuffer(VulkanBuffer&& o) noexcept { *this = std::move(o); }

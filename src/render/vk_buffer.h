@@ -54,6 +54,27 @@ private:
     std::string what_;
 };
 
+// A texel view of a whole buffer (render.comp's uniform texel bindings), destroyed with this object; it must
+// not outlive the buffer.
+class VulkanTexelView {
+public:
+    VulkanTexelView() = default;
+    VulkanTexelView(const VulkanContext& ctx, const VulkanBuffer& buffer, VkFormat format);
+    ~VulkanTexelView() { release(); }
+    VulkanTexelView(VulkanTexelView&& o) noexcept { *this = std::move(o); }
+    VulkanTexelView& operator=(VulkanTexelView&& o) noexcept;
+    VulkanTexelView(const VulkanTexelView&) = delete;
+    VulkanTexelView& operator=(const VulkanTexelView&) = delete;
+
+    VkBufferView handle() const { return view_; }
+
+private:
+    void release();
+
+    const VulkanContext* ctx_ = nullptr;
+    VkBufferView view_ = VK_NULL_HANDLE;
+};
+
 // The size of the largest device-local memory heap.
 VkDeviceSize largestDeviceHeap(const VkPhysicalDeviceMemoryProperties& mp);
 

@@ -1,7 +1,6 @@
 // Builds the compute pipeline from the SPIR-V embedded at build time (build/shaders/render_spv.cpp).
 #include "render/vk_pipeline.h"
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 
@@ -147,11 +146,10 @@ VkPipeline VulkanPipeline::variant(bool paged, int skip, bool poolTexels) {
     return p;
 }
 
-double VulkanPipeline::prepare(bool paged, int skip, bool poolTexels) {
-    if (slot(paged, skip, poolTexels)) return 0.0;
-    auto t0 = std::chrono::steady_clock::now();
+bool VulkanPipeline::prepare(bool paged, int skip, bool poolTexels) {
+    if (slot(paged, skip, poolTexels)) return false;
     variant(paged, skip, poolTexels);
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return true;
 }
 
 void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels) {

@@ -25,9 +25,9 @@ public:
     // PV_POOL_TEXELS (bricks read through the pool's texel view or its device address), and the set. Each variant
     // is compiled on its first use.
     void record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels);
-    // Compiles the variant now (a second or more on lavapipe), so that frame timings leave it out; returns the
-    // seconds it took, 0 when it was compiled before.
-    double prepare(bool paged, int skip, bool poolTexels);
+    // Creates the variant now, so that frame timings leave it out; true when it is new (the caller then also
+    // runs it once: lavapipe compiles to machine code only at the first dispatch).
+    bool prepare(bool paged, int skip, bool poolTexels);
 
 private:
     void destroy();

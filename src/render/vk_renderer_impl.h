@@ -29,9 +29,9 @@ struct VulkanRenderer::Impl {
     VulkanContext ctx;
     VulkanPipeline pipeline;
     VulkanBuffer mask, pages, pool;  // set by upload() or uploadPaged()
-    VkBufferView maskView = VK_NULL_HANDLE;  // mask as R32_UINT texels
-    VkBufferView poolView = VK_NULL_HANDLE;  // pool (or poolStub) as R32_SFLOAT texels
-    VulkanBuffer poolStub;                   // what poolView shows when the pool exceeds maxTexelBufferElements
+    VulkanBuffer poolStub;           // what poolView shows when the pool exceeds maxTexelBufferElements
+    VulkanTexelView maskView;        // mask as R32_UINT texels (declared after the buffers: destroyed before them)
+    VulkanTexelView poolView;        // pool (or poolStub) as R32_SFLOAT texels
     bool poolTexels = false;                 // render.comp reads bricks through poolView (else the device address)
     bool forcePoolAddress = false;           // VulkanOptions::forcePoolAddress
     VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core

@@ -52,15 +52,8 @@ void checkPoolFloats(std::uint64_t poolFloats) {
 // which lavapipe gathers for all lanes at once (11% off a Stuart 512^2 frame), and through the device address
 // otherwise. Larger pools (GPU-sized in-core data) need no view.
 void attachPoolView(VulkanRenderer::Impl& m, std::uint64_t poolFloats) {
-    if (m.poolView) vkDestroyBufferView(m.ctx.device(), m.poolView, nullptr);
-    m.poolView = VK_NULL_HANDLE;
     m.poolTexels = !m.forcePoolAddress && poolFloats <= m.ctx.limits().maxTexelBufferElements;
-    VkBufferViewCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
-    vi.buffer = m.poolTexels ? m.pool.handle() : m.poolStub.handle();
-    vi.format = VK_FORMAT_R32_SFLOAT;
-    vi.range = VK_WHOLE_SIZE;
-    PV_VK_CHECK(vkCreateBufferView(m.ctx.device(), &vi, nullptr, &m.poolView));
+    m.poolView = VulkanTexelView(m.ctx, m.poolTexels ? m.pool : m.poolStub, VK_FORMAT_R32_SFLOAT);
     m.rebind = true;
 }
 
@@ -72,12 +65,10 @@ void replaceTopology(VulkanRenderer::Impl& m, const std::vector<std::uint8_t>& m
         throw Error("cannot bind the mask grid (" + formatBytes(maskGrid.size()) + ") as one texel buffer: this device's " +
                     "maxTexelBufferElements is " + std::to_string(texelLimit));
     checkDescriptorRange(m.ctx, table.size() * sizeof(std::int32_t), "the page table");
-    if (m.maskView) vkDestroyBufferView(m.ctx.device(), m.maskView, nullptr);
-    m.maskView = VK_NULL_HANDLE;
+    m.maskView = VulkanTexelView();
+    m.poolView = VulkanTexelView();
     m.mask = VulkanBuffer();
     m.pages = VulkanBuffer();
-    if (m.poolView) vkDestroyBufferView(m.ctx.device(), m.poolView, nullptr);
-    m.poolView = VK_NULL_HANDLE;
     m.pool = VulkanBuffer();
     m.rebind = true;
     const VkBufferUsageFlags storage = VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
@@ -86,13 +77,7 @@ void replaceTopology(VulkanRenderer::Impl& m, const std::vector<std::uint8_t>& m
     m.mask = VulkanBuffer(m.ctx, maskGrid.size(), VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                           "the mask grid");
     m.mask.write(maskGrid.data(), maskGrid.size());
-    VkBufferViewCreateInfo vi{};
-    vi.sType = VK_STRUCTURE_TYPE_BUFFER_VIEW_CREATE_INFO;
-    vi.buffer = m.mask.handle();
-    vi.format = VK_FORMAT_R32_UINT;
-    vi.offset = 0;
-    vi.range = VK_WHOLE_SIZE;
-    PV_VK_CHECK(vkCreateBufferView(m.ctx.device(), &vi, nullptr, &m.maskView));
+    m.maskView = VulkanTexelView(m.ctx, m.mask, VK_FORMAT_R32_UINT);
     m.pages = VulkanBuffer(m.ctx, table.size() * sizeof(std::int32_t), storage, VulkanBuffer::Memory::DeviceLocal,
                            "the page table");
     m.pages.write(table.data(), table.size() * sizeof(std::int32_t));

@@ -9,6 +9,7 @@
 #include "core/brick_pager.h"
 #include "core/error.h"
 #include "render/memory_budget.h"
+#include "render/render_options.h"
 #include "render/vk_check.h"
 #include "render/vk_renderer_impl.h"
 #include "shaders/shared/bindings.h"
@@ -82,8 +83,6 @@ VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pip
 VulkanRenderer::Impl::~Impl() {
     // Every submit is waited for, but an exception may have left one in flight.
     vkDeviceWaitIdle(ctx.device());
-    if (maskView) vkDestroyBufferView(ctx.device(), maskView, nullptr);
-    if (poolView) vkDestroyBufferView(ctx.device(), poolView, nullptr);
     if (fence) vkDestroyFence(ctx.device(), fence, nullptr);
     if (cmd) vkFreeCommandBuffers(ctx.device(), ctx.commandPool(), 1, &cmd);
 }
@@ -104,7 +103,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
     const auto t0 = std::chrono::steady_clock::now();
-    const bool fresh = pipeline.prepare(paged, params.skip, poolTexels) > 0;
+    const bool fresh = pipeline.prepare(paged, params.skip, poolTexels);
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
     const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
     checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
@@ -114,7 +113,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         rebind = true;
     }
     if (rebind) {
-        pipeline.bind(PipelineBuffers{maskView, poolView, pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
+        pipeline.bind(PipelineBuffers{maskView.handle(), poolView.handle(), pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
                                       state.handle(), requests.handle(), usage.handle()});
         rebind = false;
     }
@@ -129,7 +128,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         if (log) {
             char line[128];
             std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s", paged ? "out-of-core" : "in-core",
-                          params.skip == pvk::PV_SKIP_NONE ? "none" : params.skip == pvk::PV_SKIP_MASK ? "mask" : "hdda",
+                          skipName(params.skip),
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             log(line);
         }
