@@ -32,12 +32,7 @@ Args parse(int argc, char** argv) {
     // What was set explicitly, so --quick leaves it alone.
     bool dimsSet = false, sizeSet = false, radiiSet = false, vpSet = false, gridSet = false, repeatSet = false,
          longSet = false;
-    for (int i = 1; i < argc; ++i) {
-        std::string s = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
-            return argv[++i];
-        };
+    pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--sections") a.sections = pvbench::splitList(next());
         else if (s == "--sweep-datasets") a.sweepSets = pvbench::splitList(next());
         else if (s == "--scale-dataset") a.scaleSet = next();
@@ -59,7 +54,7 @@ Args parse(int argc, char** argv) {
                 "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 2 repeats\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
-    }
+    });
     if (quick) {
         if (!dimsSet) a.dims = 64;
         if (!sizeSet) a.size = 128;

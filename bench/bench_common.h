@@ -17,6 +17,7 @@
 #include "core/mask.h"
 #include "core/pvb_file.h"
 #include "core/sparse_source.h"
+#include "bench_args.h"
 #include "machine_info.h"
 #include "render/cpu_renderer.h"
 #include "render/render_options.h"
@@ -70,27 +71,6 @@ inline std::string jdims(const pv::Dims& d) {
 }
 
 // ---- command line -----------------------------------------------------------------------------------------------
-
-inline std::vector<std::string> splitList(const std::string& s) {
-    std::vector<std::string> r;
-    for (std::size_t p = 0; p <= s.size();) {
-        std::size_t q = s.find(',', p);
-        if (q == std::string::npos) q = s.size();
-        if (q > p) r.push_back(s.substr(p, q - p));
-        p = q + 1;
-    }
-    return r;
-}
-inline std::vector<int> splitInts(const std::string& s) {
-    std::vector<int> r;
-    for (const auto& x : splitList(s)) r.push_back(std::stoi(x));
-    return r;
-}
-inline std::vector<double> splitDoubles(const std::string& s) {
-    std::vector<double> r;
-    for (const auto& x : splitList(s)) r.push_back(std::stod(x));
-    return r;
-}
 
 // ---- views ------------------------------------------------------------------------------------------------------
 

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "core/dense_source.h"
 #include "core/extract.h"
 #include "core/generators.h"
@@ -25,12 +26,7 @@ struct Args {
 
 Args parse(int argc, char** argv) {
     Args a;
-    for (int i = 1; i < argc; ++i) {
-        std::string s = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
-            return argv[++i];
-        };
+    pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--dataset") a.datasets = {next()};
         else if (s == "--all") {
             a.datasets.clear();
@@ -42,7 +38,7 @@ Args parse(int argc, char** argv) {
             std::printf("usage: pvcast-bench-foundation [--dataset NAME | --all] [--dims N] [--size PIXELS] [--repeat K]\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
-    }
+    });
     return a;
 }
 

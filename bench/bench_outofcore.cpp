@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "core/pvb_file.h"
 #include "machine_info.h"
 #include "render/memory_budget.h"
@@ -78,22 +79,9 @@ int main(int argc, char** argv) {
         int width = 1000, height = 1000;
         std::string backend = "cpu", dir = fs::temp_directory_path().string(), out;
         bool keep = false;
-        for (int i = 1; i < argc; ++i) {
-            std::string a = argv[i];
-            auto next = [&] {
-                if (i + 1 >= argc) throw std::runtime_error(a + " needs a value");
-                return std::string(argv[++i]);
-            };
-            auto list = [&](std::string s) {
-                std::vector<double> v;
-                std::stringstream ss(s);
-                for (std::string t; std::getline(ss, t, ',');) v.push_back(std::stod(t));
-                return v;
-            };
-            if (a == "--sizes") {
-                sizes.clear();
-                for (double d : list(next())) sizes.push_back(int(d));
-            } else if (a == "--pools") pools = list(next());
+        pvbench::forEachOption(argc, argv, [&](const std::string& a, const std::function<std::string()>& next) {
+            if (a == "--sizes") sizes = pvbench::splitInts(next());
+            else if (a == "--pools") pools = pvbench::splitDoubles(next());
             else if (a == "--size") width = height = std::stoi(next());
             else if (a == "--backend") backend = next();
             else if (a == "--dir") dir = next();
@@ -105,7 +93,7 @@ int main(int argc, char** argv) {
                 width = height = 400;
             } else throw std::runtime_error("usage: pvcast-bench-outofcore [--quick] [--sizes 256,512,1024] "
                                             "[--pools 64,256] [--size 1000] [--backend cpu|vulkan] [--dir D] [--keep] [--json F]");
-        }
+        });
         const std::string pvcast = pvcastPath();
         std::string rows;
         for (int n : sizes) {

@@ -37,12 +37,7 @@ struct Args {
 Args parse(int argc, char** argv) {
     Args a;
     bool sizeSet = false, dimsSet = false, repeatSet = false, longSet = false, quick = false;
-    for (int i = 1; i < argc; ++i) {
-        std::string s = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
-            return argv[++i];
-        };
+    pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--datasets" || s == "--dataset") a.datasets = pvbench::splitList(next());
         else if (s == "--dims") a.dims = std::stoi(next()), dimsSet = true;
         else if (s == "--size") a.size = std::stoi(next()), sizeSet = true;
@@ -69,7 +64,7 @@ Args parse(int argc, char** argv) {
                 "  --quick: 64^3, 128x128, 2 repeats, --long 1 (explicit options still win)\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
-    }
+    });
     // Quick mode shrinks what costs time (the skip-none frames grow with pixels x grid edge) but keeps every column.
     if (quick) {
         if (!dimsSet) a.dims = 64;

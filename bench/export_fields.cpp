@@ -44,12 +44,7 @@ int main(int argc, char** argv) {
         std::string name = "stuart", out = ".";
         int n = 128, repeat = 3;
         bool extract = false;
-        for (int i = 1; i < argc; ++i) {
-            std::string s = argv[i];
-            auto next = [&]() -> std::string {
-                if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
-                return argv[++i];
-            };
+        pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
             if (s == "--dataset") name = next();
             else if (s == "--dims") n = std::stoi(next());
             else if (s == "--out") out = next();
@@ -60,9 +55,9 @@ int main(int argc, char** argv) {
                     "usage: pvcast-export-fields [--dataset NAME] [--dims N] [--out DIR] [--extract [--repeat K]]\n"
                     "  writes DIR/NAME-N-v.f32, DIR/NAME-N-w.f32 (x fastest, xyz interleaved) and prints JSON with the\n"
                     "  lattice; --extract also times face flags + subdivision (median of K) and writes DIR/NAME-N-lines.json\n");
-                return 0;
+                std::exit(0);
             } else throw std::runtime_error("unknown option " + s);
-        }
+        });
         if (!pv::findGenerator(name)) throw std::runtime_error("unknown data set " + name);
         pv::FieldSet fs = pv::deriveFields(pv::generate(name, {n, n, n}), pv::WChoice::parse("a"));
         std::string stem = out + "/" + name + "-" + std::to_string(n);

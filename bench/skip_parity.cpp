@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_args.h"
 #include "core/dense_source.h"
 #include "core/generators.h"
 #include "core/mask.h"
@@ -29,12 +30,7 @@ struct Args {
 
 Args parse(int argc, char** argv) {
     Args a;
-    for (int i = 1; i < argc; ++i) {
-        std::string s = argv[i];
-        auto next = [&]() -> std::string {
-            if (i + 1 >= argc) throw std::runtime_error(s + " needs a value");
-            return argv[++i];
-        };
+    pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--dataset") a.datasets.push_back(next());
         else if (s == "--dims") a.dims = std::stoi(next());
         else if (s == "--size") a.size = std::stoi(next());
@@ -42,7 +38,7 @@ Args parse(int argc, char** argv) {
             std::printf("usage: pvcast-skip-parity [--dataset NAME]... [--dims N] [--size PIXELS]\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
-    }
+    });
     if (a.datasets.empty())
         for (const auto& g : pv::generators()) a.datasets.push_back(g.name);
     return a;
