@@ -23,13 +23,7 @@
 #include "render/render_options.h"
 #include "render/vk_context.h"
 
-// The Vulkan backend is being written beside this suite; until its header lands the columns report why they are empty.
-#if __has_include("render/vulkan_renderer.h")
 #include "render/vulkan_renderer.h"
-#define PVBENCH_HAVE_VULKAN 1
-#else
-#define PVBENCH_HAVE_VULKAN 0
-#endif
 
 namespace pvbench {
 
@@ -205,7 +199,6 @@ public:
             why_ = "disabled by --no-vulkan";
             return;
         }
-#if PVBENCH_HAVE_VULKAN
         try {
             std::string reason;
             if (!pv::vulkanAvailable(&reason)) {
@@ -219,37 +212,17 @@ public:
             why_ = std::string("Vulkan renderer failed to start: ") + e.what();
             renderer_.reset();
         }
-#else
-        why_ = "render/vulkan_renderer.h is not in this tree yet (the Vulkan backend has not landed)";
-#endif
     }
-    bool available() const {
-#if PVBENCH_HAVE_VULKAN
-        return renderer_ != nullptr;
-#else
-        return false;
-#endif
-    }
+    bool available() const { return renderer_ != nullptr; }
     const std::string& why() const { return why_; }
     const std::string& device() const { return device_; }
     const std::string& driver() const { return driver_; }
 
     // Uploads a container's topology and every brick; frames then render from it until the next upload.
-    void uploadContainer(const pv::PvbFile& file) {
-#if PVBENCH_HAVE_VULKAN
-        pv::uploadContainer(*renderer_, file);
-#else
-        (void)file;
-#endif
-    }
+    void uploadContainer(const pv::PvbFile& file) { pv::uploadContainer(*renderer_, file); }
     Frame render(const pvk::pv_grid& grid, const pvk::pv_render_params& p) {
         Frame f;
-#if PVBENCH_HAVE_VULKAN
         f.image = renderer_->render(grid, p, &f.stats);
-#else
-        (void)grid;
-        (void)p;
-#endif
         return f;
     }
     std::string json() const {
@@ -263,12 +236,10 @@ public:
 
 private:
     std::string why_, device_, driver_;
-#if PVBENCH_HAVE_VULKAN
     std::unique_ptr<pv::VulkanRenderer> renderer_;
-#endif
 };
 
-// The machine block with the Vulkan device the columns ran on (or the first usable one when the renderer is absent).
+// The machine block with the Vulkan device the columns ran on (or the first usable one when the renderer did not start).
 inline std::string machineJsonWithVulkan(const VulkanBench& vk) {
     std::string name = vk.device(), driver = vk.driver();
     if (name.empty()) vulkanDevicesJson(&name, &driver);
