@@ -22,8 +22,7 @@ struct Args {
     std::vector<int> grids{64, 128, 256, 512};
     std::vector<double> steps{0.25, 0.5, 1, 2};
     double refStep = 0.25;
-    int repeat = 3;
-    double longSeconds = 10;
+    pvbench::Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
 };
 
 Args parse(int argc, char** argv) {
@@ -31,7 +30,7 @@ Args parse(int argc, char** argv) {
     bool quick = false;
     // What was set explicitly, so --quick leaves it alone.
     bool dimsSet = false, sizeSet = false, radiiSet = false, vpSet = false, gridSet = false, repeatSet = false,
-         longSet = false;
+         longSet = false, minSet = false;
     pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--sections") a.sections = pvbench::splitList(next());
         else if (s == "--sweep-datasets") a.sweepSets = pvbench::splitList(next());
@@ -43,15 +42,19 @@ Args parse(int argc, char** argv) {
         else if (s == "--grids") a.grids = pvbench::splitInts(next()), gridSet = true;
         else if (s == "--steps") a.steps = pvbench::splitDoubles(next());
         else if (s == "--reference-step") a.refStep = std::stod(next());
-        else if (s == "--repeat") a.repeat = std::stoi(next()), repeatSet = true;
-        else if (s == "--long") a.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--repeat") a.timing.repeat = std::stoi(next()), repeatSet = true;
+        else if (s == "--long") a.timing.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--min-seconds") a.timing.minSeconds = std::stod(next()), minSet = true;
         else if (s == "--quick") quick = true;
         else if (s == "--help" || s == "-h") {
             std::printf(
                 "usage: pvcast-bench-adaptive [--sections radius,viewport,grid,quality] [--sweep-datasets a,b]\n"
                 "         [--scale-dataset NAME] [--dims N] [--size PIXELS] [--radii VOXELS,..] [--viewports 256,..]\n"
-                "         [--grids 64,..] [--steps 0.25,..] [--reference-step S] [--repeat K] [--long SECONDS] [--quick]\n"
-                "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 2 repeats\n");
+                "         [--grids 64,..] [--steps 0.25,..] [--reference-step S] [--repeat K] [--long SECONDS]\n"
+                "         [--min-seconds S] [--quick]\n"
+                "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
+                "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 3 repeats, --long 1,\n"
+                "           --min-seconds 0.5\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
     });
@@ -61,8 +64,9 @@ Args parse(int argc, char** argv) {
         if (!radiiSet) a.radii = {0.5, 1, 2, 4, 8};
         if (!vpSet) a.viewports = {128, 256, 512};
         if (!gridSet) a.grids = {32, 64, 128};
-        if (!repeatSet) a.repeat = 2;
-        if (!longSet) a.longSeconds = 1;
+        if (!repeatSet) a.timing.repeat = 3;
+        if (!longSet) a.timing.longSeconds = 1;
+        if (!minSet) a.timing.minSeconds = 0.5;
     }
     return a;
 }
@@ -91,7 +95,7 @@ std::vector<pvbench::Config> timeSkips(pvbench::Backend& b, const pvk::pv_render
             p.skip = c.skip;
             return p;
         },
-        a.repeat, a.longSeconds);
+        a.timing);
     return cs;
 }
 
@@ -229,7 +233,7 @@ std::string stepQuality(const Args& a) {
             cs.push_back({&b, pvk::PV_SKIP_HDDA, {}, {}});
         }
         pvbench::runInterleaved(
-            cs, [&](const pvbench::Config& c) { return ps[std::size_t(&c - cs.data())]; }, a.repeat, a.longSeconds);
+            cs, [&](const pvbench::Config& c) { return ps[std::size_t(&c - cs.data())]; }, a.timing);
         std::vector<std::string> points;
         for (std::size_t i = 0; i < a.steps.size(); ++i) {
             pvbench::ImageDiff d = pvbench::compareImages(cs[i].last.image, ref.image);
@@ -262,10 +266,10 @@ int main(int argc, char** argv) {
             if (!pv::findGenerator(n)) throw std::runtime_error("unknown data set " + n);
         if (!pv::findGenerator(a.scaleSet)) throw std::runtime_error("unknown data set " + a.scaleSet);
         Obj settings;
-        settings.integer("dims", a.dims).integer("size", a.size).integer("repeat", a.repeat).num("long_seconds", a.longSeconds);
+        settings.integer("dims", a.dims).integer("size", a.size).integer("repeat", a.timing.repeat);
+        settings.num("long_seconds", a.timing.longSeconds).num("min_seconds", a.timing.minSeconds);
         settings.integer("newton_iterations", 10).num("step_voxels", 0.5).str("w", "a").boolean("dvr", false);
-        settings.str("backend", "cpu-dense (TBB)").str("timing", "median of repeat, configurations interleaved round-robin; "
-                                                                  "frames over long_seconds run once");
+        settings.str("backend", "cpu-dense (TBB)").str("timing", a.timing.describe());
         std::printf("{\"benchmark\": \"adaptive\", \"machine\": %s,\n \"settings\": %s", pvbench::machineJson().c_str(),
                     settings.json().c_str());
         std::fflush(stdout);

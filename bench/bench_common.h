@@ -246,10 +246,28 @@ inline std::string machineJsonWithVulkan(const VulkanBench& vk) {
     return machineJson(name.empty() ? "none" : name, driver.empty() ? "none" : driver);
 }
 
-// Median-of-repeat timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit
-// every configuration alike; the last frame of each configuration is kept for image comparisons. A configuration
-// whose first frame took longer than `longSeconds` is not repeated: machine noise is small against such a frame,
-// and repeating the skip-none frames would multiply a full run's hours.
+// How often each configuration is timed. Every one runs `repeat` times, and a short one keeps running (up to
+// `maxRepeat`) until its frames add up to `minSeconds`: the median of two millisecond frames on a shared two-core
+// machine moved ratios by 30% between runs, the median of a dozen does not. A configuration whose first frame took
+// longer than `longSeconds` runs once: noise is small against such a frame, and repeating the skip-none frames would
+// multiply a full run's hours.
+struct Timing {
+    int repeat = 3;
+    double longSeconds = 1e30;
+    double minSeconds = 0;
+    int maxRepeat = 15;
+    std::string describe() const {
+        char b[256];
+        std::snprintf(b, sizeof b,
+                      "median of at least %d frames (more, up to %d, until a configuration's frames add up to %g s), "
+                      "configurations interleaved round-robin; frames over %g s run once",
+                      repeat, std::max(repeat, maxRepeat), minSeconds, longSeconds);
+        return b;
+    }
+};
+
+// Median timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit every
+// configuration alike; the last frame of each configuration is kept for image comparisons.
 struct Config {
     Backend* backend;
     int skip;
@@ -257,13 +275,23 @@ struct Config {
     Frame last;
 };
 inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk::pv_render_params(const Config&)>& params,
-                           int repeat, double longSeconds = 1e30) {
-    for (int r = 0; r < repeat; ++r)
+                           const Timing& t) {
+    const int rounds = std::max(t.repeat, t.maxRepeat);
+    for (int r = 0; r < rounds; ++r) {
+        bool any = false;
         for (auto& c : configs) {
-            if (r > 0 && c.seconds.front() > longSeconds) continue;
+            if (r > 0) {
+                if (c.seconds.front() > t.longSeconds) continue;
+                double total = 0;
+                for (double x : c.seconds) total += x;
+                if (r >= t.repeat && total >= t.minSeconds) continue;
+            }
+            any = true;
             c.last = c.backend->render(params(c));
             c.seconds.push_back(c.last.stats.seconds);
         }
+        if (!any) break;
+    }
 }
 
 // Memory a dense field set of n^3 nodes needs while it is derived (v, J, w, context, mask and slack), in bytes.

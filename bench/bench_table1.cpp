@@ -28,21 +28,21 @@ struct Args {
     std::vector<Series> series;
     int dims = 128;
     int size = 1000;  // the paper's 1000 x 1000
-    int repeat = 3;
-    double longSeconds = 10;  // frames slower than this run once
+    pvbench::Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
     bool sparse = true, vulkan = true;
     std::string tmp = std::filesystem::temp_directory_path().string();
 };
 
 Args parse(int argc, char** argv) {
     Args a;
-    bool sizeSet = false, dimsSet = false, repeatSet = false, longSet = false, quick = false;
+    bool sizeSet = false, dimsSet = false, repeatSet = false, longSet = false, minSet = false, quick = false;
     pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
         if (s == "--datasets" || s == "--dataset") a.datasets = pvbench::splitList(next());
         else if (s == "--dims") a.dims = std::stoi(next()), dimsSet = true;
         else if (s == "--size") a.size = std::stoi(next()), sizeSet = true;
-        else if (s == "--repeat") a.repeat = std::stoi(next()), repeatSet = true;
-        else if (s == "--long") a.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--repeat") a.timing.repeat = std::stoi(next()), repeatSet = true;
+        else if (s == "--long") a.timing.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--min-seconds") a.timing.minSeconds = std::stod(next()), minSet = true;
         else if (s == "--quick") quick = true;
         else if (s == "--no-sparse") a.sparse = false;
         else if (s == "--no-vulkan") a.vulkan = false;
@@ -57,11 +57,12 @@ Args parse(int argc, char** argv) {
         else if (s == "--help" || s == "-h") {
             std::printf(
                 "usage: pvcast-bench-table1 [--datasets a,b,..] [--dims N] [--size PIXELS] [--repeat K] [--quick]\n"
-                "                           [--long SECONDS] [--no-sparse] [--no-vulkan] [--tmp DIR]\n"
+                "                           [--long SECONDS] [--min-seconds S] [--no-sparse] [--no-vulkan] [--tmp DIR]\n"
                 "                           [--time-series NAME=GLOB:DT ...]\n"
                 "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder-380x47=DIR/loc-*.txt:0.1)\n"
                 "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
-                "  --quick: 64^3, 128x128, 2 repeats, --long 1 (explicit options still win)\n");
+                "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
+                "  --quick: 64^3, 128x128, 3 repeats, --long 1, --min-seconds 0.5 (explicit options still win)\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
     });
@@ -69,10 +70,11 @@ Args parse(int argc, char** argv) {
     if (quick) {
         if (!dimsSet) a.dims = 64;
         if (!sizeSet) a.size = 128;
-        if (!repeatSet) a.repeat = 2;
-        if (!longSet) a.longSeconds = 1;
+        if (!repeatSet) a.timing.repeat = 3;
+        if (!longSet) a.timing.longSeconds = 1;
+        if (!minSet) a.timing.minSeconds = 0.5;
     }
-    if (a.dims < 8 || a.size < 8 || a.repeat < 1) throw std::runtime_error("--dims >= 8, --size >= 8, --repeat >= 1");
+    if (a.dims < 8 || a.size < 8 || a.timing.repeat < 1) throw std::runtime_error("--dims >= 8, --size >= 8, --repeat >= 1");
     return a;
 }
 
@@ -120,7 +122,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
     const double radius = pv::tubeRadius(o, fs.v.lattice);
 
     // The baseline: Bernstein face flags plus subdivision to 1e-5, as the paper's "PV baseline" column.
-    int baseRepeat = std::min(a.repeat, 3);
+    int baseRepeat = std::min(a.timing.repeat, 3);
     pv::ExtractOptions eo;
     eo.tolerance = 1e-5;
     pv::ExtractResult lines;
@@ -205,7 +207,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
                 p.skip = c.skip;
                 return p;
             },
-            a.repeat, a.longSeconds);
+            a.timing);
 
         // Reference images for the parity columns: the same backend without skipping, and the CPU dense frame.
         auto find = [&](const std::string& backend, int skip) -> const pvbench::Config* {
@@ -265,10 +267,10 @@ int main(int argc, char** argv) {
         Obj settings;
         settings.raw("size", "[" + std::to_string(a.size) + ", " + std::to_string(a.size) + "]");
         settings.integer("newton_iterations", 10).num("step_voxels", 0.5).str("w", "a").boolean("dvr", false);
-        settings.str("radius", "one voxel (largest spacing); the mask is dilated by it").integer("repeat", a.repeat);
-        settings.num("long_seconds", a.longSeconds);
+        settings.str("radius", "one voxel (largest spacing); the mask is dilated by it").integer("repeat", a.timing.repeat);
+        settings.num("long_seconds", a.timing.longSeconds).num("min_seconds", a.timing.minSeconds);
         settings.num("baseline_tolerance", 1e-5);
-        settings.str("timing", "median of repeat, configurations interleaved round-robin; frames over long_seconds run once");
+        settings.str("timing", a.timing.describe());
         std::printf("{\"benchmark\": \"table1\", \"machine\": %s,\n \"vulkan\": %s,\n \"settings\": %s,\n \"paper\": %s,\n"
                     " \"results\": [\n",
                     pvbench::machineJsonWithVulkan(vk).c_str(), vk.json().c_str(), settings.json().c_str(),
