@@ -53,7 +53,7 @@ Args parse(int argc, char** argv) {
                 "         [--grids 64,..] [--steps 0.25,..] [--reference-step S] [--repeat K] [--long SECONDS]\n"
                 "         [--min-seconds S] [--quick]\n"
                 "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
-                "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 3 repeats, --long 1,\n"
+                "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 3 repeats, --long 2,\n"
                 "           --min-seconds 0.5\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
@@ -65,7 +65,7 @@ Args parse(int argc, char** argv) {
         if (!vpSet) a.viewports = {128, 256, 512};
         if (!gridSet) a.grids = {32, 64, 128};
         if (!repeatSet) a.timing.repeat = 3;
-        if (!longSet) a.timing.longSeconds = 1;
+        if (!longSet) a.timing.longSeconds = 2;
         if (!minSet) a.timing.minSeconds = 0.5;
     }
     return a;
@@ -121,8 +121,8 @@ std::string radiusSweep(const Args& a) {
             pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
             warm(b);
             auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}, a);
-            double tn = pvbench::median(cs[0].seconds), tm = pvbench::median(cs[1].seconds),
-                   th = pvbench::median(cs[2].seconds);
+            double tn = cs[0].best(), tm = cs[1].best(),
+                   th = cs[2].best();
             Obj p;
             p.num("radius_voxels", rv).num("radius_world", o.radius);
             p.num("active_fraction", mask.activeFraction, "%.5f").num("raw_fraction", mask.rawFraction, "%.5f");
@@ -154,7 +154,7 @@ std::string viewportScaling(const Args& a) {
         pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
         warm(b);
         auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
-        double tn = pvbench::median(cs[0].seconds), th = pvbench::median(cs[1].seconds);
+        double tn = cs[0].best(), th = cs[1].best();
         Obj p;
         p.integer("size", n).num("none_seconds", tn, "%.4f").num("hdda_seconds", th, "%.4f");
         p.num("none_fps", 1 / tn, "%.4f").num("hdda_fps", 1 / th, "%.4f").num("hdda_over_none", tn / th, "%.3f");
@@ -197,7 +197,7 @@ std::string gridScaling(const Args& a) {
         pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
         warm(b);
         auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
-        double tn = pvbench::median(cs[0].seconds), th = pvbench::median(cs[1].seconds);
+        double tn = cs[0].best(), th = cs[1].best();
         Obj p;
         p.integer("dims", n).num("fields_seconds", fieldsS, "%.4f").num("mask_seconds", maskS, "%.4f");
         p.num("radius_world", o.radius).num("active_fraction", mask.activeFraction, "%.5f");
@@ -237,7 +237,7 @@ std::string stepQuality(const Args& a) {
         std::vector<std::string> points;
         for (std::size_t i = 0; i < a.steps.size(); ++i) {
             pvbench::ImageDiff d = pvbench::compareImages(cs[i].last.image, ref.image);
-            double t = pvbench::median(cs[i].seconds);
+            double t = cs[i].best();
             Obj p;
             p.num("step_voxels", a.steps[i]).num("seconds", t, "%.4f").num("fps", 1 / t, "%.4f");
             p.num("mean_abs_diff", d.meanAbs, "%.4f").num("class_diff_fraction", d.classDiff, "%.6f");

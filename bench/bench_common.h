@@ -248,9 +248,10 @@ inline std::string machineJsonWithVulkan(const VulkanBench& vk) {
 
 // How often each configuration is timed. Every one runs `repeat` times, and a short one keeps running (up to
 // `maxRepeat`) until its frames add up to `minSeconds`: the median of two millisecond frames on a shared two-core
-// machine moved ratios by 30% between runs, the median of a dozen does not. A configuration whose first frame took
-// longer than `longSeconds` runs once: noise is small against such a frame, and repeating the skip-none frames would
-// multiply a full run's hours.
+// machine moved ratios by 30% between runs. A configuration whose first frame took longer than `longSeconds` runs
+// once: noise is small against such a frame, and repeating the skip-none frames would multiply a full run's hours.
+// A configuration's time is its fastest frame: noise on a shared machine only ever slows a frame down, and a
+// neighbour's burst that hit two of three frames moved the median of one configuration 35% against another.
 struct Timing {
     int repeat = 3;
     double longSeconds = 1e30;
@@ -259,20 +260,21 @@ struct Timing {
     std::string describe() const {
         char b[256];
         std::snprintf(b, sizeof b,
-                      "median of at least %d frames (more, up to %d, until a configuration's frames add up to %g s), "
+                      "fastest of at least %d frames (more, up to %d, until a configuration's frames add up to %g s), "
                       "configurations interleaved round-robin; frames over %g s run once",
                       repeat, std::max(repeat, maxRepeat), minSeconds, longSeconds);
         return b;
     }
 };
 
-// Median timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit every
-// configuration alike; the last frame of each configuration is kept for image comparisons.
+// Timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit every configuration
+// alike; the last frame of each configuration is kept for image comparisons.
 struct Config {
     Backend* backend;
     int skip;
     std::vector<double> seconds;
     Frame last;
+    double best() const { return seconds.empty() ? NAN : *std::min_element(seconds.begin(), seconds.end()); }
 };
 inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk::pv_render_params(const Config&)>& params,
                            const Timing& t) {

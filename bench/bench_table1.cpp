@@ -62,7 +62,7 @@ Args parse(int argc, char** argv) {
                 "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder-380x47=DIR/loc-*.txt:0.1)\n"
                 "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
                 "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
-                "  --quick: 64^3, 128x128, 3 repeats, --long 1, --min-seconds 0.5 (explicit options still win)\n");
+                "  --quick: 64^3, 128x128, 3 repeats, --long 2, --min-seconds 0.5 (explicit options still win)\n");
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
     });
@@ -71,7 +71,7 @@ Args parse(int argc, char** argv) {
         if (!dimsSet) a.dims = 64;
         if (!sizeSet) a.size = 128;
         if (!repeatSet) a.timing.repeat = 3;
-        if (!longSet) a.timing.longSeconds = 1;
+        if (!longSet) a.timing.longSeconds = 2;
         if (!minSet) a.timing.minSeconds = 0.5;
     }
     if (a.dims < 8 || a.size < 8 || a.timing.repeat < 1) throw std::runtime_error("--dims >= 8, --size >= 8, --repeat >= 1");
@@ -218,19 +218,20 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
         std::vector<std::string> frames;
         Obj speed;
         for (const auto& b : backends) {
-            double tNone = pvbench::median(find(b.name, pvk::PV_SKIP_NONE)->seconds);
-            double tMask = pvbench::median(find(b.name, pvk::PV_SKIP_MASK)->seconds);
-            double tHdda = pvbench::median(find(b.name, pvk::PV_SKIP_HDDA)->seconds);
+            double tNone = find(b.name, pvk::PV_SKIP_NONE)->best();
+            double tMask = find(b.name, pvk::PV_SKIP_MASK)->best();
+            double tHdda = find(b.name, pvk::PV_SKIP_HDDA)->best();
             Obj sp;
             sp.num("mask_over_none", tNone / tMask, "%.3f").num("hdda_over_none", tNone / tHdda, "%.3f");
             sp.num("hdda_over_mask", tMask / tHdda, "%.3f");
             speed.raw(b.name, sp.json());
             for (int s : skips) {
                 const pvbench::Config& c = *find(b.name, s);
-                double t = pvbench::median(c.seconds);
+                double t = c.best();
                 Obj f;
                 f.str("backend", b.name).str("skip", pvbench::skipName(s));
                 f.num("seconds", t, "%.4f").num("fps", 1.0 / t, "%.4f");
+                f.num("median_seconds", pvbench::median(c.seconds), "%.4f");
                 std::vector<std::string> all;
                 for (double x : c.seconds) all.push_back(pvbench::jnum(x, "%.4f"));
                 f.raw("all_seconds", pvbench::jarr(all)).raw("work", pvbench::statsJson(c.last.stats));

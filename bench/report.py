@@ -199,7 +199,7 @@ def section_table1(d, plots, out):
                 rows.append([r["dataset"], v["view"], b, sig(fr[(b, "none")]["fps"]), sig(fr[(b, "mask")]["fps"]),
                              sig(fr[(b, "hdda")]["fps"]), f(sp["mask_over_none"]), f(sp["hdda_over_none"]),
                              f(sp["hdda_over_mask"]), f(pr) if pr else "–"])
-    md.append("### Every backend: fps and speed-ups (ratios of medians measured interleaved in one run)")
+    md.append("### Every backend: fps and speed-ups (ratios of fastest frames measured interleaved in one run)")
     md.append("`cpu-sparse` and `vulkan` render from the .pvb container: cells of leaves it does not hold read as outside, so "
               "their `none` skips those regions too and is not the paper's \"w/o filter\"; compare `none` on `cpu-dense`.")
     md.append(table(["Data set", "View", "Backend", "fps none", "fps mask", "fps hdda", "mask/none", "hdda/none",
@@ -307,8 +307,7 @@ def section_peer(d):
 
 def section_adaptive(d, plots, out):
     md = ["## Adaptive empty-space skipping (CPU dense)",
-          f"Far view, median of {d['settings']['repeat']} interleaved frames (frames over "
-          f"{d['settings']['long_seconds']} s run once)."]
+          f"Far view; timing: {d['settings']['timing']}."]
     if "radius_sweep" in d:
         md.append("### (a) Speed-up vs active fraction (tube radius = mask dilation swept)")
         rows = []
@@ -459,7 +458,7 @@ def write_markdown(out, runs, quick, total, note=None):
     md = ["# pvcast benchmark results", machine_line(runs),
           f"Mode: {'--quick (reduced sizes; see each section)' if quick else 'full'}."
           + (f" Suite wall time {total / 60:.1f} min." if total else "") + (f" {note}" if note else ""),
-          "Every speed-up is a ratio of medians measured side by side in one run, configurations interleaved. "
+          "Every speed-up is a ratio of fastest frames measured side by side in one run, configurations interleaved. "
           f"Figures labelled *{PAPER_LABEL}*."]
     failed = [(n, e) for n, (e, dd) in runs.items() if dd is None]
     if failed:
