@@ -66,6 +66,14 @@ double field(const std::string& json, const std::string& key) {
     return std::stod(json.substr(p + key.size() + 4));
 }
 
+// A string field of the CLI's --stats-json (device and driver names hold no quotes).
+std::string textField(const std::string& json, const std::string& key) {
+    auto p = json.find("\"" + key + "\": \"");
+    if (p == std::string::npos) throw std::runtime_error("no " + key + " in " + json);
+    p += key.size() + 5;
+    return json.substr(p, json.find('"', p) - p);
+}
+
 std::string pvcastPath() {
     return (fs::read_symlink("/proc/self/exe").parent_path() / "pvcast").string();
 }
@@ -77,7 +85,7 @@ int main(int argc, char** argv) {
         std::vector<int> sizes = {256, 512};
         std::vector<double> pools = {64, 256};  // MiB of bricks
         int width = 1000, height = 1000;
-        std::string backend = "cpu", dir = fs::temp_directory_path().string(), out;
+        std::string backend = "cpu", dir = fs::temp_directory_path().string(), out, device, driver;
         bool keep = false;
         pvbench::forEachOption(argc, argv, [&](const std::string& a, const std::function<std::string()>& next) {
             if (a == "--sizes") sizes = pvbench::splitInts(next());
@@ -124,6 +132,8 @@ int main(int argc, char** argv) {
                 }
                 Child r = run(args);
                 const std::string stats = slurp(js), image = slurp(png);
+                device = textField(stats, "device");
+                driver = textField(stats, "driver");
                 const bool paged = stats.find("\"paged\": true") != std::string::npos;
                 if (budget == 0) {
                     ref = image;
@@ -148,7 +158,9 @@ int main(int argc, char** argv) {
             }
             if (!keep) fs::remove(pvb);
         }
-        const std::string json = "{\"benchmark\": \"outofcore\", \"machine\": " + pvbench::machineJson() + ", \"backend\": \"" +
+        // The machine block names the device that rendered, as the CLI reported it.
+        const std::string machine = backend == "vulkan" ? pvbench::machineJson(device, driver) : pvbench::machineJson();
+        const std::string json = "{\"benchmark\": \"outofcore\", \"machine\": " + machine + ", \"backend\": \"" +
                                  backend + "\", \"width\": " + std::to_string(width) + ", \"height\": " + std::to_string(height) +
                                  ", \"data_set\": \"tornado\", \"view\": \"far\", \"skip\": \"hdda\",\n  \"runs\": [\n    " +
                                  rows + "\n  ]}\n";

@@ -39,6 +39,7 @@ layout(std430, binding = PV_BINDING_STATS) buffer Stats { uint stat[PV_STAT_COUN
 layout(scalar, binding = PV_BINDING_STATE) buffer States { pv_ray_state ray_state[]; };
 layout(std430, binding = PV_BINDING_REQUESTS) buffer Requests { uint request_key[]; };
 layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
+layout(std430, binding = PV_BINDING_WAITING) buffer Waiting { uint waiting_ray[]; };
 
 // Specialised per pipeline (render/vk_pipeline.cpp): the in-core pipeline compiles every paging path away, so
 // out-of-core support costs in-core frames nothing.
@@ -123,16 +124,23 @@ int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
 int pv_take_miss(uint f) { return PV_PAGED == 0 ? 0 : pv_track_take_miss(f, pv_track); }
 
 void main() {
-    ivec2 px = ivec2(gl_GlobalInvocationID.xy);
     pv_render_params p = frame.params;
     p.skip = PV_SKIP_MODE;
-    if (px.x >= p.width || px.y >= p.height) return;
-    uint si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
+    ivec2 px;
+    uint si;  // the ray's index in the band
     pv_ray_state s;
     if (PV_PAGED != 0 && frame.resume != 0) {
+        // A resumed pass is a 1D dispatch over the rays the last one left waiting, not the whole band again: on
+        // lavapipe a finished ray still costs a pass through every loop body, and most rays finish in pass one.
+        uint k = gl_WorkGroupID.x * uint(PV_WORKGROUP_X * PV_WORKGROUP_Y) + gl_LocalInvocationIndex;
+        if (k >= frame.wait_count) return;
+        si = waiting_ray[frame.wait_in + k];
+        px = ivec2(int(si % uint(p.width)), frame.band_y0 + int(si / uint(p.width)));
         s = ray_state[si];
-        if (s.phase == PV_RAY_DONE) return;
     } else {
+        px = ivec2(gl_GlobalInvocationID.xy);
+        if (px.x >= p.width || px.y >= p.height) return;
+        si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
         s = pv_ray_begin();
     }
     pv_ray_stats stats;
@@ -150,7 +158,8 @@ void main() {
         o.depth = r.depth;
         pixels[si] = o;
     } else {
-        atomicAdd(stat[PV_STAT_WAITING], 1u);
+        uint k = atomicAdd(stat[PV_STAT_WAITING], 1u);
+        if (PV_PAGED != 0) waiting_ray[frame.wait_out + k] = si;
     }
     atomicAdd(stat[PV_STAT_SAMPLES], uint(stats.samples));
     atomicAdd(stat[PV_STAT_SEEDS], uint(stats.seeds));

@@ -202,6 +202,7 @@ TEST_CASE("render --vram-budget pages bricks out-of-core and writes the in-core 
     INFO(in.err);
     REQUIRE(in.status == 0);
     CHECK(slurp(s / "in.json").find("\"paged\": false") != std::string::npos);
+    CHECK(slurp(s / "in.json").find("\"device\": \"CPU (TBB)\"") != std::string::npos);
     // 3 MiB: the frame's buffers and a 1 MiB allowance take about 2.2 MiB, which leaves some 35 of the bricks.
     Run out = pvcast(s, base + "--vram-budget 3 --host-cache 0 -v -o " + (s / "out.png") + " --stats-json " + (s / "out.json"));
     INFO(out.err);

@@ -90,6 +90,10 @@ void checkPools(const Container& c, const pv::RenderOptions& o, std::size_t minT
         const pv::PagingStats& st = pager.stats();
         INFO(st.json());
         CHECK(st.passes >= 2);
+        // Resumed passes run only the rays still waiting, never the whole frame again.
+        const std::uint64_t pixels = std::uint64_t(p.width) * std::uint64_t(p.height);
+        CHECK(st.rayRuns >= pixels + std::uint64_t(st.passes - 1));
+        CHECK(st.rayRuns < pixels * std::uint64_t(st.passes));
         CHECK(st.distinct <= leaves);
         CHECK(st.loaded >= st.distinct);
         CHECK(st.bytesUploaded == st.loaded * pv::kBrickFloats * sizeof(float));

@@ -200,6 +200,10 @@ void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOpt
         CHECK(ps.seeds == rs.seeds);
         CHECK(ps.hits == rs.hits);
         CHECK(pager.stats().passes >= 2);
+        // Resumed passes run only the rays still waiting, never the whole frame again.
+        const std::uint64_t pixels = std::uint64_t(p.width) * std::uint64_t(p.height);
+        CHECK(pager.stats().rayRuns >= pixels + std::uint64_t(pager.stats().passes - 1));
+        CHECK(pager.stats().rayRuns < pixels * std::uint64_t(pager.stats().passes));
         if (slots == leaves) CHECK(pager.stats().loaded == pager.stats().distinct);
         if (slots < leaves) CHECK(pager.stats().loaded > slots);
     }

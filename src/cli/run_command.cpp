@@ -165,10 +165,22 @@ void reportPaging(const Command& c, const PagingStats& ps) {
 // What --stats-json gets: the frame's work counters, the memory plan and the paging figures.
 struct FrameReport {
     std::string backend;
+    std::string device = "CPU (TBB)", driver = "none";  // what rendered it: a benchmark reads them back
     RenderStats work;
     PoolPlan plan;
     PagingStats paging;
 };
+
+// A JSON string literal: device and driver names are free text.
+std::string jsonQuoted(const std::string& s) {
+    std::string o = "\"";
+    for (char ch : s) {
+        if (ch == '"' || ch == '\\') o += '\\';
+        if (static_cast<unsigned char>(ch) < 0x20) o += ' ';
+        else o += ch;
+    }
+    return o + "\"";
+}
 
 void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const FrameReport& r) {
     if (c.statsJson.empty()) return;
@@ -179,7 +191,8 @@ void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const Fram
                   r.backend.c_str(), p.width, p.height, r.work.seconds, static_cast<unsigned long long>(r.work.samples),
                   static_cast<unsigned long long>(r.work.seeds), static_cast<unsigned long long>(r.work.hits),
                   static_cast<unsigned long long>(r.plan.budget), static_cast<unsigned long long>(r.plan.overhead));
-    writeFileAtomically(c.statsJson, std::string(head) + "\"paging\": " + r.paging.json() + "}\n");
+    writeFileAtomically(c.statsJson, std::string(head) + "\"device\": " + jsonQuoted(r.device) +
+                                         ", \"driver\": " + jsonQuoted(r.driver) + ", \"paging\": " + r.paging.json() + "}\n");
 }
 
 // Bricks are paged only when the container's bricks do not fit the budget beside the frame's other buffers.
@@ -230,6 +243,8 @@ Image renderVulkan(const Command& c, const PvbFile& file, const pvk::pv_render_p
     VulkanRenderer vk(vo);
     verbose(c, "vulkan device: " + vk.deviceName() + " (driver " + vk.driverName() + ")");
     r.backend = "vulkan";
+    r.device = vk.deviceName();
+    r.driver = vk.driverName();
     r.plan = planFrame(c, file, p, defaultDeviceBudget(vk.deviceHeapBytes()));
     r.paging = inCoreStats(file, r.plan);
     const pvk::pv_grid g = toKernelGrid(file.info().lattice);

@@ -19,11 +19,13 @@ namespace pv {
 std::string PagingStats::json() const {
     char buf[768];
     std::snprintf(buf, sizeof buf,
-                  "{\"paged\": %s, \"slots\": %zu, \"leaves\": %zu, \"passes\": %d, \"bricks_requested\": %llu, "
+                  "{\"paged\": %s, \"slots\": %zu, \"leaves\": %zu, \"passes\": %d, \"ray_runs\": %llu, "
+                  "\"bricks_requested\": %llu, "
                   "\"bricks_loaded\": %llu, \"bricks_distinct\": %llu, \"reload_factor\": %.4f, \"cache_hits\": %llu, "
                   "\"bytes_decoded\": %llu, \"bytes_uploaded\": %llu, \"decode_seconds\": %.6f, "
                   "\"upload_seconds\": %.6f, \"dispatch_seconds\": %.6f}",
-                  paged ? "true" : "false", slots, leaves, passes, static_cast<unsigned long long>(requested),
+                  paged ? "true" : "false", slots, leaves, passes, static_cast<unsigned long long>(rayRuns),
+                  static_cast<unsigned long long>(requested),
                   static_cast<unsigned long long>(loaded), static_cast<unsigned long long>(distinct), reloadFactor(),
                   static_cast<unsigned long long>(cacheHits), static_cast<unsigned long long>(bytesDecoded),
                   static_cast<unsigned long long>(bytesUploaded), decodeSeconds, uploadSeconds, dispatchSeconds);

@@ -19,6 +19,7 @@ struct PagingStats {
     std::size_t slots = 0;          // pool slots
     std::size_t leaves = 0;         // bricks in the container
     int passes = 0;                 // dispatches of the ray loop
+    std::uint64_t rayRuns = 0;      // rays run, summed over passes: a resumed pass runs only the waiting ones
     std::uint64_t requested = 0;    // brick requests served or deferred, summed over passes
     std::uint64_t loaded = 0;       // bricks copied into the pool
     std::uint64_t distinct = 0;     // different bricks loaded

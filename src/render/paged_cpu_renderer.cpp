@@ -132,6 +132,7 @@ Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::p
         while (!waiting.empty()) {
             st.pageTable = pager.pageTable().data();
             st.pass = std::uint32_t(++ps.passes);
+            ps.rayRuns += waiting.size();
             auto t = Clock::now();
             tbb::parallel_for(tbb::blocked_range<std::size_t>(0, waiting.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
                 PagedView view(st);

@@ -39,6 +39,15 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
                                "the ray states");
         m.rebind = true;
     }
+    // Two lists of band indices: each resumed pass reads the one its predecessor wrote.
+    const std::uint32_t bandRays = std::uint32_t(rows) * std::uint32_t(params.width);
+    const VkDeviceSize listBytes = 2 * VkDeviceSize(bandRays) * sizeof(std::uint32_t);
+    checkDescriptorRange(m.ctx, listBytes, "the waiting-ray lists of a band");
+    if (m.waiting.size() < listBytes) {
+        m.waiting = VulkanBuffer(m.ctx, listBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                                 "the waiting rays");
+        m.rebind = true;
+    }
     m.prepareFrame(params);
 
     std::uint64_t counters[PV_STAT_COUNT] = {};
@@ -48,15 +57,21 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
     auto start = Clock::now();
     for (int y0 = 0; y0 < params.height; y0 += rows) {
         const int bandRows = std::min(rows, params.height - y0);
+        VulkanWaitLists lists;  // pass one runs the whole band and lists what waits from entry 0
         for (bool resume = false;; resume = true) {
-            m.writeFrame(grid, params, y0, int(++m.pass), resume);
+            m.writeFrame(grid, params, y0, int(++m.pass), resume, lists);
             std::uint64_t c[PV_STAT_COUNT] = {};
             auto t = Clock::now();
-            m.dispatchBand(y0, bandRows, params.width, c);
+            if (resume) m.dispatchWaiting(lists.count, c);
+            else m.dispatchBand(y0, bandRows, params.width, c);
             ps.dispatchSeconds += since(t);
             ++ps.passes;
+            ps.rayRuns += resume ? lists.count : std::uint64_t(bandRows) * std::uint64_t(params.width);
             for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];
             if (c[PV_STAT_WAITING] == 0) break;
+            lists.count = std::uint32_t(c[PV_STAT_WAITING]);
+            lists.in = lists.out;
+            lists.out = lists.in == 0 ? bandRays : 0;
 
             m.requests.read(keys.data(), keys.size() * 4);
             m.usage.read(usage.data(), usage.size() * 4);

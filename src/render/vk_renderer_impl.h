@@ -8,6 +8,12 @@
 
 namespace pv {
 
+// The waiting-ray lists of an out-of-core pass (pv_frame.wait_*): a resumed pass runs `count` rays listed from
+// entry `in`; every pass lists the rays it leaves waiting from entry `out`.
+struct VulkanWaitLists {
+    std::uint32_t count = 0, in = 0, out = 0;
+};
+
 struct VulkanRenderer::Impl {
     explicit Impl(const VulkanOptions& o);
     ~Impl();
@@ -21,8 +27,11 @@ struct VulkanRenderer::Impl {
     // Records, submits and waits for one band's dispatch (requests are reset first when paged); adds the
     // band's counters (PV_STAT_*) to `counters`.
     void dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]);
-    // The frame block for rows from y0 on; paged frames also carry their pass number and resume flag.
-    void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass, bool resume);
+    // The same for a resumed out-of-core pass: one invocation per waiting ray of the band.
+    void dispatchWaiting(std::uint32_t rays, std::uint64_t counters[PV_STAT_COUNT]);
+    // The frame block for rows from y0 on; paged frames also carry their pass number, resume flag and lists.
+    void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass, bool resume,
+                    VulkanWaitLists lists = {});
     // Reads the band's pixel records back into rows y0 .. y0 + rows - 1 of the image.
     void readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const;
 
@@ -34,12 +43,14 @@ struct VulkanRenderer::Impl {
     VulkanTexelView poolView;        // pool (or poolStub) as R32_SFLOAT texels
     bool poolTexels = false;                 // render.comp reads bricks through poolView (else the device address)
     bool forcePoolAddress = false;           // VulkanOptions::forcePoolAddress
-    VulkanBuffer state, requests, usage;  // out-of-core only; one-word placeholders in-core
+    VulkanBuffer state, requests, usage, waiting;  // out-of-core only; one-word placeholders in-core
     bool paged = false;
     int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame
     std::uint32_t pass = 0;  // out-of-core passes so far (the usage marks' clock)
     VulkanBuffer frame, stats, pixels;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
+    // Records, submits and waits for one dispatch of groupsX x groupsY workgroups from row group baseY.
+    void dispatch(std::uint32_t baseY, std::uint32_t groupsX, std::uint32_t groupsY, std::uint64_t counters[PV_STAT_COUNT]);
     VkFence fence = VK_NULL_HANDLE;
     int bandRows = 0;    // VulkanOptions::bandRows
     bool rebind = true;  // a bound buffer was replaced since the descriptor set was written

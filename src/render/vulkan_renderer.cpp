@@ -59,7 +59,7 @@ VulkanContext::Options contextOptions(const VulkanOptions& o) {
 
 }  // namespace
 
-VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), bandRows(o.bandRows), forcePoolAddress(o.forcePoolAddress), log(o.log) {
+VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pipeline(ctx), forcePoolAddress(o.forcePoolAddress), bandRows(o.bandRows), log(o.log) {
     frame = VulkanBuffer(ctx, sizeof(pvk::pv_frame), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                          "the frame block");
     stats = VulkanBuffer(ctx, PV_STAT_COUNT * sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
@@ -68,6 +68,7 @@ VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pip
     state = VulkanBuffer(ctx, 64, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the ray states");
     requests = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the brick requests");
     usage = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the usage marks");
+    waiting = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the waiting rays");
     poolStub = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the pool stub");
     VkCommandBufferAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
@@ -114,7 +115,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     }
     if (rebind) {
         pipeline.bind(PipelineBuffers{maskView.handle(), poolView.handle(), pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
-                                      state.handle(), requests.handle(), usage.handle()});
+                                      state.handle(), requests.handle(), usage.handle(), waiting.handle()});
         rebind = false;
     }
     if (fresh) {
@@ -136,7 +137,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
 }
 
 void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int passNo,
-                                      bool resume) {
+                                      bool resume, VulkanWaitLists lists) {
     pvk::pv_frame f{};
     f.grid = grid;
     f.params = params;
@@ -146,12 +147,25 @@ void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_re
     f.pass = passNo;
     f.resume = resume ? 1 : 0;
     f.band_y0 = y0;
+    f.wait_count = lists.count;
+    f.wait_in = lists.in;
+    f.wait_out = lists.out;
     frame.write(&f, sizeof f);
     skip = params.skip;
 }
 
 void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]) {
-    const std::uint32_t groupsX = std::uint32_t((width + PV_WORKGROUP_X - 1) / PV_WORKGROUP_X);
+    dispatch(std::uint32_t(y0 / PV_WORKGROUP_Y), std::uint32_t((width + PV_WORKGROUP_X - 1) / PV_WORKGROUP_X),
+             std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), counters);
+}
+
+void VulkanRenderer::Impl::dispatchWaiting(std::uint32_t rays, std::uint64_t counters[PV_STAT_COUNT]) {
+    const std::uint32_t perGroup = PV_WORKGROUP_X * PV_WORKGROUP_Y;
+    dispatch(0, (rays + perGroup - 1) / perGroup, 1, counters);
+}
+
+void VulkanRenderer::Impl::dispatch(std::uint32_t baseY, std::uint32_t groupsX, std::uint32_t groupsY,
+                                    std::uint64_t counters[PV_STAT_COUNT]) {
     PV_VK_CHECK(vkResetCommandBuffer(cmd, 0));
     VkCommandBufferBeginInfo bi{};
     bi.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO;
@@ -163,8 +177,7 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
     pipeline.record(cmd, paged, skip, poolTexels);
-    vkCmdDispatchBase(cmd, 0, std::uint32_t(y0 / PV_WORKGROUP_Y), 0, groupsX,
-                      std::uint32_t((rows + PV_WORKGROUP_Y - 1) / PV_WORKGROUP_Y), 1);
+    vkCmdDispatchBase(cmd, 0, baseY, 0, groupsX, groupsY, 1);
     // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a
     // staging copy; the next band's fills are transfer writes after these shader writes.
     barrier(cmd, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, VK_ACCESS_SHADER_WRITE_BIT,
