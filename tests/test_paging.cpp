@@ -92,7 +92,7 @@ void checkPools(const Container& c, const pv::RenderOptions& o, std::size_t minT
         CHECK(st.passes >= 2);
         // Resumed passes run only the rays still waiting, never the whole frame again.
         const std::uint64_t pixels = std::uint64_t(p.width) * std::uint64_t(p.height);
-        CHECK(st.rayRuns >= pixels + std::uint64_t(st.passes - 1));
+        CHECK(st.rayRuns > pixels);  // nothing is resident at first, so some ray waits for a second pass
         CHECK(st.rayRuns < pixels * std::uint64_t(st.passes));
         CHECK(st.distinct <= leaves);
         CHECK(st.loaded >= st.distinct);

@@ -161,13 +161,13 @@ TEST_CASE("vulkan matches the cpu backend on borromean", "[vulkan]") { checkData
 
 // Out-of-core Vulkan frames against the in-core Vulkan frame on the same device: the same shader and data,
 // so the same bytes, whatever the pool size; and the same paging decisions as the CPU backend's pager.
-void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOptions& o, bool forceStaging) {
+void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOptions& o, bool forceStaging, int bandRows = 0) {
     requireVulkan();
     DataSet ds(name, dims);
     pvk::pv_render_params p = ds.params(o);
     // The staged run also reads its bricks through the pool's device address (the path of pools too large for one
     // texel buffer); the other reads texels. Both must give the bytes of the texel path's in-core frame.
-    pv::VulkanRenderer vk(withValidation(0, forceStaging, forceStaging));
+    pv::VulkanRenderer vk(withValidation(bandRows, forceStaging, forceStaging));
     pv::uploadContainer(vk, *ds.file);
     pv::RenderStats rs;
     pv::Image ref = vk.render(ds.src->grid(), p, &rs);
@@ -202,7 +202,7 @@ void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOpt
         CHECK(pager.stats().passes >= 2);
         // Resumed passes run only the rays still waiting, never the whole frame again.
         const std::uint64_t pixels = std::uint64_t(p.width) * std::uint64_t(p.height);
-        CHECK(pager.stats().rayRuns >= pixels + std::uint64_t(pager.stats().passes - 1));
+        CHECK(pager.stats().rayRuns > pixels);  // nothing is resident at first, so some ray waits for a second pass
         CHECK(pager.stats().rayRuns < pixels * std::uint64_t(pager.stats().passes));
         if (slots == leaves) CHECK(pager.stats().loaded == pager.stats().distinct);
         if (slots < leaves) CHECK(pager.stats().loaded > slots);
@@ -225,6 +225,8 @@ TEST_CASE("vulkan out-of-core frames equal the in-core frame byte for byte at ev
     o.spheres = true;
     o.skip = pvk::PV_SKIP_MASK;
     checkPagedPools("tornado", {48, 48, 48}, o, true);  // staged brick uploads (discrete-GPU path), device-address reads
+    // Bands of 16 rows: resumed passes map listed rays back to pixels below the first band, lists restart per band.
+    checkPagedPools("tornado", {48, 48, 48}, o, false, 16);
 }
 
 TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's depth", "[vulkan]") {

@@ -29,7 +29,8 @@ int bandRows(int width, int height, int granule) {
 std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height) {
     const std::uint64_t band = std::uint64_t(bandRows(width, height)) * std::uint64_t(width);
     return std::uint64_t(maskBytes) + 2 * std::uint64_t(leaves) * sizeof(std::int32_t) +
-           band * (sizeof(pvk::pv_out_pixel) + sizeof(pvk::pv_ray_state)) + kMiB;  // + frame block, counters, alignment
+           band * (sizeof(pvk::pv_out_pixel) + sizeof(pvk::pv_ray_state) + 2 * sizeof(std::uint32_t)) +
+           kMiB;  // + frame block, counters, alignment
 }
 
 PoolPlan planPool(std::uint64_t budget, std::uint64_t overhead, std::size_t leaves, std::size_t minSlots) {

@@ -18,8 +18,8 @@ constexpr std::size_t kBandPixels = std::size_t(1) << 18;
 // Rows per band for an image `width` wide: a multiple of `granule` (the workgroup height), at least one granule.
 int bandRows(int width, int height, int granule = 8);
 
-// Bytes a frame needs besides the pool: topology, page table, request keys, and the pixel records and ray
-// states of one band. The usage mark per slot is counted with the slot.
+// Bytes a frame needs besides the pool: topology, page table, request keys, and the pixel records, ray states
+// and the two waiting-ray lists of one band. The usage mark per slot is counted with the slot.
 std::uint64_t frameOverheadBytes(std::size_t leaves, std::size_t maskBytes, int width, int height);
 
 // Splits `budget`: in-core when all `leaves` bricks fit beside the overhead, else as many slots as fit. Throws

@@ -160,8 +160,11 @@ void VulkanRenderer::Impl::dispatchBand(int y0, int rows, int width, std::uint64
 }
 
 void VulkanRenderer::Impl::dispatchWaiting(std::uint32_t rays, std::uint64_t counters[PV_STAT_COUNT]) {
-    const std::uint32_t perGroup = PV_WORKGROUP_X * PV_WORKGROUP_Y;
-    dispatch(0, (rays + perGroup - 1) / perGroup, 1, counters);
+    const std::uint32_t perGroup = PV_WORKGROUP_X * PV_WORKGROUP_Y, groups = (rays + perGroup - 1) / perGroup;
+    if (groups > ctx.limits().maxComputeWorkGroupCount[0])
+        throw Error(std::to_string(rays) + " waiting rays need " + std::to_string(groups) + " workgroups; this device " +
+                    "dispatches at most " + std::to_string(ctx.limits().maxComputeWorkGroupCount[0]) + " (use narrower bands)");
+    dispatch(0, groups, 1, counters);
 }
 
 void VulkanRenderer::Impl::dispatch(std::uint32_t baseY, std::uint32_t groupsX, std::uint32_t groupsY,
