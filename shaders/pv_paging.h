@@ -21,6 +21,11 @@ struct pv_page_track {
     float key;     // the sample's priority key, for lazy requests and pins
     int ntouched;  // resident leaves the lazily tracked descent has read
     int touched[PV_TOUCH_MAX];
+    // The last eager reach (in leaves) found wholly resident this pass: residency changes only between passes,
+    // and its leaves are already marked, so the next sample with the same reach needs no lookups.
+    int ready;
+    ivec3 ready_lo;
+    ivec3 ready_hi;
 };
 
 PV_INLINE pv_page_track pv_track_begin() {
@@ -30,6 +35,9 @@ PV_INLINE pv_page_track pv_track_begin() {
     t.key = 0.0f;
     t.ntouched = 0;
     for (int i = 0; i < PV_TOUCH_MAX; ++i) t.touched[i] = -1;
+    t.ready = 0;
+    t.ready_lo = ivec3(0, 0, 0);
+    t.ready_hi = ivec3(0, 0, 0);
     return t;
 }
 
@@ -43,6 +51,7 @@ PV_INLINE int pv_track_require(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 lo
     t.key = key;
     t.ntouched = 0;
     if (t.lazy != 0) return 1;
+    if (t.ready != 0 && a == t.ready_lo && b == t.ready_hi) return 1;
     int ready = 1;
     for (int z = a.z; z <= b.z; ++z)
         for (int y = a.y; y <= b.y; ++y)
@@ -53,7 +62,12 @@ PV_INLINE int pv_track_require(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 lo
                 if (slot < 0) ready = 0;
                 else pv_page_mark(f, slot);
             }
-    if (ready != 0) return 1;
+    if (ready != 0) {
+        t.ready = 1;
+        t.ready_lo = a;
+        t.ready_hi = b;
+        return 1;
+    }
     for (int z = a.z; z <= b.z; ++z)
         for (int y = a.y; y <= b.y; ++y)
             for (int x = a.x; x <= b.x; ++x) {
