@@ -261,9 +261,14 @@ struct Timing {
         char b[256];
         std::snprintf(b, sizeof b,
                       "fastest of at least %d frames (more, up to %d, until a configuration's frames add up to %g s), "
-                      "configurations interleaved round-robin; frames over %g s run once",
-                      repeat, std::max(repeat, maxRepeat), minSeconds, longSeconds);
-        return b;
+                      "configurations interleaved round-robin",
+                      repeat, std::max(repeat, maxRepeat), minSeconds);
+        std::string s = b;
+        if (longSeconds < 1e29) {
+            std::snprintf(b, sizeof b, "; frames over %g s run once", longSeconds);
+            s += b;
+        }
+        return s;
     }
 };
 

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "bench_args.h"
+#include "bench_common.h"
 #include "core/dense_source.h"
 #include "core/extract.h"
 #include "core/generators.h"
@@ -42,6 +42,8 @@ Args parse(int argc, char** argv) {
     return a;
 }
 
+pvbench::Timing timing(const Args& a) { return pvbench::Timing{a.repeat, 1e30, 1.0}; }
+
 std::string benchOne(const std::string& name, const Args& a) {
     pv::FieldSet fs = pv::deriveFields(pv::generate(name, {a.dims, a.dims, a.dims}), pv::WChoice::parse("a"));
     pv::RenderOptions o;
@@ -52,20 +54,19 @@ std::string benchOne(const std::string& name, const Args& a) {
     pv::ExtractResult lines;
     double extractS = pvbench::medianSeconds(a.repeat, [&] { lines = pv::extractLines(fs, pv::computeFaceFlags(fs)); });
     pv::DenseSource src(fs, &mask);
-    pv::RenderStats on, off;
-    // Side by side in one run, interleaved, so machine noise hits both alike.
-    std::vector<double> tOn, tOff;
-    for (int r = 0; r < a.repeat; ++r) {
-        o.skip = pvk::PV_SKIP_HDDA;
-        pv::renderCpu(src, src.grid(), pv::makeRenderParams(o, fs), &on);
-        tOn.push_back(on.seconds);
-        o.skip = pvk::PV_SKIP_NONE;
-        pv::renderCpu(src, src.grid(), pv::makeRenderParams(o, fs), &off);
-        tOff.push_back(off.seconds);
-    }
-    std::sort(tOn.begin(), tOn.end());
-    std::sort(tOff.begin(), tOff.end());
-    double sOn = tOn[tOn.size() / 2], sOff = tOff[tOff.size() / 2];
+    // Side by side in one run, interleaved, so machine noise hits both alike; each one's fastest frame.
+    pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
+    std::vector<pvbench::Config> cs{{&b, pvk::PV_SKIP_HDDA, {}, {}}, {&b, pvk::PV_SKIP_NONE, {}, {}}};
+    pvbench::runInterleaved(
+        cs,
+        [&](const pvbench::Config& c) {
+            pvk::pv_render_params p = b.base;
+            p.skip = c.skip;
+            return p;
+        },
+        timing(a));
+    const pv::RenderStats &on = cs[0].last.stats, &off = cs[1].last.stats;
+    double sOn = cs[0].best(), sOff = cs[1].best();
     char buf[1024];
     std::snprintf(buf, sizeof buf,
                   "{\"dataset\": \"%s\", \"dims\": [%d, %d, %d], \"mask_seconds\": %.4f, \"active_fraction\": %.5f, "
@@ -83,9 +84,9 @@ std::string benchOne(const std::string& name, const Args& a) {
 int main(int argc, char** argv) {
     try {
         Args a = parse(argc, argv);
-        std::printf("{\"benchmark\": \"foundation\", \"machine\": %s, \"repeat\": %d, \"w\": \"a\", \"newton_iterations\": 10, "
-                    "\"step_voxels\": 0.5, \"results\": [\n",
-                    pvbench::machineJson().c_str(), a.repeat);
+        std::printf("{\"benchmark\": \"foundation\", \"machine\": %s, \"repeat\": %d, \"timing\": \"%s\", \"w\": \"a\", "
+                    "\"newton_iterations\": 10, \"step_voxels\": 0.5, \"results\": [\n",
+                    pvbench::machineJson().c_str(), a.repeat, timing(a).describe().c_str());
         for (std::size_t i = 0; i < a.datasets.size(); ++i) {
             std::printf("  %s%s\n", benchOne(a.datasets[i], a).c_str(), i + 1 < a.datasets.size() ? "," : "");
             std::fflush(stdout);

@@ -50,7 +50,7 @@ def benchmarks(build, quick):
 
 def run_all(build, quick, out, only):
     runs = {}
-    log = open(os.path.join(out, "log.txt"), "w")
+    log = open(os.path.join(out, "log.txt"), "a" if only else "w")  # a partial run keeps the others' log
     for name, argv in benchmarks(build, quick):
         if only and name not in only:
             continue
