@@ -3,6 +3,8 @@
 // they make the same requests and the pager (core/brick_pager.h) sees the same protocol from either.
 //
 // Needs pv_topology.h's PNanoVDB and, from the includer:
+//   PV_LAZY_REACH                                              0 when no sample's reach can exceed PV_EAGER_LEAVES
+//                                                              leaves (the lazy tracking then compiles away)
 //   int pv_page_leaf(pv_field_t f, ivec3 cell, out int slot)   leaf holding the cell (-1: none) and its pool
 //                                                              slot (-1: not resident)
 //   void pv_page_request(pv_field_t f, int leaf, float key)   ask for the leaf's brick; smaller keys first
@@ -47,7 +49,7 @@ PV_INLINE pv_page_track pv_track_begin() {
 // descent records what it reads and pv_track_take_miss pins that on a miss.
 PV_INLINE int pv_track_require(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 lo, ivec3 hi, float key) {
     ivec3 a = ivec3(lo.x >> 3, lo.y >> 3, lo.z >> 3), b = ivec3(hi.x >> 3, hi.y >> 3, hi.z >> 3);
-    t.lazy = (b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1) > PV_EAGER_LEAVES ? 1 : 0;
+    t.lazy = PV_LAZY_REACH != 0 && (b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1) > PV_EAGER_LEAVES ? 1 : 0;
     t.key = key;
     t.ntouched = 0;
     if (t.lazy != 0) return 1;
@@ -86,11 +88,12 @@ PV_INLINE int pv_track_slot(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 c) {
     if (leaf < 0) return -1;
     if (slot < 0) {
         // Outside any requested reach (which the wander bound rules out) the key 0 still gets it served.
-        pv_page_request(f, leaf, t.lazy != 0 ? t.key : 0.0f);
+        pv_page_request(f, leaf, PV_LAZY_REACH != 0 && t.lazy != 0 ? t.key : 0.0f);
         t.missed = 1;
         return -1;
     }
-    if (t.lazy != 0) {
+    // A branch lavapipe would run under a mask at every cell load: the pipeline drops it when no reach is wide.
+    if (PV_LAZY_REACH != 0 && t.lazy != 0) {
         pv_page_mark(f, slot);
         bool seen = false;
         for (int i = 0; i < t.ntouched; ++i) seen = seen || t.touched[i] == leaf;
@@ -107,7 +110,7 @@ PV_INLINE int pv_track_slot(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 c) {
 PV_INLINE int pv_track_take_miss(pv_field_t f, PV_INOUT(pv_page_track) t) {
     int m = t.missed;
     t.missed = 0;
-    if (m != 0 && t.lazy != 0)
+    if (PV_LAZY_REACH != 0 && m != 0 && t.lazy != 0)
         for (int i = 0; i < t.ntouched; ++i) pv_page_request(f, t.touched[i], t.key);
     return m;
 }

@@ -49,6 +49,9 @@ layout(constant_id = 1) const int PV_SKIP_MODE = PV_SKIP_HDDA;
 // 1 when the pool fits one texel buffer: bricks are then fetched as texels (lavapipe gathers those for all lanes
 // at once), else through the pool's device address.
 layout(constant_id = 2) const int PV_POOL_TEXELS = 0;
+// 0 when no sample's Newton reach can span more than PV_EAGER_LEAVES leaves (isotropic grids at the default
+// radius): pv_paging.h's lazy tracking, which lavapipe would run masked at every cell load, is then compiled out.
+layout(constant_id = 3) const int PV_LAZY_REACH = 1;
 
 float pv_pool(uint q) {
     if (PV_POOL_TEXELS != 0) return texelFetch(pool_texels, int(q)).x;

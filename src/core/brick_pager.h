@@ -78,6 +78,7 @@ public:
     void fetch(const std::vector<Load>& loads, const std::function<float*(std::size_t)>& dst);
 
     PagingStats& stats() { return stats_; }
+    const PvbFile& file() const { return file_; }
 
 private:
     const PvbFile& file_;

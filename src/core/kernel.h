@@ -57,6 +57,8 @@ inline void pv_page_mark(pv_field_t f, int slot) { f->pageMark(slot); }
 #include "shaders/pv_kernel.h"
 #include "shaders/pv_raycast.h"
 #include "shaders/pv_topology.h"
+// The CPU pays nothing for the lazy branch it does not take (no masked execution), so it always keeps it.
+constexpr int PV_LAZY_REACH = 1;
 #include "shaders/pv_paging.h"
 #include "shaders/pv_frame.h"
 

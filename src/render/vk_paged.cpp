@@ -5,6 +5,7 @@
 #include "core/brick_codec.h"
 #include "core/brick_pager.h"
 #include "core/error.h"
+#include "core/pvb_file.h"
 #include "render/vk_renderer_impl.h"
 
 namespace pv {
@@ -48,6 +49,8 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
                                  "the waiting rays");
         m.rebind = true;
     }
+    // The host's bound on a sample's reach, the one minPoolSlots sizes the pool by, picks the pipeline variant.
+    m.lazyReach = bricksPerSample(params.newton.max_wander, pager.file().info().lattice) > PV_EAGER_LEAVES;
     m.prepareFrame(params);
 
     std::uint64_t counters[PV_STAT_COUNT] = {};
@@ -64,9 +67,17 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
             auto t = Clock::now();
             if (resume) m.dispatchWaiting(lists.count, c);
             else m.dispatchBand(y0, bandRows, params.width, c);
-            ps.dispatchSeconds += since(t);
+            const double dispatchS = since(t);
+            ps.dispatchSeconds += dispatchS;
             ++ps.passes;
-            ps.rayRuns += resume ? lists.count : std::uint64_t(bandRows) * std::uint64_t(params.width);
+            const std::uint64_t ran = resume ? lists.count : std::uint64_t(bandRows) * std::uint64_t(params.width);
+            ps.rayRuns += ran;
+            if (m.log) {
+                char line[160];
+                std::snprintf(line, sizeof line, "pass %d (rows %d-%d): %llu rays in %.3f s, %u left waiting", ps.passes, y0,
+                              y0 + bandRows - 1, static_cast<unsigned long long>(ran), dispatchS, c[PV_STAT_WAITING] > 0 ? unsigned(c[PV_STAT_WAITING]) : 0u);
+                m.log(line);
+            }
             for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];
             if (c[PV_STAT_WAITING] == 0) break;
             lists.count = std::uint32_t(c[PV_STAT_WAITING]);

@@ -78,10 +78,11 @@ void VulkanPipeline::destroy() {
     if (descriptorPool_) vkDestroyDescriptorPool(dev, descriptorPool_, nullptr);  // frees the set with it
     for (auto& bySkip : pipelines_)
         for (auto& byPool : bySkip)
-            for (VkPipeline& p : byPool) {
-                if (p) vkDestroyPipeline(dev, p, nullptr);
-                p = VK_NULL_HANDLE;
-            }
+            for (auto& byLazy : byPool)
+                for (VkPipeline& p : byLazy) {
+                    if (p) vkDestroyPipeline(dev, p, nullptr);
+                    p = VK_NULL_HANDLE;
+                }
     if (layout_) vkDestroyPipelineLayout(dev, layout_, nullptr);
     if (setLayout_) vkDestroyDescriptorSetLayout(dev, setLayout_, nullptr);
     if (module_) vkDestroyShaderModule(dev, module_, nullptr);
@@ -116,19 +117,20 @@ void VulkanPipeline::bind(const PipelineBuffers& b) {
 // Specialisation lets the compiler drop the paths a frame cannot take. Out-of-core support then costs in-core
 // frames nothing, and the march of one skip mode carries no code of the others: that matters on lavapipe, which
 // runs every branch it cannot prove uniform under an execution mask.
-VkPipeline& VulkanPipeline::slot(bool paged, int skip, bool poolTexels) {
+VkPipeline& VulkanPipeline::slot(bool paged, int skip, bool poolTexels, bool lazyReach) {
     if (skip < 0 || skip > 2) throw Error("internal: skip mode " + std::to_string(skip) + " has no pipeline");
-    return pipelines_[paged ? 1 : 0][skip][poolTexels ? 1 : 0];
+    // In-core frames never page, so the lazy flag does not split their variants.
+    return pipelines_[paged ? 1 : 0][skip][poolTexels ? 1 : 0][paged && lazyReach ? 1 : 0];
 }
 
-VkPipeline VulkanPipeline::variant(bool paged, int skip, bool poolTexels) {
-    VkPipeline& p = slot(paged, skip, poolTexels);
+VkPipeline VulkanPipeline::variant(bool paged, int skip, bool poolTexels, bool lazyReach) {
+    VkPipeline& p = slot(paged, skip, poolTexels, lazyReach);
     if (p) return p;
-    // constant_id 0 PV_PAGED, 1 PV_SKIP_MODE, 2 PV_POOL_TEXELS
-    const std::int32_t values[3] = {paged ? 1 : 0, skip, poolTexels ? 1 : 0};
-    const VkSpecializationMapEntry entries[3] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}};
+    // constant_id 0 PV_PAGED, 1 PV_SKIP_MODE, 2 PV_POOL_TEXELS, 3 PV_LAZY_REACH
+    const std::int32_t values[4] = {paged ? 1 : 0, skip, poolTexels ? 1 : 0, paged && lazyReach ? 1 : 0};
+    const VkSpecializationMapEntry entries[4] = {{0, 0, 4}, {1, 4, 4}, {2, 8, 4}, {3, 12, 4}};
     VkSpecializationInfo spec{};
-    spec.mapEntryCount = 3;
+    spec.mapEntryCount = 4;
     spec.pMapEntries = entries;
     spec.dataSize = sizeof values;
     spec.pData = values;
@@ -146,14 +148,14 @@ VkPipeline VulkanPipeline::variant(bool paged, int skip, bool poolTexels) {
     return p;
 }
 
-bool VulkanPipeline::prepare(bool paged, int skip, bool poolTexels) {
-    if (slot(paged, skip, poolTexels)) return false;
-    variant(paged, skip, poolTexels);
+bool VulkanPipeline::prepare(bool paged, int skip, bool poolTexels, bool lazyReach) {
+    if (slot(paged, skip, poolTexels, lazyReach)) return false;
+    variant(paged, skip, poolTexels, lazyReach);
     return true;
 }
 
-void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels) {
-    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, variant(paged, skip, poolTexels));
+void VulkanPipeline::record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels, bool lazyReach) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, variant(paged, skip, poolTexels, lazyReach));
     vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, layout_, 0, 1, &set_, 0, nullptr);
 }
 

@@ -24,21 +24,21 @@ public:
     // Binds render.comp specialised on PV_PAGED (in-core or out-of-core), PV_SKIP_MODE (pvk::PV_SKIP_*) and
     // PV_POOL_TEXELS (bricks read through the pool's texel view or its device address), and the set. Each variant
     // is compiled on its first use.
-    void record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels);
+    void record(VkCommandBuffer cmd, bool paged, int skip, bool poolTexels, bool lazyReach);
     // Creates the variant now, so that frame timings leave it out; true when it is new (the caller then also
     // runs it once: lavapipe compiles to machine code only at the first dispatch).
-    bool prepare(bool paged, int skip, bool poolTexels);
+    bool prepare(bool paged, int skip, bool poolTexels, bool lazyReach);
 
 private:
     void destroy();
-    VkPipeline& slot(bool paged, int skip, bool poolTexels);
-    VkPipeline variant(bool paged, int skip, bool poolTexels);
+    VkPipeline& slot(bool paged, int skip, bool poolTexels, bool lazyReach);
+    VkPipeline variant(bool paged, int skip, bool poolTexels, bool lazyReach);
 
     const VulkanContext& ctx_;
     VkShaderModule module_ = VK_NULL_HANDLE;
     VkDescriptorSetLayout setLayout_ = VK_NULL_HANDLE;
     VkPipelineLayout layout_ = VK_NULL_HANDLE;
-    VkPipeline pipelines_[2][3][2] = {};  // [PV_PAGED][PV_SKIP_MODE][PV_POOL_TEXELS]
+    VkPipeline pipelines_[2][3][2][2] = {};  // [PV_PAGED][PV_SKIP_MODE][PV_POOL_TEXELS][PV_LAZY_REACH]
     VkDescriptorPool descriptorPool_ = VK_NULL_HANDLE;
     VkDescriptorSet set_ = VK_NULL_HANDLE;
 };

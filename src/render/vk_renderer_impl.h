@@ -45,6 +45,7 @@ struct VulkanRenderer::Impl {
     bool forcePoolAddress = false;           // VulkanOptions::forcePoolAddress
     VulkanBuffer state, requests, usage, waiting;  // out-of-core only; one-word placeholders in-core
     bool paged = false;
+    bool lazyReach = false;  // an out-of-core frame's reach can exceed PV_EAGER_LEAVES (PV_LAZY_REACH), set per frame
     int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame
     std::uint32_t pass = 0;  // out-of-core passes so far (the usage marks' clock)
     VulkanBuffer frame, stats, pixels;

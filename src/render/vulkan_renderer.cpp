@@ -104,7 +104,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     if (!pool) throw Error("internal: VulkanRenderer::render called before upload");
     if (params.width < 1 || params.height < 1) throw Error("internal: render size must be positive");
     const auto t0 = std::chrono::steady_clock::now();
-    const bool fresh = pipeline.prepare(paged, params.skip, poolTexels);
+    const bool fresh = pipeline.prepare(paged, params.skip, poolTexels, lazyReach);
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
     const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
     checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
@@ -128,8 +128,8 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         dispatchBand(0, PV_WORKGROUP_Y, PV_WORKGROUP_X, unused);
         if (log) {
             char line[128];
-            std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s", paged ? "out-of-core" : "in-core",
-                          skipName(params.skip),
+            std::snprintf(line, sizeof line, "compiled the %s pipeline for --skip %s in %.2f s",
+                          !paged ? "in-core" : lazyReach ? "out-of-core (lazy reach)" : "out-of-core", skipName(params.skip),
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
             log(line);
         }
@@ -179,7 +179,7 @@ void VulkanRenderer::Impl::dispatch(std::uint32_t baseY, std::uint32_t groupsX, 
     if (paged) vkCmdFillBuffer(cmd, requests.handle(), 0, VK_WHOLE_SIZE, kNoRequest);
     barrier(cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT,
             VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT);
-    pipeline.record(cmd, paged, skip, poolTexels);
+    pipeline.record(cmd, paged, skip, poolTexels, lazyReach);
     vkCmdDispatchBase(cmd, 0, baseY, 0, groupsX, groupsY, 1);
     // Counters, requests, usage marks and pixels go to the host either directly (mapped memory) or through a
     // staging copy; the next band's fills are transfer writes after these shader writes.
