@@ -35,7 +35,7 @@ inline std::string jnum(double v, const char* f = "%.6g") {
     std::snprintf(buf, sizeof buf, f, v);
     return buf;
 }
-inline std::string jstr(const std::string& s) { return "\"" + jsonEscape(s) + "\""; }
+inline std::string jstr(const std::string& s) { return jsonQuote(s); }
 
 // Builds one JSON object in insertion order, so the output reads in the order the benchmark measured it.
 class Obj {

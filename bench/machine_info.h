@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "core/json_text.h"
+
 namespace pvbench {
 
 inline std::string cpuModel() {
@@ -33,19 +35,12 @@ inline std::string today() {
     return buf;
 }
 
-inline std::string jsonEscape(const std::string& s) {
-    std::string r;
-    for (char c : s) {
-        if (c == '"' || c == '\\') r += '\\';
-        r += c;
-    }
-    return r;
-}
+using pv::jsonQuote;
 
 // The machine block of the benchmark JSON.
 inline std::string machineJson() {
-    return "{\"host\": \"" + jsonEscape(hostName()) + "\", \"cpu\": \"" + jsonEscape(cpuModel()) +
-           "\", \"threads\": " + std::to_string(tbb::info::default_concurrency()) + ", \"device\": \"CPU (TBB)\", \"date\": \"" +
+    return "{\"host\": " + jsonQuote(hostName()) + ", \"cpu\": " + jsonQuote(cpuModel()) +
+           ", \"threads\": " + std::to_string(tbb::info::default_concurrency()) + ", \"device\": \"CPU (TBB)\", \"date\": \"" +
            today() + "\"}";
 }
 
@@ -54,8 +49,8 @@ inline std::string machineJson() {
 inline std::string machineJson(const std::string& vulkanDevice, const std::string& vulkanDriver) {
     std::string m = machineJson();
     m.pop_back();
-    return m + ", \"vulkan_device\": \"" + jsonEscape(vulkanDevice) + "\", \"vulkan_driver\": \"" +
-           jsonEscape(vulkanDriver) + "\"}";
+    return m + ", \"vulkan_device\": " + jsonQuote(vulkanDevice) + ", \"vulkan_driver\": " + jsonQuote(vulkanDriver) +
+           "}";
 }
 
 // Median wall time of `repeat` runs of f, in seconds.

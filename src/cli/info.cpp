@@ -8,6 +8,7 @@
 
 #include "cli/input.h"
 #include "core/generators.h"
+#include "core/json_text.h"
 #include "core/pvb_file.h"
 
 namespace pv {
@@ -27,16 +28,6 @@ std::string num(double x) {
 }
 
 std::string triple(const double* a) { return "[" + num(a[0]) + ", " + num(a[1]) + ", " + num(a[2]) + "]"; }
-
-std::string quote(const std::string& s) {
-    std::string r = "\"";
-    for (char ch : s) {
-        if (ch == '"' || ch == '\\') r += '\\';
-        if (ch == '\n') { r += "\\n"; continue; }
-        r += ch;
-    }
-    return r + "\"";
-}
 
 void latticeFacts(std::vector<Fact>& f, const Lattice& L) {
     double dims[3] = {double(L.dims[0]), double(L.dims[1]), double(L.dims[2])};
@@ -97,7 +88,7 @@ int runInfo(const Command& c) {
         std::printf("{");
         for (std::size_t i = 0; i < facts.size(); ++i)
             std::printf("%s\"%s\": %s", i ? ", " : "", facts[i].key.c_str(),
-                        facts[i].quoted ? quote(facts[i].value).c_str() : facts[i].value.c_str());
+                        facts[i].quoted ? jsonQuote(facts[i].value).c_str() : facts[i].value.c_str());
         std::printf("}\n");
     } else {
         for (const Fact& f : facts) std::printf("%-24s %s\n", (f.key + ":").c_str(), f.value.c_str());

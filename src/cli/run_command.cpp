@@ -13,6 +13,7 @@
 #include "core/extract.h"
 #include "core/field_io.h"
 #include "core/generators.h"
+#include "core/json_text.h"
 #include "core/mask.h"
 #include "core/png_write.h"
 #include "core/progress.h"
@@ -171,17 +172,6 @@ struct FrameReport {
     PagingStats paging;
 };
 
-// A JSON string literal: device and driver names are free text.
-std::string jsonQuoted(const std::string& s) {
-    std::string o = "\"";
-    for (char ch : s) {
-        if (ch == '"' || ch == '\\') o += '\\';
-        if (static_cast<unsigned char>(ch) < 0x20) o += ' ';
-        else o += ch;
-    }
-    return o + "\"";
-}
-
 void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const FrameReport& r) {
     if (c.statsJson.empty()) return;
     char head[512];
@@ -191,8 +181,8 @@ void writeStatsJson(const Command& c, const pvk::pv_render_params& p, const Fram
                   r.backend.c_str(), p.width, p.height, r.work.seconds, static_cast<unsigned long long>(r.work.samples),
                   static_cast<unsigned long long>(r.work.seeds), static_cast<unsigned long long>(r.work.hits),
                   static_cast<unsigned long long>(r.plan.budget), static_cast<unsigned long long>(r.plan.overhead));
-    writeFileAtomically(c.statsJson, std::string(head) + "\"device\": " + jsonQuoted(r.device) +
-                                         ", \"driver\": " + jsonQuoted(r.driver) + ", \"paging\": " + r.paging.json() + "}\n");
+    writeFileAtomically(c.statsJson, std::string(head) + "\"device\": " + jsonQuote(r.device) +
+                                         ", \"driver\": " + jsonQuote(r.driver) + ", \"paging\": " + r.paging.json() + "}\n");
 }
 
 // Bricks are paged only when the container's bricks do not fit the budget beside the frame's other buffers.
