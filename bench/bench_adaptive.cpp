@@ -22,16 +22,16 @@ struct Args {
     std::vector<int> grids{64, 128, 256, 512};
     std::vector<double> steps{0.25, 0.5, 1, 2};
     double refStep = 0.25;
-    pvbench::Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
+    pvbench::TimingArgs t;
 };
 
 Args parse(int argc, char** argv) {
     Args a;
     bool quick = false;
     // What was set explicitly, so --quick leaves it alone.
-    bool dimsSet = false, sizeSet = false, radiiSet = false, vpSet = false, gridSet = false, repeatSet = false,
-         longSet = false, minSet = false;
+    bool dimsSet = false, sizeSet = false, radiiSet = false, vpSet = false, gridSet = false;
     pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
+        if (a.t.take(s, next)) return;
         if (s == "--sections") a.sections = pvbench::splitList(next());
         else if (s == "--sweep-datasets") a.sweepSets = pvbench::splitList(next());
         else if (s == "--scale-dataset") a.scaleSet = next();
@@ -42,9 +42,6 @@ Args parse(int argc, char** argv) {
         else if (s == "--grids") a.grids = pvbench::splitInts(next()), gridSet = true;
         else if (s == "--steps") a.steps = pvbench::splitDoubles(next());
         else if (s == "--reference-step") a.refStep = std::stod(next());
-        else if (s == "--repeat") a.timing.repeat = std::stoi(next()), repeatSet = true;
-        else if (s == "--long") a.timing.longSeconds = std::stod(next()), longSet = true;
-        else if (s == "--min-seconds") a.timing.minSeconds = std::stod(next()), minSet = true;
         else if (s == "--quick") quick = true;
         else if (s == "--help" || s == "-h") {
             std::printf(
@@ -52,9 +49,10 @@ Args parse(int argc, char** argv) {
                 "         [--scale-dataset NAME] [--dims N] [--size PIXELS] [--radii VOXELS,..] [--viewports 256,..]\n"
                 "         [--grids 64,..] [--steps 0.25,..] [--reference-step S] [--repeat K] [--long SECONDS]\n"
                 "         [--min-seconds S] [--quick]\n"
-                "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
+                "%s"
                 "  --quick: 64^3 sweeps at 128x128, viewports up to 512, grids up to 128, 3 repeats, --long 2,\n"
-                "           --min-seconds 0.5\n");
+                "           --min-seconds 0.5\n",
+                pvbench::TimingArgs::kHelp);
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
     });
@@ -64,9 +62,7 @@ Args parse(int argc, char** argv) {
         if (!radiiSet) a.radii = {0.5, 1, 2, 4, 8};
         if (!vpSet) a.viewports = {128, 256, 512};
         if (!gridSet) a.grids = {32, 64, 128};
-        if (!repeatSet) a.timing.repeat = 3;
-        if (!longSet) a.timing.longSeconds = 2;
-        if (!minSet) a.timing.minSeconds = 0.5;
+        a.t.quick();
     }
     return a;
 }
@@ -83,21 +79,7 @@ pv::FieldSet fieldsFor(const std::string& name, int n) {
 
 double maxSpacing(const pv::Lattice& L) { return std::max({L.spacing[0], L.spacing[1], L.spacing[2]}); }
 
-// Times none / mask / hdda on one dense source, interleaved; returns their configs in that order.
-std::vector<pvbench::Config> timeSkips(pvbench::Backend& b, const pvk::pv_render_params& base, const std::vector<int>& skips,
-                                       const Args& a) {
-    std::vector<pvbench::Config> cs;
-    for (int s : skips) cs.push_back({&b, s, {}, {}});
-    pvbench::runInterleaved(
-        cs,
-        [&](const pvbench::Config& c) {
-            pvk::pv_render_params p = base;
-            p.skip = c.skip;
-            return p;
-        },
-        a.timing);
-    return cs;
-}
+using pvbench::timeSkips;
 
 void warm(pvbench::Backend& b) {
     pvk::pv_render_params p = b.base;
@@ -120,7 +102,7 @@ std::string radiusSweep(const Args& a) {
             pv::DenseSource src(fs, &mask);
             pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
             warm(b);
-            auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}, a);
+            auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_MASK, pvk::PV_SKIP_HDDA}, a.t.timing);
             double tn = cs[0].best(), tm = cs[1].best(),
                    th = cs[2].best();
             Obj p;
@@ -153,7 +135,7 @@ std::string viewportScaling(const Args& a) {
         o.width = o.height = n;
         pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
         warm(b);
-        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
+        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a.t.timing);
         double tn = cs[0].best(), th = cs[1].best();
         Obj p;
         p.integer("size", n).num("none_seconds", tn, "%.4f").num("hdda_seconds", th, "%.4f");
@@ -196,7 +178,7 @@ std::string gridScaling(const Args& a) {
         pv::DenseSource src(fs, &mask);
         pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
         warm(b);
-        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a);
+        auto cs = timeSkips(b, b.base, {pvk::PV_SKIP_NONE, pvk::PV_SKIP_HDDA}, a.t.timing);
         double tn = cs[0].best(), th = cs[1].best();
         Obj p;
         p.integer("dims", n).num("fields_seconds", fieldsS, "%.4f").num("mask_seconds", maskS, "%.4f");
@@ -233,7 +215,7 @@ std::string stepQuality(const Args& a) {
             cs.push_back({&b, pvk::PV_SKIP_HDDA, {}, {}});
         }
         pvbench::runInterleaved(
-            cs, [&](const pvbench::Config& c) { return ps[std::size_t(&c - cs.data())]; }, a.timing);
+            cs, [&](const pvbench::Config& c) { return ps[std::size_t(&c - cs.data())]; }, a.t.timing);
         std::vector<std::string> points;
         for (std::size_t i = 0; i < a.steps.size(); ++i) {
             pvbench::ImageDiff d = pvbench::compareImages(cs[i].last.image, ref.image);
@@ -266,10 +248,10 @@ int main(int argc, char** argv) {
             if (!pv::findGenerator(n)) throw std::runtime_error("unknown data set " + n);
         if (!pv::findGenerator(a.scaleSet)) throw std::runtime_error("unknown data set " + a.scaleSet);
         Obj settings;
-        settings.integer("dims", a.dims).integer("size", a.size).integer("repeat", a.timing.repeat);
-        settings.num("long_seconds", a.timing.longSeconds).num("min_seconds", a.timing.minSeconds);
+        settings.integer("dims", a.dims).integer("size", a.size).integer("repeat", a.t.timing.repeat);
+        settings.num("long_seconds", a.t.timing.longSeconds).num("min_seconds", a.t.timing.minSeconds);
         settings.integer("newton_iterations", 10).num("step_voxels", 0.5).str("w", "a").boolean("dvr", false);
-        settings.str("backend", "cpu-dense (TBB)").str("timing", a.timing.describe());
+        settings.str("backend", "cpu-dense (TBB)").str("timing", a.t.timing.describe());
         std::printf("{\"benchmark\": \"adaptive\", \"machine\": %s,\n \"settings\": %s", pvbench::machineJson().c_str(),
                     settings.json().c_str());
         std::fflush(stdout);

@@ -301,6 +301,46 @@ inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk
     }
 }
 
+// Times the given skip modes of one backend on the same parameters, interleaved; the configs in that order.
+inline std::vector<Config> timeSkips(Backend& b, const pvk::pv_render_params& base, const std::vector<int>& skips,
+                                     const Timing& t) {
+    std::vector<Config> cs;
+    for (int s : skips) cs.push_back({&b, s, {}, {}});
+    runInterleaved(
+        cs,
+        [&](const Config& c) {
+            pvk::pv_render_params p = base;
+            p.skip = c.skip;
+            return p;
+        },
+        t);
+    return cs;
+}
+
+// The timing options of the benches that time frames: --repeat, --long, --min-seconds, and what --quick
+// changes of them unless given.
+struct TimingArgs {
+    Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
+    bool repeatSet = false, longSet = false, minSet = false;
+    static constexpr const char* kHelp =
+        "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
+        "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n";
+    // Takes option s (and its value) when it is one of these; false otherwise.
+    bool take(const std::string& s, const std::function<std::string()>& next) {
+        if (s == "--repeat") timing.repeat = std::stoi(next()), repeatSet = true;
+        else if (s == "--long") timing.longSeconds = std::stod(next()), longSet = true;
+        else if (s == "--min-seconds") timing.minSeconds = std::stod(next()), minSet = true;
+        else return false;
+        return true;
+    }
+    // --quick: 3 repeats, --long 2, --min-seconds 0.5.
+    void quick() {
+        if (!repeatSet) timing.repeat = 3;
+        if (!longSet) timing.longSeconds = 2;
+        if (!minSet) timing.minSeconds = 0.5;
+    }
+};
+
 // Memory a dense field set of n^3 nodes needs while it is derived (v, J, w, context, mask and slack), in bytes.
 inline double denseBytesNeeded(const pv::Dims& d) { return double(d[0]) * d[1] * d[2] * 4.0 * 24.0; }
 inline double memAvailableBytes() {

@@ -56,15 +56,7 @@ std::string benchOne(const std::string& name, const Args& a) {
     pv::DenseSource src(fs, &mask);
     // Side by side in one run, interleaved, so machine noise hits both alike; each one's fastest frame.
     pvbench::Backend b = pvbench::cpuBackend("cpu-dense", src, src.grid(), pv::makeRenderParams(o, fs));
-    std::vector<pvbench::Config> cs{{&b, pvk::PV_SKIP_HDDA, {}, {}}, {&b, pvk::PV_SKIP_NONE, {}, {}}};
-    pvbench::runInterleaved(
-        cs,
-        [&](const pvbench::Config& c) {
-            pvk::pv_render_params p = b.base;
-            p.skip = c.skip;
-            return p;
-        },
-        timing(a));
+    const std::vector<pvbench::Config> cs = pvbench::timeSkips(b, b.base, {pvk::PV_SKIP_HDDA, pvk::PV_SKIP_NONE}, timing(a));
     const pv::RenderStats &on = cs[0].last.stats, &off = cs[1].last.stats;
     double sOn = cs[0].best(), sOff = cs[1].best();
     char buf[1024];

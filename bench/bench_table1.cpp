@@ -28,21 +28,19 @@ struct Args {
     std::vector<Series> series;
     int dims = 128;
     int size = 1000;  // the paper's 1000 x 1000
-    pvbench::Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
+    pvbench::TimingArgs t;
     bool sparse = true, vulkan = true;
     std::string tmp = std::filesystem::temp_directory_path().string();
 };
 
 Args parse(int argc, char** argv) {
     Args a;
-    bool sizeSet = false, dimsSet = false, repeatSet = false, longSet = false, minSet = false, quick = false;
+    bool sizeSet = false, dimsSet = false, quick = false;
     pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
+        if (a.t.take(s, next)) return;
         if (s == "--datasets" || s == "--dataset") a.datasets = pvbench::splitList(next());
         else if (s == "--dims") a.dims = std::stoi(next()), dimsSet = true;
         else if (s == "--size") a.size = std::stoi(next()), sizeSet = true;
-        else if (s == "--repeat") a.timing.repeat = std::stoi(next()), repeatSet = true;
-        else if (s == "--long") a.timing.longSeconds = std::stod(next()), longSet = true;
-        else if (s == "--min-seconds") a.timing.minSeconds = std::stod(next()), minSet = true;
         else if (s == "--quick") quick = true;
         else if (s == "--no-sparse") a.sparse = false;
         else if (s == "--no-vulkan") a.vulkan = false;
@@ -60,9 +58,9 @@ Args parse(int argc, char** argv) {
                 "                           [--long SECONDS] [--min-seconds S] [--no-sparse] [--no-vulkan] [--tmp DIR]\n"
                 "                           [--time-series NAME=GLOB:DT ...]\n"
                 "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder-380x47=DIR/loc-*.txt:0.1)\n"
-                "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
-                "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n"
-                "  --quick: 64^3, 128x128, 3 repeats, --long 2, --min-seconds 0.5 (explicit options still win)\n");
+                "%s"
+                "  --quick: 64^3, 128x128, 3 repeats, --long 2, --min-seconds 0.5 (explicit options still win)\n",
+                pvbench::TimingArgs::kHelp);
             std::exit(0);
         } else throw std::runtime_error("unknown option " + s);
     });
@@ -70,11 +68,9 @@ Args parse(int argc, char** argv) {
     if (quick) {
         if (!dimsSet) a.dims = 64;
         if (!sizeSet) a.size = 128;
-        if (!repeatSet) a.timing.repeat = 3;
-        if (!longSet) a.timing.longSeconds = 2;
-        if (!minSet) a.timing.minSeconds = 0.5;
+        a.t.quick();
     }
-    if (a.dims < 8 || a.size < 8 || a.timing.repeat < 1) throw std::runtime_error("--dims >= 8, --size >= 8, --repeat >= 1");
+    if (a.dims < 8 || a.size < 8 || a.t.timing.repeat < 1) throw std::runtime_error("--dims >= 8, --size >= 8, --repeat >= 1");
     return a;
 }
 
@@ -122,7 +118,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
     const double radius = pv::tubeRadius(o, fs.v.lattice);
 
     // The baseline: Bernstein face flags plus subdivision to 1e-5, as the paper's "PV baseline" column.
-    int baseRepeat = std::min(a.timing.repeat, 3);
+    int baseRepeat = std::min(a.t.timing.repeat, 3);
     pv::ExtractOptions eo;
     eo.tolerance = 1e-5;
     pv::ExtractResult lines;
@@ -207,7 +203,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
                 p.skip = c.skip;
                 return p;
             },
-            a.timing);
+            a.t.timing);
 
         // Reference images for the parity columns: the same backend without skipping, and the CPU dense frame.
         auto find = [&](const std::string& backend, int skip) -> const pvbench::Config* {
@@ -268,10 +264,10 @@ int main(int argc, char** argv) {
         Obj settings;
         settings.raw("size", "[" + std::to_string(a.size) + ", " + std::to_string(a.size) + "]");
         settings.integer("newton_iterations", 10).num("step_voxels", 0.5).str("w", "a").boolean("dvr", false);
-        settings.str("radius", "one voxel (largest spacing); the mask is dilated by it").integer("repeat", a.timing.repeat);
-        settings.num("long_seconds", a.timing.longSeconds).num("min_seconds", a.timing.minSeconds);
+        settings.str("radius", "one voxel (largest spacing); the mask is dilated by it").integer("repeat", a.t.timing.repeat);
+        settings.num("long_seconds", a.t.timing.longSeconds).num("min_seconds", a.t.timing.minSeconds);
         settings.num("baseline_tolerance", 1e-5);
-        settings.str("timing", a.timing.describe());
+        settings.str("timing", a.t.timing.describe());
         std::printf("{\"benchmark\": \"table1\", \"machine\": %s,\n \"vulkan\": %s,\n \"settings\": %s,\n \"paper\": %s,\n"
                     " \"results\": [\n",
                     pvbench::machineJsonWithVulkan(vk).c_str(), vk.json().c_str(), settings.json().c_str(),
