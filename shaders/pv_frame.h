@@ -11,10 +11,10 @@ struct pv_frame {
     // Out-of-core frames (render/vk_paged.cpp, the PV_PAGED pipeline) run in passes: rays that need a brick
     // the pool lacks record a request, save their pv_ray_state and stop; the next pass resumes them.
     int pass;     // this pass's number: the usage mark written for every slot a ray reads
-    int resume;   // 1: run only the rays the last pass left waiting, each from its saved state
     int band_y0;  // the first image row of this dispatch: ray state is stored per band
-    // The waiting-ray lists (PV_BINDING_WAITING): a resumed pass runs wait_count rays, listed by band index from
-    // entry wait_in; every pass appends the rays it leaves waiting from entry wait_out.
+    // The waiting-ray lists (PV_BINDING_WAITING): a resumed pass (wait_count > 0) runs the wait_count rays listed
+    // by band index from entry wait_in, each from its saved state; a band's first pass (0) runs the whole band.
+    // Every pass appends the rays it leaves waiting from entry wait_out.
     uint wait_count;
     uint wait_in;
     uint wait_out;

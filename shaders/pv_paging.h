@@ -30,6 +30,10 @@ struct pv_page_track {
     ivec3 ready_hi;
 };
 
+// Whether this sample's reach is tracked lazily. PV_LAZY_REACH first: where it is 0 the compiler drops every
+// lazy branch (lavapipe would otherwise run them under a mask at every cell load).
+PV_INLINE bool pv_track_is_lazy(PV_INOUT(pv_page_track) t) { return PV_LAZY_REACH != 0 && t.lazy != 0; }
+
 PV_INLINE pv_page_track pv_track_begin() {
     pv_page_track t;
     t.missed = 0;
@@ -52,7 +56,7 @@ PV_INLINE int pv_track_require(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 lo
     t.lazy = PV_LAZY_REACH != 0 && (b.x - a.x + 1) * (b.y - a.y + 1) * (b.z - a.z + 1) > PV_EAGER_LEAVES ? 1 : 0;
     t.key = key;
     t.ntouched = 0;
-    if (t.lazy != 0) return 1;
+    if (pv_track_is_lazy(t)) return 1;
     if (t.ready != 0 && a == t.ready_lo && b == t.ready_hi) return 1;
     int ready = 1;
     for (int z = a.z; z <= b.z; ++z)
@@ -88,12 +92,11 @@ PV_INLINE int pv_track_slot(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 c) {
     if (leaf < 0) return -1;
     if (slot < 0) {
         // Outside any requested reach (which the wander bound rules out) the key 0 still gets it served.
-        pv_page_request(f, leaf, PV_LAZY_REACH != 0 && t.lazy != 0 ? t.key : 0.0f);
+        pv_page_request(f, leaf, pv_track_is_lazy(t) ? t.key : 0.0f);
         t.missed = 1;
         return -1;
     }
-    // A branch lavapipe would run under a mask at every cell load: the pipeline drops it when no reach is wide.
-    if (PV_LAZY_REACH != 0 && t.lazy != 0) {
+    if (pv_track_is_lazy(t)) {
         pv_page_mark(f, slot);
         bool seen = false;
         for (int i = 0; i < t.ntouched; ++i) seen = seen || t.touched[i] == leaf;
@@ -110,7 +113,7 @@ PV_INLINE int pv_track_slot(pv_field_t f, PV_INOUT(pv_page_track) t, ivec3 c) {
 PV_INLINE int pv_track_take_miss(pv_field_t f, PV_INOUT(pv_page_track) t) {
     int m = t.missed;
     t.missed = 0;
-    if (PV_LAZY_REACH != 0 && m != 0 && t.lazy != 0)
+    if (m != 0 && pv_track_is_lazy(t))
         for (int i = 0; i < t.ntouched; ++i) pv_page_request(f, t.touched[i], t.key);
     return m;
 }

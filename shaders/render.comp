@@ -132,7 +132,7 @@ void main() {
     ivec2 px;
     uint si;  // the ray's index in the band
     pv_ray_state s;
-    if (PV_PAGED != 0 && frame.resume != 0) {
+    if (PV_PAGED != 0 && frame.wait_count != 0) {
         // A resumed pass is a 1D dispatch over the rays the last one left waiting, not the whole band again: on
         // lavapipe a finished ray still costs a pass through every loop body, and most rays finish in pass one.
         uint k = gl_WorkGroupID.x * uint(PV_WORKGROUP_X * PV_WORKGROUP_Y) + gl_LocalInvocationIndex;

@@ -61,10 +61,11 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
     for (int y0 = 0; y0 < params.height; y0 += rows) {
         const int bandRows = std::min(rows, params.height - y0);
         VulkanWaitLists lists;  // pass one runs the whole band and lists what waits from entry 0
-        for (bool resume = false;; resume = true) {
-            m.writeFrame(grid, params, y0, int(++m.pass), resume, lists);
+        for (;;) {
+            m.writeFrame(grid, params, y0, int(++m.pass), lists);
             std::uint64_t c[PV_STAT_COUNT] = {};
             auto t = Clock::now();
+            const bool resume = lists.count != 0;
             if (resume) m.dispatchWaiting(lists.count, c);
             else m.dispatchBand(y0, bandRows, params.width, c);
             const double dispatchS = since(t);
@@ -74,8 +75,9 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
             ps.rayRuns += ran;
             if (m.log) {
                 char line[160];
-                std::snprintf(line, sizeof line, "pass %d (rows %d-%d): %llu rays in %.3f s, %u left waiting", ps.passes, y0,
-                              y0 + bandRows - 1, static_cast<unsigned long long>(ran), dispatchS, c[PV_STAT_WAITING] > 0 ? unsigned(c[PV_STAT_WAITING]) : 0u);
+                std::snprintf(line, sizeof line, "pass %d (rows %d-%d): %llu rays in %.3f s, %llu left waiting", ps.passes,
+                              y0, y0 + bandRows - 1, static_cast<unsigned long long>(ran), dispatchS,
+                              static_cast<unsigned long long>(c[PV_STAT_WAITING]));
                 m.log(line);
             }
             for (int i = 0; i < PV_STAT_COUNT; ++i) counters[i] += c[i];

@@ -29,8 +29,10 @@ struct VulkanRenderer::Impl {
     void dispatchBand(int y0, int rows, int width, std::uint64_t counters[PV_STAT_COUNT]);
     // The same for a resumed out-of-core pass: one invocation per waiting ray of the band.
     void dispatchWaiting(std::uint32_t rays, std::uint64_t counters[PV_STAT_COUNT]);
-    // The frame block for rows from y0 on; paged frames also carry their pass number, resume flag and lists.
-    void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass, bool resume,
+    // What both record: one dispatch of groupsX x groupsY workgroups from row group baseY.
+    void dispatch(std::uint32_t baseY, std::uint32_t groupsX, std::uint32_t groupsY, std::uint64_t counters[PV_STAT_COUNT]);
+    // The frame block for rows from y0 on; paged frames also carry their pass number and waiting-ray lists.
+    void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass,
                     VulkanWaitLists lists = {});
     // Reads the band's pixel records back into rows y0 .. y0 + rows - 1 of the image.
     void readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const;
@@ -50,8 +52,6 @@ struct VulkanRenderer::Impl {
     std::uint32_t pass = 0;  // out-of-core passes so far (the usage marks' clock)
     VulkanBuffer frame, stats, pixels;
     VkCommandBuffer cmd = VK_NULL_HANDLE;
-    // Records, submits and waits for one dispatch of groupsX x groupsY workgroups from row group baseY.
-    void dispatch(std::uint32_t baseY, std::uint32_t groupsX, std::uint32_t groupsY, std::uint64_t counters[PV_STAT_COUNT]);
     VkFence fence = VK_NULL_HANDLE;
     int bandRows = 0;    // VulkanOptions::bandRows
     bool rebind = true;  // a bound buffer was replaced since the descriptor set was written

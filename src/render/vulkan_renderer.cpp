@@ -137,7 +137,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
 }
 
 void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int passNo,
-                                      bool resume, VulkanWaitLists lists) {
+                                      VulkanWaitLists lists) {
     pvk::pv_frame f{};
     f.grid = grid;
     f.params = params;
@@ -145,7 +145,6 @@ void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_re
     f.pool_lo = std::uint32_t(a & 0xffffffffu);
     f.pool_hi = std::uint32_t(a >> 32);
     f.pass = passNo;
-    f.resume = resume ? 1 : 0;
     f.band_y0 = y0;
     f.wait_count = lists.count;
     f.wait_in = lists.in;
@@ -216,7 +215,7 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
     auto start = std::chrono::steady_clock::now();
     for (int y0 = 0; y0 < params.height; y0 += rows) {
         const int bandRows = std::min(rows, params.height - y0);
-        m.writeFrame(grid, params, y0, 0, false);
+        m.writeFrame(grid, params, y0, 0);
         m.dispatchBand(y0, bandRows, params.width, counters);
         m.readBand(params, y0, bandRows, img);
     }
