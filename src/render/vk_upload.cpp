@@ -98,8 +98,8 @@ void VulkanRenderer::upload(const std::vector<std::uint8_t>& maskGrid, const std
         if (s < -1 || s >= slots)
             throw Error("the page table names pool slot " + std::to_string(s) + " of " + std::to_string(slots));
     replaceTopology(m, maskGrid, pageTable);
-    // The pool is no descriptor: render.comp reads it through its device address, so its size is not capped
-    // by maxStorageBufferRange (128 MiB on lavapipe).
+    // The pool is no storage-buffer descriptor: render.comp reads it as texels when it fits one texel buffer, else
+    // through its device address, so its size is not capped by maxStorageBufferRange (128 MiB on lavapipe).
     VulkanBuffer p(m.ctx, poolFloats * sizeof(float), kPoolUsage, VulkanBuffer::Memory::DeviceLocal, "the brick pool");
     p.write(pool, poolFloats * sizeof(float));
     m.pool = std::move(p);
