@@ -1,0 +1,89 @@
+// Face roots of the explicit extraction: the roots of f = v x w on one face, by subdivision and Gauss-Newton.
+#pragma once
+#include <array>
+#include <vector>
+
+#include "core/dense_source.h"
+#include "core/grid.h"
+#include "core/kernel.h"
+
+namespace pv {
+
+struct ExtractOptions;
+
+namespace extract {
+
+// The smallest merge radius a root gets, in voxels (see kMergeFactor in extract_face_roots.cpp).
+const double kMergeMin = 1e-6;
+
+// The in-face axes in faceCorners' (u, v) order.
+inline void faceAxes(int axis, int& ua, int& va) {
+    ua = axis == 0 ? 1 : 0;
+    va = axis == 2 ? 1 : 2;
+}
+
+struct FaceId {
+    int axis;
+    int n[3];  // the face's lowest node
+};
+
+
+// A root on one face, before merging: where, how well, and on which face it was found.
+struct Candidate {
+    std::array<double, 3> p;  // voxel coordinates
+    float residual;
+    double radius;            // positional uncertainty, voxels
+    int face;                 // index into the kept-face list
+};
+
+// Evaluates v and w on one face through the kernel's trilinear sampling of an adjacent cell, with the normal
+// coordinate pinned to that face: there the trilinear weights reduce exactly to the face's bilinear ones.
+class FaceEval {
+public:
+    FaceEval(const DenseSource& src, const Dims& dims, const FaceId& f) : axis_(f.axis) {
+        faceAxes(f.axis, ua_, va_);
+        int c[3] = {f.n[0], f.n[1], f.n[2]};
+        tn_ = 0.f;
+        if (c[axis_] >= dims[axis_] - 1) { c[axis_] -= 1; tn_ = 1.f; }  // the top face of the last cell
+        cell_ = pvk::ivec3(c[0], c[1], c[2]);
+        data_ = src.cell(cell_);
+    }
+
+    pvk::vec3 local(double u, double v) const {
+        pvk::vec3 t;
+        t[axis_] = tn_;
+        t[ua_] = float(u);
+        t[va_] = float(v);
+        return t;
+    }
+
+    // v, w and derivatives per unit of the cell's local coordinates, which are voxels.
+    pvk::pv_sample sampleVoxel(double u, double v) const {
+        return pvk::pv_trilinear(data_, local(u, v), pvk::vec3(1.f));
+    }
+    pvk::pv_sample sampleWorld(double u, double v, pvk::vec3 invSpacing) const {
+        return pvk::pv_trilinear(data_, local(u, v), invSpacing);
+    }
+    double fnorm(double u, double v) const {
+        pvk::pv_sample s = sampleVoxel(u, v);
+        return pvk::length(pvk::cross(s.v, s.w));
+    }
+    int ua() const { return ua_; }
+    int va() const { return va_; }
+
+private:
+    int axis_, ua_, va_;
+    float tn_;
+    pvk::ivec3 cell_;
+    pvk::pv_cell data_;
+};
+
+
+// All roots of one face: depth-first subdivision, culling quarters by the kernel's hull test. Returns false, early,
+// for a degenerate face, where f vanishes along a curve or an area: subdividing along the whole zero set would
+// cost ~1/tolerance points per face, and they would belong to a PV surface, not to a line.
+bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
+               double fScale, const ExtractOptions& o, std::vector<Candidate>& out);
+
+}  // namespace extract
+}  // namespace pv
