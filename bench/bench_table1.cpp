@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
 #include "core/extract.h"
+#include "core/line_stats.h"
 
 namespace {
 
@@ -102,9 +104,10 @@ std::string paperJson() {
     return p.json();
 }
 
-// One data set: `load` gives v whole for the dense path, `open` a fresh reader of it for the converter.
+// One data set: `load` gives v whole for the dense path, `open` a fresh reader of it for the converter. The
+// strength criterion (pv::kDefaultMinStrength unless given) applies to the baseline, the mask and the renders.
 std::string benchOne(const std::string& name, const std::function<pv::Grid()>& load, const pv::ReaderFactory& open,
-                     const Args& a, pvbench::VulkanBench& vk) {
+                     const Args& a, pvbench::VulkanBench& vk, double minStrength = pv::kDefaultMinStrength) {
     auto t0 = std::chrono::steady_clock::now();
     pv::FieldSet fs = pv::deriveFields(load(), pv::WChoice::parse("a"));
     const pv::Dims dims = fs.v.lattice.dims;
@@ -115,25 +118,34 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
     o.iterations = 10;
     o.stepVoxels = 0.5;
     o.dvr = false;
+    o.minStrength = minStrength;
     const double radius = pv::tubeRadius(o, fs.v.lattice);
+    const float minRate = pv::makeRenderParams(o, fs).newton.min_rate;
 
     // The baseline: Bernstein face flags plus subdivision to 1e-5, as the paper's "PV baseline" column.
     int baseRepeat = std::min(a.t.timing.repeat, 3);
     pv::ExtractOptions eo;
     eo.tolerance = 1e-5;
     pv::ExtractResult lines;
-    double flagsS = pvbench::medianSeconds(baseRepeat, [&] { (void)pv::computeFaceFlags(fs); });
-    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractLines(fs, pv::computeFaceFlags(fs), eo); });
+    auto strongFaces = [&] {
+        pv::FaceFlags f = pv::computeFaceFlags(fs);
+        pv::keepStrongFaces(f, fs, minRate);
+        return f;
+    };
+    double flagsS = pvbench::medianSeconds(baseRepeat, [&] { (void)strongFaces(); });
+    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractLines(fs, strongFaces(), eo); });
     pv::PvMask mask;
-    double filterS = pvbench::medianSeconds(baseRepeat, [&] { mask = pv::computeMask(fs, radius); });
+    double filterS = pvbench::medianSeconds(baseRepeat, [&] { mask = pv::computeMask(fs, radius, minRate); });
+    const pv::CorelineRoughness rough = pv::corelineRoughness(lines.lines, fs.v.lattice);
     std::fprintf(stderr, "table1: %s %dx%dx%d: fields %.2f s, baseline %.3f s (%zu lines), filter %.3f s\n", name.c_str(),
                  dims[0], dims[1], dims[2], fieldsS, baseS, lines.lines.size(), filterS);
 
     Obj r;
-    r.str("dataset", name).raw("dims", pvbench::jdims(dims));
+    r.str("dataset", name).raw("dims", pvbench::jdims(dims)).num("min_strength", minStrength);
     r.num("fields_seconds", fieldsS, "%.4f").num("face_flags_seconds", flagsS, "%.4f");
     r.num("baseline_seconds", baseS, "%.4f").integer("lines", (long long)lines.lines.size());
     r.integer("faces_kept", (long long)lines.facesKept).integer("face_points", (long long)lines.facePoints);
+    r.num("coreline_roughness_cells", rough.rmsCells, "%.5f").integer("roughness_corelines", (long long)rough.lines);
     r.num("filter_seconds", filterS, "%.4f").num("radius_world", radius);
     r.num("active_fraction", mask.activeFraction, "%.5f").num("raw_fraction", mask.rawFraction, "%.5f");
 
@@ -149,6 +161,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
     if (a.sparse || vk.available()) {
         pv::ConvertOptions co;
         co.radius = radius;
+        co.minStrength = minStrength;
         pv::ConvertStats cs = pv::convertToPvb(open, pvbPath, co);
         auto t1 = std::chrono::steady_clock::now();
         file = std::make_unique<pv::PvbFile>(pvbPath);
@@ -161,7 +174,7 @@ std::string benchOne(const std::string& name, const std::function<pv::Grid()>& l
     pvk::pv_render_params sparseBase{};
     if (file) {
         const pv::PvbInfo& info = file->info();
-        sparseBase = pv::makeRenderParams(o, info.lattice, info.fScale, info.contextMax);
+        sparseBase = pv::makeRenderParams(o, info.lattice, pv::dataScales(info));
     }
     if (a.sparse) backends.push_back(pvbench::cpuBackend("cpu-sparse", *sparse, sparse->grid(), sparseBase));
     if (vk.available()) {
@@ -291,6 +304,13 @@ int main(int argc, char** argv) {
                 ro.dt = s.dt;
                 open = [frames = pv::expandFrameList(s.glob), ro] { return pv::openTimeSeries(frames, ro); };
                 load = [open] { return pv::readVolume(*open()); };
+            }
+            if (i >= a.datasets.size()) {
+                // Simulated data, side by side without and with the strength criterion: its noise is what the
+                // criterion removes. v is read once for both rows.
+                auto v = std::make_shared<pv::Grid>(load());
+                load = [v] { return *v; };
+                std::printf("  %s,\n", benchOne(name, load, open, a, vk, 0.0).c_str());
             }
             std::printf("  %s%s\n", benchOne(name, load, open, a, vk).c_str(), i + 1 < total ? "," : "");
             std::fflush(stdout);

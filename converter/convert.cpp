@@ -1,6 +1,8 @@
 // Streaming conversion to .pvb: plans the lattice, runs the mask pass, lays out the bricks, runs the brick pass.
 #include "converter/convert.h"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -38,6 +40,28 @@ Plan makePlan(const Lattice& L, const ConvertOptions& opts) {
     return p;
 }
 
+// rms|v| by a read of v alone, for the strength criterion, whose rate pass 1 needs before it has seen the data.
+// The planes' sums are added in plane order, as pass 1 and the dense path add them, so all three agree.
+double rmsOfV(const ReaderFactory& openV, const ConvertOptions& opts, const Plan& plan, ConvertStats& st) {
+    ConvertStats read;  // its NaN count would be counted again by pass 1
+    SlabReader reader(openV, opts, read, plan.capacity);
+    const int n = plan.L.dims[2];
+    std::vector<double> sums(std::size_t(n), 0.0);
+    for (int z0 = 0; z0 < n; z0 += plan.capacity) {
+        const int z1 = std::min(n, z0 + plan.capacity);
+        reader.slide(z0, z1);
+        if (z1 < n) reader.prefetch(z1, std::min(n, z1 + plan.capacity));
+        tbb::parallel_for(z0, z1, [&](int k) {
+            sums[std::size_t(k)] = sumSquares(reader.v().plane(k), reader.v().planeFloats());
+        });
+    }
+    st.readSeconds += read.readSeconds;
+    st.inputBytes += read.inputBytes;
+    double s = 0;
+    for (double x : sums) s += x;
+    return std::sqrt(s / double(plan.L.nodeCount()));
+}
+
 // The header's record of the conversion: lattice, w, radius and halo bound, the residual scale, provenance.
 PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const convert::BrickLayout& layout,
                    const ConvertOptions& opts) {
@@ -55,9 +79,11 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     info.radius = plan.radius;
     info.wander = layout.wander;
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
+    info.vScale = sv;
+    info.minStrength = plan.minRate > 0 ? opts.minStrength : 0.0;
     info.contextMax = sums.contextMax > 0 ? sums.contextMax : 1.0;
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(plan.radius) +
-                      "\npvcast: " + PV_VERSION + "\n";
+                      "\nmin-strength: " + std::to_string(info.minStrength) + "\npvcast: " + PV_VERSION + "\n";
     return info;
 }
 
@@ -69,9 +95,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     { AtomicFile probe(outPath); }  // fail before any work when the output cannot be written
 
     auto reader1 = std::make_unique<SlabReader>(openV, opts, st, windowPlanes(opts.w.kind));
-    const Plan plan = makePlan(reader1->lattice(), opts);
+    Plan plan = makePlan(reader1->lattice(), opts);
     // Only the dims check: memory is bounded by the slab windows, not by the lattice's size.
     checkDims(plan.L.dims, 1, ~std::size_t(0));
+    if (opts.minStrength < 0 || !std::isfinite(opts.minStrength))
+        throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
+    if (opts.minStrength > 0) plan.minRate = strengthRate(opts.minStrength, rmsOfV(openV, opts, plan, st), plan.L);
     Progress bar("convert", std::size_t(2 * plan.rows), opts.progress);
 
     std::vector<std::uint8_t> leafOn(plan.leaves.count(), 0);

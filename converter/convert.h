@@ -16,6 +16,7 @@ struct ConvertOptions {
     WChoice w;
     ReaderFactory openW;          // for w = file: the second field, on the lattice of v
     double radius = 0;            // mask dilation, world units; 0 picks one voxel (the largest spacing)
+    double minStrength = kDefaultMinStrength;  // the strength criterion cells must pass to be active (0: none)
     bool nanToZero = false;       // otherwise NaN/Inf refuse the input
     int zstdLevel = 3;
     bool progress = false;

@@ -110,7 +110,7 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
                 packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
             }
         });
-        // A cell is active when any of its six faces may vanish.
+        // A cell is active when any of its six faces may vanish and it passes the strength criterion.
         for (int k = own0; k < cellEnd; ++k) {
             BitPlane c(cells[0], cells[1]);
             const BitPlane &X = fx[std::size_t(k - own0)], &Y = fy[std::size_t(k - own0)];
@@ -125,6 +125,7 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
                     o[w] = X.row(j)[w] | next[std::size_t(w)] | Y.row(j)[w] | Y.row(j + 1)[w] | Z0.row(j)[w] | Z1.row(j)[w];
                 o[c.words - 1] &= tail;
             });
+            clearWeakCells(c, vbox, k, L, plan.minRate);
             mask.push(std::move(c));
         }
         st.maskSeconds += since(t);

@@ -41,6 +41,7 @@ struct Plan {
     double radius = 0;   // mask dilation, world units
     Dims dilation;       // in cells
     LeafGrid leaves;
+    float minRate = 0;   // the strength criterion's rate (strengthRate), 0 when it is off
     std::size_t cellCount() const { return std::size_t(cells[0]) * cells[1] * cells[2]; }
 };
 

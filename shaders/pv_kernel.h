@@ -270,11 +270,18 @@ PV_INLINE vec3 pv_face_eval(pv_face_bez p, float u, float v) {
 // ---------------------------------------------------------------- eigenvalues of J
 
 // J's columns are dv/dx_j. Classifies by the discriminant of the characteristic cubic and returns the swirling
-// strength |Im lambda| of the complex pair (0 when all eigenvalues are real).
+// strength |Im lambda| of the complex pair (0 when all eigenvalues are real). J is divided by its largest entry
+// m first: the cubic's terms go with m^6, which for a field scaled by 1e-7 (or 1e7) leaves the float range and
+// made every point a bifurcation; on J / m the test is the same for v and c v, and swirl scales back by m.
 PV_INLINE int pv_classify(vec3 c0, vec3 c1, vec3 c2, PV_OUT(float) swirl) {
-    float a = c0.x, b = c1.x, c = c2.x;
-    float d = c0.y, e = c1.y, f = c2.y;
-    float g = c0.z, h = c1.z, i = c2.z;
+    float m = max(max(max(abs(c0.x), abs(c1.x)), max(abs(c2.x), abs(c0.y))),
+                  max(max(abs(c1.y), abs(c2.y)), max(abs(c0.z), max(abs(c1.z), abs(c2.z)))));
+    swirl = 0.0f;
+    if (!(m > 0.0f)) return PV_CLASS_BIFURCATION;
+    float im = 1.0f / m;
+    float a = c0.x * im, b = c1.x * im, c = c2.x * im;
+    float d = c0.y * im, e = c1.y * im, f = c2.y * im;
+    float g = c0.z * im, h = c1.z * im, i = c2.z * im;
     float tr = a + e + i;
     float s2 = (a * e - b * d) + (a * i - c * g) + (e * i - f * h);
     float det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
@@ -282,26 +289,46 @@ PV_INLINE int pv_classify(vec3 c0, vec3 c1, vec3 c2, PV_OUT(float) swirl) {
     float p = s2 - tr * tr / 3.0f;
     float q = -2.0f * tr * tr * tr / 27.0f + tr * s2 / 3.0f - det;
     float disc = 0.25f * q * q + p * p * p / 27.0f;
-    float m = max(max(max(abs(a), abs(b)), max(abs(c), abs(d))), max(max(abs(e), abs(f)), max(abs(g), max(abs(h), abs(i)))));
-    swirl = 0.0f;
-    // A repeated real root sits at disc == 0; the relative margin keeps float noise from calling it complex.
-    if (disc <= 1e-9f * m * m * m * m * m * m) return PV_CLASS_BIFURCATION;
+    // A repeated real root sits at disc == 0; the relative margin (the entries are at most 1 here) keeps float
+    // noise from calling it complex.
+    if (disc <= 1e-9f) return PV_CLASS_BIFURCATION;
     float sd = sqrt(disc);
     float r1 = -0.5f * q + sd, r2 = -0.5f * q - sd;
     float u = sign(r1) * pow(abs(r1), 1.0f / 3.0f);
     float w = sign(r2) * pow(abs(r2), 1.0f / 3.0f);
-    swirl = 0.8660254f * abs(u - w);
+    swirl = m * (0.8660254f * abs(u - w));
     return PV_CLASS_CORE;
+}
+
+// ---------------------------------------------------------------- strength criterion
+
+// Whether the flow in cell c is strong enough to hold a feature: the Frobenius norm of J at the cell centre (the
+// trilinear interpolant's derivative there, from the 8 corners) is at least min_rate, a rate (1 / time) that the
+// host derives from the data's own scale as min-strength * rms|v| / L (README, "Strength"). In nearly uniform
+// flow a = Jv almost vanishes and v || a holds by rounding alone; this is what removes those lines. The mask
+// stores the same per-cell verdict, so every skip mode draws the same lines. min_rate 0 admits every cell.
+PV_INLINE bool pv_cell_strong(pv_cell c, vec3 inv_spacing, float min_rate) {
+    if (!(min_rate > 0.0f)) return true;
+    pv_sample s = pv_trilinear(c, vec3(0.5f), inv_spacing);
+    float j2 = dot(s.dv[0], s.dv[0]) + dot(s.dv[1], s.dv[1]) + dot(s.dv[2], s.dv[2]);
+    return j2 >= min_rate * min_rate;
 }
 
 // ---------------------------------------------------------------- sectional Newton descent
 
+// Every tolerance is relative to the data's own scale, so v and c v give the same roots for any c the float range
+// holds: w is multiplied by w_unit, a power of two near 1 / (rms|v| rms|w|), as each cell is loaded. Then
+// f = v x w and its gradient are near unit size whatever the units of v (|f|^2 of a field scaled by 1e-6 with
+// w = b underflowed to 0, so every seed "converged"), and since the factor is a power of two, every sign the face
+// test reads is bit for bit the sign of the unscaled product that the mask was built from.
 struct pv_newton_params {
     int iterations;    // the paper uses 10
     float tol;         // stop once |f| <= tol * f_scale
     float accept;      // accept a root with |f| <= accept * f_scale
-    float f_scale;     // typical |v| |w| of the data set: makes the tolerances relative
+    float f_scale;     // rms|v| rms|w| of the data set times w_unit: the unit of the relative residual
     float max_wander;  // give up once an iterate is further than this from the seed (world units)
+    float w_unit;      // the power of two that w is scaled by (see above)
+    float min_rate;    // the strength criterion: a root counts only in a cell where |J| >= min_rate (pv_cell_strong)
 };
 
 struct pv_root {
@@ -314,12 +341,17 @@ struct pv_root {
 };
 
 // Evaluates v, w and grad f at x, reusing `cell_data` when x stays in the cell already loaded.
-PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, PV_INOUT(ivec3) cell, PV_INOUT(pv_cell) cell_data,
-                       PV_OUT(pv_sample) s, PV_OUT(pv_fgrad) d) {
+// The loaded cell's w is scaled by w_unit (pv_newton_params).
+PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_INOUT(ivec3) cell,
+                       PV_INOUT(pv_cell) cell_data, PV_OUT(pv_sample) s, PV_OUT(pv_fgrad) d) {
     ivec3 c;
     vec3 t;
     if (!pv_locate(g, x, c, t)) return false;
-    if (c != cell) { cell = c; cell_data = pv_load_cell(field, c); }
+    if (c != cell) {
+        cell = c;
+        cell_data = pv_load_cell(field, c);
+        for (int n = 0; n < 8; ++n) cell_data.w[n] *= w_unit;
+    }
     if (cell_data.ok == 0) return false;
     s = pv_trilinear(cell_data, t, g.inv_spacing);
     d = pv_cross_jacobian(s);
@@ -376,7 +408,7 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
     while (true) {
         pv_sample sn;
         pv_fgrad dn;
-        bool ok = (phase != 1 || length(xn - x0) <= np.max_wander) && pv_eval(field, g, xn, cell, cd, sn, dn);
+        bool ok = (phase != 1 || length(xn - x0) <= np.max_wander) && pv_eval(field, g, xn, np.w_unit, cell, cd, sn, dn);
         if (phase == 2) {
             if (!ok) return r;
             break;
@@ -416,7 +448,7 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
         xn = x;
         phase = 2;
     }
-    if (!pv_cell_may_hold_line(cd)) return r;
+    if (!pv_cell_may_hold_line(cd) || !pv_cell_strong(cd, g.inv_spacing, np.min_rate)) return r;
     r.tangent = pv_tangent(d);
     if (dot(r.tangent, r.tangent) <= 0.0f) return r;
     r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);

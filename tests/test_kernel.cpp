@@ -15,7 +15,8 @@ pv_newton_params newtonParams(const pv::FieldSet& fs) {
     np.iterations = 10;
     np.tol = 1e-5f;
     np.accept = 1e-3f;
-    np.f_scale = float(fs.fScale);
+    pv::setResidualScale(np, fs.fScale);
+    np.min_rate = 0;  // every cell: these tests are about the descent
     np.max_wander = 1e30f;
     return np;
 }
@@ -141,6 +142,8 @@ TEST_CASE("the single-equation fallback handles v3 = w3 = 0", "[kernel]") {
     np.tol = 1e-6f;
     np.accept = 1e-4f;
     np.f_scale = 1.0f;
+    np.w_unit = 1.0f;
+    np.min_rate = 0;
     np.max_wander = 10.0f;
     pv_root r = pv_newton(&src, unitGrid(), np, vec3(0.5f, 0.9f, 0.5f));
     CHECK(r.residual < 1e-5f);

@@ -41,7 +41,7 @@ struct Container {
     }
     pvk::pv_render_params params(const pv::RenderOptions& o) const {
         const pv::PvbInfo& i = file->info();
-        return pv::makeRenderParams(o, i.lattice, i.fScale, i.contextMax);
+        return pv::makeRenderParams(o, i.lattice, pv::dataScales(i));
     }
 };
 

@@ -60,7 +60,7 @@ struct DataSet {
     }
     pvk::pv_render_params params(const pv::RenderOptions& o) const {
         const pv::PvbInfo& info = file->info();
-        return pv::makeRenderParams(o, info.lattice, info.fScale, info.contextMax);
+        return pv::makeRenderParams(o, info.lattice, pv::dataScales(info));
     }
 };
 

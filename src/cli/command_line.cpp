@@ -2,6 +2,7 @@
 #include "cli/command_line.h"
 
 #include "core/error.h"
+#include "core/fields.h"
 #include "core/generators.h"
 
 namespace pv {
@@ -31,6 +32,15 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
 void addWOption(CLI::App* sub, Command& c) {
     sub->add_option("--w", c.in.w, "second field: a (acceleration Jv), b (jerk (grad a) v) or a file on the same grid")
         ->capture_default_str();
+}
+
+// The strength criterion, shared by extract, convert and render (README, "Strength").
+void addStrengthOption(CLI::App* sub, Command& c, const char* defaultText) {
+    sub->add_option("--min-strength", c.render.minStrength,
+                    std::string("keep lines only where |J| >= S rms|v| / L (L: the domain's largest extent), which removes "
+                                "those of nearly uniform flow; no units, so v and c v keep the same lines; 0 keeps "
+                                "every line (default: ") + defaultText + ")")
+        ->check(CLI::NonNegativeNumber);
 }
 
 void addVerbosity(CLI::App* sub, Command& c) {
@@ -65,6 +75,8 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
     extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
         ->capture_default_str();
+    const std::string strengthDefault = std::to_string(kDefaultMinStrength).substr(0, 3);
+    addStrengthOption(extract_, cmd_, (strengthDefault + "; a container's own").c_str());
     addVerbosity(extract_, cmd_);
 
     convert_ = app_.add_subcommand("convert", "convert a field into a sparse .pvb brick container");
@@ -76,6 +88,7 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
         ->capture_default_str();
     convert_->add_option("--export-nanovdb", cmd_.exportNanoVdb, "also write v, w, mask and scalars as standard NanoVDB grids");
     convert_->add_option("--level", cmd_.zstdLevel, "zstd compression level")->capture_default_str();
+    addStrengthOption(convert_, cmd_, (strengthDefault + "; recorded in the container, whose mask holds only the lines it keeps").c_str());
     addVerbosity(convert_, cmd_);
 
     info_ = app_.add_subcommand("info", "describe an input field or a .pvb container");
@@ -95,7 +108,8 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     render_->add_option("--fov", r.camera.fovDeg, "vertical field of view, degrees")->capture_default_str();
     render_->add_option("--radius", r.radius, "tube radius, world units (default: one voxel)");
     render_->add_option("--background", background_, "R G B in [0, 1]")->expected(3);
-    render_->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength")->capture_default_str();
+    render_->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength (1 / time)")->capture_default_str();
+    addStrengthOption(render_, cmd_, (strengthDefault + "; a container's own").c_str());
     render_->add_option("--iterations", r.iterations, "Newton iterations per seed")->capture_default_str();
     render_->add_option("--step", r.stepVoxels, "ray step in voxels (of the smallest spacing)")->capture_default_str();
     render_->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere (= --skip none)")

@@ -59,6 +59,8 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"file_bytes", num(double(file.fileBytes())), false});
     f.push_back({"radius", num(h.radius), false});
     f.push_back({"f_scale", num(h.fScale), false});
+    f.push_back({"v_scale", num(h.vScale), false});
+    f.push_back({"min_strength", num(h.minStrength), false});
     std::istringstream prov(file.info().provenance);
     std::string line;
     while (std::getline(prov, line)) {

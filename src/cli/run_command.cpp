@@ -79,6 +79,7 @@ ConvertOptions convertOptions(const Command& c) {
         o.openW = inputFactory(win, false);
     }
     o.radius = c.render.radius;
+    if (c.render.minStrength >= 0) o.minStrength = c.render.minStrength;
     o.provenance = "input: " + c.in.input + "\n";
     return o;
 }
@@ -125,16 +126,19 @@ int runExtract(const Command& c) {
     auto t0 = Clock::now();
     FieldSet fs;
     FaceFlags faces;
+    DataScales scales;  // only the container's criterion matters here
     if (isContainer(c)) {
         PvbFile file(c.in.input);
         SparseSource src(file);
         fs = denseFields(src);
         faces = computeFaceFlags(fs);
         restrictToActive(faces, src);
+        scales.maskStrength = file.info().minStrength;
     } else {
         fs = loadFields(c.in, c.timeSeries);
         faces = computeFaceFlags(fs);
     }
+    keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
     verbose(c, "fields and face flags: " + fmt("%.3f s", since(t0)));
     auto t2 = Clock::now();
     ExtractOptions eo;
@@ -260,7 +264,10 @@ Image renderContainer(const Command& c, const PvbFile& file, bool vulkan) {
     if (o.radius > file.info().radius * (1 + 1e-9) && !c.quiet)
         std::fprintf(stderr, "pvcast: note: --radius %g exceeds the container's %g; tubes may be cut where the mask ends\n",
                      o.radius, file.info().radius);
-    pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, file.info().fScale, file.info().contextMax);
+    if (o.minStrength >= 0 && o.minStrength < file.info().minStrength && !c.quiet)
+        std::fprintf(stderr, "pvcast: note: --min-strength %g is below the container's %g; its mask holds no weaker lines\n",
+                     o.minStrength, file.info().minStrength);
+    pvk::pv_render_params p = makeRenderParams(o, file.info().lattice, dataScales(file.info()));
     FrameReport r;
     Image img;
     if (vulkan) {
@@ -317,7 +324,7 @@ int runRender(const Command& c) {
         verbose(c, "fields: " + fmt("%.3f s", since(t0)));
         pvk::pv_render_params p = makeRenderParams(c.render, fs);
         auto t1 = Clock::now();
-        PvMask mask = computeMask(fs, tubeRadius(c.render, fs.v.lattice));
+        PvMask mask = computeMask(fs, tubeRadius(c.render, fs.v.lattice), p.newton.min_rate);
         verbose(c, "mask: " + fmt("%.3f s", since(t1)) + ", active fraction " + fmt("%.4f", mask.activeFraction) +
                        " (before dilation " + fmt("%.4f", mask.rawFraction) + ")");
         DenseSource src(fs, &mask);

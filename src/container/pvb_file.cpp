@@ -65,6 +65,8 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
     h.wander = info.wander;
     h.fScale = info.fScale;
     h.contextMax = info.contextMax;
+    h.vScale = info.vScale;
+    h.minStrength = info.minStrength;
     h.activeVoxels = activeVoxels;
     h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
     h.maskOffset = offset_;
@@ -128,6 +130,8 @@ PvbFile::PvbFile(const std::string& path) : path_(path) {
     info_.wander = h.wander;
     info_.fScale = h.fScale;
     info_.contextMax = h.contextMax;
+    info_.vScale = h.vScale;
+    info_.minStrength = h.minStrength;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
     preadAll(fd_, buf.data(), h.maskSize, h.maskOffset, path, "mask grid");

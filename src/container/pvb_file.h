@@ -21,6 +21,7 @@ struct PvbInfo {
     Lattice lattice;
     int wKind = 0;  // 0 = a, 1 = b, 2 = file
     double radius = 0, wander = 0, fScale = 1, contextMax = 1;
+    double vScale = 1, minStrength = 0;  // rms|v| and the strength criterion the mask was built with
     std::string provenance;  // "key: value" lines: input, w, radius, pvcast version, ...
 };
 

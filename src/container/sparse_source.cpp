@@ -97,6 +97,7 @@ FieldSet denseFields(const SparseSource& src) {
     fs.w = Grid(L, 3);
     fs.context = Grid(L, 1);
     fs.fScale = info.fScale;
+    fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
     const auto& grid = src.file().mask();
     const auto* leaves = grid.tree().getFirstLeaf();

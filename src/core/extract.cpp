@@ -43,6 +43,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     r.facesKept = kept.size();
 
     DenseSource src(fs, nullptr);
+    const extract::ResidualScale scale(fs.fScale);
     std::vector<std::vector<Candidate>> perFace(kept.size());
     std::vector<std::uint8_t> degenerate(kept.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 16), [&](const tbb::blocked_range<std::size_t>& rg) {
@@ -50,7 +51,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
             faceCorners(fs, id.axis, id.n[0], id.n[1], id.n[2], v, w);
-            if (!extract::faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), fs.fScale, o, perFace[f])) {
+            if (!extract::faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), scale, o, perFace[f])) {
                 degenerate[f] = 1;
                 perFace[f].clear();
             }
@@ -75,7 +76,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     tbb::parallel_for(0, clusters, [&](int c) {
         const Candidate& cd = cands[rep[c]];
         const FaceId& id = kept[cd.face];
-        FaceEval fe(src, dims, id);
+        FaceEval fe(src, dims, id, scale.wUnit);
         double u = cd.p[fe.ua()] - id.n[fe.ua()], v = cd.p[fe.va()] - id.n[fe.va()];
         FacePoint& fp = pts[c];
         fp.p = cd.p;

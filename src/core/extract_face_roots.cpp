@@ -23,7 +23,7 @@ const double kReach = 0.05;
 // grad f on the face counts as rank-deficient below this relative Gram determinant (a line within ~1e-6 rad of
 // the face plane, or a zero set that is a curve).
 const double kSingular = 1e-12;
-// Where |v| |w| is far below fScale a whole face can pass the tolerance; a few levels first keep two roots
+// Where |v| |w| is far below rms|v| rms|w| a whole face can pass the tolerance; a few levels first keep two roots
 // more than 1/8 voxel apart from being taken for one.
 const int kMinDepth = 3;
 // A guard on the work per face (the singular test already stops most faces whose zero set is a curve).
@@ -143,8 +143,8 @@ Polish polish(const FaceEval& fe, double& u, double& v, double& fn, double& radi
 }  // namespace
 
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
-               double fScale, const ExtractOptions& o, std::vector<Candidate>& out) {
-    FaceEval fe(src, dims, f);
+               const ResidualScale& scale, const ExtractOptions& o, std::vector<Candidate>& out) {
+    FaceEval fe(src, dims, f, scale.wUnit);
     struct Node {
         Patch p;
         double u0, v0, size;
@@ -152,7 +152,7 @@ bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int fa
     };
     std::vector<Node> stack;
     stack.push_back({toPatch(bez), 0.0, 0.0, 1.0, 0});
-    double tol = o.tolerance * fScale;
+    double tol = o.tolerance * scale.fUnit;
     int visited = 0;
     while (!stack.empty() && visited < kPatchBudget) {
         Node nd = stack.back();
@@ -177,7 +177,7 @@ bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int fa
         c.p = {double(f.n[0]), double(f.n[1]), double(f.n[2])};
         c.p[fe.ua()] += u;
         c.p[fe.va()] += v;
-        c.residual = float(fn / fScale);
+        c.residual = float(fn / scale.fUnit);
         c.radius = radius;
         c.face = faceIndex;
         out.push_back(c);

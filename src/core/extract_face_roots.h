@@ -40,13 +40,15 @@ struct Candidate {
 // coordinate pinned to that face: there the trilinear weights reduce exactly to the face's bilinear ones.
 class FaceEval {
 public:
-    FaceEval(const DenseSource& src, const Dims& dims, const FaceId& f) : axis_(f.axis) {
+    // w is scaled by wUnit as the kernel's Newton descent scales it (see pv_newton_params).
+    FaceEval(const DenseSource& src, const Dims& dims, const FaceId& f, float wUnit) : axis_(f.axis) {
         faceAxes(f.axis, ua_, va_);
         int c[3] = {f.n[0], f.n[1], f.n[2]};
         tn_ = 0.f;
         if (c[axis_] >= dims[axis_] - 1) { c[axis_] -= 1; tn_ = 1.f; }  // the top face of the last cell
         cell_ = pvk::ivec3(c[0], c[1], c[2]);
         data_ = src.cell(cell_);
+        for (int n = 0; n < 8; ++n) data_.w[n] *= wUnit;
     }
 
     pvk::vec3 local(double u, double v) const {
@@ -79,11 +81,24 @@ private:
 };
 
 
+// The residual's unit on a face whose w is scaled by wUnit: |f| / fUnit is the relative residual
+// |v x w| / (rms|v| rms|w|), in any units of v.
+struct ResidualScale {
+    float wUnit = 1;
+    double fUnit = 1;
+    explicit ResidualScale(double fScale) {
+        pvk::pv_newton_params np;
+        setResidualScale(np, fScale);
+        wUnit = np.w_unit;
+        fUnit = np.f_scale;
+    }
+};
+
 // All roots of one face: depth-first subdivision, culling quarters by the kernel's hull test. Returns false, early,
 // for a degenerate face, where f vanishes along a curve or an area: subdividing along the whole zero set would
 // cost ~1/tolerance points per face, and they would belong to a PV surface, not to a line.
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
-               double fScale, const ExtractOptions& o, std::vector<Candidate>& out);
+               const ResidualScale& scale, const ExtractOptions& o, std::vector<Candidate>& out);
 
 }  // namespace extract
 }  // namespace pv

@@ -88,6 +88,13 @@ Grid swirlingStrength(const Grid& J) {
     return r;
 }
 
+float strengthRate(double minStrength, double vScale, const Lattice& L) {
+    if (!(minStrength > 0) || !(vScale > 0)) return 0.f;
+    double extent = 0;
+    for (int a = 0; a < 3; ++a) extent = std::max(extent, L.spacing[a] * (L.dims[a] - 1));
+    return extent > 0 ? float(minStrength * vScale / extent) : 0.f;
+}
+
 WChoice WChoice::parse(const std::string& s) {
     WChoice w;
     if (s == "a") w.kind = Acceleration;
@@ -170,6 +177,7 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.v = std::move(v);
     double sv = rmsNorm(fs.v), sw = rmsNorm(fs.w);
     fs.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
+    fs.vScale = sv;
     float cmax = 0;
     for (float x : fs.context.data) cmax = std::max(cmax, x);
     fs.contextMax = cmax > 0 ? cmax : 1.0;

@@ -32,14 +32,22 @@ struct WChoice {
     std::string name() const;
 };
 
-// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the residual scale.
+// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales.
 struct FieldSet {
     Grid v;
     Grid w;
     Grid context;
     double fScale = 1;  // rms|v| * rms|w|: the unit of the relative residuals
+    double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
     double contextMax = 1;
 };
+
+// The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
+// lattice's largest extent. The threshold is a rate that scales with v, so the criterion itself has no units:
+// v and c v keep the same lines. minStrength 0 keeps every line. The default removes the lines of nearly uniform
+// flow, where a = Jv almost vanishes and v || a holds by rounding.
+constexpr double kDefaultMinStrength = 0.1;
+float strengthRate(double minStrength, double vScale, const Lattice& L);
 
 // w, vorticity magnitude and (optionally) swirling strength of v, without the whole-grid statistics.
 struct Derived {

@@ -71,9 +71,21 @@ inline int pv_take_miss(pv_field_t f) { return f->takeMiss(); }
 
 }  // namespace pvk
 
+#include <cmath>
+
 #include "core/grid.h"
 
 namespace pv {
+
+// Fills the Newton parameters' residual scale for a data set whose rms|v| rms|w| is fScale: w_unit, the power of
+// two that brings fScale into [0.5, 1), and f_scale = fScale * w_unit (see pv_newton_params).
+inline void setResidualScale(pvk::pv_newton_params& np, double fScale) {
+    if (!(fScale > 0 && std::isfinite(fScale))) fScale = 1;  // a field that is zero everywhere
+    int e = 0;
+    const double mantissa = std::frexp(fScale, &e);
+    np.w_unit = float(std::ldexp(1.0, -e));
+    np.f_scale = float(mantissa);
+}
 
 // The kernel's view of a lattice.
 inline pvk::pv_grid toKernelGrid(const Lattice& L) {
@@ -92,9 +104,9 @@ namespace pvk {
 // structs must be packed exactly as GLSL lays them out.
 static_assert(sizeof(vec3) == 12 && sizeof(ivec3) == 12 && sizeof(vec4) == 16, "dialect vectors are tightly packed");
 static_assert(sizeof(pv_grid) == 48, "pv_grid layout changed");
-static_assert(sizeof(pv_newton_params) == 20, "pv_newton_params layout changed");
-static_assert(sizeof(pv_render_params) == 152, "pv_render_params layout changed");
-static_assert(sizeof(pv_frame) == 228, "pv_frame layout changed");
+static_assert(sizeof(pv_newton_params) == 28, "pv_newton_params layout changed");
+static_assert(sizeof(pv_render_params) == 160, "pv_render_params layout changed");
+static_assert(sizeof(pv_frame) == 236, "pv_frame layout changed");
 static_assert(sizeof(pv_ray_state) == 44, "pv_ray_state layout changed");
 static_assert(sizeof(pv_out_pixel) == 24, "pv_out_pixel layout changed");
 static_assert(PV_BRICK_FLOATS == 8 * PV_BRICK_NODES && PV_BRICK_NODES == PV_BRICK_DIM * PV_BRICK_DIM * PV_BRICK_DIM,

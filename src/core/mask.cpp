@@ -141,22 +141,82 @@ void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
     }
 }
 
-PvMask computeMask(const FieldSet& fs, double radius) { return computeMask(fs, computeFaceFlags(fs), radius); }
+bool cellStrong(const FieldBox& v, int i, int j, int k, const pvk::vec3& invSpacing, float minRate) {
+    if (!(minRate > 0)) return true;
+    pvk::pv_cell c;
+    for (int n = 0; n < 8; ++n) {
+        const float* p = v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1));
+        c.v[n] = pvk::vec3(p[0], p[1], p[2]);
+        c.w[n] = pvk::vec3(0.f);
+    }
+    c.ok = 1;
+    return pvk::pv_cell_strong(c, invSpacing, minRate);
+}
 
-PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
+void clearWeakCells(BitPlane& cells, const FieldBox& v, int k, const Lattice& L, float minRate) {
+    if (!(minRate > 0)) return;
+    const pvk::vec3 inv = toKernelGrid(L).inv_spacing;  // the kernel's own, so the verdicts agree bit for bit
+    tbb::parallel_for(0, cells.ny, [&](int j) {
+        std::uint64_t* row = cells.row(j);
+        for (int w = 0; w < cells.words; ++w)
+            for (std::uint64_t bits = row[w]; bits != 0; bits &= bits - 1) {
+                const int b = __builtin_ctzll(bits);
+                if (!cellStrong(v, 64 * w + b, j, k, inv, minRate)) row[w] &= ~(std::uint64_t(1) << b);
+            }
+    });
+}
+
+void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate) {
+    if (!(minRate > 0)) return;
+    const Dims& n = ff.dims;
+    const Dims c{n[0] - 1, n[1] - 1, n[2] - 1};
+    const FieldBox v = FieldBox::of(fs.v);
+    const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
+    std::vector<std::uint8_t> strong(std::size_t(c[0]) * c[1] * c[2]);
+    auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
+    tbb::parallel_for(0, c[2], [&](int k) {
+        for (int j = 0; j < c[1]; ++j)
+            for (int i = 0; i < c[0]; ++i) strong[cell(i, j, k)] = cellStrong(v, i, j, k, inv, minRate) ? 1 : 0;
+    });
+    for (int a = 0; a < 3; ++a)
+        tbb::parallel_for(0, a == 2 ? n[2] : c[2], [&](int k) {
+            const int hj = a == 1 ? n[1] : c[1], hi = a == 0 ? n[0] : c[0];
+            for (int j = 0; j < hj; ++j)
+                for (int i = 0; i < hi; ++i) {
+                    std::uint8_t& f = ff.flags[a][ff.faceIndex(a, i, j, k)];
+                    if (!f) continue;
+                    int lo[3] = {i, j, k};
+                    bool any = false;
+                    for (int side = -1; side <= 0 && !any; ++side) {
+                        int q[3] = {lo[0], lo[1], lo[2]};
+                        q[a] += side;
+                        if (q[a] >= 0 && q[a] < c[a]) any = strong[cell(q[0], q[1], q[2])] != 0;
+                    }
+                    if (!any) f = 0;
+                }
+        });
+}
+
+PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
+    return computeMask(fs, computeFaceFlags(fs), radius, minRate);
+}
+
+PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
     PvMask m;
     const Dims& n = ff.dims;
     m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
     const Dims& c = m.cells;
     std::size_t total = std::size_t(c[0]) * c[1] * c[2];
     std::vector<std::uint8_t> raw(total, 0);
+    const FieldBox v = FieldBox::of(fs.v);
+    const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
     tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
             for (int j = 0; j < c[1]; ++j)
                 for (int i = 0; i < c[0]; ++i) {
                     bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
                                ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
-                    raw[m.cellIndex(i, j, k)] = any ? 1 : 0;
+                    raw[m.cellIndex(i, j, k)] = any && cellStrong(v, i, j, k, inv, minRate) ? 1 : 0;
                 }
     });
     std::size_t rawCount = 0;

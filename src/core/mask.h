@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/cell_bits.h"
 #include "core/fields.h"
 #include "core/kernel.h"
 
@@ -54,11 +55,23 @@ struct PvMask {
     bool at(int i, int j, int k) const { return active[cellIndex(i, j, k)] != 0; }
 };
 
+// The strength criterion per cell (pvk::pv_cell_strong on the cell's 8 corners of v): the kernel's verdict, bit
+// for bit. minRate is strengthRate(...); 0 admits every cell.
+bool cellStrong(const FieldBox& v, int i, int j, int k, const pvk::vec3& invSpacing, float minRate);
+
+// Clears the bits of cell plane k whose cells fail the strength criterion; v must hold node planes k and k + 1.
+void clearWeakCells(BitPlane& cells, const FieldBox& v, int k, const Lattice& L, float minRate);
+
+// Keeps only the faces next to a cell that passes the strength criterion: the explicit extraction then finds
+// the lines the renderer draws.
+void keepStrongFaces(FaceFlags& faces, const FieldSet& fs, float minRate);
+
 // Dilates a dense per-cell flag array (x fastest, dims c) by d[a] cells along each axis.
 void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
 
-// A cell is active when any of its six faces may vanish; then the mask is dilated by `radius` (world units).
-PvMask computeMask(const FieldSet& fs, double radius);
-PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius);
+// A cell is active when any of its six faces may vanish and it passes the strength criterion at minRate (0: every
+// cell passes); then the mask is dilated by `radius` (world units).
+PvMask computeMask(const FieldSet& fs, double radius, float minRate = 0);
+PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius, float minRate = 0);
 
 }  // namespace pv

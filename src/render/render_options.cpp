@@ -17,13 +17,20 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
-pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, double fScale, double contextMax) {
+DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
+
+double minStrengthOf(const RenderOptions& o, const DataScales& s) {
+    return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
+}
+
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
         throw Error("--width and --height must be between 1 and 16384");
     if (o.radius < 0 || !std::isfinite(o.radius)) throw Error("--radius must be a positive number of world units");
     if (o.iterations < 1 || o.iterations > 100) throw Error("--iterations must be between 1 and 100");
     if (!(o.stepVoxels >= 0.05 && o.stepVoxels <= 8)) throw Error("--step must be between 0.05 and 8 voxels");
     if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
+    if (!std::isfinite(o.minStrength)) throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
     for (double c : o.background)
         if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
     pvk::pv_render_params p;
@@ -42,12 +49,13 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
-    p.context_max = float(contextMax);
+    p.context_max = float(s.contextMax);
     p.dvr_opacity = float(o.dvrOpacity);
     p.newton.iterations = o.iterations;
     p.newton.tol = float(o.tolerance);
     p.newton.accept = float(o.accept);
-    p.newton.f_scale = float(fScale);
+    setResidualScale(p.newton, s.fScale);
+    p.newton.min_rate = strengthRate(minStrengthOf(o, s), s.vScale, L);
     p.newton.max_wander = float(newtonWander(p.radius, L));
     return p;
 }

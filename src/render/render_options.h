@@ -1,5 +1,6 @@
 // What a frame is rendered with: camera, image size and the PV ray caster's knobs.
 #pragma once
+#include "container/pvb_file.h"
 #include "core/fields.h"
 #include "core/kernel.h"
 #include "render/camera.h"
@@ -11,7 +12,8 @@ struct RenderOptions {
     CameraSpec camera;
     double radius = 0;       // world units; 0 picks one voxel (the largest spacing)
     Vec3d background{0.08, 0.08, 0.1};
-    double minSwirl = 0;
+    double minSwirl = 0;     // 1 / time, like the swirling strength it is compared with
+    double minStrength = -1; // the strength criterion (fields.h); < 0: the container's, else kDefaultMinStrength
     int iterations = 10;
     double stepVoxels = 0.5; // in units of the smallest spacing
     double tolerance = 1e-5; // Newton stops at |f| <= tolerance * fScale
@@ -31,11 +33,20 @@ inline const char* skipName(int skip) {
     return skip == pvk::PV_SKIP_NONE ? "none" : skip == pvk::PV_SKIP_MASK ? "mask" : "hdda";
 }
 
-// Validates `o` and turns it into the kernel's parameter block for a lattice whose residual unit is fScale and
-// whose context scalar peaks at contextMax (throws pv::Error on bad values).
-pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, double fScale, double contextMax);
+// What a frame needs to know about its data besides the lattice: the residual unit, rms|v| (the strength
+// criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none).
+struct DataScales {
+    double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1;
+};
+DataScales dataScales(const PvbInfo& info);
+
+// The strength criterion a frame uses: the one asked for, else the container's, else the default.
+double minStrengthOf(const RenderOptions& o, const DataScales& s);
+
+// Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
+pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
 inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
-    return makeRenderParams(o, fs.v.lattice, fs.fScale, fs.contextMax);
+    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1});
 }
 
 }  // namespace pv
