@@ -1,4 +1,4 @@
-// Gerris OutputLocation parsing: header columns, lines grouped into time steps, points mapped to grid nodes.
+// Gerris OutputLocation parsing: header columns, lines grouped into time steps, 2D or 3D points mapped to grid nodes.
 #include "converter/gerris_location.h"
 
 #include <algorithm>
@@ -15,10 +15,10 @@ namespace {
 
 using text::numberText;
 
-// The columns we read, 0-based, from the header "# 1:t 2:x 3:y 4:z 5:P 6:Pmac 7:U 8:V ...".
+// The columns we read, 0-based, from the header "# 1:t 2:x 3:y 4:z 5:P 6:Pmac 7:U 8:V ..." (gerris3D adds W).
 struct Columns {
     std::size_t count = 0;
-    std::size_t u = 0, v = 0;
+    std::size_t u = 0, v = 0, w = 0;  // w = 0: no W column
     std::vector<std::string> names;
 };
 
@@ -39,6 +39,7 @@ Columns parseHeader(const std::string& path, const std::string& line) {
                         kFixed[i - 1] + "'; " + expected);
         if (i > 4 && name == "U") c.u = i - 1;
         if (i > 4 && name == "V") c.v = i - 1;
+        if (i > 4 && name == "W") c.w = i - 1;
         c.names.push_back(name);
     }
     if (c.names.size() < 4) throw Error("'" + path + "': the header has " + std::to_string(c.names.size()) +
@@ -53,8 +54,8 @@ Columns parseHeader(const std::string& path, const std::string& line) {
 
 // One data line's values in the columns we use.
 struct Sample {
-    double x, y;
-    float u, v;
+    double x, y, z;
+    float u, v, w;
     std::size_t line;
 };
 
@@ -82,7 +83,7 @@ void parseFields(const std::string& path, const std::string& s, std::size_t line
     if (out.size() != c.count)
         throw Error("'" + path + "': line " + std::to_string(lineNo) + " has " + std::to_string(out.size()) +
                     " fields; the header names " + std::to_string(c.count));
-    for (std::size_t col : {std::size_t(0), std::size_t(1), std::size_t(2), c.u, c.v})
+    for (std::size_t col : {std::size_t(0), std::size_t(1), std::size_t(2), std::size_t(3), c.u, c.v, c.w})
         if (!std::isfinite(out[col]))
             throw Error("'" + path + "': line " + std::to_string(lineNo) + ": " + c.names[col] + " is " +
                         numberText(out[col]) + "; the simulation diverged or the file is damaged");
@@ -112,7 +113,13 @@ void fitAxis(const std::string& path, std::vector<double> c, const char* axis, i
                         numberText(spacing) + " from " + numberText(origin) + "; give --dims, --origin and --spacing");
 }
 
-std::string pointText(double x, double y) { return "(" + numberText(x) + ", " + numberText(y) + ")"; }
+std::string pointText(const Sample& s, bool is3D) {
+    return "(" + numberText(s.x) + ", " + numberText(s.y) + (is3D ? ", " + numberText(s.z) : std::string()) + ")";
+}
+
+std::string vecText(const Vec3d& v, bool is3D) {
+    return "(" + numberText(v[0]) + ", " + numberText(v[1]) + (is3D ? ", " + numberText(v[2]) : std::string()) + ")";
+}
 
 class Parser {
 public:
@@ -122,6 +129,7 @@ public:
 private:
     void finishStep();                 // maps the samples of the current step onto the grid
     void setLattice();                 // from opts, or fitted to the first step's points
+    bool is3D() const { return out_.components == 3; }
     std::size_t nodeOf(const Sample& s) const;
     std::string where(std::size_t line) const { return "'" + path_ + "': line " + std::to_string(line); }
 
@@ -133,6 +141,7 @@ private:
     std::vector<char> present0_;       // which nodes the first step has
     std::size_t count0_ = 0;
     std::vector<char> seen_;
+    bool hasW_ = false;
 };
 
 GerrisLocation Parser::run() {
@@ -142,6 +151,7 @@ GerrisLocation Parser::run() {
     if (!std::getline(in, line))
         throw Error("'" + path_ + "': empty file; expected a Gerris OutputLocation header '# 1:t 2:x 3:y 4:z ...'");
     const Columns cols = parseHeader(path_, line);
+    hasW_ = cols.w != 0;
     for (std::size_t i = 0; i < cols.names.size(); ++i) out_.header += (i ? " " : "") + cols.names[i];
     std::vector<double> f;
     std::size_t lineNo = 1;
@@ -164,7 +174,7 @@ GerrisLocation Parser::run() {
             }
             t_ = t;
         }
-        step_.push_back({f[1], f[2], float(f[cols.u]), float(f[cols.v]), lineNo});
+        step_.push_back({f[1], f[2], f[3], float(f[cols.u]), float(f[cols.v]), hasW_ ? float(f[cols.w]) : 0.f, lineNo});
     }
     if (in.bad()) throw Error("cannot read '" + path_ + "'");
     if (step_.empty() && out_.times.empty()) throw Error("'" + path_ + "': no data lines after the header");
@@ -175,72 +185,94 @@ GerrisLocation Parser::run() {
 void Parser::setLattice() {
     Lattice& l = out_.lattice;
     if (opts_.haveDims) {
-        if (opts_.dims[2] != 1)
-            throw Error("'" + path_ + "': --dims for Gerris points must be NX NY 1, got " + text::dimsText(opts_.dims));
+        if (opts_.dims[2] != 1 && !hasW_)
+            throw Error("'" + path_ + "': --dims " + text::dimsText(opts_.dims) + " is 3D but the file has no W column; "
+                        "2D Gerris points take --dims NX NY 1");
         l = {opts_.dims, opts_.origin, opts_.spacing};
-        l.origin[2] = 0;
-        l.spacing[2] = 1;
+        out_.components = opts_.dims[2] == 1 ? 2 : 3;
+        if (!is3D()) {
+            l.origin[2] = 0;
+            l.spacing[2] = 1;
+        }
         return;
     }
-    std::vector<double> xs, ys;
-    for (const Sample& s : step_) xs.push_back(s.x), ys.push_back(s.y);
-    l.dims[2] = 1;
-    l.origin[2] = 0;
-    l.spacing[2] = 1;
+    std::vector<double> xs, ys, zs;
+    for (const Sample& s : step_) xs.push_back(s.x), ys.push_back(s.y), zs.push_back(s.z);
+    std::sort(zs.begin(), zs.end());
+    out_.components = hasW_ && zs.front() != zs.back() ? 3 : 2;
     fitAxis(path_, xs, "x", l.dims[0], l.origin[0], l.spacing[0]);
     fitAxis(path_, ys, "y", l.dims[1], l.origin[1], l.spacing[1]);
-    if (double(l.dims[0]) * double(l.dims[1]) > 1e9)
+    if (is3D()) {
+        fitAxis(path_, zs, "z", l.dims[2], l.origin[2], l.spacing[2]);
+    } else {
+        l.dims[2] = 1;
+        l.origin[2] = 0;
+        l.spacing[2] = 1;
+    }
+    if (double(l.dims[0]) * double(l.dims[1]) * double(l.dims[2]) > 1e9)
         throw Error("'" + path_ + "': the points span a grid of " + text::dimsText(l.dims) +
                     " nodes, too many for one step; give --dims, --origin and --spacing");
 }
 
 std::size_t Parser::nodeOf(const Sample& s) const {
     const Lattice& l = out_.lattice;
-    const double fi = (s.x - l.origin[0]) / l.spacing[0], fj = (s.y - l.origin[1]) / l.spacing[1];
-    const double i = std::round(fi), j = std::round(fj);
-    // A quarter cell: far more than %g's rounding, far less than a neighbour's distance.
-    if (std::abs(fi - i) > 0.25 || std::abs(fj - j) > 0.25 || i < 0 || j < 0 || i >= l.dims[0] || j >= l.dims[1])
-        throw Error(where(s.line) + ": point " + pointText(s.x, s.y) + " is not a node of the grid (dims " +
-                    text::dimsText(l.dims) + ", origin " + pointText(l.origin[0], l.origin[1]) + ", spacing " +
-                    pointText(l.spacing[0], l.spacing[1]) + ")");
-    return std::size_t(j) * std::size_t(l.dims[0]) + std::size_t(i);
+    const double f[3] = {(s.x - l.origin[0]) / l.spacing[0], (s.y - l.origin[1]) / l.spacing[1],
+                         is3D() ? (s.z - l.origin[2]) / l.spacing[2] : 0.0};
+    std::size_t index = 0;
+    for (int a = 2; a >= 0; --a) {
+        const double i = std::round(f[a]);
+        // A quarter cell: far more than %g's rounding, far less than a neighbour's distance.
+        if (std::abs(f[a] - i) > 0.25 || i < 0 || i >= l.dims[a])
+            throw Error(where(s.line) + ": point " + pointText(s, is3D()) + " is not a node of the grid (dims " +
+                        text::dimsText(l.dims) + ", origin " + vecText(l.origin, is3D()) + ", spacing " +
+                        vecText(l.spacing, is3D()) + ")");
+        index = index * std::size_t(l.dims[a]) + std::size_t(i);
+    }
+    return index;
 }
 
 void Parser::finishStep() {
     const bool first = out_.times.empty();
     if (first) setLattice();
     const Lattice& l = out_.lattice;
-    const std::size_t nodes = std::size_t(l.dims[0]) * std::size_t(l.dims[1]);
+    const std::size_t nodes = l.nodeCount();
+    const std::size_t c = std::size_t(out_.components);
     if (!first && step_.size() != count0_)
         throw Error("'" + path_ + "': ragged steps: t = " + numberText(t_) + " has " + std::to_string(step_.size()) +
                     " points (ending at line " + std::to_string(step_.back().line) + ") but t = " +
                     numberText(out_.times[0]) + " has " + std::to_string(count0_));
     seen_.assign(nodes, 0);
-    const std::size_t base = out_.uv.size();
-    out_.uv.resize(base + 2 * nodes, 0.f);  // zero: the no-slip velocity of the solid's skipped points
+    const std::size_t base = out_.values.size();
+    out_.values.resize(base + c * nodes, 0.f);  // zero: the no-slip velocity of the solid's skipped points
     for (const Sample& s : step_) {
         const std::size_t n = nodeOf(s);
         if (seen_[n])
-            throw Error(where(s.line) + ": point " + pointText(s.x, s.y) + " appears twice in the step at t = " +
+            throw Error(where(s.line) + ": point " + pointText(s, is3D()) + " appears twice in the step at t = " +
                         numberText(t_));
         if (!first && !present0_[n])
-            throw Error(where(s.line) + ": point " + pointText(s.x, s.y) + " is in the step at t = " + numberText(t_) +
+            throw Error(where(s.line) + ": point " + pointText(s, is3D()) + " is in the step at t = " + numberText(t_) +
                         " but missing from the step at t = " + numberText(out_.times[0]));
         seen_[n] = 1;
-        out_.uv[base + 2 * n] = s.u;
-        out_.uv[base + 2 * n + 1] = s.v;
+        out_.values[base + c * n] = s.u;
+        out_.values[base + c * n + 1] = s.v;
+        if (is3D()) out_.values[base + c * n + 2] = s.w;
     }
     if (first) {
         // Gerris skips points inside the solid; a missing point on the border means points were lost instead
         // (Gerris drops points exactly on the top or right boundary, which is why grids are cell-centred).
-        for (int j = 0; j < l.dims[1]; ++j)
-            for (int i = 0; i < l.dims[0]; ++i) {
-                if (seen_[std::size_t(j) * std::size_t(l.dims[0]) + std::size_t(i)]) continue;
-                if (i == 0 || j == 0 || i == l.dims[0] - 1 || j == l.dims[1] - 1)
-                    throw Error("'" + path_ + "': the step at t = " + numberText(t_) + " lacks the border point " +
-                                pointText(l.origin[0] + i * l.spacing[0], l.origin[1] + j * l.spacing[1]) +
-                                "; only points inside a solid may be missing");
-            }
+        for (int k = 0; k < l.dims[2]; ++k)
+            for (int j = 0; j < l.dims[1]; ++j)
+                for (int i = 0; i < l.dims[0]; ++i) {
+                    if (seen_[l.index(i, j, k)]) continue;
+                    const bool border = i == 0 || j == 0 || i == l.dims[0] - 1 || j == l.dims[1] - 1 ||
+                                        (is3D() && (k == 0 || k == l.dims[2] - 1));
+                    if (border) {
+                        const Sample p{l.origin[0] + i * l.spacing[0], l.origin[1] + j * l.spacing[1],
+                                       l.origin[2] + k * l.spacing[2], 0.f, 0.f, 0.f, 0};
+                        throw Error("'" + path_ + "': the step at t = " + numberText(t_) + " lacks the border point " +
+                                    pointText(p, is3D()) + "; only points inside a solid may be missing");
+                    }
+                }
         present0_ = seen_;
         count0_ = step_.size();
         out_.filled = nodes - count0_;

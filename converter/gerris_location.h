@@ -1,4 +1,4 @@
-// Parses Gerris OutputLocation files: (U, V) sampled at the points of a regular 2D grid, one line per point per step.
+// Parses Gerris OutputLocation files: the velocity at the points of a regular 2D or 3D grid, a line per point per step.
 #pragma once
 #include <cstddef>
 #include <string>
@@ -10,9 +10,10 @@ namespace pv {
 
 // Every time step of one file, on one lattice.
 struct GerrisLocation {
-    Lattice lattice;            // NX NY 1: the grid of the points (z origin 0, z spacing 1)
+    Lattice lattice;            // the grid of the points: NX NY 1 for 2D points (z origin 0, z spacing 1), else 3D
+    int components = 2;         // (u, v) for 2D points, (u, v, w) for 3D ones (gerris3D writes a W column)
     std::vector<double> times;  // one per frame, strictly increasing
-    std::vector<float> uv;      // frames x NY x NX x (u, v), x fastest
+    std::vector<float> values;  // frames x NZ x NY x NX x components, x fastest
     std::size_t filled = 0;     // grid points per frame that the file lacks because they lie inside a solid
     std::string header;         // the column names, for descriptions
 };
@@ -20,8 +21,9 @@ struct GerrisLocation {
 // True when the file's first bytes are an OutputLocation header ("# 1:t 2:x 3:y 4:z ...", any case).
 bool looksLikeGerrisLocation(const std::string& firstBytes);
 
-// Reads and validates the whole file. The grid is opts' --dims NX NY 1 / --origin / --spacing when given,
-// otherwise the regular lattice the points of the first step span. Lines map to grid nodes by rounding,
+// Reads and validates the whole file. The points are 3D when the header names a W column and they span more
+// than one z; then the grid is 3D and so are the velocities. The grid is opts' --dims / --origin / --spacing when
+// given (NX NY 1 for 2D points), otherwise the regular lattice the points of the first step span. Lines map to grid nodes by rounding,
 // since Gerris prints coordinates with a few significant digits, and in any order (MPI ranks write in
 // groups). Points the file lacks in every step, away from the grid's border, lie inside a solid: Gerris
 // skips them, and they get zero velocity, the no-slip value. Throws pv::Error with one line for a wrong

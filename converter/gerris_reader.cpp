@@ -1,4 +1,5 @@
-// Gerris OutputLocation input: one step is a 2D frame (u, v); a file of several steps is their space-time stack.
+// Gerris OutputLocation input: a 2D step is a frame (u, v), a 2D file of several steps their space-time stack, and
+// a 3D step (gerris3D) a volume (u, v, w).
 #include <memory>
 
 #include "converter/gerris_location.h"
@@ -12,14 +13,14 @@ namespace {
 
 using text::numberText;
 
-// One step of a parsed file, served from memory as a 2D frame of 2 components.
-class GerrisFrameReader : public VolumeReader {
+// One step of a parsed file, served from memory: a 2D frame of 2 components or a 3D volume of 3.
+class GerrisStepReader : public VolumeReader {
 public:
-    GerrisFrameReader(const std::string& path, std::shared_ptr<const GerrisLocation> data, std::size_t step)
+    GerrisStepReader(const std::string& path, std::shared_ptr<const GerrisLocation> data, std::size_t step)
         : data_(std::move(data)), step_(step) {
         path_ = path;
         lattice_ = data_->lattice;
-        components_ = 2;
+        components_ = data_->components;
         time_ = data_->times[step];
         description_ = "Gerris OutputLocation (" + data_->header + "), " + std::to_string(data_->times.size()) +
                        (data_->times.size() == 1 ? " step" : " steps") + ", " + std::to_string(data_->filled) +
@@ -27,9 +28,9 @@ public:
     }
     void readSlices(int k0, int k1, float* out) override {
         checkSliceRange(k0, k1);
-        if (k0 == k1) return;
-        const std::size_t n = lattice_.nodeCount() * 2;
-        std::copy_n(data_->uv.begin() + std::ptrdiff_t(step_ * n), n, out);
+        const std::size_t plane = std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * std::size_t(components_);
+        const std::size_t first = step_ * lattice_.nodeCount() * std::size_t(components_) + std::size_t(k0) * plane;
+        std::copy_n(data_->values.begin() + std::ptrdiff_t(first), std::size_t(k1 - k0) * plane, out);
     }
 
 private:
@@ -41,13 +42,23 @@ private:
 
 std::unique_ptr<VolumeReader> openGerrisVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
     auto data = std::make_shared<const GerrisLocation>(readGerrisLocation(path, opts));
-    checkLattice(path, data->lattice, 2, Shape::Frame);
     const std::size_t steps = data->times.size();
+    if (data->components == 3) {
+        // 3D points: a volume in space, one step of it; time cannot be stacked onto a fourth axis.
+        if (shape == Shape::Frame)
+            throw Error("'" + path + "' holds 3D points (gerris3D); a frame of a --time-series must hold 2D points");
+        if (steps != 1)
+            throw Error("'" + path + "' holds " + std::to_string(steps) + " time steps of 3D points; a volume is one "
+                        "step: write one OutputLocation file per step (a %g in its name) and convert the step you want");
+        checkLattice(path, data->lattice, 3, Shape::Volume);
+        return std::make_unique<GerrisStepReader>(path, data, 0);
+    }
+    checkLattice(path, data->lattice, 2, Shape::Frame);
     if (shape == Shape::Frame) {
         if (steps != 1)
             throw Error("'" + path + "' holds " + std::to_string(steps) + " time steps; a frame of a --time-series "
                         "must hold one (or convert the file alone: its steps become the time axis)");
-        return std::make_unique<GerrisFrameReader>(path, data, 0);
+        return std::make_unique<GerrisStepReader>(path, data, 0);
     }
     if (steps < 2)
         throw Error("'" + path + "' holds a single time step (t = " + numberText(data->times[0]) +
@@ -57,7 +68,7 @@ std::unique_ptr<VolumeReader> openGerrisVolume(const std::string& path, const Re
     o.dt = (data->times.back() - data->times.front()) / double(steps - 1);
     std::vector<std::string> names;
     for (double t : data->times) names.push_back(path + " at t = " + numberText(t));
-    return openFrameStack(names, [path, data](std::size_t k) { return std::make_unique<GerrisFrameReader>(path, data, k); }, o);
+    return openFrameStack(names, [path, data](std::size_t k) { return std::make_unique<GerrisStepReader>(path, data, k); }, o);
 }
 
 }  // namespace pv

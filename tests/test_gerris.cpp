@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "gerris_util.h"
 #include "test_bytes.h"
 #include "converter/gerris_location.h"
 #include "converter/volume_reader.h"
@@ -32,22 +33,12 @@ struct TempDir : pvtest::TempDir {
     TempDir() : pvtest::TempDir("pvcast-gerris-test-") {}
 };
 
-bool onPath(const std::string& program) {
-    return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
-}
+using pvtest::requireGerris;
 
-// Without Gerris the process exits with 77, which CTest (SKIP_RETURN_CODE 77 on the gerris tests) reports
-// as skipped: visible, unlike a silent pass. ./run test installs Gerris, so CI does run these.
-void requireGerris() {
-    if (onPath("gerris2D") && onPath("shapes")) return;
-    WARN("gerris2D is not installed");
-    std::cout << "SKIP: gerris2D is not installed (apt-get install gerris)" << std::endl;
-    std::exit(77);
-}
-
-// The data set's set-up, shrunk to seconds: level 5, t = 0 .. 0.3, a 160 x 20 cell-centred grid of spacing 0.05.
-const int kNx = 160, kNy = 20, kLevel = 5;
-const double kH = 0.05, kR = 0.0625;
+// The data set's set-up, shrunk to seconds: uniform level 5, t = 0 .. 0.3, sampled at the level's 256 x 32 cell
+// centres with nine significant digits.
+const int kLevel = 5, kNx = 8 << kLevel, kNy = 1 << kLevel;
+const double kH = 1.0 / (1 << kLevel), kR = 0.0625;
 
 double nodeX(int i) { return -0.5 + (i + 0.5) * kH; }
 double nodeY(int j) { return -0.5 + (j + 0.5) * kH; }
@@ -59,10 +50,9 @@ std::string tinySimulation() {
          "  Refine " << kLevel << "\n"
          "  Solid cylinder.gts\n"
          "  Init {} { U = 1 }\n"
-         "  AdaptVorticity { istep = 1 } { maxlevel = " << kLevel << " cmax = 1e-2 }\n"
          "  SourceDiffusion {} U 0.00078125\n"
          "  SourceDiffusion {} V 0.00078125\n"
-         "  OutputLocation { step = 0.1 } location.txt points.txt\n"
+         "  OutputLocation { step = 0.1 } location.txt points.txt { precision = %.9g }\n"
          "}\n"
          "GfsBox { left = Boundary { BcDirichlet U 1 } }\n";
     for (int b = 0; b < 6; ++b) s << "GfsBox {}\n";
@@ -79,32 +69,22 @@ std::string runTinyGerris(const TempDir& dir) {
     for (int j = 0; j < kNy; ++j)
         for (int i = 0; i < kNx; ++i) pts << nodeX(i) << " " << nodeY(j) << " 0\n";
     writeBytes(dir.file("points.txt"), pts.str());
-    const std::string cd = "cd '" + dir.path.string() + "' && ";
-    // shapes' ellipse is a closed tube of radius 0.25 along z; scaled by 1/4 it is the cylinder of radius 0.0625.
-    REQUIRE(std::system((cd + "shapes -n 256 ellipse | awk 'BEGIN { CONVFMT = OFMT = \"%.10g\" } NR == 1 { nv = $1 } "
-                              "NR > 1 && NR <= nv + 1 { $1 *= 0.25; $2 *= 0.25 } { print }' > cylinder.gts")
-                             .c_str()) == 0);
-    const int rc = std::system((cd + "gerris2D sim.gfs > gerris.log 2>&1").c_str());
-    INFO(readBytes(dir.file("gerris.log")));
-    REQUIRE(rc == 0);
+    pvtest::writeCylinder(dir, kR);
+    pvtest::runIn(dir, "gerris2D sim.gfs");
     return dir.file("location.txt");
 }
 
 // Grid points whose whole level-L cell lies inside the cylinder: Gerris removes those cells, so it skips
-// exactly these points (the others sit in cut cells and are interpolated).
+// exactly these points (the points in cut cells, inside the circle or not, get interpolated values).
 std::size_t pointsInsideSolidCells() {
     const double cell = 1.0 / (1 << kLevel);
-    std::size_t n = 0, inside = 0;
+    std::size_t n = 0;
     for (int j = 0; j < kNy; ++j)
         for (int i = 0; i < kNx; ++i) {
-            const double x = nodeX(i), y = nodeY(j);
-            if (x * x + y * y < kR * kR) ++inside;
-            const double x0 = std::floor(x / cell) * cell, y0 = std::floor(y / cell) * cell;
+            const double x0 = std::floor(nodeX(i) / cell) * cell, y0 = std::floor(nodeY(j) / cell) * cell;
             const double fx = std::max(std::abs(x0), std::abs(x0 + cell)), fy = std::max(std::abs(y0), std::abs(y0 + cell));
             if (fx * fx + fy * fy < kR * kR) ++n;
         }
-    // On this grid every point inside the circle is deep inside, so the two counts agree.
-    REQUIRE(n == inside);
     return n;
 }
 
@@ -162,7 +142,7 @@ TEST_CASE("a tiny real Gerris run reads back as the flow past the cylinder", "[g
     CHECK(g.filled == solid);
 
     const std::size_t nodes = std::size_t(kNx) * kNy;
-    const float* last = g.uv.data() + 3 * 2 * nodes;
+    const float* last = g.values.data() + 3 * 2 * nodes;
     auto at = [&](int i, int j, int c) { return last[2 * (std::size_t(j) * kNx + i) + c]; };
     // Far upstream the inflow U = 1 holds; inside the cylinder the filled no-slip value is exactly zero.
     for (int j = 0; j < kNy; ++j) {
@@ -199,7 +179,7 @@ TEST_CASE("a tiny real Gerris run reads back as the flow past the cylinder", "[g
     }
     writeBytes(dir.file("shuffled.txt"), joined(header, shuffled));
     const pv::GerrisLocation s = pv::readGerrisLocation(dir.file("shuffled.txt"), {});
-    CHECK(s.uv == g.uv);
+    CHECK(s.values == g.values);
     CHECK(s.filled == g.filled);
 
     // As a converter input, the steps stack into the space-time field v = (u, v, 1) on z = t.
@@ -226,13 +206,13 @@ TEST_CASE("a hand-made Gerris file reads with its solid point filled, in any lin
     CHECK(g.filled == 1);
     REQUIRE(g.times == std::vector<double>{0, 0.5});
     // Node (2, 1) of the second step: U = 1 + x = 2, V = y - t = 0; node (1, 1) is the filled solid point.
-    CHECK(g.uv[2 * 12 + 2 * (1 * 4 + 2)] == 2.f);
-    CHECK(g.uv[2 * 12 + 2 * (1 * 4 + 2) + 1] == 0.f);
-    CHECK(g.uv[2 * 12 + 2 * (1 * 4 + 1)] == 0.f);
+    CHECK(g.values[2 * 12 + 2 * (1 * 4 + 2)] == 2.f);
+    CHECK(g.values[2 * 12 + 2 * (1 * 4 + 2) + 1] == 0.f);
+    CHECK(g.values[2 * 12 + 2 * (1 * 4 + 1)] == 0.f);
 
     std::reverse(lines.begin(), lines.begin() + 11);  // one step's lines in another order, as MPI writes them
     writeBytes(dir.file("reordered.dat"), joined(kHeader, lines));
-    CHECK(pv::readGerrisLocation(dir.file("reordered.dat"), {}).uv == g.uv);
+    CHECK(pv::readGerrisLocation(dir.file("reordered.dat"), {}).values == g.values);
     // Found by its header even when named like a raw file.
     CHECK(pv::openVolume(dir.file("reordered.dat"), {})->lattice().dims == pv::Dims{4, 3, 2});
 
@@ -241,7 +221,7 @@ TEST_CASE("a hand-made Gerris file reads with its solid point filled, in any lin
     o.haveDims = true;
     o.dims = {4, 3, 1};
     o.spacing = {0.5, 0.5, 1};
-    CHECK(pv::readGerrisLocation(dir.file("ok.txt"), o).uv == g.uv);
+    CHECK(pv::readGerrisLocation(dir.file("ok.txt"), o).values == g.values);
     o.dims = {5, 3, 1};
     CHECK_THAT(readError(dir.file("ok.txt"), o), Contains("lacks the border point (2, 0)"));
 }

@@ -1,0 +1,67 @@
+# Resumable Gerris runs with a progress line, sourced by the data sets' make_dataset.sh scripts.
+# The caller sets name, solver (gerris2D or gerris3D), jobs, stop (the end time), work, quiet and tty, runs in
+# $work, and defines:
+#   latest_output()   the latest simulated time the run's output files prove (empty when there are none)
+#   fresh_start()     removes the outputs of an earlier run before starting from t = 0
+#   before_resume()   keeps whatever a restarted Gerris would overwrite (may do nothing)
+
+say() { [ "$quiet" -eq 1 ] || echo "$name: $*" >&2; }
+
+# The newest snapshot that a later output proves complete: Gerris writes the snapshot of time T before it
+# simulates past T, so a later output line means the snapshot file was written in full.
+resume_point() {
+  local last snap t best=""
+  last="$(latest_output)"
+  [ -n "$last" ] || return 0
+  for snap in $(ls snapshot-*.gfs 2>/dev/null | sort -V); do
+    t="${snap#snapshot-}"; t="${t%.gfs}"
+    awk -v a="$t" -v b="$last" 'BEGIN { exit !(a + 0 < b + 0) }' && best="$snap"
+  done
+  echo "$best"
+}
+
+# Runs sim.gfs from t = 0, or from the newest complete snapshot, to the end; `estimate` is said beforehand.
+simulate() {
+  local estimate="$1" input=sim.gfs from=0 resume
+  resume="$(resume_point)"
+  if [ -n "$resume" ]; then
+    input="$resume"
+    from="${resume#snapshot-}"; from="${from%.gfs}"
+    say "resuming the simulation from t = $from ($resume)"
+    before_resume "$from"
+  else
+    rm -f snapshot-*.gfs
+    fresh_start
+  fi
+  local cmd=("$solver" "$input")
+  # Two MPI ranks are about 1.4x faster than one; Gerris splits the boxes into per-rank parts first.
+  if [ "$jobs" -gt 1 ] && command -v mpirun >/dev/null; then
+    "$solver" -b "$jobs" "$input" > parallel.gfs
+    local root_flag=()
+    [ "$(id -u)" -ne 0 ] || root_flag=(--allow-run-as-root)
+    cmd=(mpirun "${root_flag[@]}" --oversubscribe -np "$jobs" "$solver" parallel.gfs)
+  fi
+  say "simulating t = $from .. $stop on $jobs core(s) ($estimate)"
+  # OutputTime lines ("step: N t: T ...") drive the progress line; the rest of stderr goes to the log.
+  "${cmd[@]}" 2>&1 >gerris.out | awk -v tty="$tty" -v end="$stop" -v name="$name" '
+    $1 == "step:" && $3 == "t:" { if (tty) printf "\r%s: simulating t = %6.2f / %g (%3.0f%%)", name, $4, end, 100 * $4 / end > "/dev/stderr"; next }
+    { print > "gerris.log" }
+    END { if (tty) printf "\n" > "/dev/stderr" }'
+  local rc="${PIPESTATUS[0]}"
+  if [ "$rc" -ne 0 ]; then
+    echo "$name: $solver failed (exit $rc); see $work/gerris.log" >&2
+    exit 1
+  fi
+}
+
+# Writes sim.gfs.new and friends' .new files first; when any differs from the run's, the old outputs are stale.
+adopt_parameters() {
+  local f stale=0
+  for f in "$@"; do cmp -s "$f" "$f.new" || stale=1; done
+  if [ "$stale" -eq 1 ]; then
+    [ -e sim.gfs ] && say "parameters changed; starting the simulation over in $work"
+    rm -f snapshot-*.gfs complete "$@"
+    fresh_start
+  fi
+  for f in "$@"; do mv "$f.new" "$f"; done
+}
