@@ -99,7 +99,7 @@ enable_testing()
 include(Catch)
 file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 list(REMOVE_ITEM PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
-     ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp)
+     ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris_3d.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
@@ -116,7 +116,7 @@ target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 
 # The Gerris reader's tests run a tiny real simulation; without gerris2D that one exits 77 (skipped, visibly).
-add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp)
+add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)

@@ -22,7 +22,8 @@ using pvbench::Obj;
 
 struct Args {
     std::vector<std::string> datasets{"stuart", "borromean", "tornado", "moving-center", "abc"};
-    // Simulated 2D flows, stacked into space-time: NAME=GLOB:DT (e.g. the cylinder data set's frames).
+    // Simulated 2D flows, stacked into space-time: NAME=GLOB:DT (e.g. the cylinder data set's frames), and
+    // simulated 3D volumes: NAME=PATH (dt 0; e.g. a step of the sphere data set).
     struct Series {
         std::string name, glob;
         double dt;
@@ -53,13 +54,19 @@ Args parse(int argc, char** argv) {
             if (eq == std::string::npos || colon == std::string::npos || colon < eq)
                 throw std::runtime_error("--time-series wants NAME=GLOB:DT, got " + spec);
             a.series.push_back({spec.substr(0, eq), spec.substr(eq + 1, colon - eq - 1), std::stod(spec.substr(colon + 1))});
+        } else if (s == "--volume") {
+            const std::string spec = next();
+            const std::size_t eq = spec.find('=');
+            if (eq == std::string::npos) throw std::runtime_error("--volume wants NAME=PATH, got " + spec);
+            a.series.push_back({spec.substr(0, eq), spec.substr(eq + 1), 0.0});
         }
         else if (s == "--help" || s == "-h") {
             std::printf(
                 "usage: pvcast-bench-table1 [--datasets a,b,..] [--dims N] [--size PIXELS] [--repeat K] [--quick]\n"
                 "                           [--long SECONDS] [--min-seconds S] [--no-sparse] [--no-vulkan] [--tmp DIR]\n"
-                "                           [--time-series NAME=GLOB:DT ...]\n"
-                "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder-380x47=DIR/loc-*.txt:0.1)\n"
+                "                           [--time-series NAME=GLOB:DT ...] [--volume NAME=PATH ...]\n"
+                "  --time-series: also bench 2D frames stacked into space-time (e.g. cylinder=DIR/loc-*.txt:0.015625)\n"
+                "  --volume: also bench a simulated 3D field (e.g. sphere=DIR/wake-010.000.txt)\n"
                 "%s"
                 "  --quick: 64^3, 128x128, 3 repeats, --long 2, --min-seconds 0.5 (explicit options still win)\n",
                 pvbench::TimingArgs::kHelp);
@@ -302,7 +309,8 @@ int main(int argc, char** argv) {
                 name = s.name;
                 pv::ReaderOptions ro;
                 ro.dt = s.dt;
-                open = [frames = pv::expandFrameList(s.glob), ro] { return pv::openTimeSeries(frames, ro); };
+                if (s.dt > 0) open = [frames = pv::expandFrameList(s.glob), ro] { return pv::openTimeSeries(frames, ro); };
+                else open = [path = s.glob, ro] { return pv::openVolume(path, ro); };
                 load = [open] { return pv::readVolume(*open()); };
             }
             if (i >= a.datasets.size()) {
@@ -310,7 +318,7 @@ int main(int argc, char** argv) {
                 // criterion removes. v is read once for both rows.
                 auto v = std::make_shared<pv::Grid>(load());
                 load = [v] { return *v; };
-                std::printf("  %s,\n", benchOne(name, load, open, a, vk, 0.0).c_str());
+                std::printf("  %s,\n", benchOne(name + "-unfiltered", load, open, a, vk, 0.0).c_str());
             }
             std::printf("  %s%s\n", benchOne(name, load, open, a, vk).c_str(), i + 1 < total ? "," : "");
             std::fflush(stdout);

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Runs every pvcast benchmark, keeps their JSON, and writes results.md with PNG plots into bench/results/<date>-<host>/."""
 import argparse
+import glob
 import json
 import os
 import socket
@@ -32,12 +33,16 @@ def benchmarks(build, quick):
     """(name, argv) of every benchmark; --quick picks sizes that finish in minutes on two cores."""
     b = lambda exe: os.path.join(build, "bin", exe)
     q = ["--quick"] if quick else []
-    # CYLINDER rows come from the simulated data sets that `./run dataset cylinder [--size 380x47]` leaves here.
+    # CYLINDER and SPHERE rows come from the simulations that `./run dataset cylinder` and `./run dataset sphere`
+    # leave here (each bench twice: without and with the strength criterion).
     cyl = []
-    for size in ("640x80", "380x47"):
-        work = os.path.join(build, "datasets", f"cylinder-{size}-level6")
-        if os.path.exists(os.path.join(work, "complete")):
-            cyl += ["--time-series", f"cylinder-{size}={work}/loc-*.txt:0.1"]
+    work = os.path.join(build, "datasets", "cylinder-level6")
+    if os.path.exists(os.path.join(work, "complete")):
+        cyl += ["--time-series", f"cylinder={work}/loc-*.txt:0.015625"]
+    work = os.path.join(build, "datasets", "sphere-level6")
+    wakes = sorted(glob.glob(os.path.join(work, "wake-*.txt")))
+    if os.path.exists(os.path.join(work, "complete")) and wakes:
+        cyl += ["--volume", f"sphere={wakes[-1]}"]
     return [
         ("table1", [b("pvcast-bench-table1")] + q + cyl),
         ("adaptive", [b("pvcast-bench-adaptive")] + q),

@@ -1,9 +1,34 @@
 # Resumable Gerris runs with a progress line, sourced by the data sets' make_dataset.sh scripts.
-# The caller sets name, solver (gerris2D or gerris3D), jobs, stop (the end time), work, quiet and tty, runs in
+# After parse_options, the caller sets stop (the end time) and work, runs in
 # $work, and defines:
 #   latest_output()   the latest simulated time the run's output files prove (empty when there are none)
 #   fresh_start()     removes the outputs of an earlier run before starting from t = 0
 #   before_resume()   keeps whatever a restarted Gerris would overwrite (may do nothing)
+
+# The data sets' shared command line: the caller sets name, solver, level (its default), levels (a regex of the
+# allowed ones) and root; sets level, jobs, out, work, quiet, pvcast and tty, and checks the tools.
+parse_options() {
+  jobs="$(nproc)" out="$root/$name.pvb" work="" quiet=0
+  pvcast="${PVCAST:-$root/build/bin/pvcast}"
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --level) level="$2"; shift 2 ;;
+      --jobs) jobs="$2"; shift 2 ;;
+      --out|-o) out="$2"; shift 2 ;;
+      --work) work="$2"; shift 2 ;;
+      -q|--quiet) quiet=1; shift ;;
+      *) echo "$name: unknown option '$1' (see the usage line in datasets/$name/make_dataset.sh)" >&2; exit 2 ;;
+    esac
+  done
+  [[ "$level" =~ ^${levels}$ ]] || { echo "$name: --level must match ${levels}, got '$level'" >&2; exit 2; }
+  [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$name: --jobs must be a positive integer" >&2; exit 2; }
+  command -v "$solver" >/dev/null || { echo "$name: $solver not found (./run dataset $name installs it)" >&2; exit 1; }
+  [ -x "$pvcast" ] || { echo "$name: $pvcast not found; build first (./run build)" >&2; exit 1; }
+  out="$(realpath -m "$out")"
+  tty=0
+  [ "$quiet" -eq 0 ] && [ -t 2 ] && tty=1
+  return 0
+}
 
 say() { [ "$quiet" -eq 1 ] || echo "$name: $*" >&2; }
 

@@ -7,28 +7,9 @@ set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
 
-level=6 jobs="$(nproc)" out="$root/cylinder.pvb" work="" quiet=0
-pvcast="${PVCAST:-$root/build/bin/pvcast}"
-while [ $# -gt 0 ]; do
-  case "$1" in
-    --level) level="$2"; shift 2 ;;
-    --jobs) jobs="$2"; shift 2 ;;
-    --out|-o) out="$2"; shift 2 ;;
-    --work) work="$2"; shift 2 ;;
-    -q|--quiet) quiet=1; shift ;;
-    *) echo "cylinder: unknown option '$1' (see the usage line in $0)" >&2; exit 2 ;;
-  esac
-done
-[[ "$level" =~ ^[4-8]$ ]] || { echo "cylinder: --level must be 4..8, got '$level'" >&2; exit 2; }
-[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "cylinder: --jobs must be a positive integer" >&2; exit 2; }
-command -v gerris2D >/dev/null || { echo "cylinder: gerris2D not found (./run dataset cylinder installs it)" >&2; exit 1; }
-[ -x "$pvcast" ] || { echo "cylinder: $pvcast not found; build first (./run build)" >&2; exit 1; }
-out="$(realpath -m "$out")"
-
-name=cylinder solver=gerris2D
-tty=0
-[ "$quiet" -eq 0 ] && [ -t 2 ] && tty=1
+name=cylinder solver=gerris2D level=6 levels="[4-8]"
 source "$here/../gerris_run.sh"
+parse_options "$@"
 
 # The grid is the solver's own: the 8 x 1 unit boxes at level L have 2^L cells per unit, and the samples are
 # their centres x0 + (i + 1/2) / 2^L, so no sample is interpolated across cells.
@@ -70,7 +51,7 @@ if [ -e complete ] && [ "$(frame_files | wc -l)" -eq "$frames" ]; then
   say "reusing the finished simulation in $work"
 else
   rm -f complete
-  simulate "about 6 minutes on 2 idle cores"
+  simulate "about 10 minutes on 2 idle cores"
   n="$(frame_files | wc -l)"
   if [ "$n" -ne "$frames" ]; then
     echo "cylinder: the simulation wrote $n of $frames steps; see $work/gerris.log" >&2

@@ -118,6 +118,9 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
                                          "jump over empty leaves and nodes)");
     render_->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
     render_->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
+    render_->add_option("--context-max", r.contextMax, "the vorticity magnitude at the top of the context's transfer "
+                                                       "function (default: the data's largest)")
+        ->check(CLI::NonNegativeNumber);
     render_->add_option("--backend", cmd_.backend, "vulkan, cpu or auto (Vulkan when a device exists, else the CPU)")
         ->capture_default_str();
     render_->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");

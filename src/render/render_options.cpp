@@ -49,7 +49,8 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
-    p.context_max = float(s.contextMax);
+    if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
+    p.context_max = float(o.contextMax > 0 ? o.contextMax : s.contextMax);
     p.dvr_opacity = float(o.dvrOpacity);
     p.newton.iterations = o.iterations;
     p.newton.tol = float(o.tolerance);

@@ -22,6 +22,7 @@ struct RenderOptions {
     bool spheres = false;
     bool dvr = false;
     double dvrOpacity = 0.05;
+    double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's largest
     bool quiet = true;       // no progress line
 };
 
