@@ -1,4 +1,4 @@
-// The Gerris reader on 3D points: a tiny real gerris3D run around a sphere, read back as one volume step.
+// The Gerris reader on 3D points, and the SPHERE set-up shrunk: tiny real gerris3D runs around a sphere.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -8,6 +8,9 @@
 #include "converter/gerris_location.h"
 #include "converter/volume_reader.h"
 #include "core/error.h"
+#include "core/extract.h"
+#include "core/fields.h"
+#include "core/mask.h"
 #include "gerris_util.h"
 
 using Catch::Contains;
@@ -66,7 +69,73 @@ std::size_t pointsInsideSolidCells() {
     return n;
 }
 
+// The data set's turning sphere (datasets/sphere), shrunk to seconds: one unit box at uniform level 5
+// (h = 1/32), a sphere of diameter 0.25 (8 cells) at (-0.25, 0, 0), Re = 100, its surface turning about the
+// stream's axis at omega* = Omega D / 2U = 1, sampled at the level's 32^3 cell centres at t = 0.5.
+const int kWakeLevel = 5, kWakeN = 1 << kWakeLevel;
+const double kWakeH = 1.0 / kWakeN;
+
+std::string runTurningSphere(const TempDir& dir, double omega) {
+    std::ostringstream pts;
+    pts.precision(9);
+    for (int k = 0; k < kWakeN; ++k)
+        for (int j = 0; j < kWakeN; ++j)
+            for (int i = 0; i < kWakeN; ++i)
+                pts << -0.5 + (i + 0.5) * kWakeH << " " << -0.5 + (j + 0.5) * kWakeH << " " << -0.5 + (k + 0.5) * kWakeH << "\n";
+    pvtest::writeBytes(dir.file("points.txt"), pts.str());
+    std::ostringstream s;
+    s << "1 0 GfsSimulation GfsBox GfsGEdge {} {\n"
+         "  Time { end = 0.5 }\n"
+         "  Refine " << kWakeLevel << "\n"
+         "  Solid ((x + 0.25)*(x + 0.25) + y*y + z*z - 0.015625)\n"
+         "  SurfaceBc U Dirichlet 0\n"
+         "  SurfaceBc V Dirichlet (" << -omega << "*z)\n"
+         "  SurfaceBc W Dirichlet (" << omega << "*y)\n"
+         "  Init {} { U = 1 }\n"
+         "  SourceDiffusion {} U 0.0025\n  SourceDiffusion {} V 0.0025\n  SourceDiffusion {} W 0.0025\n"
+         "  OutputLocation { start = 0.5 } loc.txt points.txt { precision = %.9g }\n"
+         "}\n"
+         "GfsBox { left = Boundary { BcDirichlet U 1 } right = BoundaryOutflow }\n";
+    pvtest::writeBytes(dir.file("sim.gfs"), s.str());
+    pvtest::runIn(dir, "gerris3D sim.gfs");
+    return dir.file("loc.txt");
+}
+
+// The length along x of vortex coreline within `r` of the x axis behind the sphere (x > its rear, -0.125).
+double axisCorelineLength(const pv::ExtractResult& r, double radius) {
+    double length = 0;
+    for (const auto& l : r.lines)
+        for (std::size_t i = 0; i + 1 < l.points.size(); ++i) {
+            const pv::Vec3d &a = l.points[i], &b = l.points[i + 1];
+            const bool near = std::hypot(a[1], a[2]) < radius && std::hypot(b[1], b[2]) < radius;
+            if (near && l.cls[i] == 1 && l.cls[i + 1] == 1 && a[0] > -0.125 && b[0] > -0.125) length += std::abs(b[0] - a[0]);
+        }
+    return length;
+}
+
+pv::ExtractResult linesOf(const std::string& loc) {
+    const pv::FieldSet fs = pv::deriveFields(pv::readVolume(*pv::openVolume(loc, {})), pv::WChoice::parse("a"));
+    pv::FaceFlags faces = pv::computeFaceFlags(fs);
+    pv::keepStrongFaces(faces, fs, pv::strengthRate(pv::kDefaultMinStrength, fs.vScale, fs.v.lattice));
+    return pv::extractLines(fs, faces);
+}
+
 }  // namespace
+
+TEST_CASE("the wake of a turning gerris3D sphere has a vortex coreline on its axis; a still one's has none", "[gerris]") {
+    requireGerris3D();
+    // On the axis v = (u, 0, 0) and a = (u du/dx, 0, 0) are parallel by symmetry whether or not the sphere turns;
+    // the swirl the turning surface sheds gives J complex eigenvalues there, so the axis is a vortex coreline.
+    TempDir turning, still;
+    const pv::ExtractResult swirl = linesOf(runTurningSphere(turning, 8.0));
+    const pv::ExtractResult plain = linesOf(runTurningSphere(still, 0.0));
+    const double swirlLength = axisCorelineLength(swirl, kWakeH), plainLength = axisCorelineLength(plain, kWakeH);
+    INFO("turning: " << swirl.lines.size() << " lines, " << swirlLength << " of vortex coreline on the axis; still: "
+                     << plain.lines.size() << " lines, " << plainLength);
+    // Behind the rear (x = -0.125) to the outflow (x = 0.5): most of it, in the turning sphere's wake.
+    CHECK(swirlLength > 0.3);
+    CHECK(plainLength < 0.05);
+}
 
 TEST_CASE("a tiny real gerris3D run reads back as a 3D volume with the sphere filled", "[gerris]") {
     requireGerris3D();

@@ -68,3 +68,10 @@ conv_start=$SECONDS
 "$pvcast" convert --time-series "$work/loc-*.txt" --dt "$step" --w a -o "$out" "${q[@]}"
 say "wrote $out (${nx}x${ny}x${frames}, t = $start .. $stop) in $((SECONDS - conv_start)) s"
 say "disk: $(du -sh "$work" | cut -f1) of simulation output in $work, $(du -sh "$out" | cut -f1) for $(basename "$out")"
+# The summary: the lines `pvcast extract` finds with the default strength criterion, and how smooth their
+# corelines are (street_summary.py: RMS distance from a running quadratic, in cells, near 0 when smooth).
+lines="${out%.pvb}.vtk"
+ext_start=$SECONDS
+"$pvcast" extract "$out" -o "$lines" "${q[@]}"
+say "extracted $lines in $((SECONDS - ext_start)) s"
+[ "$quiet" -eq 1 ] || /usr/bin/python3 "$here/street_summary.py" "$lines" --cell "$step" >&2

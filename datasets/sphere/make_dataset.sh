@@ -53,7 +53,7 @@ if [ -e complete ] && [ "$(frame_files | wc -l)" -eq "$frames" ]; then
   say "reusing the finished simulation in $work"
 else
   rm -f complete
-  simulate "level 6: about 10 minutes on 2 idle cores; level 7: about 2 hours"
+  simulate "level 6: about 12 minutes on 2 busy cores; level 7: about 2 hours"
   n="$(frame_files | wc -l)"
   if [ "$n" -ne "$frames" ]; then
     echo "sphere: the simulation wrote $n of $frames wake steps; see $work/gerris.log" >&2
@@ -71,3 +71,7 @@ conv_start=$SECONDS
 "$pvcast" convert "$work/$last" --w a -o "$out" "${q[@]}"
 say "wrote $out (${nx}x${ny}x${ny}, $last) in $((SECONDS - conv_start)) s"
 say "disk: $(du -sh "$work" | cut -f1) of simulation output in $work, $(du -sh "$out" | cut -f1) for $(basename "$out")"
+# The summary: the lines `pvcast extract` finds with the default strength criterion (the eddy's core and the
+# swirling axis are vortex corelines).
+lines="${out%.pvb}.vtk"
+"$pvcast" extract "$out" -o "$lines" "${q[@]}"
