@@ -118,7 +118,7 @@ catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CO
 # The Gerris reader's tests run a tiny real simulation; without gerris2D that one exits 77 (skipped, visibly).
 add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
-target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter Catch2::Catch2WithMain)
+target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter pvrender Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.

@@ -1,4 +1,4 @@
-// A small real vortex street from Gerris: sampled one cell per slice its corelines are smooth, coarser they zig-zag.
+// A small real Gerris vortex street: smooth corelines at one cell per slice, zig-zags coarser, same lines for c v.
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <sstream>
@@ -11,6 +11,7 @@
 #include "core/line_stats.h"
 #include "core/mask.h"
 #include "gerris_util.h"
+#include "scale_check.h"
 
 namespace {
 
@@ -82,4 +83,10 @@ TEST_CASE("a Gerris vortex street sampled one cell per slice has smooth coreline
     CHECK(coarse.lines >= 4);
     CHECK(fine.rmsCells < 0.02);
     CHECK(coarse.rmsCells > 10 * fine.rmsCells);
+
+    // Real solver output in its own units: v -> c v still gives the same lines and the same image.
+    pv::ReaderOptions ro;
+    ro.dt = kH;
+    // Its image is as sensitive to one rounding of v as to a change of units: the check measures that first.
+    pvtest::checkScaling(pv::readVolume(*pv::openTimeSeries(frames, ro)), "a", "the Gerris street", true);
 }
