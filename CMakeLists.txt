@@ -48,7 +48,7 @@ pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
-pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG)
+pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG EXPAT::EXPAT)
 
 # ---- input: what a front end names (a data set, a file, a time series, a container) opened for render/extract ---
 pv_layer(pvinput DIRS src/input SOURCES src/input/*.cpp LINKS pvconverter pvrender)

@@ -70,9 +70,6 @@ inline std::string jdims(const pv::Dims& d) {
 
 inline pv::Vec3d domainLo(const pv::Lattice& L) { return L.origin; }
 inline pv::Vec3d domainHi(const pv::Lattice& L) { return L.upper(); }
-inline pv::Vec3d lerp(const pv::Vec3d& a, const pv::Vec3d& b, double t) {
-    return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
-}
 
 // The paper's two views: the default far view that frames the whole domain, and a close-up from inside the
 // bounding box (30% along the diagonal) looking at the centre, where most rays start inside the data.
@@ -82,9 +79,7 @@ struct View {
 };
 inline std::vector<View> paperViews(const pv::Lattice& L) {
     View far{"far", {}};
-    View close{"close-up", {}};
-    close.camera.position = lerp(domainLo(L), domainHi(L), 0.3);
-    close.camera.target = lerp(domainLo(L), domainHi(L), 0.5);
+    View close{"close-up", pv::closeUpCamera(domainLo(L), domainHi(L))};
     return {far, close};
 }
 inline std::string cameraJson(const pv::CameraSpec& c) {

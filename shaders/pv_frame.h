@@ -2,6 +2,18 @@
 #ifndef PV_FRAME_H
 #define PV_FRAME_H
 
+// The pixels one dispatch renders, for progressive refinement: invocation (i, j) of the subset's grid renders image
+// pixel (x + i * stride, y + j * stride), with the very ray the full frame casts there. Stride 1 (x = y = 0) is the
+// whole image. Band rows, pixel records and waiting-ray indices all count in the subset's grid.
+struct pv_pixel_subset {
+    int stride;
+    int x;
+    int y;
+};
+
+// Pixels of the subset's grid along an image axis of n pixels, for a subset starting at `offset`.
+PV_INLINE int pv_subset_extent(int n, int offset, int stride) { return n > offset ? (n - offset + stride - 1) / stride : 0; }
+
 struct pv_frame {
     pv_grid grid;
     pv_render_params params;
@@ -18,6 +30,7 @@ struct pv_frame {
     uint wait_count;
     uint wait_in;
     uint wait_out;
+    pv_pixel_subset subset;
 };
 
 struct pv_out_pixel {

@@ -14,6 +14,8 @@
 #ifndef PV_RAYCAST_H
 #define PV_RAYCAST_H
 
+#include "pv_colormap.h"
+
 PV_INLINE pv_scalar_cell pv_load_scalar_cell(pv_field_t f, ivec3 c);
 PV_INLINE int pv_probe(pv_field_t f, ivec3 c, PV_OUT(int) on, PV_OUT(int) node);
 PV_INLINE int pv_node_bit(pv_field_t f, int node, ivec3 c);
@@ -27,6 +29,14 @@ const int PV_SKIP_HDDA = 2;  // as MASK, but whole empty tiles and nodes of the 
 
 const int PV_TUBE_CYLINDER = 0;
 const int PV_TUBE_SPHERE = 1;
+
+// What colours a tube (--color-by): its line class, or its swirling strength through a colormap.
+const int PV_COLOR_CLASS = 0;
+const int PV_COLOR_SWIRL = 1;
+
+// Which line classes are drawn (--show): bit (cls - 1) of pv_render_params.show for class cls.
+const int PV_SHOW_CORES = 1;
+const int PV_SHOW_BIFURCATIONS = 2;
 
 // Everything a frame needs; the Vulkan backend passes the same struct as its uniform block.
 struct pv_render_params {
@@ -49,6 +59,12 @@ struct pv_render_params {
     int dvr;            // 1: composite a context volume of the scalar field in front of the tubes
     float context_max;  // the scalar value mapped to the top of the transfer function
     float dvr_opacity;  // extinction per voxel at the top of the transfer function
+    int color_by;       // PV_COLOR_*
+    int colormap;       // PV_CMAP_* of the tubes when color_by is PV_COLOR_SWIRL
+    float color_lo;     // the swirling strengths at the colormap's ends
+    float color_hi;
+    int show;           // PV_SHOW_* bits: the line classes drawn
+    int dvr_colormap;   // PV_CMAP_* of the context volume (PV_CMAP_RAMP: blue to red)
     pv_newton_params newton;
 };
 
@@ -69,6 +85,7 @@ struct pv_ray_state {
     int i;
     float best;    // ray parameter of the nearest tube hit so far (1e30: none)
     int best_cls;
+    float best_swirl;  // swirling strength of the nearest hit's root
     vec3 best_n;
     vec3 col;      // context colour composited so far (premultiplied)
     float alpha;
@@ -109,6 +126,14 @@ PV_INLINE vec3 pv_class_color(int cls) {
     return cls == PV_CLASS_CORE ? vec3(0.15f, 0.75f, 0.2f) : vec3(0.95f, 0.8f, 0.1f);
 }
 
+// A tube's unshaded colour: by class, or its root's swirling strength through the colormap.
+PV_INLINE vec3 pv_tube_color(pv_render_params p, int cls, float swirl) {
+    if (p.color_by == PV_COLOR_SWIRL) return pv_colormap(p.colormap, (swirl - p.color_lo) / (p.color_hi - p.color_lo));
+    return pv_class_color(cls);
+}
+
+PV_INLINE bool pv_class_shown(pv_render_params p, int cls) { return (p.show & (1 << (cls - 1))) != 0; }
+
 // Headlight shading: the light sits at the eye, so the lit side is always the visible one.
 PV_INLINE vec3 pv_shade(vec3 base, vec3 n, vec3 d) {
     float c = abs(dot(n, d));
@@ -118,7 +143,7 @@ PV_INLINE vec3 pv_shade(vec3 base, vec3 n, vec3 d) {
 // The context transfer function: a blue-to-red ramp whose opacity grows with the square of the scalar.
 PV_INLINE vec4 pv_context_tf(pv_render_params p, float value, float step_vox) {
     float s = clamp(value / p.context_max, 0.0f, 1.0f);
-    vec3 c = mix(vec3(0.2f, 0.35f, 0.85f), vec3(0.9f, 0.35f, 0.2f), s);
+    vec3 c = p.dvr_colormap == PV_CMAP_RAMP ? pv_ramp(s) : pv_colormap(p.dvr_colormap, s);
     float a = 1.0f - exp(-p.dvr_opacity * s * s * step_vox);
     return vec4(c, a);
 }
@@ -154,18 +179,22 @@ PV_INLINE bool pv_same_block(ivec3 a, ivec3 b, int ext) {
     return (a.x ^ b.x) < ext && (a.y ^ b.y) < ext && (a.z ^ b.z) < ext;
 }
 
-// Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1.
+// Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1, and through
+// n, cls and swirl the hit's normal, line class and swirling strength.
 // Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
 PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d, vec3 x, float t0,
-                            float t1, PV_OUT(vec3) n, PV_OUT(int) cls) {
+                            float t1, PV_OUT(vec3) n, PV_OUT(int) cls, PV_OUT(float) swirl) {
     pv_root r = pv_newton(field, g, p.newton, x);
     cls = PV_CLASS_NONE;
+    swirl = r.swirl;
     // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
     // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
     if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
     // Roots stay within newton.max_wander of the seed, which keeps early termination exact (see pv_trace).
     if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
     if (r.swirl < p.min_swirl) return -1.0f;
+    // A hidden class is skipped like a weak tube: the march goes on to whatever lies behind it.
+    if (!pv_class_shown(p, r.cls)) return -1.0f;
     float th;
     if (p.tubes == PV_TUBE_SPHERE) th = pv_ray_sphere(o, d, r.x, p.radius, t0, n);
     else th = pv_ray_cylinder(o, d, r.x, r.tangent, p.radius, max(p.radius, p.voxel), t0, n);
@@ -180,6 +209,7 @@ PV_INLINE pv_ray_state pv_ray_begin() {
     s.i = 0;
     s.best = 1e30f;
     s.best_cls = PV_CLASS_NONE;
+    s.best_swirl = 0.0f;
     s.best_n = vec3(0.0f);
     s.col = vec3(0.0f);
     s.alpha = 0.0f;
@@ -257,13 +287,14 @@ PV_INLINE int pv_trace_run(pv_field_t field, pv_grid g, pv_render_params p, vec3
             if (pv_require_reach(field, g, p, x, t) == 0) return 0;
             vec3 n;
             int cls;
-            float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls);
+            float swirl;
+            float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls, swirl);
             // A load outside the requested reach (which the wander bound rules out) still stays exact.
             if (pv_take_miss(field) != 0) return 0;
             stats.seeds += 1;
             if (th >= 0.0f) {
                 stats.hits += 1;
-                if (th < s.best) { s.best = th; s.best_n = n; s.best_cls = cls; }
+                if (th < s.best) { s.best = th; s.best_n = n; s.best_cls = cls; s.best_swirl = swirl; }
             }
             stats.samples += 1;
             ++s.i;
@@ -301,7 +332,7 @@ PV_INLINE pv_pixel pv_ray_pixel(pv_render_params p, pv_ray_state s, vec3 d) {
     px.cls = PV_CLASS_NONE;
     px.depth = -1.0f;
     if (s.best_cls != PV_CLASS_NONE) {
-        col += pv_shade(pv_class_color(s.best_cls), s.best_n, d) * (1.0f - alpha);
+        col += pv_shade(pv_tube_color(p, s.best_cls, s.best_swirl), s.best_n, d) * (1.0f - alpha);
         alpha = 1.0f;
         px.cls = s.best_cls;
         px.depth = s.best;

@@ -129,7 +129,10 @@ int pv_take_miss(uint f) { return PV_PAGED == 0 ? 0 : pv_track_take_miss(f, pv_t
 void main() {
     pv_render_params p = frame.params;
     p.skip = PV_SKIP_MODE;
-    ivec2 px;
+    pv_pixel_subset sub = frame.subset;
+    int sw = pv_subset_extent(p.width, sub.x, sub.stride);
+    int sh = pv_subset_extent(p.height, sub.y, sub.stride);
+    ivec2 q;  // the ray's place in the subset's grid
     uint si;  // the ray's index in the band
     pv_ray_state s;
     if (PV_PAGED != 0 && frame.wait_count != 0) {
@@ -138,14 +141,15 @@ void main() {
         uint k = gl_WorkGroupID.x * uint(PV_WORKGROUP_X * PV_WORKGROUP_Y) + gl_LocalInvocationIndex;
         if (k >= frame.wait_count) return;
         si = waiting_ray[frame.wait_in + k];
-        px = ivec2(int(si % uint(p.width)), frame.band_y0 + int(si / uint(p.width)));
+        q = ivec2(int(si % uint(sw)), frame.band_y0 + int(si / uint(sw)));
         s = ray_state[si];
     } else {
-        px = ivec2(gl_GlobalInvocationID.xy);
-        if (px.x >= p.width || px.y >= p.height) return;
-        si = uint(px.y - frame.band_y0) * uint(p.width) + uint(px.x);
+        q = ivec2(gl_GlobalInvocationID.xy);
+        if (q.x >= sw || q.y >= sh) return;
+        si = uint(q.y - frame.band_y0) * uint(sw) + uint(q.x);
         s = pv_ray_begin();
     }
+    ivec2 px = ivec2(sub.x, sub.y) + q * sub.stride;
     pv_ray_stats stats;
     stats.samples = 0;
     stats.seeds = 0;

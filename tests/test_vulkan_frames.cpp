@@ -1,10 +1,10 @@
-// Tests of the frame API on the Vulkan backend (lavapipe in CI): a second frame re-uploads nothing.
+// Tests of the frame API on Vulkan (lavapipe in CI): a second frame re-uploads nothing; refinement adds up to the frame.
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
 #include <iostream>
 
-#include "frame_checks.h"
+#include "progressive_checks.h"
 #include "input/scene.h"
 
 namespace {
@@ -62,4 +62,9 @@ TEST_CASE("vulkan: a dense input is converted for the device once, again only fo
     CHECK(differ <= c3.image.cls.size() / 500);
     REQUIRE(pvtest::linePixels(f3.image) > 100);
     CHECK(r.validationMessages().empty());
+}
+
+TEST_CASE("vulkan: refinement passes add up to the frame, in-core and paged", "[vulkan][progressive]") {
+    requireVulkan();
+    pvtest::checkRefinement("vulkan");
 }

@@ -1,6 +1,9 @@
 // The CLI11 definitions of generate, extract and render, and their conversion into a Command.
 #include "cli/command_line.h"
 
+#include <cmath>
+#include <sstream>
+
 #include "core/error.h"
 #include "core/generators.h"
 
@@ -83,52 +86,143 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     info_->add_flag("--json", cmd_.json, "print JSON for scripts");
 
     render_ = app_.add_subcommand("render", "ray cast the PV lines as tubes into a PNG");
-    RenderOptions& r = cmd_.render;
-    addInputOptions(render_, cmd_, dims_, spacing_, origin_);
-    addWOption(render_, cmd_);
+    addRenderOptions(render_);
     render_->add_option("-o,--output", cmd_.output, "output .png file");
-    render_->add_option("--width", r.width, "image width in pixels")->capture_default_str();
-    render_->add_option("--height", r.height, "image height in pixels")->capture_default_str();
-    render_->add_option("--camera-position", camPos_, "X Y Z (default: a far view framing the domain)")->expected(3);
-    render_->add_option("--camera-target", camTarget_, "X Y Z (default: the domain centre)")->expected(3);
-    render_->add_option("--camera-up", camUp_, "X Y Z (default: 0 0 1)")->expected(3);
-    render_->add_option("--fov", r.camera.fovDeg, "vertical field of view, degrees")->capture_default_str();
-    render_->add_option("--radius", r.radius, "tube radius, world units (default: one voxel)");
-    render_->add_option("--background", background_, "R G B in [0, 1]")->expected(3);
-    render_->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength")->capture_default_str();
-    render_->add_option("--iterations", r.iterations, "Newton iterations per seed")->capture_default_str();
-    render_->add_option("--step", r.stepVoxels, "ray step in voxels (of the smallest spacing)")->capture_default_str();
-    render_->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere (= --skip none)")
-        ->capture_default_str();
-    render_->add_option("--skip", skip_, "empty-space skipping: none, mask (per-cell filter) or hdda (default: also "
-                                         "jump over empty leaves and nodes)");
-    render_->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
-    render_->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
-    render_->add_option("--backend", cmd_.backend, "vulkan, cpu or auto (Vulkan when a device exists, else the CPU)")
-        ->capture_default_str();
-    render_->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");
-    render_->add_flag("--list-devices", cmd_.listDevices, "print the Vulkan devices and exit");
-    render_->add_option("--vram-budget", cmd_.vramBudgetMiB,
-                        "MiB of device memory for bricks, topology and buffers; beyond it bricks are paged in on "
-                        "demand (default: the device heap less a margin; CPU: half the RAM)")
-        ->check(CLI::PositiveNumber);
-    render_->add_option("--host-cache", cmd_.hostCacheMiB, "MiB of decoded bricks kept on the host when paging")
-        ->check(CLI::NonNegativeNumber);
     render_->add_option("--stats-json", cmd_.statsJson, "write work and paging counters of the frame to this JSON file");
-    addVerbosity(render_, cmd_);
+
+    view_ = app_.add_subcommand("view", "explore the PV lines in a window: orbit, zoom and change parameters live "
+                                        "(takes every render option but -o)");
+    addRenderOptions(view_);
+    view_->add_option("--script", cmd_.script, "a file of events to run (orbit, set, wait, screenshot, ...; see README)");
+    view_->add_option("--screenshot", cmd_.screenshot, "render until the frame converges, write it to this .png and exit");
+    view_->add_option("--frame-log", cmd_.frameLog, "write one JSON line per presented frame to this file");
+    view_->add_flag("--validation", cmd_.validation, "Vulkan validation layers on; any message they report fails the run");
+    view_->add_option("--coarse-stride", cmd_.coarseStride, "progressive refinement: the first pass after a change "
+                                                            "renders every Nth pixel (1, 2, 4, 8 or 16)")
+        ->capture_default_str();
+}
+
+void CommandLine::addRenderOptions(CLI::App* sub) {
+    RenderOptions& r = cmd_.render;
+    addInputOptions(sub, cmd_, dims_, spacing_, origin_);
+    addWOption(sub, cmd_);
+    sub->add_option("--width", r.width, "image width in pixels")->capture_default_str();
+    sub->add_option("--height", r.height, "image height in pixels")->capture_default_str();
+    sub->add_option("--camera-position", camPos_, "X Y Z (default: a far view framing the domain)")->expected(3);
+    sub->add_option("--camera-target", camTarget_, "X Y Z (default: the domain centre)")->expected(3);
+    sub->add_option("--camera-up", camUp_, "X Y Z (default: 0 0 1)")->expected(3);
+    sub->add_option("--fov", r.camera.fovDeg, "vertical field of view, degrees")->capture_default_str();
+    sub->add_option("--radius", r.radius, "tube radius, world units (default: one voxel)");
+    sub->add_option("--background", background_, "R G B in [0, 1]")->expected(3);
+    sub->add_option("--min-swirl", r.minSwirl, "hide tubes with smaller swirling strength")->capture_default_str();
+    sub->add_option("--iterations", r.iterations, "Newton iterations per seed")->capture_default_str();
+    sub->add_option("--step", r.stepVoxels, "ray step in voxels (of the smallest spacing)")->capture_default_str();
+    sub->add_option("--filter", filter_, "on: seed Newton only in PV-mask cells; off: everywhere (= --skip none)")
+        ->capture_default_str();
+    sub->add_option("--skip", skip_, "empty-space skipping: none, mask (per-cell filter) or hdda (default: also "
+                                      "jump over empty leaves and nodes)");
+    sub->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
+    sub->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
+    sub->add_option("--camera", cmd_.cameraFile, "a ParaView camera file (.pvcc): position, focal point, view up, view angle")
+        ->excludes(sub->get_option("--camera-position"))
+        ->excludes(sub->get_option("--camera-target"))
+        ->excludes(sub->get_option("--camera-up"))
+        ->excludes(sub->get_option("--fov"));
+    sub->add_option("--color-by", colorBy_, "class: green corelines, yellow bifurcation lines; swirl: swirling strength "
+                                            "through --colormap")
+        ->capture_default_str();
+    sub->add_option("--colormap", colormap_, "viridis, magma, inferno, plasma, cividis or ramp")->capture_default_str();
+    sub->add_option("--color-range", colorRange_, "LO HI: swirling strengths at the colormap's ends (default: 0 to half "
+                                                  "the peak vorticity magnitude)")
+        ->expected(2);
+    sub->add_option("--show", show_, "line classes drawn: cores, bifurcations, cores,bifurcations or none")
+        ->capture_default_str();
+    sub->add_option("--dvr-opacity", r.dvrOpacity, "context volume: extinction per voxel at the peak vorticity")
+        ->capture_default_str();
+    sub->add_option("--dvr-colormap", dvrColormap_, "context volume colours: ramp (blue to red) or a --colormap name")
+        ->capture_default_str();
+    sub->add_option("--backend", cmd_.backend, "vulkan, cpu or auto (Vulkan when a device exists, else the CPU)")
+        ->capture_default_str();
+    sub->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");
+    sub->add_flag("--list-devices", cmd_.listDevices, "print the Vulkan devices and exit");
+    sub->add_option("--vram-budget", cmd_.vramBudgetMiB,
+                    "MiB of device memory for bricks, topology and buffers; beyond it bricks are paged in on "
+                    "demand (default: the device heap less a margin; CPU: half the RAM)")
+        ->check(CLI::PositiveNumber);
+    sub->add_option("--host-cache", cmd_.hostCacheMiB, "MiB of decoded bricks kept on the host when paging")
+        ->check(CLI::NonNegativeNumber);
+    addVerbosity(sub, cmd_);
+}
+
+// --color-by, --colormap, --color-range, --show and --dvr-colormap into the render options.
+void CommandLine::parseColouring(RenderOptions& r) const {
+    if (colorBy_ == "class") r.colorBy = pvk::PV_COLOR_CLASS;
+    else if (colorBy_ == "swirl") r.colorBy = pvk::PV_COLOR_SWIRL;
+    else throw CLI::ValidationError("--color-by", "must be class or swirl, got '" + colorBy_ + "'");
+    try {
+        r.colormap = colormapId(colormap_);
+    } catch (const Error& e) {
+        throw CLI::ValidationError("--colormap", e.what());
+    }
+    try {
+        r.dvrColormap = colormapId(dvrColormap_);
+    } catch (const Error& e) {
+        throw CLI::ValidationError("--dvr-colormap", e.what());
+    }
+    if (!colorRange_.empty()) {
+        if (!(std::isfinite(colorRange_[0]) && std::isfinite(colorRange_[1]) && colorRange_[1] > colorRange_[0]))
+            throw CLI::ValidationError("--color-range", "needs two finite numbers LO < HI");
+        r.colorRange = std::array<double, 2>{colorRange_[0], colorRange_[1]};
+    }
+    r.showCores = r.showBifurcations = false;
+    if (show_ != "none") {
+        std::stringstream list(show_);
+        for (std::string item; std::getline(list, item, ',');) {
+            if (item == "cores") r.showCores = true;
+            else if (item == "bifurcations") r.showBifurcations = true;
+            else throw CLI::ValidationError("--show", "lists cores and/or bifurcations (or is none), got '" + show_ + "'");
+        }
+    }
+}
+
+Command CommandLine::parseOnto(const Command& base, const std::vector<std::string>& renderFlags) {
+    // The bound variables start from base, so a flag not given keeps base's value.
+    cmd_ = base;
+    cmd_.cameraFile.clear();
+    const RenderOptions& r = base.render;
+    filter_ = "on";
+    skip_ = skipName(r.skip);
+    tubes_ = r.spheres ? "sphere" : "cylinder";
+    dvr_ = r.dvr ? "on" : "off";
+    colorBy_ = r.colorBy == pvk::PV_COLOR_SWIRL ? "swirl" : "class";
+    colormap_ = colormapName(r.colormap);
+    dvrColormap_ = colormapName(r.dvrColormap);
+    show_ = r.showCores && r.showBifurcations ? "cores,bifurcations" : r.showCores ? "cores" : r.showBifurcations ? "bifurcations" : "none";
+    colorRange_ = r.colorRange ? std::vector<double>{(*r.colorRange)[0], (*r.colorRange)[1]} : std::vector<double>{};
+    auto vec = [](const Vec3d& v) { return std::vector<double>{v[0], v[1], v[2]}; };
+    camPos_ = r.camera.position ? vec(*r.camera.position) : std::vector<double>{};
+    camTarget_ = r.camera.target ? vec(*r.camera.target) : std::vector<double>{};
+    camUp_ = vec(r.camera.up);
+    background_ = vec(r.background);
+    std::vector<const char*> argv{"pvcast", "render", base.in.input.c_str()};
+    for (const std::string& f : renderFlags) argv.push_back(f.c_str());
+    argv.push_back("-o");
+    argv.push_back("unused.png");
+    return parse(int(argv.size()), argv.data());
 }
 
 Command CommandLine::parse(int argc, const char* const* argv) {
     app_.parse(argc, argv);
     Command c = cmd_;
-    // input and -o are required everywhere except for `render --list-devices`.
-    bool listing = render_->parsed() && c.listDevices;
+    // input and -o are required everywhere except for `render --list-devices` (and view needs no -o).
+    bool listing = (render_->parsed() || view_->parsed()) && c.listDevices;
     if (!generate_->parsed() && c.in.input.empty() && !listing) throw CLI::RequiredError("input");
     if (render_->parsed() && c.output.empty() && !listing) throw CLI::RequiredError("--output");
     if (generate_->parsed()) c.kind = Command::Generate;
     else if (extract_->parsed()) c.kind = Command::Extract;
     else if (convert_->parsed()) c.kind = Command::Convert;
     else if (info_->parsed()) c.kind = Command::Info;
+    else if (view_->parsed()) c.kind = Command::View;
     else c.kind = Command::Render;
     if (!dims_.empty()) {
         for (double d : dims_)
@@ -157,6 +251,9 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (tubes_ != "cylinder" && tubes_ != "sphere")
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
     c.render.spheres = tubes_ == "sphere";
+    parseColouring(c.render);
+    if (c.coarseStride < 1 || c.coarseStride > 16 || (c.coarseStride & (c.coarseStride - 1)) != 0)
+        throw CLI::ValidationError("--coarse-stride", "must be 1, 2, 4, 8 or 16");
     c.render.quiet = c.quiet;
     if (c.backend != "auto" && c.backend != "cpu" && c.backend != "vulkan")
         throw CLI::ValidationError("--backend", "must be vulkan, cpu or auto, got '" + c.backend + "'");

@@ -20,6 +20,7 @@
 #include "core/vtk_write.h"
 #include "input/input.h"
 #include "input/scene.h"
+#include "render/camera_file.h"
 #include "render/frame_renderer.h"
 #include "render/png_write.h"
 
@@ -155,6 +156,14 @@ void writeStatsJson(const Command& c, const Image& img, const FrameStats& st) {
                                          ", \"driver\": " + jsonQuote(st.driver) + ", \"paging\": " + st.paging.json() + "}\n");
 }
 
+}  // namespace
+
+RenderOptions frameOptions(const Command& c) {
+    RenderOptions o = c.render;
+    if (!c.cameraFile.empty()) o.camera = readPvcc(c.cameraFile);
+    return o;
+}
+
 RendererOptions rendererOptions(const Command& c) {
     RendererOptions o;
     o.backend = c.backend;
@@ -167,6 +176,8 @@ RendererOptions rendererOptions(const Command& c) {
     return o;
 }
 
+namespace {
+
 int runRender(const Command& c) {
     if (c.listDevices) {
         for (const std::string& d : listVulkanDevices()) std::printf("%s\n", d.c_str());
@@ -174,8 +185,9 @@ int runRender(const Command& c) {
     }
     probeWritable(c.output);
     if (!c.statsJson.empty()) probeWritable(c.statsJson);
+    const RenderOptions frame = frameOptions(c);
     FrameRenderer renderer(openScene(c.in, c.timeSeries, false), rendererOptions(c));
-    Frame f = renderer.render(c.render);
+    Frame f = renderer.render(frame);
     reportFrame(c, f.stats);
     writeStatsJson(c, f.image, f.stats);
     writePng(c.output, f.image.width, f.image.height, f.image.rgba);
@@ -192,6 +204,7 @@ int runCommand(const Command& c) {
         case Command::Info: return runInfo(c);
         case Command::Extract: return runExtract(c);
         case Command::Render: return runRender(c);
+        case Command::View: return runView(c);
         default: throw Error("no command given");
     }
 }

@@ -93,9 +93,9 @@ namespace pvk {
 static_assert(sizeof(vec3) == 12 && sizeof(ivec3) == 12 && sizeof(vec4) == 16, "dialect vectors are tightly packed");
 static_assert(sizeof(pv_grid) == 48, "pv_grid layout changed");
 static_assert(sizeof(pv_newton_params) == 20, "pv_newton_params layout changed");
-static_assert(sizeof(pv_render_params) == 152, "pv_render_params layout changed");
-static_assert(sizeof(pv_frame) == 228, "pv_frame layout changed");
-static_assert(sizeof(pv_ray_state) == 44, "pv_ray_state layout changed");
+static_assert(sizeof(pv_render_params) == 176, "pv_render_params layout changed");
+static_assert(sizeof(pv_frame) == 264, "pv_frame layout changed");
+static_assert(sizeof(pv_ray_state) == 48, "pv_ray_state layout changed");
 static_assert(sizeof(pv_out_pixel) == 24, "pv_out_pixel layout changed");
 static_assert(PV_BRICK_FLOATS == 8 * PV_BRICK_NODES && PV_BRICK_NODES == PV_BRICK_DIM * PV_BRICK_DIM * PV_BRICK_DIM,
               "brick constants disagree");

@@ -20,20 +20,32 @@ Vec3d unit(const Vec3d& a) {
 pvk::vec3 f3(const Vec3d& a) { return pvk::vec3(float(a[0]), float(a[1]), float(a[2])); }
 }  // namespace
 
-void setupCamera(const CameraSpec& spec, const Vec3d& lo, const Vec3d& hi, pvk::pv_render_params& p) {
-    if (!(spec.fovDeg > 0 && spec.fovDeg < 180)) throw Error("--fov must be between 0 and 180 degrees");
-    Vec3d centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
-    Vec3d target = spec.target ? *spec.target : centre;
-    Vec3d pos;
-    if (spec.position) {
-        pos = *spec.position;
-    } else {
+CameraSpec resolveCamera(const CameraSpec& spec, const Vec3d& lo, const Vec3d& hi) {
+    CameraSpec r = spec;
+    const Vec3d centre{(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2};
+    const Vec3d target = spec.target ? *spec.target : centre;
+    r.target = target;
+    if (!spec.position) {
         // Outside the bounding sphere, far enough that the sphere fits the narrower field of view.
         double radius = norm(sub(hi, lo)) / 2;
         double dist = 1.05 * radius / std::sin(spec.fovDeg * M_PI / 360.0);
         Vec3d dir = unit({0.35, -1.0, 0.45});
-        pos = {target[0] + dir[0] * dist, target[1] + dir[1] * dist, target[2] + dir[2] * dist};
+        r.position = Vec3d{target[0] + dir[0] * dist, target[1] + dir[1] * dist, target[2] + dir[2] * dist};
     }
+    return r;
+}
+
+CameraSpec closeUpCamera(const Vec3d& lo, const Vec3d& hi) {
+    CameraSpec c;
+    c.position = Vec3d{lo[0] + 0.3 * (hi[0] - lo[0]), lo[1] + 0.3 * (hi[1] - lo[1]), lo[2] + 0.3 * (hi[2] - lo[2])};
+    c.target = Vec3d{lo[0] + 0.5 * (hi[0] - lo[0]), lo[1] + 0.5 * (hi[1] - lo[1]), lo[2] + 0.5 * (hi[2] - lo[2])};
+    return c;
+}
+
+void setupCamera(const CameraSpec& spec, const Vec3d& lo, const Vec3d& hi, pvk::pv_render_params& p) {
+    if (!(spec.fovDeg > 0 && spec.fovDeg < 180)) throw Error("--fov must be between 0 and 180 degrees");
+    const CameraSpec r = resolveCamera(spec, lo, hi);
+    const Vec3d pos = *r.position, target = *r.target;
     Vec3d fwd = sub(target, pos);
     if (norm(fwd) < 1e-12) throw Error("camera position and target coincide");
     fwd = unit(fwd);

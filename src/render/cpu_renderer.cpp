@@ -13,18 +13,21 @@ namespace pv {
 
 
 Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
-                RenderStats* stats, bool progress) {
+                RenderStats* stats, bool progress, const PixelSubset& sub) {
     auto start = std::chrono::steady_clock::now();
-    Image img(p.width, p.height);
+    checkSubset(sub);
+    const int w = sub.width(p.width), h = sub.height(p.height);
+    Image img(w, h);
     tbb::combinable<RenderStats> partial;
-    Progress bar("render", std::size_t(p.height), progress);
-    tbb::parallel_for(tbb::blocked_range2d<int>(0, p.height, 8, 0, p.width, 32), [&](const tbb::blocked_range2d<int>& r) {
+    Progress bar("render", std::size_t(h), progress);
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 8, 0, w, 32), [&](const tbb::blocked_range2d<int>& r) {
         pvk::pv_ray_stats rs;
         rs.samples = rs.seeds = rs.hits = 0;
         for (int y = r.rows().begin(); y != r.rows().end(); ++y)
             for (int x = r.cols().begin(); x != r.cols().end(); ++x) {
-                pvk::pv_pixel px = pvk::pv_trace(&src, grid, p, p.cam_pos, pvk::pv_camera_ray(p, x, y), rs);
-                img.set(std::size_t(y) * p.width + x, px.rgba, px.cls, px.depth);
+                const pvk::vec3 d = pvk::pv_camera_ray(p, sub.x + x * sub.stride, sub.y + y * sub.stride);
+                pvk::pv_pixel px = pvk::pv_trace(&src, grid, p, p.cam_pos, d, rs);
+                img.set(std::size_t(y) * w + x, px.rgba, px.cls, px.depth);
             }
         RenderStats& acc = partial.local();
         acc.samples += std::uint64_t(rs.samples);

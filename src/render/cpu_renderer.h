@@ -2,11 +2,13 @@
 #pragma once
 #include "core/kernel.h"
 #include "render/image.h"
+#include "render/pixel_subset.h"
 
 namespace pv {
 
-// Renders one frame from any field source; the source decides where v, w and the mask come from.
+// Renders one frame, or the pixels of `subset` as an image of the subset's grid, from any field source; the source
+// decides where v, w and the mask come from.
 Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
-                RenderStats* stats = nullptr, bool progress = false);
+                RenderStats* stats = nullptr, bool progress = false, const PixelSubset& subset = {});
 
 }  // namespace pv

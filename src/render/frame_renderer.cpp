@@ -80,8 +80,10 @@ struct FrameRenderer::Impl {
         uploaded = false;
         planned = false;
     }
-    Image renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0);
-    Image renderContainer(const RenderOptions& o, FrameStats& st, Clock::time_point t0);
+    // The frame's pixels of `sub`, as an image of the subset's grid (the whole frame for the default subset).
+    Frame renderPixels(const RenderOptions& o, const PixelSubset& sub);
+    Image renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub);
+    Image renderContainer(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub);
     const PvbFile& containerFor(const RenderOptions& o);
     void replan(const pvk::pv_render_params& p);
 };
@@ -145,20 +147,35 @@ std::vector<std::string> FrameRenderer::validationMessages() const {
     return impl_->vk ? impl_->vk->validationMessages() : std::vector<std::string>{};
 }
 
-Frame FrameRenderer::render(const RenderOptions& o) {
-    Impl& m = *impl_;
+Frame FrameRenderer::render(const RenderOptions& o) { return impl_->renderPixels(o, PixelSubset{}); }
+
+FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& subset, Image& into) {
+    checkSubset(subset);
+    Frame f = impl_->renderPixels(o, subset);  // checks the options, the frame size among them
+    if (into.width != o.width || into.height != o.height) into = Image(o.width, o.height);
+    scatterSubset(f.image, subset, into);
+    return f.stats;
+}
+
+Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;
-    st.backend = m.backend;
-    st.device = deviceName();
-    st.driver = driverName();
+    st.backend = backend;
+    st.device = vk ? vk->deviceName() : "CPU (TBB)";
+    st.driver = vk ? vk->driverName() : "none";
     st.threads = tbb::info::default_concurrency();
-    f.image = m.vk || m.scene.container ? m.renderContainer(o, st, t0) : m.renderDense(o, st, t0);
+    // A subset that misses a small frame altogether (an offset past its edge) has no pixel to render.
+    if (sub.width(o.width) < 1 || sub.height(o.height) < 1) {
+        makeRenderParams(o, scene.lattice, 1, 1);  // still refuse bad options
+        f.image = Image(sub.width(o.width), sub.height(o.height));
+        return f;
+    }
+    f.image = vk || scene.container ? renderContainer(o, st, t0, sub) : renderDense(o, st, t0, sub);
     return f;
 }
 
-Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0) {
+Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub) {
     if (!fields) {
         fields = scene.fields();
         log("fields: " + fmt("%.3f s", since(t0)));
@@ -177,7 +194,7 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
             " (before dilation " + fmt("%.4f", mask->rawFraction) + ")");
     }
     st.prepareSeconds = since(t0);
-    return renderCpu(*dense, dense->grid(), p, &st.work, opt.progress);
+    return renderCpu(*dense, dense->grid(), p, &st.work, opt.progress, sub);
 }
 
 // The container a frame renders: the scene's, or the dense input converted for the device at a radius at least
@@ -214,7 +231,8 @@ void FrameRenderer::Impl::replan(const pvk::pv_render_params& p) {
                            " pool slots"));
 }
 
-Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& st, Clock::time_point t0) {
+Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& st, Clock::time_point t0,
+                                           const PixelSubset& sub) {
     const PvbFile& c = containerFor(o);
     const PvbInfo& info = c.info();
     RenderOptions oo = o;
@@ -244,7 +262,7 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
         }
         st.paging = inCoreStats(c, plan, loadNow);
         st.prepareSeconds = since(t0);
-        return vk ? vk->render(g, p, &st.work) : renderCpu(*sparse, g, p, &st.work, opt.progress);
+        return vk ? vk->render(g, p, &st.work, sub) : renderCpu(*sparse, g, p, &st.work, opt.progress, sub);
     }
     if (!pager) pager = std::make_unique<BrickPager>(c, plan.slots, std::uint64_t(opt.hostCacheMiB * double(1 << 20)));
     if (vk && !uploaded) {
@@ -254,7 +272,8 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
     if (!vk && !cpuPool) cpuPool = std::make_unique<CpuBrickPool>(c, plan.slots);
     pager->beginFrame();
     st.prepareSeconds = since(t0);
-    Image img = vk ? vk->renderPaged(g, p, *pager, &st.work) : cpuPool->render(g, p, *pager, &st.work, opt.progress, opt.log);
+    Image img = vk ? vk->renderPaged(g, p, *pager, &st.work, sub)
+                   : cpuPool->render(g, p, *pager, &st.work, opt.progress, opt.log, sub);
     st.paging = pager->stats();
     return img;
 }

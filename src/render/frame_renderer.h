@@ -10,6 +10,7 @@
 #include "render/brick_pager.h"
 #include "render/image.h"
 #include "render/memory_budget.h"
+#include "render/pixel_subset.h"
 #include "render/render_options.h"
 #include "render/vulkan_renderer.h"
 
@@ -69,6 +70,11 @@ public:
     // pager's pool) stays so unless this frame needs more: a wider radius on dense input recomputes the mask
     // (and the device's container), a new image size that changes the memory plan re-plans the pool.
     Frame render(const RenderOptions& frame);
+
+    // Progressive refinement (render/progressive.h): renders only the pixels of `subset` into `into`, a frame-sized
+    // image (made so, and cleared, when it is not), and leaves its other pixels as they are. Each rendered pixel
+    // gets the bytes render() gives it, so the passes of a subset schedule add up to render()'s frame exactly.
+    FrameStats renderInto(const RenderOptions& frame, const PixelSubset& subset, Image& into);
 
     const Lattice& lattice() const;
     // The widest tube radius a frame may ask for: a container's mask dilation; unbounded for dense input.

@@ -103,11 +103,12 @@ private:
 // Passes over TBB workers; the waiting list and the rays' saved states live on the host.
 class CpuPasses final : public PagedPasses {
 public:
-    CpuPasses(State& s, const pvk::pv_grid& g, const pvk::pv_render_params& p) : s_(s), grid_(g), p_(p) {}
+    CpuPasses(State& s, const pvk::pv_grid& g, const pvk::pv_render_params& p, const PixelSubset& sub)
+        : s_(s), grid_(g), p_(p), sub_(sub), width_(std::size_t(sub.width(p.width))) {}
 
     PassResult runPass(int y0, int rows, std::uint32_t pass, bool resume, Image& img) override {
-        const std::size_t first = std::size_t(y0) * std::size_t(p_.width);
-        const std::size_t band = std::size_t(rows) * std::size_t(p_.width);
+        const std::size_t first = std::size_t(y0) * width_;
+        const std::size_t band = std::size_t(rows) * width_;
         if (!resume) {
             state_.assign(band, pvk::pv_ray_begin());
             still_.assign(band, 0);
@@ -123,9 +124,9 @@ public:
             rs.samples = rs.seeds = rs.hits = 0;
             for (std::size_t w = r.begin(); w != r.end(); ++w) {
                 const std::uint32_t i = waiting_[w];
-                const std::size_t pixel = first + i;
-                const int x = int(pixel % std::size_t(p_.width)), y = int(pixel / std::size_t(p_.width));
-                const pvk::vec3 d = pvk::pv_camera_ray(p_, x, y);
+                const std::size_t pixel = first + i;  // in the subset's grid
+                const int x = int(pixel % width_), y = int(pixel / width_);
+                const pvk::vec3 d = pvk::pv_camera_ray(p_, sub_.x + x * sub_.stride, sub_.y + y * sub_.stride);
                 const int done = pvk::pv_trace_run(&view, grid_, p_, p_.cam_pos, d, state_[i], rs);
                 still_[i] = done ? 0 : 1;
                 if (!done) continue;
@@ -170,6 +171,8 @@ private:
     State& s_;
     const pvk::pv_grid& grid_;
     const pvk::pv_render_params& p_;
+    PixelSubset sub_;
+    std::size_t width_;  // of the subset's grid
     std::vector<pvk::pv_ray_state> state_;
     std::vector<std::uint32_t> waiting_;
     std::vector<std::uint8_t> still_;
@@ -181,14 +184,16 @@ CpuBrickPool::CpuBrickPool(const PvbFile& file, std::size_t slots) : state_(std:
 CpuBrickPool::~CpuBrickPool() = default;
 
 Image CpuBrickPool::render(const pvk::pv_grid& grid, const pvk::pv_render_params& p, BrickPager& pager, RenderStats* stats,
-                           bool progress, const std::function<void(const std::string&)>& log) {
+                           bool progress, const std::function<void(const std::string&)>& log, const PixelSubset& sub) {
     State& s = *state_;
     if (&pager.file() != &s.file || pager.slots() != s.slots) throw Error("internal: the pager belongs to another pool");
+    checkSubset(sub);
     s.pageTable = pager.pageTable().data();
-    CpuPasses passes(s, grid, p);
-    Progress bar("render", std::size_t(p.width) * std::size_t(p.height), progress);
+    CpuPasses passes(s, grid, p, sub);
+    const int w = sub.width(p.width), h = sub.height(p.height);
+    Progress bar("render", std::size_t(w) * std::size_t(h), progress);
     // Row bands, as on the device: ray states exist for one band at a time, so they fit the budget's overhead.
-    return renderPagedFrame(passes, pager, p, bandRows(p.width, p.height), stats, &bar, log);
+    return renderPagedFrame(passes, pager, w, h, bandRows(w, h), stats, &bar, log);
 }
 
 Image renderCpuPaged(const PvbFile& file, const pvk::pv_grid& grid, const pvk::pv_render_params& p, BrickPager& pager,

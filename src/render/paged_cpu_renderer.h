@@ -8,6 +8,7 @@
 #include "core/kernel.h"
 #include "render/brick_pager.h"
 #include "render/image.h"
+#include "render/pixel_subset.h"
 
 namespace pv {
 
@@ -22,9 +23,11 @@ public:
 
     // Renders a frame: rays that need absent bricks suspend, `pager` (made for this pool's file and slot count)
     // loads what they asked for, and they resume, until none waits. The image equals the in-core CPU render's
-    // byte for byte; pager.stats() gets passes, loads and times.
+    // byte for byte; pager.stats() gets passes, loads and times. With a subset, renders its pixels as an image of
+    // the subset's grid.
     Image render(const pvk::pv_grid& grid, const pvk::pv_render_params& p, BrickPager& pager, RenderStats* stats = nullptr,
-                 bool progress = false, const std::function<void(const std::string&)>& log = {});
+                 bool progress = false, const std::function<void(const std::string&)>& log = {},
+                 const PixelSubset& subset = {});
 
     struct State;
 

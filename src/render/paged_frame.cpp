@@ -14,16 +14,16 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 }  // namespace
 
-Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, const pvk::pv_render_params& p, int rowsPerBand,
-                       RenderStats* stats, Progress* progress, const std::function<void(const std::string&)>& log) {
+Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int height, int rowsPerBand, RenderStats* stats,
+                       Progress* progress, const std::function<void(const std::string&)>& log) {
     const auto start = Clock::now();
     PagingStats& ps = pager.stats();
     ps.paged = true;
     RenderStats total;
-    Image img(p.width, p.height);
+    Image img(width, height);
     std::vector<std::uint32_t> keys, usage;
-    for (int y0 = 0; y0 < p.height; y0 += rowsPerBand) {
-        const int rows = std::min(rowsPerBand, p.height - y0);
+    for (int y0 = 0; y0 < height; y0 += rowsPerBand) {
+        const int rows = std::min(rowsPerBand, height - y0);
         for (bool resume = false;; resume = true) {
             const std::uint32_t pass = pager.nextPass();
             const auto t = Clock::now();

@@ -37,10 +37,11 @@ public:
     virtual void endBand(int y0, int rows, Image& img) {}
 };
 
-// Renders one frame through `passes` with `pager` deciding residency, in bands of `rowsPerBand` rows.
+// Renders one frame through `passes` with `pager` deciding residency, in bands of `rowsPerBand` rows of an image of
+// width x height pixels: the frame's, or a pixel subset's grid (render/pixel_subset.h).
 // pager.stats() accumulates passes, loads and times; `stats` gets the frame's counters and wall time.
 // `log` (may be null) gets one line per pass.
-Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, const pvk::pv_render_params& p, int rowsPerBand,
-                       RenderStats* stats, Progress* progress, const std::function<void(const std::string&)>& log);
+Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int height, int rowsPerBand, RenderStats* stats,
+                       Progress* progress, const std::function<void(const std::string&)>& log);
 
 }  // namespace pv

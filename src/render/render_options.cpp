@@ -11,7 +11,34 @@ namespace pv {
 
 namespace {
 pvk::vec3 f3(const Vec3d& a) { return pvk::vec3(float(a[0]), float(a[1]), float(a[2])); }
+
+const char* const kColormaps[pvk::PV_CMAP_COUNT] = {"ramp", "viridis", "magma", "inferno", "plasma", "cividis"};
 }  // namespace
+
+bool RenderOptions::operator==(const RenderOptions& o) const {
+    const CameraSpec &a = camera, &b = o.camera;
+    return width == o.width && height == o.height && a.position == b.position && a.target == b.target && a.up == b.up &&
+           a.fovDeg == b.fovDeg && radius == o.radius && background == o.background && minSwirl == o.minSwirl &&
+           iterations == o.iterations && stepVoxels == o.stepVoxels && tolerance == o.tolerance && accept == o.accept &&
+           skip == o.skip && spheres == o.spheres && dvr == o.dvr && dvrOpacity == o.dvrOpacity &&
+           dvrColormap == o.dvrColormap && colorBy == o.colorBy && colormap == o.colormap && colorRange == o.colorRange &&
+           showCores == o.showCores && showBifurcations == o.showBifurcations;
+}
+
+const char* colormapName(int id) { return id >= 0 && id < pvk::PV_CMAP_COUNT ? kColormaps[id] : "unknown"; }
+
+int colormapId(const std::string& name) {
+    std::string known;
+    for (int i = 0; i < pvk::PV_CMAP_COUNT; ++i) {
+        if (name == kColormaps[i]) return i;
+        known += std::string(i ? ", " : "") + kColormaps[i];
+    }
+    throw Error("unknown colormap '" + name + "' (known: " + known + ")");
+}
+
+std::array<double, 2> colorRange(const RenderOptions& o, double contextMax) {
+    return o.colorRange ? *o.colorRange : std::array<double, 2>{0.0, contextMax / 2};
+}
 
 double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
@@ -43,7 +70,21 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
     p.context_max = float(contextMax);
+    if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(o.dvrOpacity);
+    if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
+    if (o.colormap < 0 || o.colormap >= pvk::PV_CMAP_COUNT) throw Error("--colormap names no known colormap");
+    if (o.dvrColormap < 0 || o.dvrColormap >= pvk::PV_CMAP_COUNT) throw Error("--dvr-colormap names no known colormap");
+    const std::array<double, 2> range = colorRange(o, contextMax);
+    // Compared as the kernel gets them: a range that rounds to one float would divide by zero there.
+    if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
+        throw Error("--color-range needs two finite numbers LO < HI");
+    p.color_by = o.colorBy;
+    p.colormap = o.colormap;
+    p.color_lo = float(range[0]);
+    p.color_hi = float(range[1]);
+    p.show = (o.showCores ? pvk::PV_SHOW_CORES : 0) | (o.showBifurcations ? pvk::PV_SHOW_BIFURCATIONS : 0);
+    p.dvr_colormap = o.dvrColormap;
     p.newton.iterations = o.iterations;
     p.newton.tol = float(o.tolerance);
     p.newton.accept = float(o.accept);

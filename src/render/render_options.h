@@ -1,5 +1,9 @@
 // What a frame is rendered with: camera, image size and the PV ray caster's knobs.
 #pragma once
+#include <array>
+#include <optional>
+#include <string>
+
 #include "core/fields.h"
 #include "core/kernel.h"
 #include "render/camera.h"
@@ -20,7 +24,18 @@ struct RenderOptions {
     bool spheres = false;
     bool dvr = false;
     double dvrOpacity = 0.05;
+    int dvrColormap = pvk::PV_CMAP_RAMP;
+    int colorBy = pvk::PV_COLOR_CLASS;  // tubes by line class, or by swirling strength through `colormap`
+    int colormap = pvk::PV_CMAP_VIRIDIS;
+    // The swirling strengths at the colormap's ends; default 0 to half the peak vorticity magnitude (a solid-body
+    // rotation's swirling strength), so the range follows the data's own scale.
+    std::optional<std::array<double, 2>> colorRange;
+    bool showCores = true, showBifurcations = true;
     bool quiet = true;       // no progress line
+
+    // Whether two frames are the same (a viewer restarts refinement on any change); `quiet` does not count.
+    bool operator==(const RenderOptions& o) const;
+    bool operator!=(const RenderOptions& o) const { return !(*this == o); }
 };
 
 // The tube radius that `o` asks for on lattice L.
@@ -30,6 +45,14 @@ double tubeRadius(const RenderOptions& o, const Lattice& L);
 inline const char* skipName(int skip) {
     return skip == pvk::PV_SKIP_NONE ? "none" : skip == pvk::PV_SKIP_MASK ? "mask" : "hdda";
 }
+
+// The --colormap spellings of the PV_CMAP_* ids: "ramp", "viridis", "magma", "inferno", "plasma", "cividis".
+const char* colormapName(int id);
+// The id of a colormap name; throws pv::Error naming the known ones.
+int colormapId(const std::string& name);
+
+// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2.
+std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 
 // Validates `o` and turns it into the kernel's parameter block for a lattice whose residual unit is fScale and
 // whose context scalar peaks at contextMax (throws pv::Error on bad values).

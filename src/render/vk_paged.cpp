@@ -32,9 +32,9 @@ public:
         m_.writeFrame(grid_, p_, y0, int(pass), lists_);
         std::uint64_t c[PV_STAT_COUNT] = {};
         if (resume) m_.dispatchWaiting(lists_.count, c);
-        else m_.dispatchBand(y0, rows, p_.width, c);
+        else m_.dispatchBand(y0, rows, m_.gridW, c);
         PassResult r;
-        r.ran = resume ? lists_.count : std::uint64_t(rows) * std::uint64_t(p_.width);
+        r.ran = resume ? lists_.count : std::uint64_t(rows) * std::uint64_t(m_.gridW);
         r.waiting = c[PV_STAT_WAITING];
         r.work.samples = c[PV_STAT_SAMPLES];
         r.work.seeds = c[PV_STAT_SEEDS];
@@ -93,21 +93,22 @@ private:
 std::uint64_t VulkanRenderer::deviceHeapBytes() const { return largestDeviceHeap(impl_->ctx.memory()); }
 
 Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render_params& params, BrickPager& pager,
-                                  RenderStats* stats) {
+                                  RenderStats* stats, const PixelSubset& subset) {
     Impl& m = *impl_;
+    m.setSubset(params, subset);
     if (!m.paged) throw Error("internal: VulkanRenderer::renderPaged needs uploadPaged first");
     if (m.usage.size() != VkDeviceSize(pager.slots()) * 4) throw Error("internal: the pager's slot count differs from the pool's");
     if (m.pages.size() < pager.pageTable().size() * 4) throw Error("internal: the pager belongs to another container");
 
     const int rows = m.rowsPerBand(params);
-    const VkDeviceSize stateBytes = VkDeviceSize(rows) * VkDeviceSize(params.width) * sizeof(pvk::pv_ray_state);
+    const VkDeviceSize stateBytes = VkDeviceSize(rows) * VkDeviceSize(m.gridW) * sizeof(pvk::pv_ray_state);
     checkDescriptorRange(m.ctx, stateBytes, "the ray states of a band");
     if (m.state.size() < stateBytes) {
         m.state = VulkanBuffer(m.ctx, stateBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                                "the ray states");
         m.rebind = true;
     }
-    const std::uint32_t bandRays = std::uint32_t(rows) * std::uint32_t(params.width);
+    const std::uint32_t bandRays = std::uint32_t(rows) * std::uint32_t(m.gridW);
     const VkDeviceSize listBytes = 2 * VkDeviceSize(bandRays) * sizeof(std::uint32_t);
     checkDescriptorRange(m.ctx, listBytes, "the waiting-ray lists of a band");
     if (m.waiting.size() < listBytes) {
@@ -119,7 +120,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
     m.lazyReach = bricksPerSample(params.newton.max_wander, pager.file().info().lattice) > PV_EAGER_LEAVES;
     m.prepareFrame(params);
     VulkanPasses passes(m, grid, params, bandRays, pager);
-    return renderPagedFrame(passes, pager, params, rows, stats, nullptr, m.log);
+    return renderPagedFrame(passes, pager, m.gridW, m.gridH, rows, stats, nullptr, m.log);
 }
 
 }  // namespace pv

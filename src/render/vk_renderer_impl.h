@@ -18,8 +18,11 @@ struct VulkanRenderer::Impl {
     explicit Impl(const VulkanOptions& o);
     ~Impl();
 
-    // Image rows per dispatch: a multiple of the workgroup height, small enough that a band neither holds the
-    // queue for long nor overflows its 32-bit counters.
+    // The frame's pixel subset and the size of its grid (gridW x gridH): what the bands, pixel records and
+    // waiting-ray lists count in. Set first in every frame.
+    void setSubset(const pvk::pv_render_params& p, const PixelSubset& s);
+    // Rows of the subset's grid per dispatch: a multiple of the workgroup height, small enough that a band neither
+    // holds the queue for long nor overflows its 32-bit counters.
     int rowsPerBand(const pvk::pv_render_params& p) const;
     // Compiles the frame's pipeline variant if it is new, sizes the pixel buffer and rebinds the descriptor set if
     // a buffer changed: everything a frame needs before its timing starts.
@@ -34,7 +37,7 @@ struct VulkanRenderer::Impl {
     // The frame block for rows from y0 on; paged frames also carry their pass number and waiting-ray lists.
     void writeFrame(const pvk::pv_grid& grid, const pvk::pv_render_params& params, int y0, int pass,
                     VulkanWaitLists lists = {});
-    // Reads the band's pixel records back into rows y0 .. y0 + rows - 1 of the image.
+    // Reads the band's pixel records back into rows y0 .. y0 + rows - 1 of the (subset's) image.
     void readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const;
 
     VulkanContext ctx;
@@ -53,6 +56,8 @@ struct VulkanRenderer::Impl {
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     int bandRows = 0;    // VulkanOptions::bandRows
+    PixelSubset sub;     // this frame's
+    int gridW = 0, gridH = 0;
     std::uint64_t uploaded = 0;  // bytes: VulkanRenderer::bytesUploaded
     bool rebind = true;  // a bound buffer was replaced since the descriptor set was written
     std::function<void(const std::string&)> log;

@@ -23,6 +23,13 @@ namespace {
 
 }  // namespace
 
+void VulkanRenderer::Impl::setSubset(const pvk::pv_render_params& p, const PixelSubset& s) {
+    checkSubset(s);
+    sub = s;
+    gridW = s.width(p.width);
+    gridH = s.height(p.height);
+}
+
 // Each band's 32-bit counters are read and cleared after it, so its rays must not count 2^31 samples.
 int VulkanRenderer::Impl::rowsPerBand(const pvk::pv_render_params& p) const {
     const int forced = bandRows;
@@ -30,9 +37,9 @@ int VulkanRenderer::Impl::rowsPerBand(const pvk::pv_render_params& p) const {
     pvk::vec3 ext = p.box_hi - p.box_lo;
     double diag = std::sqrt(double(ext.x) * ext.x + double(ext.y) * ext.y + double(ext.z) * ext.z);
     double samplesPerRay = (p.step > 0 ? diag / double(p.step) : 1e9) + 2;
-    double byCounter = double(std::int64_t(1) << 31) / (double(p.width) * samplesPerRay);
-    double byTime = double(kBandPixels) / double(p.width);
-    int rows = int(std::min({byCounter, byTime, double(p.height)}));
+    double byCounter = double(std::int64_t(1) << 31) / (double(gridW) * samplesPerRay);
+    double byTime = double(kBandPixels) / double(gridW);
+    int rows = int(std::min({byCounter, byTime, double(gridH)}));
     rows = rows / PV_WORKGROUP_Y * PV_WORKGROUP_Y;
     return std::max(rows, PV_WORKGROUP_Y);
 }
@@ -108,8 +115,8 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     const auto t0 = std::chrono::steady_clock::now();
     const bool fresh = pipeline.prepare(paged, params.skip, poolTexels, lazyReach);
     // Pixel records are per band and read back after each, so the image size is not bounded by one descriptor.
-    const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(params.width) * sizeof(pvk::pv_out_pixel);
-    checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(params.width) + " pixels wide band");
+    const VkDeviceSize bandBytes = VkDeviceSize(rowsPerBand(params)) * VkDeviceSize(gridW) * sizeof(pvk::pv_out_pixel);
+    checkDescriptorRange(ctx, bandBytes, "the pixel records of a " + std::to_string(gridW) + " pixels wide band");
     if (!pixels || pixels.size() < bandBytes) {
         pixels = VulkanBuffer(ctx, bandBytes, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
                               "the pixel records");
@@ -124,6 +131,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
         // lavapipe compiles a pipeline to machine code at its first dispatch (seconds, unless Mesa's shader cache
         // holds it), so a dispatch whose rays all return at once (width 0) takes that out of the frame's time.
         pvk::pv_frame idle{};
+        idle.subset.stride = 1;
         frame.write(&idle, sizeof idle);
         skip = params.skip;
         std::uint64_t unused[PV_STAT_COUNT] = {};
@@ -151,6 +159,7 @@ void VulkanRenderer::Impl::writeFrame(const pvk::pv_grid& grid, const pvk::pv_re
     f.wait_count = lists.count;
     f.wait_in = lists.in;
     f.wait_out = lists.out;
+    f.subset = sub.kernel();
     frame.write(&f, sizeof f);
     skip = params.skip;
 }
@@ -201,24 +210,26 @@ void VulkanRenderer::Impl::dispatch(std::uint32_t baseY, std::uint32_t groupsX, 
 }
 
 void VulkanRenderer::Impl::readBand(const pvk::pv_render_params& params, int y0, int rows, Image& img) const {
-    const std::size_t n = std::size_t(params.width) * std::size_t(rows), first = std::size_t(y0) * std::size_t(params.width);
+    const std::size_t n = std::size_t(gridW) * std::size_t(rows), first = std::size_t(y0) * std::size_t(gridW);
     std::vector<pvk::pv_out_pixel> out(n);
     pixels.read(out.data(), VkDeviceSize(n) * sizeof(pvk::pv_out_pixel));
     for (std::size_t i = 0; i < n; ++i) img.set(first + i, out[i].rgba, out[i].cls, out[i].depth);
 }
 
-Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats) {
+Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats,
+                             const PixelSubset& subset) {
     Impl& m = *impl_;
     if (m.paged) throw Error("internal: VulkanRenderer::render needs in-core data (upload), not uploadPaged");
+    m.setSubset(params, subset);
     m.prepareFrame(params);
     const int rows = m.rowsPerBand(params);
     std::uint64_t counters[PV_STAT_COUNT] = {};
-    Image img(params.width, params.height);
+    Image img(m.gridW, m.gridH);
     auto start = std::chrono::steady_clock::now();
-    for (int y0 = 0; y0 < params.height; y0 += rows) {
-        const int bandRows = std::min(rows, params.height - y0);
+    for (int y0 = 0; y0 < m.gridH; y0 += rows) {
+        const int bandRows = std::min(rows, m.gridH - y0);
         m.writeFrame(grid, params, y0, 0);
-        m.dispatchBand(y0, bandRows, params.width, counters);
+        m.dispatchBand(y0, bandRows, m.gridW, counters);
         m.readBand(params, y0, bandRows, img);
     }
     RenderStats total;
@@ -229,7 +240,9 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
     if (stats) *stats = total;
     if (m.log)
         m.log("Vulkan frame " + std::to_string(params.width) + "x" + std::to_string(params.height) + ": " +
-              std::to_string((params.height + rows - 1) / rows) + " band(s), " + std::to_string(total.seconds) + " s");
+              std::to_string((m.gridH + rows - 1) / rows) + " band(s), " + std::to_string(total.seconds) + " s" +
+              (subset.whole() ? "" : " (every " + std::to_string(subset.stride) + "th pixel from (" + std::to_string(subset.x) +
+                                         ", " + std::to_string(subset.y) + "))"));
     return img;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/kernel.h"
 #include "render/image.h"
+#include "render/pixel_subset.h"
 
 namespace pv {
 
@@ -38,8 +39,10 @@ public:
     void upload(const std::vector<std::uint8_t>& maskGrid, const std::vector<std::int32_t>& pageTable, const float* pool,
                 std::size_t poolFloats);
 
-    // Renders one frame with the uploaded data; stats get the counters and seconds = dispatch wall time.
-    Image render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats = nullptr);
+    // Renders one frame with the uploaded data; stats get the counters and seconds = dispatch wall time. With a
+    // subset, renders its pixels as an image of the subset's grid (render/pixel_subset.h).
+    Image render(const pvk::pv_grid& grid, const pvk::pv_render_params& params, RenderStats* stats = nullptr,
+                 const PixelSubset& subset = {});
 
     // Out-of-core: uploads the topology and allocates a pool of `slots` bricks with none resident yet.
     void uploadPaged(const std::vector<std::uint8_t>& maskGrid, std::size_t slots);
@@ -47,7 +50,7 @@ public:
     // picks what to load, and the suspended rays resume, until none waits. Stats and pager.stats() get the
     // counters and times; the image equals the in-core render's byte for byte.
     Image renderPaged(const pvk::pv_grid& grid, const pvk::pv_render_params& params, BrickPager& pager,
-                      RenderStats* stats = nullptr);
+                      RenderStats* stats = nullptr, const PixelSubset& subset = {});
 
     // The largest device-local memory heap: what the default --vram-budget is taken from.
     std::uint64_t deviceHeapBytes() const;

@@ -1,0 +1,47 @@
+// `pvcast view`: opens the input as `render` would and hands it to the viewer library, when pvcast has one.
+#include <cstdio>
+
+#include "cli/command_line.h"
+#include "core/error.h"
+#include "input/scene.h"
+
+#ifdef PV_HAVE_VIEWER
+#include "viewer/viewer.h"
+#endif
+
+namespace pv {
+
+int runView(const Command& c) {
+#ifdef PV_HAVE_VIEWER
+    if (c.listDevices) {
+        for (const std::string& d : listVulkanDevices()) std::printf("%s\n", d.c_str());
+        return 0;
+    }
+    ViewerOptions o;
+    o.frame = frameOptions(c);
+    o.renderer = rendererOptions(c);
+    o.renderer.progress = false;  // the window shows progress; a terminal bar would only interleave with it
+    o.renderer.vulkan.validation = c.validation;
+    o.scene = openScene(c.in, c.timeSeries, false);
+    o.script = c.script;
+    o.screenshot = c.screenshot;
+    o.frameLog = c.frameLog;
+    o.validation = c.validation;
+    o.coarseStride = c.coarseStride;
+    o.verbose = c.verbose;
+    o.quiet = c.quiet;
+    o.renderCommand = [c](const RenderOptions& frame, const std::string& output) {
+        return renderCommandLine(c, frame, output);
+    };
+    o.applyFlags = [c](const RenderOptions& frame, const std::vector<std::string>& flags) {
+        return applyRenderFlags(c, frame, flags);
+    };
+    return runViewer(o);
+#else
+    (void)c;
+    throw Error("this pvcast was built without the viewer (it needs libglfw3-dev and libimgui-dev at build time); "
+                "`pvcast render` writes images without it");
+#endif
+}
+
+}  // namespace pv
