@@ -53,11 +53,28 @@ pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vul
 # ---- input: what a front end names (a data set, a file, a time series, a container) opened for render/extract ---
 pv_layer(pvinput DIRS src/input SOURCES src/input/*.cpp LINKS pvconverter pvrender)
 
+# ---- viewer: the interactive front end (GLFW window, Vulkan swapchain, Dear ImGui), built where its packages are --
+# Debian's libimgui-dev 1.86 ships libimgui.a with the GLFW and Vulkan backends and imgui.pc.
+pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+if(GLFW3_FOUND AND IMGUI_FOUND)
+  set(PV_VIEWER ON)
+  pv_layer(pvviewer DIRS src/viewer SOURCES src/viewer/*.cpp LINKS pvinput PkgConfig::IMGUI PkgConfig::GLFW3)
+  target_include_directories(pvviewer SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS} ${IMGUI_INCLUDEDIR}/backends)
+else()
+  set(PV_VIEWER OFF)
+  message(STATUS "pvcast view: not built (needs libglfw3-dev and libimgui-dev)")
+endif()
+
 # ---- front ends -------------------------------------------------------------------------------------------------
 # The command line is a library too, so tests can check option parsing without spawning processes.
 file(GLOB PV_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 list(REMOVE_ITEM PV_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 pv_layer(pvcli DIRS src/cli SOURCES ${PV_CLI_SOURCES} LINKS pvinput CLI11::CLI11)
+if(PV_VIEWER)
+  target_link_libraries(pvcli PUBLIC pvviewer)
+  target_compile_definitions(pvcli PRIVATE PV_HAVE_VIEWER)
+endif()
 add_executable(pvcast src/cli/main.cpp)
 target_compile_options(pvcast PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast PRIVATE pvcli)
@@ -99,7 +116,8 @@ enable_testing()
 include(Catch)
 file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 file(GLOB PV_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS tests/test_vulkan*.cpp)
-list(REMOVE_ITEM PV_TEST_SOURCES ${PV_VULKAN_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp)
+list(REMOVE_ITEM PV_TEST_SOURCES ${PV_VULKAN_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
+     ${CMAKE_SOURCE_DIR}/tests/test_viewer.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
@@ -120,6 +138,20 @@ add_executable(pvcast-gerris-tests tests/test_gerris.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
+
+# The viewer's tests run `pvcast view` under xvfb-run on lavapipe; without Xvfb or a presentable surface they exit
+# 77 (skipped). One Xvfb at a time: `xvfb-run -a` races for display numbers, and two viewers would share two cores.
+if(PV_VIEWER)
+  add_executable(pvcast-viewer-tests tests/test_viewer.cpp)
+  target_compile_options(pvcast-viewer-tests PRIVATE ${PV_WARNINGS})
+  target_compile_definitions(pvcast-viewer-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>" PV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(pvcast-viewer-tests pvcast)
+  target_link_libraries(pvcast-viewer-tests PRIVATE pvrender Catch2::Catch2WithMain)
+  catch_discover_tests(pvcast-viewer-tests TEST_SPEC "~[paraview]"
+                       PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+  catch_discover_tests(pvcast-viewer-tests TEST_SPEC "[paraview]"
+                       PROPERTIES LABELS "viewer;paraview" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+endif()
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()

@@ -64,8 +64,9 @@ bool hasExtension(const char* layer, const char* name) {
     return false;
 }
 
-// No surface or window extensions: pvcast renders into buffers only, so it runs on servers and in CI.
-VkInstance createInstance(bool validation, VulkanContext::Messages* m) {
+// No surface or window extensions unless a presenting front end asks: pvcast renders into buffers, so it runs on
+// servers and in CI.
+VkInstance createInstance(bool validation, VulkanContext::Messages* m, const std::vector<std::string>& extra = {}) {
     std::uint32_t version = VK_API_VERSION_1_0;
     // A 1.0 loader lacks vkEnumerateInstanceVersion, so look it up instead of linking to it.
     auto enumerateVersion =
@@ -79,6 +80,10 @@ VkInstance createInstance(bool validation, VulkanContext::Messages* m) {
     app.pEngineName = "pvcast";
     app.apiVersion = VK_API_VERSION_1_2;
     std::vector<const char*> layers, exts;
+    for (const std::string& e : extra) {
+        if (!hasExtension(nullptr, e.c_str())) throw Error("the Vulkan loader lacks the instance extension " + e);
+        exts.push_back(e.c_str());
+    }
     VkDebugUtilsMessengerCreateInfoEXT debug = messengerInfo(m);
     VkInstanceCreateInfo ci{};
     ci.sType = VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO;
@@ -125,7 +130,7 @@ std::vector<VulkanDeviceInfo> describeAll(const std::vector<VkPhysicalDevice>& d
 VulkanContext::VulkanContext(const Options& o) : messages_(std::make_unique<Messages>()), forceStaging_(o.forceStaging) {
     messages_->log = o.log;
     try {
-        instance_ = createInstance(o.validation, messages_.get());
+        instance_ = createInstance(o.validation, messages_.get(), o.instanceExtensions);
         if (o.validation) {
             auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
                 vkGetInstanceProcAddr(instance_, "vkCreateDebugUtilsMessengerEXT"));
@@ -135,6 +140,17 @@ VulkanContext::VulkanContext(const Options& o) : messages_(std::make_unique<Mess
         }
         std::vector<VkPhysicalDevice> devices = physicalDevices(instance_);
         std::vector<VulkanDeviceInfo> infos = describeAll(devices);
+        std::vector<int> presentFamily(devices.size(), -1);
+        if (o.surface) {
+            surface_ = o.surface(instance_);
+            for (std::size_t i = 0; i < devices.size(); ++i) {
+                presentFamily[i] = presentQueueFamily(devices[i], surface_);
+                if (presentFamily[i] < 0 && infos[i].unusable.empty()) infos[i].unusable = "cannot present to this window";
+            }
+            bool any = false;
+            for (const auto& d : infos) any = any || d.unusable.empty();
+            if (!any) throw Error("no Vulkan device can present to this window");
+        }
         int index = chooseDevice(infos, o.device);
         physical_ = devices[std::size_t(index)];
         info_ = infos[std::size_t(index)];
@@ -150,7 +166,7 @@ VulkanContext::VulkanContext(const Options& o) : messages_(std::make_unique<Mess
         maxAllocation_ = m3.maxMemoryAllocationSize;
         vkGetPhysicalDeviceMemoryProperties(physical_, &memory_);
 
-        family_ = std::uint32_t(computeQueueFamily(physical_));
+        family_ = std::uint32_t(o.surface ? presentFamily[std::size_t(index)] : computeQueueFamily(physical_));
         float priority = 1.0f;
         VkDeviceQueueCreateInfo qi{};
         qi.sType = VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO;
@@ -170,6 +186,11 @@ VulkanContext::VulkanContext(const Options& o) : messages_(std::make_unique<Mess
         dci.pNext = &f2;
         dci.queueCreateInfoCount = 1;
         dci.pQueueCreateInfos = &qi;
+        const char* swapchain = VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+        if (o.surface) {
+            dci.enabledExtensionCount = 1;
+            dci.ppEnabledExtensionNames = &swapchain;
+        }
         PV_VK_CHECK(vkCreateDevice(physical_, &dci, nullptr, &device_));
         vkGetDeviceQueue(device_, family_, 0, &queue_);
 
@@ -189,6 +210,7 @@ VulkanContext::~VulkanContext() { destroy(); }
 void VulkanContext::destroy() {
     if (pool_) vkDestroyCommandPool(device_, pool_, nullptr);
     if (device_) vkDestroyDevice(device_, nullptr);
+    if (surface_) vkDestroySurfaceKHR(instance_, surface_, nullptr);
     if (messenger_) {
         auto destroyMessenger = reinterpret_cast<PFN_vkDestroyDebugUtilsMessengerEXT>(
             vkGetInstanceProcAddr(instance_, "vkDestroyDebugUtilsMessengerEXT"));
@@ -197,6 +219,7 @@ void VulkanContext::destroy() {
     if (instance_) vkDestroyInstance(instance_, nullptr);
     pool_ = VK_NULL_HANDLE;
     device_ = VK_NULL_HANDLE;
+    surface_ = VK_NULL_HANDLE;
     messenger_ = VK_NULL_HANDLE;
     instance_ = VK_NULL_HANDLE;
 }

@@ -1,4 +1,5 @@
-// A headless Vulkan 1.2 compute context: instance, optional validation, device choice, one compute queue.
+// A Vulkan 1.2 context: instance, optional validation, device choice, one queue. Headless (compute) for the
+// renderer; a front end that presents (the viewer) adds its window system's surface.
 #pragma once
 #include <vulkan/vulkan.h>
 
@@ -28,6 +29,10 @@ public:
         bool validation = false; // VK_LAYER_KHRONOS_validation with a messenger that collects what it reports
         std::function<void(const std::string&)> log;  // verbose lines (device choice, validation messages)
         bool forceStaging = false;  // never map device-local memory: runs a discrete GPU's copy path anywhere
+        // Presenting: these instance extensions too (the window system's), a surface made from the instance, and
+        // then only devices with a graphics queue that can present to it, with VK_KHR_swapchain enabled.
+        std::vector<std::string> instanceExtensions;
+        std::function<VkSurfaceKHR(VkInstance)> surface;
     };
 
     explicit VulkanContext(const Options& o);
@@ -41,6 +46,7 @@ public:
     VkQueue queue() const { return queue_; }
     std::uint32_t queueFamily() const { return family_; }
     VkCommandPool commandPool() const { return pool_; }
+    VkSurfaceKHR surface() const { return surface_; }  // VK_NULL_HANDLE when headless
     const VulkanDeviceInfo& info() const { return info_; }
     const VkPhysicalDeviceLimits& limits() const { return properties_.limits; }
     const VkPhysicalDeviceMemoryProperties& memory() const { return memory_; }
@@ -67,6 +73,7 @@ private:
     std::unique_ptr<Messages> messages_;
     VkInstance instance_ = VK_NULL_HANDLE;
     VkDebugUtilsMessengerEXT messenger_ = VK_NULL_HANDLE;
+    VkSurfaceKHR surface_ = VK_NULL_HANDLE;
     VkPhysicalDevice physical_ = VK_NULL_HANDLE;
     VkDevice device_ = VK_NULL_HANDLE;
     VkQueue queue_ = VK_NULL_HANDLE;

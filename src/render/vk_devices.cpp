@@ -63,6 +63,28 @@ int computeQueueFamily(VkPhysicalDevice d) {
     return -1;
 }
 
+int presentQueueFamily(VkPhysicalDevice d, VkSurfaceKHR surface) {
+    std::uint32_t ne = 0;
+    vkEnumerateDeviceExtensionProperties(d, nullptr, &ne, nullptr);
+    std::vector<VkExtensionProperties> exts(ne);
+    vkEnumerateDeviceExtensionProperties(d, nullptr, &ne, exts.data());
+    bool swapchain = false;
+    for (const auto& e : exts) swapchain = swapchain || std::string(e.extensionName) == VK_KHR_SWAPCHAIN_EXTENSION_NAME;
+    if (!swapchain) return -1;
+    std::uint32_t n = 0;
+    vkGetPhysicalDeviceQueueFamilyProperties(d, &n, nullptr);
+    std::vector<VkQueueFamilyProperties> families(n);
+    vkGetPhysicalDeviceQueueFamilyProperties(d, &n, families.data());
+    const VkQueueFlags need = VK_QUEUE_GRAPHICS_BIT | VK_QUEUE_COMPUTE_BIT;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        VkBool32 present = VK_FALSE;
+        if ((families[i].queueFlags & need) == need && families[i].queueCount > 0 &&
+            vkGetPhysicalDeviceSurfaceSupportKHR(d, i, surface, &present) == VK_SUCCESS && present)
+            return int(i);
+    }
+    return -1;
+}
+
 VulkanDeviceInfo describeDevice(VkPhysicalDevice d, int index) {
     VulkanDeviceInfo info;
     info.index = index;

@@ -11,6 +11,9 @@ namespace pv {
 
 // The first queue family with compute, or -1.
 int computeQueueFamily(VkPhysicalDevice d);
+// The first queue family with graphics and compute that can present to `surface` (and the device has
+// VK_KHR_swapchain), or -1.
+int presentQueueFamily(VkPhysicalDevice d, VkSurfaceKHR surface);
 
 // Name, driver strings and whether the device has what render.comp needs (Vulkan 1.2, buffer device address,
 // scalar block layout, a compute queue).

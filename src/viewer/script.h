@@ -1,0 +1,34 @@
+// The viewer's scripted mode: a file of events (orbit, set a parameter, wait, screenshot, ...) run as if a user did them.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace pv {
+
+// One line of a script. Lines (# starts a comment):
+//   orbit AZIMUTH [ELEVATION [FRAMES]]   degrees about the focal point, spread over FRAMES interaction frames (1)
+//   zoom FACTOR [FRAMES]                 dolly toward the focal point (> 1 zooms in)
+//   pan RIGHT UP [FRAMES]                move the view's content by fractions of the window height
+//   set FLAG [VALUE...] ...              render flags as `pvcast render` takes them: set --min-swirl 0.5 --dvr on
+//   view far|close-up|reset              the benches' far view and close-up; the first frame's camera
+//   wait                                 until the frame converges
+//   screenshot FILE.png                  the converged frame (waits for it), as `pvcast render` would write it
+//   capture FILE.png                     the window as shown now, panels included
+//   save-camera FILE.pvcc / load-camera FILE.pvcc
+//   print-command FILE                   the `pvcast render` command of the current frame (its -o is FILE.png)
+//   panel on|off, help on|off            what the window shows beside the frame
+//   quit
+struct ScriptStep {
+    enum Kind { Orbit, Zoom, Pan, Set, View, Wait, Screenshot, Capture, SaveCamera, LoadCamera, PrintCommand, Panel, Help, Quit };
+    Kind kind;
+    std::vector<std::string> args;  // the words after the command
+    double a = 0, b = 0;            // orbit: azimuth, elevation; zoom: factor; pan: right, up
+    int frames = 1;                 // interaction frames an orbit, zoom or pan is spread over
+    int line = 0;
+};
+
+// Reads and checks a whole script up front, so a typo fails before the window opens. Throws pv::Error
+// "FILE:LINE: what is wrong".
+std::vector<ScriptStep> readScript(const std::string& path);
+
+}  // namespace pv

@@ -1,0 +1,45 @@
+// The viewer's Dear ImGui windows: the parameter panel, the overlay of frame figures, and the help panel.
+#pragma once
+#include <string>
+
+#include "render/frame_renderer.h"
+
+namespace pv {
+
+// What the overlay shows.
+struct ViewStatus {
+    std::string backend, device, input;
+    int pass = 0, passes = 0, stride = 0;  // the refinement so far
+    bool converged = false;
+    bool haveConverged = false;            // a frame converged since the start
+    double convergedSeconds = 0;           // wall time from a frame's first pass to its last
+    RenderStats work;                      // of the last converged frame
+    PagingStats paging;                    // of the last pass (a paged container)
+    std::string message;                   // the last action's outcome ("wrote view-1.png")
+    std::string command;                   // the last printed `pvcast render` command
+};
+
+// The radius slider's range: a container caps it at its mask dilation, dense input does not.
+struct RadiusLimits {
+    double defaultRadius = 1, maxRadius = 1;
+    bool capped = false;
+};
+
+// What the user asked for this frame, besides parameter changes.
+struct UiActions {
+    bool screenshot = false, saveCamera = false, printCommand = false;
+    bool reset = false, far = false, closeUp = false, quit = false;
+};
+
+// Which windows are open.
+struct UiPanels {
+    bool parameters = true, help = false;
+};
+
+// Builds this frame's windows, editing `frame` in place; call between ImGui::NewFrame and ImGui::Render.
+UiActions drawUi(RenderOptions& frame, const ViewStatus& status, const RadiusLimits& radius, UiPanels& panels);
+
+// The keyboard shortcuts (also listed in the help panel), when ImGui does not want the keyboard.
+UiActions shortcuts(UiPanels& panels);
+
+}  // namespace pv

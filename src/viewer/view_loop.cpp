@@ -1,0 +1,262 @@
+// One display frame per iteration: events, script, ImGui, the frame's progressive passes, present, log.
+#include "viewer/view_loop.h"
+
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <imgui_impl_glfw.h>
+#include <imgui_impl_vulkan.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "render/camera_file.h"
+#include "render/png_write.h"
+#include "render/camera_control.h"
+
+namespace pv {
+
+namespace {
+
+// A display frame that refines an unchanged view runs further passes while they fit this budget (a frame that
+// shows a change runs its coarsest pass alone, so the change shows at once).
+constexpr double kFrameBudget = 0.04;
+
+double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// What a printed command writes: beside the command's file, never onto a screenshot of the same name.
+std::string pngName(const std::string& path) { return path + ".png"; }
+
+}  // namespace
+
+ViewLoop::ViewLoop(const ViewerOptions& o, std::vector<ScriptStep> script, GLFWwindow* window, Presenter& presenter,
+                   FrameRenderer& renderer)
+    : opt_(o), window_(window), presenter_(presenter), renderer_(renderer), progressive_(o.coarseStride), frame_(o.frame),
+      home_(o.frame), script_(std::move(script)) {
+    if (!o.frameLog.empty()) {
+        log_.open(o.frameLog, std::ios::trunc);
+        if (!log_) throw Error("cannot write the frame log '" + o.frameLog + "'");
+    }
+    status_.backend = renderer.backend();
+    status_.device = renderer.deviceName();
+    radius_.defaultRadius = renderer.defaultRadius();
+    radius_.capped = std::isfinite(renderer.maxRadius());
+    radius_.maxRadius = radius_.capped ? renderer.maxRadius() : 0;
+    pendingScreenshot_ = o.screenshot;
+    start_ = Clock::now();
+}
+
+void ViewLoop::run() {
+    while (!quit_ && !glfwWindowShouldClose(window_)) {
+        const bool idle = upToDate() && step_ >= script_.size() && pendingScreenshot_.empty();
+        if (idle) glfwWaitEventsTimeout(0.25);
+        else glfwPollEvents();
+        const auto t0 = Clock::now();
+        followWindow();
+        ImGui_ImplVulkan_NewFrame();
+        ImGui_ImplGlfw_NewFrame();
+        ImGui::NewFrame();
+        UiActions a = drawUi(frame_, status_, radius_, panels_);
+        const UiActions keys = shortcuts(panels_);
+        a.reset |= keys.reset, a.far |= keys.far, a.closeUp |= keys.closeUp, a.screenshot |= keys.screenshot;
+        a.saveCamera |= keys.saveCamera, a.printCommand |= keys.printCommand, a.quit |= keys.quit;
+        mouseAndKeys();
+        act(a);
+        if (!runScript()) quit_ = true;
+        ImGui::Render();
+        bool interaction = false;
+        int passesRun = 0;
+        const double renderSeconds = refine(interaction, passesRun);
+        const bool capture = !pendingCapture_.empty();
+        presenter_.present(progressive_.preview().data(), frame_.width, frame_.height, ImGui::GetDrawData(), capture);
+        if (capture) {
+            const VkExtent2D e = presenter_.capturedExtent();
+            if (presenter_.captured().empty()) throw Error("this window's surface cannot be read back for a capture");
+            writePng(pendingCapture_, int(e.width), int(e.height), presenter_.captured());
+            status_.message = "captured the window to " + pendingCapture_;
+            pendingCapture_.clear();
+        }
+        logFrame(seconds(Clock::now() - t0), renderSeconds, interaction, passesRun);
+        if (!pendingScreenshot_.empty() && upToDate()) {
+            writeScreenshot(pendingScreenshot_);
+            pendingScreenshot_.clear();
+            if (!opt_.screenshot.empty() && script_.empty()) quit_ = true;
+        }
+    }
+}
+
+// The frame is rendered at the window's framebuffer size, so it fills the window pixel for pixel.
+void ViewLoop::followWindow() {
+    int w = 0, h = 0;
+    glfwGetFramebufferSize(window_, &w, &h);
+    if (w > 0 && h > 0) frame_.width = w, frame_.height = h;
+}
+
+void ViewLoop::explicitCamera() {
+    if (!frame_.camera.position || !frame_.camera.target) {
+        const Lattice& L = renderer_.lattice();
+        frame_.camera = resolveCamera(frame_.camera, L.origin, L.upper());
+    }
+}
+
+void ViewLoop::mouseAndKeys() {
+    const ImGuiIO& io = ImGui::GetIO();
+    const float dx = io.MouseDelta.x, dy = io.MouseDelta.y;
+    const bool moved = (dx != 0 || dy != 0) && io.MouseDelta.x > -1e6f;
+    if (!io.WantCaptureMouse) {
+        if (moved && io.MouseDown[0] && !io.KeyShift) explicitCamera(), frame_.camera = orbit(frame_.camera, -0.3 * dx, 0.3 * dy);
+        else if (moved && (io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift)))
+            explicitCamera(), frame_.camera = pan(frame_.camera, dx / frame_.height, -dy / frame_.height);
+        if (io.MouseWheel != 0) explicitCamera(), frame_.camera = dolly(frame_.camera, std::pow(1.15, io.MouseWheel));
+    }
+    if (io.WantCaptureKeyboard) return;
+    const double az = ImGui::IsKeyPressed(GLFW_KEY_LEFT) ? 5 : ImGui::IsKeyPressed(GLFW_KEY_RIGHT) ? -5 : 0;
+    const double el = ImGui::IsKeyPressed(GLFW_KEY_UP) ? 5 : ImGui::IsKeyPressed(GLFW_KEY_DOWN) ? -5 : 0;
+    if (az != 0 || el != 0) explicitCamera(), frame_.camera = orbit(frame_.camera, az, el);
+    const bool in = ImGui::IsKeyPressed(GLFW_KEY_EQUAL) || ImGui::IsKeyPressed(GLFW_KEY_KP_ADD);
+    const bool out = ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT);
+    if (in || out) explicitCamera(), frame_.camera = dolly(frame_.camera, in ? 1.15 : 1 / 1.15);
+}
+
+void ViewLoop::act(const UiActions& a) {
+    const Lattice& L = renderer_.lattice();
+    if (a.reset) frame_.camera = home_.camera;
+    if (a.far) frame_.camera = CameraSpec{}, frame_.camera.fovDeg = home_.camera.fovDeg;
+    if (a.closeUp) frame_.camera = closeUpCamera(L.origin, L.upper()), frame_.camera.fovDeg = home_.camera.fovDeg;
+    if (a.screenshot) pendingScreenshot_ = "pvcast-view-" + std::to_string(++saved_) + ".png";
+    if (a.saveCamera) saveCamera("pvcast-view-" + std::to_string(++saved_) + ".pvcc");
+    if (a.printCommand) {
+        const std::string line = printCommand("pvcast-view.png");
+        std::printf("%s\n", line.c_str());
+        std::fflush(stdout);
+        ImGui::SetClipboardText(line.c_str());
+    }
+    if (a.quit) quit_ = true;
+}
+
+bool ViewLoop::runScript() {
+    while (step_ < script_.size()) {
+        const ScriptStep& s = script_[step_];
+        try {
+            switch (s.kind) {
+                case ScriptStep::Orbit:
+                case ScriptStep::Zoom:
+                case ScriptStep::Pan: {
+                    // One part of the motion per frame: each is an interaction frame, as under a dragging mouse.
+                    explicitCamera();
+                    const double n = s.frames;
+                    if (s.kind == ScriptStep::Orbit) frame_.camera = orbit(frame_.camera, s.a / n, s.b / n);
+                    else if (s.kind == ScriptStep::Zoom) frame_.camera = dolly(frame_.camera, std::pow(s.a, 1 / n));
+                    else frame_.camera = pan(frame_.camera, s.a / n, s.b / n);
+                    if (++stepFrame_ == s.frames) stepFrame_ = 0, ++step_;
+                    return true;
+                }
+                case ScriptStep::Set: frame_ = opt_.applyFlags(frame_, s.args); break;
+                case ScriptStep::View:
+                    act(UiActions{false, false, false, s.args[0] == "reset", s.args[0] == "far", s.args[0] == "close-up"});
+                    break;
+                case ScriptStep::Wait:
+                    if (!upToDate()) return true;
+                    break;
+                case ScriptStep::Screenshot:
+                    if (!upToDate()) return true;
+                    writeScreenshot(s.args[0]);
+                    break;
+                case ScriptStep::Capture:
+                    if (!pendingCapture_.empty()) return true;
+                    pendingCapture_ = s.args[0];
+                    ++step_;
+                    return true;  // written after this frame is shown
+                case ScriptStep::SaveCamera: saveCamera(s.args[0]); break;
+                case ScriptStep::LoadCamera: frame_.camera = readPvcc(s.args[0]); break;
+                case ScriptStep::PrintCommand:
+                    writeFileAtomically(s.args[0], printCommand(pngName(s.args[0])) + "\n");
+                    break;
+                case ScriptStep::Panel: panels_.parameters = s.args[0] == "on"; break;
+                case ScriptStep::Help: panels_.help = s.args[0] == "on"; break;
+                case ScriptStep::Quit: return false;
+            }
+        } catch (const Error& e) {
+            throw Error(opt_.script + ":" + std::to_string(s.line) + ": " + e.what());
+        }
+        ++step_;
+    }
+    return true;
+}
+
+double ViewLoop::refine(bool& interaction, int& passesRun) {
+    const auto t0 = Clock::now();
+    interaction = !(refined_ == frame_) || progressive_.passesDone() == 0;
+    if (!interaction && progressive_.converged()) return 0;
+    try {
+        do {
+            if (interaction) frameStart_ = t0;
+            const auto tp = Clock::now();
+            const FrameStats st = progressive_.step(renderer_, frame_);
+            refined_ = frame_;
+            ++passesRun;
+            const PixelSubset done{progressive_.lastStride()};
+            const double pixels = double(done.width(frame_.width)) * double(done.height(frame_.height));
+            passSeconds_ = seconds(Clock::now() - tp) / std::max(pixels, 1.0);
+            status_.paging = st.paging;
+        } while (!interaction && !progressive_.converged() &&
+                 seconds(Clock::now() - t0) + passSeconds_ * double(frame_.width) * frame_.height /
+                                                   double(progressive_.nextStride() * progressive_.nextStride()) <
+                     kFrameBudget);
+    } catch (const Error& e) {
+        // A parameter the frame API refuses (in a script: fail; interactively: say so and keep the last frame).
+        if (!script_.empty() || !opt_.screenshot.empty()) throw;
+        status_.message = e.what();
+        frame_ = refined_;
+    }
+    status_.pass = progressive_.passesDone();
+    status_.passes = progressive_.passes();
+    status_.stride = progressive_.lastStride();
+    status_.converged = progressive_.converged();
+    if (status_.converged && passesRun > 0) {
+        status_.haveConverged = true;
+        status_.convergedSeconds = seconds(Clock::now() - frameStart_);
+        status_.work = progressive_.work();
+    }
+    return seconds(Clock::now() - t0);
+}
+
+void ViewLoop::logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun) {
+    ++frames_;
+    if (!log_) return;
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "{\"frame\": %d, \"t\": %.4f, \"frame_ms\": %.3f, \"render_ms\": %.3f, \"passes_run\": %d, \"pass\": %d, "
+                  "\"passes\": %d, \"stride\": %d, \"interaction\": %s, \"converged\": %s",
+                  frames_, seconds(Clock::now() - start_), frameSeconds * 1e3, renderSeconds * 1e3, passesRun, status_.pass,
+                  status_.passes, status_.stride, interaction ? "true" : "false", status_.converged ? "true" : "false");
+    log_ << line;
+    if (status_.converged && passesRun > 0) {
+        std::snprintf(line, sizeof line, ", \"converged_s\": %.4f, \"ray_s\": %.4f", status_.convergedSeconds, status_.work.seconds);
+        log_ << line;
+    }
+    log_ << "}\n";
+    log_.flush();
+}
+
+void ViewLoop::writeScreenshot(const std::string& path) {
+    const Image& img = progressive_.image();
+    writePng(path, img.width, img.height, img.rgba);
+    status_.message = "wrote " + path;
+    if (!opt_.quiet) std::printf("wrote %dx%d frame to %s\n", img.width, img.height, path.c_str());
+}
+
+void ViewLoop::saveCamera(const std::string& path) {
+    // Resolved on the side: the frame itself (and its refinement) stays as it is.
+    const Lattice& L = renderer_.lattice();
+    writePvcc(path, resolveCamera(frame_.camera, L.origin, L.upper()));
+    status_.message = "saved the camera to " + path;
+}
+
+std::string ViewLoop::printCommand(const std::string& output) {
+    status_.command = opt_.renderCommand(frame_, output);
+    return status_.command;
+}
+
+}  // namespace pv

@@ -1,0 +1,63 @@
+// The viewer's frame loop: input and script events change the frame, progressive passes refine it, the window shows it.
+#pragma once
+#include <chrono>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "render/progressive.h"
+#include "viewer/presenter.h"
+#include "viewer/script.h"
+#include "viewer/ui.h"
+#include "viewer/viewer.h"
+
+struct GLFWwindow;
+
+namespace pv {
+
+class ViewLoop {
+public:
+    ViewLoop(const ViewerOptions& options, std::vector<ScriptStep> script, GLFWwindow* window, Presenter& presenter,
+             FrameRenderer& renderer);
+    // Runs until the window closes, the user or the script quits, or --screenshot is written.
+    void run();
+
+private:
+    using Clock = std::chrono::steady_clock;
+
+    void followWindow();
+    void mouseAndKeys();
+    // Runs script steps until one needs more frames (a motion, a wait); returns false once the script quits.
+    bool runScript();
+    void act(const UiActions& a);
+    // Renders this display frame's passes: a changed frame's coarsest pass alone, shown at once; else further
+    // passes while they fit the frame budget. Returns the seconds spent.
+    double refine(bool& interaction, int& passesRun);
+    void logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun);
+    bool upToDate() const { return progressive_.converged() && refined_ == frame_; }
+    void explicitCamera();
+    void writeScreenshot(const std::string& path);
+    void saveCamera(const std::string& path);
+    std::string printCommand(const std::string& output);
+
+    const ViewerOptions& opt_;
+    GLFWwindow* window_;
+    Presenter& presenter_;
+    FrameRenderer& renderer_;
+    ProgressiveFrame progressive_;
+    RenderOptions frame_, refined_, home_;
+    std::vector<ScriptStep> script_;
+    std::size_t step_ = 0;
+    int stepFrame_ = 0;  // frames of the current motion step done
+    std::ofstream log_;
+    ViewStatus status_;
+    UiPanels panels_;
+    RadiusLimits radius_;
+    std::string pendingScreenshot_, pendingCapture_;
+    bool quit_ = false;
+    int frames_ = 0, saved_ = 0;
+    Clock::time_point start_, frameStart_;
+    double passSeconds_ = 0;  // the last pass's time per pixel, for the frame budget
+};
+
+}  // namespace pv

@@ -1,0 +1,32 @@
+// pvcast's interactive viewer: a GLFW window showing frames of the frame API, refined progressively, with live
+// parameters (Dear ImGui), camera control, ParaView camera files, screenshots and a scripted mode for tests.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "render/frame_renderer.h"
+
+namespace pv {
+
+struct ViewerOptions {
+    Scene scene;
+    RendererOptions renderer;  // how frames are rendered: the same as `pvcast render` with the same options
+    RenderOptions frame;       // the first frame; its size is the window's
+    std::string script;        // events to run (viewer/script.h); empty: interactive only
+    std::string screenshot;    // render until converged, write the frame here, exit
+    std::string frameLog;      // one JSON line per presented frame
+    bool validation = false;   // validation layers on the presenting device (and, via `renderer`, the renderer's)
+    int coarseStride = 4;      // progressive refinement's first pass (render/progressive.h)
+    bool verbose = false, quiet = false;
+    // The command line knows its flags: the `pvcast render` command that renders a frame into a file, and a frame
+    // with render flags applied (the script's `set` event; throws pv::Error on a bad flag).
+    std::function<std::string(const RenderOptions&, const std::string& output)> renderCommand;
+    std::function<RenderOptions(const RenderOptions&, const std::vector<std::string>& flags)> applyFlags;
+};
+
+// Opens the window and runs until it is closed, the script quits or the screenshot is written; returns the exit
+// code. Throws pv::Error when there is no display, no surface support, or a validation message was reported.
+int runViewer(const ViewerOptions& options);
+
+}  // namespace pv

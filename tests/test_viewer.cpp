@@ -1,0 +1,205 @@
+// Tests of `pvcast view` in its scripted mode under Xvfb, on lavapipe with the validation layers on: converged
+// screenshots equal `pvcast render`, cameras and commands carry over, coarse frames come first. Without xvfb-run
+// or a presentable Vulkan surface the process exits 77, which CTest reports as skipped.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "process_run.h"
+#include "render/camera_file.h"
+#include "render/png_write.h"
+
+using Catch::Contains;
+using pvtest::Run;
+using pvtest::Scratch;
+
+namespace {
+
+// Small enough for a few seconds per run on two cores: Stuart at 48^3 in a 192x144 window.
+const std::string kInput = "stuart --dims 48 48 48 --width 192 --height 144";
+const std::string kLavapipe = " --backend vulkan --device llvmpipe";
+
+std::string script(const Scratch& s, const std::string& text) {
+    std::ofstream(s / "script.txt") << text;
+    return s / "script.txt";
+}
+
+// xvfb-run searching for a free display from a number of this process's own: other users of the machine start
+// their search at 99, and two searches racing for one number can leave one with a display it cannot open.
+std::string xvfb() { return "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) + " "; }
+
+// `pvcast view` under xvfb-run with validation on; a run that cannot open a window at all skips the binary.
+Run view(const Scratch& s, const std::string& args) {
+    return pvtest::runShell(s, xvfb() + std::string(PV_CLI_PATH) + " view " + args + " --validation");
+}
+
+void requireDisplay() {
+    static bool checked = false;
+    if (checked) return;
+    Scratch s;
+    if (pvtest::runShell(s, "command -v xvfb-run").status != 0) {
+        std::cout << "SKIP: xvfb-run is not installed (Debian: xvfb, xauth)" << std::endl;
+        std::exit(77);
+    }
+    const Run r = view(s, "stuart --dims 8 8 8 --width 32 --height 32 --script " + script(s, "quit\n"));
+    if (r.status != 0 && r.err.find("cannot open a window") != std::string::npos) {
+        std::cout << "SKIP: no presentable Vulkan surface under Xvfb: " << r.err << std::endl;
+        std::exit(77);
+    }
+    REQUIRE(r.err == "");
+    REQUIRE(r.status == 0);
+    checked = true;
+}
+
+std::vector<std::uint8_t> pixels(const std::string& png) {
+    int w = 0, h = 0;
+    return pv::readPng(png, w, h);
+}
+
+void requireSilentValidation(const Run& r) {
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.err == "");
+    CHECK_THAT(r.out, Contains("validation layers on: no messages from the presenting device or the renderer"));
+}
+
+std::vector<std::string> lines(const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> v;
+    for (std::string l; std::getline(in, l);) v.push_back(l);
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("without a display, view says so in one line naming pvcast render", "[viewer]") {
+    Scratch s;
+    const Run r = pvtest::runShell(s, "env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(PV_CLI_PATH) + " view " + kInput);
+    CHECK(r.status == 1);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_THAT(r.err, Contains("pvcast: error: cannot open a window: no display") && Contains("`pvcast render`"));
+}
+
+TEST_CASE("a bad script fails on its line before any window opens", "[viewer]") {
+    Scratch s;
+    const std::string file = script(s, "wait\norbitt 30\n");
+    const Run r = pvtest::runShell(s, "env -u DISPLAY " + std::string(PV_CLI_PATH) + " view " + kInput + " --script " + file);
+    CHECK(r.status == 1);
+    CHECK(r.err == "pvcast: error: " + file + ":2: unknown event 'orbitt'\n");
+}
+
+TEST_CASE("view --camera FILE --screenshot equals render --camera FILE byte for byte", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    pv::CameraSpec c;
+    c.position = pv::Vec3d{3.5, -12.25, 6.0};
+    c.target = pv::Vec3d{-1.5, 0.1, 2.0};
+    c.fovDeg = 28;
+    pv::writePvcc(s / "cam.pvcc", c);
+    for (const std::string& backend : {kLavapipe, std::string(" --backend cpu")}) {
+        const Run v = view(s, kInput + backend + " --camera " + (s / "cam.pvcc") + " --dvr on --screenshot " + (s / "view.png"));
+        requireSilentValidation(v);
+        const Run r = pvtest::pvcast(s, "render " + kInput + backend + " --camera " + (s / "cam.pvcc") + " --dvr on -q -o " +
+                                            (s / "render.png"));
+        REQUIRE(r.status == 0);
+        CHECK(pixels(s / "view.png") == pixels(s / "render.png"));
+    }
+}
+
+TEST_CASE("after a scripted orbit, the viewer's .pvcc and printed command render its screenshot", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    const Run v = view(s, kInput + kLavapipe + " --colormap magma --script " +
+                              script(s, "wait\norbit 40 15 8\nzoom 1.3\nset --color-by swirl --iterations 8\nscreenshot " +
+                                            (s / "orbit.png") + "\nsave-camera " + (s / "orbit.pvcc") + "\nprint-command " +
+                                            (s / "orbit.cmd") + "\nquit\n"));
+    requireSilentValidation(v);
+    // The viewer's camera file loads in render unchanged and gives the same frame.
+    const Run r = pvtest::pvcast(s, "render " + kInput + kLavapipe + " --camera " + (s / "orbit.pvcc") +
+                                        " --colormap magma --color-by swirl --iterations 8 -q -o " + (s / "render.png"));
+    REQUIRE(r.status == 0);
+    CHECK(pixels(s / "orbit.png") == pixels(s / "render.png"));
+    // So does the command it printed, run as it stands.
+    std::string cmd = lines(s / "orbit.cmd").at(0);
+    REQUIRE(cmd.rfind("pvcast render stuart", 0) == 0);
+    CHECK_THAT(cmd, Contains("--color-by swirl") && Contains("--colormap magma") && Contains("--iterations 8"));
+    const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
+    REQUIRE(printed.status == 0);
+    CHECK(pixels(s / "orbit.png") == pixels(s / "orbit.cmd.png"));
+}
+
+TEST_CASE("raising the swirl threshold on Stuart removes the bifurcation line and keeps the corelines", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    const Run v = view(s, kInput + kLavapipe + " --script " +
+                              script(s, "screenshot " + (s / "all.png") + "\nset --min-swirl 0.5\nscreenshot " +
+                                            (s / "cores.png") + "\nquit\n"));
+    requireSilentValidation(v);
+    REQUIRE(pvtest::pvcast(s, "render " + kInput + kLavapipe + " --show cores -q -o " + (s / "show-cores.png")).status == 0);
+    REQUIRE(pvtest::pvcast(s, "render " + kInput + kLavapipe + " -q -o " + (s / "render.png")).status == 0);
+    const auto all = pixels(s / "all.png"), cores = pixels(s / "cores.png");
+    CHECK(all == pixels(s / "render.png"));
+    // Exactly the corelines' pixels stay: the frame equals one drawn without bifurcation lines at all.
+    CHECK(cores == pixels(s / "show-cores.png"));
+    // and the pixels that went were the yellow line's.
+    std::size_t gone = 0, yellow = 0;
+    for (std::size_t i = 0; i < all.size(); i += 4)
+        if (std::memcmp(&all[i], &cores[i], 4) != 0) ++gone, yellow += all[i] > all[i + 2] + 40 && all[i + 1] > all[i + 2] + 40;
+    CHECK(gone > 100);
+    CHECK(yellow == gone);
+}
+
+TEST_CASE("a change shows a coarse frame at once, then refines to the exact one", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    const Run v = view(s, kInput + kLavapipe + " --coarse-stride 8 --frame-log " + (s / "frames.jsonl") + " --script " +
+                              script(s, "wait\nset --min-swirl 0.5\ncapture " + (s / "coarse.png") + "\nwait\ncapture " +
+                                            (s / "exact.png") + "\nscreenshot " + (s / "frame.png") + "\nquit\n"));
+    requireSilentValidation(v);
+    const std::vector<std::string> log = lines(s / "frames.jsonl");
+    // The frame the change was first shown in: an interaction frame of the coarsest pass, not converged; the first
+    // converged frame after it ran every pass of the schedule.
+    std::size_t change = 0;
+    for (std::size_t i = 1; i < log.size() && !change; ++i)
+        if (log[i].find("\"interaction\": true") != std::string::npos) change = i;
+    REQUIRE(change > 0);
+    CHECK_THAT(log[change], Contains("\"pass\": 1, \"passes\": 10, \"stride\": 8") && Contains("\"converged\": false"));
+    std::size_t done = change;
+    while (done < log.size() && log[done].find("\"converged\": true") == std::string::npos) ++done;
+    REQUIRE(done < log.size());
+    CHECK(done > change);
+    CHECK_THAT(log[done], Contains("\"pass\": 10, \"passes\": 10") && Contains("converged_s"));
+    // The window showed the coarse frame, then the exact one: the captures differ where the frame does.
+    CHECK(pixels(s / "coarse.png") != pixels(s / "exact.png"));
+}
+
+TEST_CASE("ParaView reads the viewer's camera file back", "[paraview]") {
+    requireDisplay();
+    Scratch s;
+    if (pvtest::runShell(s, "command -v pvpython").status != 0) {
+        WARN("pvpython is not installed; ParaView's reading of the file is not checked");
+        return;
+    }
+    const Run v = view(s, kInput + " --backend cpu --script " +
+                              script(s, "orbit 35 20 3\nsave-camera " + (s / "c.pvcc") + "\nquit\n"));
+    requireSilentValidation(v);
+    const pv::CameraSpec c = pv::readPvcc(s / "c.pvcc");
+    const Run pv = pvtest::runShell(s, xvfb() + "pvpython " + std::string(PV_SOURCE_DIR) + "/tests/pvcc_paraview.py " + (s / "c.pvcc"));
+    INFO(pv.err);
+    REQUIRE(pv.status == 0);
+    std::istringstream in(pv.out);
+    std::string name;
+    double x[3];
+    int seen = 0;
+    while (in >> name >> x[0] >> x[1] >> x[2]) {
+        const pv::Vec3d want = name == "CameraPosition" ? *c.position : name == "CameraFocalPoint" ? *c.target : c.up;
+        for (int a = 0; a < 3; ++a) CHECK(x[a] == Approx(want[a]).epsilon(1e-12).margin(1e-12));
+        ++seen;
+    }
+    CHECK(seen == 3);
+}
