@@ -39,6 +39,7 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
         {"orbit", ScriptStep::Orbit},          {"zoom", ScriptStep::Zoom},
         {"pan", ScriptStep::Pan},              {"set", ScriptStep::Set},
         {"view", ScriptStep::View},            {"wait", ScriptStep::Wait},
+        {"frames", ScriptStep::Frames},
         {"screenshot", ScriptStep::Screenshot}, {"capture", ScriptStep::Capture},
         {"save-camera", ScriptStep::SaveCamera}, {"load-camera", ScriptStep::LoadCamera},
         {"print-command", ScriptStep::PrintCommand}, {"panel", ScriptStep::Panel},
@@ -65,6 +66,10 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
             s.a = number(w[0], "the pan to the right");
             s.b = number(w[1], "the pan upward");
             s.frames = frameCount(w, 2);
+            break;
+        case ScriptStep::Frames:
+            arity(w, 1, 1, "frames N");
+            s.frames = frameCount(w, 0);
             break;
         case ScriptStep::Set:
             if (w.empty() || w[0].rfind("--", 0) != 0) throw Error("usage: set --FLAG [VALUE...] (render flags)");

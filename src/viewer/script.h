@@ -12,6 +12,7 @@ namespace pv {
 //   set FLAG [VALUE...] ...              render flags as `pvcast render` takes them: set --min-swirl 0.5 --dvr on
 //   view far|close-up|reset              the benches' far view and close-up; the first frame's camera
 //   wait                                 until the frame converges
+//   frames N                             show N more frames before going on
 //   screenshot FILE.png                  the converged frame (waits for it), as `pvcast render` would write it
 //   capture FILE.png                     the window as shown now, panels included
 //   save-camera FILE.pvcc / load-camera FILE.pvcc
@@ -19,7 +20,8 @@ namespace pv {
 //   panel on|off, help on|off            what the window shows beside the frame
 //   quit
 struct ScriptStep {
-    enum Kind { Orbit, Zoom, Pan, Set, View, Wait, Screenshot, Capture, SaveCamera, LoadCamera, PrintCommand, Panel, Help, Quit };
+    enum Kind { Orbit, Zoom, Pan, Set, View, Wait, Frames, Screenshot, Capture, SaveCamera, LoadCamera, PrintCommand, Panel, Help,
+                Quit };
     Kind kind;
     std::vector<std::string> args;  // the words after the command
     double a = 0, b = 0;            // orbit: azimuth, elevation; zoom: factor; pan: right, up

@@ -84,13 +84,19 @@ void overlay(const ViewStatus& s) {
     const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                                    ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav;
     ImGui::Begin("overlay", nullptr, flags);
-    ImGui::Text("%.1f fps   %s on %s", ImGui::GetIO().Framerate, s.backend.c_str(), s.device.c_str());
+    // The time of a frame that rendered, not ImGui's frame rate: an idle viewer waits for events and draws seldom.
+    ImGui::Text("%.0f ms per frame (%.1f fps)   %s on %s", s.frameMs, s.frameMs > 0 ? 1e3 / s.frameMs : 0.0, s.backend.c_str(),
+                s.device.c_str());
     if (s.converged) ImGui::Text("converged (%d passes)", s.passes);
     else ImGui::Text("refining: pass %d of %d (every %d. pixel)", s.pass, s.passes, s.stride);
+    // Always the same lines, so the auto-sized window does not change size (and clip a frame) when a frame converges.
     if (s.haveConverged) {
         ImGui::Text("last frame: %.3f s (ray casting %.3f s)", s.convergedSeconds, s.work.seconds);
         ImGui::Text("%llu samples, %llu seeds, %llu hits", static_cast<unsigned long long>(s.work.samples),
                     static_cast<unsigned long long>(s.work.seeds), static_cast<unsigned long long>(s.work.hits));
+    } else {
+        ImGui::TextUnformatted("last frame: -");
+        ImGui::TextUnformatted("samples, seeds, hits: -");
     }
     if (s.paging.paged)
         ImGui::Text("paging: %d passes, %llu bricks loaded (%llu distinct, reload %.2f), %llu from the host cache",
@@ -102,7 +108,7 @@ void overlay(const ViewStatus& s) {
 }
 
 const char* const kHelp[][2] = {
-    {"left drag", "orbit about the focal point"}, {"right drag, shift + left drag", "pan"},
+    {"left drag", "orbit about the focal point"}, {"right or shift + left drag", "pan"},
     {"wheel, + / -", "zoom"},                    {"arrow keys", "orbit by 5 degrees"},
     {"R", "reset to the first view"},             {"F / C", "the far view / the close-up"},
     {"S", "screenshot of the converged frame"},   {"K", "save the camera (.pvcc)"},
@@ -114,7 +120,7 @@ void help(UiPanels& panels) {
     if (ImGui::Begin("help", &panels.help, ImGuiWindowFlags_AlwaysAutoResize)) {
         for (const auto& row : kHelp) {
             ImGui::TextUnformatted(row[0]);
-            ImGui::SameLine(200);
+            ImGui::SameLine(220);
             ImGui::TextUnformatted(row[1]);
         }
     }

@@ -11,6 +11,7 @@ struct ViewStatus {
     std::string backend, device, input;
     int pass = 0, passes = 0, stride = 0;  // the refinement so far
     bool converged = false;
+    double frameMs = 0;                    // the last display frame that rendered a pass: poll to present
     bool haveConverged = false;            // a frame converged since the start
     double convergedSeconds = 0;           // wall time from a frame's first pass to its last
     RenderStats work;                      // of the last converged frame

@@ -77,7 +77,9 @@ void ViewLoop::run() {
             status_.message = "captured the window to " + pendingCapture_;
             pendingCapture_.clear();
         }
-        logFrame(seconds(Clock::now() - t0), renderSeconds, interaction, passesRun);
+        const double frameSeconds = seconds(Clock::now() - t0);
+        if (passesRun > 0) status_.frameMs = frameSeconds * 1e3;
+        logFrame(frameSeconds, renderSeconds, interaction, passesRun);
         if (!pendingScreenshot_.empty() && upToDate()) {
             writeScreenshot(pendingScreenshot_);
             pendingScreenshot_.clear();
@@ -158,6 +160,10 @@ bool ViewLoop::runScript() {
                     break;
                 case ScriptStep::Wait:
                     if (!upToDate()) return true;
+                    break;
+                case ScriptStep::Frames:
+                    if (++stepFrame_ < s.frames) return true;
+                    stepFrame_ = 0;
                     break;
                 case ScriptStep::Screenshot:
                     if (!upToDate()) return true;
