@@ -207,7 +207,7 @@ int main(int argc, char** argv) {
         fs::remove_all(dir);
         json out;
         out["benchmark"] = "viewer";
-        out["machine"] = json::parse(o.backend == "vulkan" ? pvbench::machineJson(device, driver) : pvbench::machineJson());
+        out["machine"] = o.backend == "vulkan" ? pvbench::machineJson(device, driver) : pvbench::machineJson();
         const char* lp = std::getenv("LP_NUM_THREADS");
         out["settings"] = {{"size", o.size}, {"dims", o.dims}, {"backend", o.backend}, {"device", o.device},
                            {"coarse_stride", o.coarse}, {"passes", pv::refinementPasses(o.coarse).size()},

@@ -14,7 +14,7 @@
 #include "core/error.h"
 #include "core/extract.h"
 #include "core/generators.h"
-#include "core/json_text.h"
+#include "core/json.h"
 #include "core/mask.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
@@ -145,15 +145,20 @@ void reportFrame(const Command& c, const FrameStats& st) {
 // What --stats-json gets: the frame's work counters, the memory plan and the paging figures.
 void writeStatsJson(const Command& c, const Image& img, const FrameStats& st) {
     if (c.statsJson.empty()) return;
-    char head[512];
-    std::snprintf(head, sizeof head,
-                  "{\"backend\": \"%s\", \"width\": %d, \"height\": %d, \"seconds\": %.6f, \"samples\": %llu, "
-                  "\"seeds\": %llu, \"hits\": %llu, \"budget_bytes\": %llu, \"overhead_bytes\": %llu, ",
-                  st.backend.c_str(), img.width, img.height, st.work.seconds, static_cast<unsigned long long>(st.work.samples),
-                  static_cast<unsigned long long>(st.work.seeds), static_cast<unsigned long long>(st.work.hits),
-                  static_cast<unsigned long long>(st.plan.budget), static_cast<unsigned long long>(st.plan.overhead));
-    writeFileAtomically(c.statsJson, std::string(head) + "\"device\": " + jsonQuote(st.device) +
-                                         ", \"driver\": " + jsonQuote(st.driver) + ", \"paging\": " + st.paging.json() + "}\n");
+    Json j;
+    j["backend"] = st.backend;
+    j["width"] = img.width;
+    j["height"] = img.height;
+    j["seconds"] = jsonNumber(st.work.seconds, "%.6f");
+    j["samples"] = st.work.samples;
+    j["seeds"] = st.work.seeds;
+    j["hits"] = st.work.hits;
+    j["budget_bytes"] = st.plan.budget;
+    j["overhead_bytes"] = st.plan.overhead;
+    j["device"] = st.device;
+    j["driver"] = st.driver;
+    j["paging"] = st.paging.json();
+    writeFileAtomically(c.statsJson, jsonText(j) + "\n");
 }
 
 }  // namespace
