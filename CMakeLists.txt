@@ -48,27 +48,51 @@ pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
-pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG)
+pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG EXPAT::EXPAT)
 
 # ---- input: what a front end names (a data set, a file, a time series, a container) opened for render/extract ---
 pv_layer(pvinput DIRS src/input SOURCES src/input/*.cpp LINKS pvconverter pvrender)
+
+# ---- viewer: the interactive front end (GLFW window, Vulkan swapchain, Dear ImGui), built where its packages are --
+# Debian's libimgui-dev 1.86 ships libimgui.a with the GLFW and Vulkan backends and imgui.pc.
+pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
+pkg_check_modules(IMGUI IMPORTED_TARGET imgui)
+if(GLFW3_FOUND AND IMGUI_FOUND)
+  set(PV_VIEWER ON)
+  pv_layer(pvviewer DIRS src/viewer SOURCES src/viewer/*.cpp LINKS pvinput PkgConfig::IMGUI PkgConfig::GLFW3)
+  target_include_directories(pvviewer SYSTEM PRIVATE ${IMGUI_INCLUDE_DIRS} ${IMGUI_INCLUDEDIR}/backends)
+else()
+  set(PV_VIEWER OFF)
+  message(STATUS "pvcast view: not built (needs libglfw3-dev and libimgui-dev)")
+endif()
 
 # ---- front ends -------------------------------------------------------------------------------------------------
 # The command line is a library too, so tests can check option parsing without spawning processes.
 file(GLOB PV_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 list(REMOVE_ITEM PV_CLI_SOURCES ${CMAKE_SOURCE_DIR}/src/cli/main.cpp)
 pv_layer(pvcli DIRS src/cli SOURCES ${PV_CLI_SOURCES} LINKS pvinput CLI11::CLI11)
+if(PV_VIEWER)
+  target_link_libraries(pvcli PUBLIC pvviewer)
+  target_compile_definitions(pvcli PRIVATE PV_HAVE_VIEWER)
+endif()
 add_executable(pvcast src/cli/main.cpp)
 target_compile_options(pvcast PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast PRIVATE pvcli)
 
+# Every bench/*.cpp is one benchmark executable, except the benches' option parsing: a library, so tests parse
+# the option structs without running a benchmark.
+add_library(pvbenchoptions STATIC bench/bench_options.cpp)
+target_compile_options(pvbenchoptions PRIVATE ${PV_WARNINGS})
+target_include_directories(pvbenchoptions PUBLIC ${CMAKE_SOURCE_DIR}/bench)
+target_link_libraries(pvbenchoptions PRIVATE CLI11::CLI11)
 file(GLOB PV_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+list(REMOVE_ITEM PV_BENCH_SOURCES ${CMAKE_SOURCE_DIR}/bench/bench_options.cpp)
 foreach(src ${PV_BENCH_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   string(REPLACE "_" "-" exe ${name})
   add_executable(pvcast-${exe} ${src})
   target_compile_options(pvcast-${exe} PRIVATE ${PV_WARNINGS})
-  target_link_libraries(pvcast-${exe} PRIVATE pvinput CLI11::CLI11)
+  target_link_libraries(pvcast-${exe} PRIVATE pvinput pvbenchoptions)
 endforeach()
 
 # ---- shaders: compiled by glslc with its depfile (editing any shared header recompiles them), then embedded in the
@@ -98,19 +122,20 @@ target_sources(pvrender PRIVATE ${PV_RENDER_SPV_CPP})
 enable_testing()
 include(Catch)
 file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
-list(REMOVE_ITEM PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/test_vulkan.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
-     ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris_3d.cpp)
+file(GLOB PV_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS tests/test_vulkan*.cpp)
+list(REMOVE_ITEM PV_TEST_SOURCES ${PV_VULKAN_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
+     ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris_3d.cpp
+     ${CMAKE_SOURCE_DIR}/tests/test_viewer.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
 target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
-target_include_directories(pvcast-tests PRIVATE ${CMAKE_SOURCE_DIR}/bench)
 add_dependencies(pvcast-tests pvcast)
-target_link_libraries(pvcast-tests PRIVATE pvcli Catch2::Catch2WithMain)
+target_link_libraries(pvcast-tests PRIVATE pvcli pvbenchoptions Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-tests)
 
 # Device tests get their own binary and the `vulkan` label; without any Vulkan device they exit 77, which
 # CTest reports as skipped (visibly), never as passed.
-add_executable(pvcast-vulkan-tests tests/test_vulkan.cpp)
+add_executable(pvcast-vulkan-tests ${PV_VULKAN_TEST_SOURCES})
 target_compile_options(pvcast-vulkan-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
@@ -120,6 +145,20 @@ add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_stree
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter pvrender Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
+
+# The viewer's tests run `pvcast view` under xvfb-run on lavapipe; without Xvfb or a presentable surface they exit
+# 77 (skipped). One Xvfb at a time: `xvfb-run -a` races for display numbers, and two viewers would share two cores.
+if(PV_VIEWER)
+  add_executable(pvcast-viewer-tests tests/test_viewer.cpp)
+  target_compile_options(pvcast-viewer-tests PRIVATE ${PV_WARNINGS})
+  target_compile_definitions(pvcast-viewer-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>" PV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(pvcast-viewer-tests pvcast)
+  target_link_libraries(pvcast-viewer-tests PRIVATE pvrender Catch2::Catch2WithMain)
+  catch_discover_tests(pvcast-viewer-tests TEST_SPEC "~[paraview]"
+                       PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+  catch_discover_tests(pvcast-viewer-tests TEST_SPEC "[paraview]"
+                       PROPERTIES LABELS "viewer;paraview" SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+endif()
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()

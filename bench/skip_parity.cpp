@@ -13,36 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "bench_args.h"
+#include "bench_options.h"
 #include "core/dense_source.h"
 #include "core/generators.h"
 #include "core/mask.h"
-#include "render/cpu_renderer.h"
+#include "bench_common.h"
 #include "render/render_options.h"
 
 namespace {
-
-struct Args {
-    std::vector<std::string> datasets;
-    int dims = 64;
-    int size = 160;
-};
-
-Args parse(int argc, char** argv) {
-    Args a;
-    pvbench::forEachOption(argc, argv, [&](const std::string& s, const std::function<std::string()>& next) {
-        if (s == "--dataset") a.datasets.push_back(next());
-        else if (s == "--dims") a.dims = std::stoi(next());
-        else if (s == "--size") a.size = std::stoi(next());
-        else if (s == "--help" || s == "-h") {
-            std::printf("usage: pvcast-skip-parity [--dataset NAME]... [--dims N] [--size PIXELS]\n");
-            std::exit(0);
-        } else throw std::runtime_error("unknown option " + s);
-    });
-    if (a.datasets.empty())
-        for (const auto& g : pv::generators()) a.datasets.push_back(g.name);
-    return a;
-}
 
 // The seed of the nearest tube hit on one ray under --skip none (no early termination: every seed is tried).
 struct Winner {
@@ -67,7 +45,8 @@ Winner winningSeed(const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk
         if (!pvk::pv_locate(g, x, cell, lt)) continue;
         pvk::vec3 n;
         int cls;
-        float th = pvk::pv_try_seed(&src, g, p, o, d, x, t0, t1, n, cls);
+        float swirl;
+        float th = pvk::pv_try_seed(&src, g, p, o, d, x, t0, t1, n, cls, swirl);
         if (th >= 0.0f && th < best) {
             best = th;
             w.found = true;
@@ -113,20 +92,25 @@ Diff compare(const pv::Image& a, const pv::Image& b) {
     return d;
 }
 
-void runOne(const std::string& name, const Args& a) {
+void runOne(const std::string& name, const pvbench::SkipParityOptions& a) {
     pv::FieldSet fs = pv::deriveFields(pv::generate(name, {a.dims, a.dims, a.dims}), pv::WChoice::parse("a"));
     pv::RenderOptions o;
     o.width = o.height = a.size;
     double radius = pv::tubeRadius(o, fs.v.lattice);
     pv::PvMask mask = pv::computeMask(fs, radius);
     pv::PvMask raw = pv::computeMask(fs, 0.0);
+    // The frames come from the frame API; the per-ray diagnosis below re-traces single rays through the kernel
+    // over the same fields and mask.
     pv::DenseSource src(fs, &mask);
     pvk::pv_grid g = src.grid();
     pv::Image img[3];
     pv::RenderStats st[3];
+    pvbench::Backend frames = pvbench::denseBackend("cpu-dense", pvbench::borrowed(fs), o);
     for (int s = 0; s < 3; ++s) {
         o.skip = s;
-        img[s] = pv::renderCpu(src, g, pv::makeRenderParams(o, fs), &st[s]);
+        pvbench::Frame f = frames.render(o);
+        img[s] = std::move(f.image);
+        st[s] = f.stats;
     }
     int tubes = 0;
     for (auto c : img[0].cls) tubes += c != pvk::PV_CLASS_NONE;
@@ -186,8 +170,11 @@ void runOne(const std::string& name, const Args& a) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    pvbench::SkipParityOptions a;
+    if (int rc = 0; !pvbench::commandLine(argc, argv, a, rc)) return rc;
+    if (a.datasets.empty())
+        for (const auto& g : pv::generators()) a.datasets.push_back(g.name);
     try {
-        Args a = parse(argc, argv);
         for (const auto& n : a.datasets) runOne(n, a);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "pvcast-skip-parity: %s\n", e.what());

@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
@@ -28,7 +29,7 @@ struct PagingStats {
     std::uint64_t bytesUploaded = 0;
     double decodeSeconds = 0, uploadSeconds = 0, dispatchSeconds = 0;
     double reloadFactor() const { return distinct ? double(loaded) / double(distinct) : 0.0; }
-    std::string json() const;
+    nlohmann::ordered_json json() const;  // the --stats-json "paging" block (core/json.h has the whole type)
 };
 
 // The per-leaf request key that means "not requested this pass" (rays keep the smallest key per leaf).
@@ -77,6 +78,12 @@ public:
     // kBrickFloats floats to dst(i). Stats count the decode time.
     void fetch(const std::vector<Load>& loads, const std::function<float*(std::size_t)>& dst);
 
+    // The number of the next pass, in the units of the usage marks and plan()'s `pass`: one clock for the pager's
+    // whole life, since its page table (and the pool it mirrors) outlive a frame.
+    std::uint32_t nextPass() { return ++clock_; }
+    // Starts a frame's accounting: stats() then counts this frame only; what is resident stays resident.
+    void beginFrame();
+
     PagingStats& stats() { return stats_; }
     const PvbFile& file() const { return file_; }
 
@@ -85,7 +92,8 @@ private:
     std::vector<std::int32_t> pageTable_;
     std::vector<std::int64_t> slotLeaf_;     // leaf per slot, -1 = free
     std::vector<std::uint32_t> loadedPass_;  // the plan() call that filled the slot
-    std::vector<bool> everLoaded_;
+    std::vector<bool> everLoaded_;           // this frame
+    std::uint32_t clock_ = 0;
     BrickCache cache_;
     PagingStats stats_;
 };

@@ -1,5 +1,9 @@
 // What a frame is rendered with: camera, image size and the PV ray caster's knobs.
 #pragma once
+#include <array>
+#include <optional>
+#include <string>
+
 #include "container/pvb_file.h"
 #include "core/fields.h"
 #include "core/kernel.h"
@@ -23,7 +27,18 @@ struct RenderOptions {
     bool dvr = false;
     double dvrOpacity = 0.05;
     double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's largest
+    int dvrColormap = pvk::PV_CMAP_RAMP;
+    int colorBy = pvk::PV_COLOR_CLASS;  // tubes by line class, or by swirling strength through `colormap`
+    int colormap = pvk::PV_CMAP_VIRIDIS;
+    // The swirling strengths at the colormap's ends; default 0 to half the peak vorticity magnitude (a solid-body
+    // rotation's swirling strength), so the range follows the data's own scale.
+    std::optional<std::array<double, 2>> colorRange;
+    bool showCores = true, showBifurcations = true;
     bool quiet = true;       // no progress line
+
+    // Whether two frames are the same (a viewer restarts refinement on any change); `quiet` does not count.
+    bool operator==(const RenderOptions& o) const;
+    bool operator!=(const RenderOptions& o) const { return !(*this == o); }
 };
 
 // The tube radius that `o` asks for on lattice L.
@@ -43,6 +58,14 @@ DataScales dataScales(const PvbInfo& info);
 
 // The strength criterion a frame uses: the one asked for, else the container's, else the default.
 double minStrengthOf(const RenderOptions& o, const DataScales& s);
+
+// The --colormap spellings of the PV_CMAP_* ids: "ramp", "viridis", "magma", "inferno", "plasma", "cividis".
+const char* colormapName(int id);
+// The id of a colormap name; throws pv::Error naming the known ones.
+int colormapId(const std::string& name);
+
+// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2.
+std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 
 // Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
