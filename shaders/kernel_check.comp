@@ -15,6 +15,9 @@ layout(std430, binding = 2) readonly buffer SBuf { float s_data[]; };
 layout(std430, binding = 3) readonly buffer MBuf { uint mask_data[]; };
 layout(std430, binding = 4) writeonly buffer Out { vec4 pixels[]; };
 layout(std140, binding = 5) uniform Frame { pv_grid grid; pv_render_params params; };
+layout(std430, binding = 6) readonly buffer Colormaps { vec4 cmap_knots[]; };
+
+vec3 pv_cmap_knot(int i) { return cmap_knots[i].xyz; }
 
 int pv_node(ivec3 n) { return (n.z * grid.dims.y + n.y) * grid.dims.x + n.x; }
 

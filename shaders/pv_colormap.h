@@ -12,6 +12,12 @@ const int PV_CMAP_CIVIDIS = 5;
 const int PV_CMAP_COUNT = 6;
 const int PV_CMAP_KNOTS = 33;
 
+#ifdef PV_GLSL
+// The shader reads the knots from a storage buffer (PV_BINDING_COLORMAP) that the Vulkan backend fills from the
+// C++ table below: llvmpipe copies a constant array indexed by a variable into every invocation's scratch memory,
+// which slowed every frame down, whether a colormap was used or not.
+vec3 pv_cmap_knot(int i);
+#else
 // 33 knots per map, evenly spaced over [0, 1], maps in id order from PV_CMAP_VIRIDIS.
 PV_TABLE(vec3, pv_cmap_knots, 165)
     // viridis
@@ -105,6 +111,8 @@ PV_TABLE(vec3, pv_cmap_knots, 165)
     vec3(0.941147f, 0.847530f, 0.275815f), vec3(0.977780f, 0.877281f, 0.227954f),
     vec3(0.995737f, 0.909344f, 0.217772f)
 PV_TABLE_END
+PV_INLINE vec3 pv_cmap_knot(int i) { return pv_cmap_knots[i]; }
+#endif
 
 PV_INLINE vec3 pv_ramp(float s) { return mix(vec3(0.2f, 0.35f, 0.85f), vec3(0.9f, 0.35f, 0.2f), s); }
 
@@ -115,7 +123,7 @@ PV_INLINE vec3 pv_colormap(int id, float s) {
     float f = s * float(PV_CMAP_KNOTS - 1);
     int k = min(int(f), PV_CMAP_KNOTS - 2);
     int base = (id - 1) * PV_CMAP_KNOTS + k;
-    return mix(pv_cmap_knots[base], pv_cmap_knots[base + 1], f - float(k));
+    return mix(pv_cmap_knot(base), pv_cmap_knot(base + 1), f - float(k));
 }
 
 #endif  // PV_COLORMAP_H

@@ -11,15 +11,14 @@
 #define PV_INOUT(T) inout T
 #define PV_OUT(T) out T
 #define PV_INLINE
-// A constant table: PV_TABLE(vec3, name, n) item, item, ... PV_TABLE_END (GLSL spells the initializer T[n](...)).
-#define PV_TABLE(T, name, n) const T name[n] = T[n](
-#define PV_TABLE_END );
 #else
 #include <algorithm>
 #include <cmath>
 #define PV_INOUT(T) T&
 #define PV_OUT(T) T&
 #define PV_INLINE inline
+// A constant table: PV_TABLE(vec3, name, n) item, item, ... PV_TABLE_END. C++ only: the shader reads tables from
+// buffers (see pv_colormap.h).
 #define PV_TABLE(T, name, n) const T name[n] = {
 #define PV_TABLE_END };
 

@@ -40,6 +40,7 @@ layout(scalar, binding = PV_BINDING_STATE) buffer States { pv_ray_state ray_stat
 layout(std430, binding = PV_BINDING_REQUESTS) buffer Requests { uint request_key[]; };
 layout(std430, binding = PV_BINDING_USAGE) buffer Usage { uint slot_usage[]; };
 layout(std430, binding = PV_BINDING_WAITING) buffer Waiting { uint waiting_ray[]; };
+layout(std430, binding = PV_BINDING_COLORMAP) readonly buffer Colormaps { vec4 cmap_knots[]; };
 
 // Specialised per pipeline (render/vk_pipeline.cpp): the in-core pipeline compiles every paging path away, so
 // out-of-core support costs in-core frames nothing.
@@ -125,6 +126,8 @@ int pv_require(uint f, ivec3 lo, ivec3 hi, float key) {
 }
 
 int pv_take_miss(uint f) { return PV_PAGED == 0 ? 0 : pv_track_take_miss(f, pv_track); }
+
+vec3 pv_cmap_knot(int i) { return cmap_knots[i].xyz; }
 
 void main() {
     pv_render_params p = frame.params;

@@ -12,6 +12,7 @@
 #define PV_BINDING_USAGE 7      // uint per pool slot: the last pass that read it (LRU eviction)
 #define PV_BINDING_POOL 8       // the brick pool as R32_SFLOAT texels, when it fits one texel buffer (else a stub)
 #define PV_BINDING_WAITING 9    // uint band indices of the rays still waiting, two lists (out-of-core passes)
+#define PV_BINDING_COLORMAP 10  // vec4 per colormap knot: pv_colormap.h's table, written once per renderer
 
 // Out-of-core residency (render.comp and render/paged_cpu_renderer.cpp): a sample whose Newton reach spans at most
 // this many leaves requests them all up front; a wider reach (anisotropic grids) is tracked lazily instead: the

@@ -19,7 +19,7 @@ namespace pv {
 namespace {
 constexpr std::uint32_t kBindings[] = {PV_BINDING_MASK,  PV_BINDING_PAGES, PV_BINDING_FRAME,    PV_BINDING_PIXELS,
                                        PV_BINDING_STATS, PV_BINDING_STATE, PV_BINDING_REQUESTS, PV_BINDING_USAGE,
-                                       PV_BINDING_POOL,  PV_BINDING_WAITING};
+                                       PV_BINDING_POOL,  PV_BINDING_WAITING, PV_BINDING_COLORMAP};
 constexpr bool isTexel(std::uint32_t binding) { return binding == PV_BINDING_MASK || binding == PV_BINDING_POOL; }
 constexpr std::uint32_t kBindingCount = sizeof(kBindings) / sizeof(kBindings[0]);
 }  // namespace
@@ -94,7 +94,8 @@ void VulkanPipeline::destroy() {
 
 void VulkanPipeline::bind(const PipelineBuffers& b) {
     const VkBuffer buffers[kBindingCount] = {VK_NULL_HANDLE, b.pages,    b.frame, b.pixels, b.stats,
-                                             b.state,        b.requests, b.usage, VK_NULL_HANDLE, b.waiting};
+                                             b.state,        b.requests, b.usage, VK_NULL_HANDLE, b.waiting,
+                                             b.colormap};
     VkDescriptorBufferInfo info[kBindingCount];
     VkWriteDescriptorSet w[kBindingCount]{};
     for (std::uint32_t i = 0; i < kBindingCount; ++i) {

@@ -9,7 +9,7 @@ namespace pv {
 // The buffers behind the bindings of shaders/shared/bindings.h.
 struct PipelineBuffers {
     VkBufferView mask, poolTexels;
-    VkBuffer pages, frame, pixels, stats, state, requests, usage, waiting;
+    VkBuffer pages, frame, pixels, stats, state, requests, usage, waiting, colormap;
 };
 
 class VulkanPipeline {

@@ -53,6 +53,7 @@ struct VulkanRenderer::Impl {
     bool lazyReach = false;  // an out-of-core frame's reach can exceed PV_EAGER_LEAVES (PV_LAZY_REACH), set per frame
     int skip = 0;            // the frame's pvk::PV_SKIP_* (the pipeline variant), set by writeFrame
     VulkanBuffer frame, stats, pixels;
+    VulkanBuffer colormap;  // the kernel's colormap knots as vec4 (PV_BINDING_COLORMAP)
     VkCommandBuffer cmd = VK_NULL_HANDLE;
     VkFence fence = VK_NULL_HANDLE;
     int bandRows = 0;    // VulkanOptions::bandRows

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "render/brick_pager.h"
 #include "core/error.h"
@@ -77,6 +78,12 @@ VulkanRenderer::Impl::Impl(const VulkanOptions& o) : ctx(contextOptions(o)), pip
     usage = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the usage marks");
     waiting = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the waiting rays");
     poolStub = VulkanBuffer(ctx, 16, VK_BUFFER_USAGE_UNIFORM_TEXEL_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal, "the pool stub");
+    // The shader's colormaps come from the C++ kernel's table (std430 pads a vec3 array to vec4).
+    std::vector<float> knots;
+    for (const pvk::vec3& k : pvk::pv_cmap_knots) knots.insert(knots.end(), {k.x, k.y, k.z, 0.0f});
+    colormap = VulkanBuffer(ctx, knots.size() * sizeof(float), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, VulkanBuffer::Memory::DeviceLocal,
+                            "the colormaps");
+    colormap.write(knots.data(), knots.size() * sizeof(float));
     VkCommandBufferAllocateInfo ai{};
     ai.sType = VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO;
     ai.commandPool = ctx.commandPool();
@@ -124,7 +131,7 @@ void VulkanRenderer::Impl::prepareFrame(const pvk::pv_render_params& params) {
     }
     if (rebind) {
         pipeline.bind(PipelineBuffers{maskView.handle(), poolView.handle(), pages.handle(), frame.handle(), pixels.handle(), stats.handle(),
-                                      state.handle(), requests.handle(), usage.handle(), waiting.handle()});
+                                      state.handle(), requests.handle(), usage.handle(), waiting.handle(), colormap.handle()});
         rebind = false;
     }
     if (fresh) {
