@@ -215,7 +215,7 @@ Polish polish(const FaceEval& fe, double& u, double& v, double& fn, double& radi
 // for a degenerate face, where f vanishes along a curve or an area: subdividing along the whole zero set would
 // cost ~1/tolerance points per face, and they would belong to a PV surface, not to a line.
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
-               double fScale, const ExtractOptions& o, std::vector<Candidate>& out) {
+               double fScale, const ExtractOptions& o, const Dims& offset, std::vector<Candidate>& out) {
     FaceEval fe(src, dims, f);
     struct Node {
         Patch p;
@@ -246,7 +246,7 @@ bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int fa
         if (pr == Polish::Singular) return false;
         if (pr == Polish::Outside || fn >= tol) continue;
         Candidate c;
-        c.p = {double(f.n[0]), double(f.n[1]), double(f.n[2])};
+        c.p = {double(f.n[0] + offset[0]), double(f.n[1] + offset[1]), double(f.n[2] + offset[2])};  // whole lattice
         c.p[fe.ua()] += u;
         c.p[fe.va()] += v;
         c.residual = float(fn / fScale);
@@ -333,6 +333,7 @@ struct FacePoint {
 struct Link {
     int a, b;
     double score;
+    std::size_t cell;  // the cell the segment runs through
 };
 
 // How well the segment a-b continues the line: tangent agreement at both ends, and short segments preferred.
@@ -357,13 +358,13 @@ std::vector<Link> linkCells(const std::vector<FacePoint>& pts, std::vector<std::
         std::size_t n = e - s;
         if (n == 2) {
             int a = cellOf[s].second, b = cellOf[s + 1].second;
-            links.push_back({a, b, linkScore(pts[a], pts[b])});
+            links.push_back({a, b, linkScore(pts[a], pts[b]), cellOf[s].first});
         } else if (n > 2) {
             std::vector<Link> cand;
             for (std::size_t i = s; i < e; ++i)
                 for (std::size_t j = i + 1; j < e; ++j) {
                     int a = cellOf[i].second, b = cellOf[j].second;
-                    cand.push_back({a, b, linkScore(pts[a], pts[b])});
+                    cand.push_back({a, b, linkScore(pts[a], pts[b]), cellOf[s].first});
                 }
             std::stable_sort(cand.begin(), cand.end(), [](const Link& x, const Link& y) { return x.score > y.score; });
             std::vector<int> used;
@@ -381,8 +382,12 @@ std::vector<Link> linkCells(const std::vector<FacePoint>& pts, std::vector<std::
     return links;
 }
 
-// Walks the link graph (degree <= 2) into polylines: open chains from their ends first, then the loops.
-std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> links, const Lattice& L) {
+// Walks the link graph (degree <= 2) into polylines: open chains from their ends first, then the loops. Only links
+// in cells `ownsCell` accepts are walked (all, outside a part), after pruning, which weighs every link; a point left
+// without any link is a line of its own where `ownsPoint` says so.
+template <class OwnsCell>
+std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> links, const Lattice& L,
+                           OwnsCell ownsCell, const std::vector<char>& ownsPoint) {
     // A point on a cell edge or corner can collect more than two links; keep the two that fit the line best.
     std::stable_sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.score > y.score; });
     std::vector<std::vector<int>> adj(pts.size());
@@ -392,6 +397,14 @@ std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> 
         adj[l.a].push_back(int(kept.size()));
         adj[l.b].push_back(int(kept.size()));
         kept.push_back(l);
+    }
+    std::vector<char> linked(pts.size(), 0);
+    for (const Link& l : kept) linked[l.a] = linked[l.b] = 1;
+    kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const Link& l) { return !ownsCell(l.cell); }), kept.end());
+    for (auto& a : adj) a.clear();
+    for (std::size_t li = 0; li < kept.size(); ++li) {
+        adj[kept[li].a].push_back(int(li));
+        adj[kept[li].b].push_back(int(li));
     }
     std::vector<char> usedLink(kept.size(), 0), seen(pts.size(), 0);
     std::vector<PolyLine> lines;
@@ -419,10 +432,20 @@ std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> 
         lines.push_back(std::move(pl));
     };
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (!seen[i] && adj[i].size() <= 1) emit(int(i));
+        if (!seen[i] && (adj[i].size() == 1 || (!linked[i] && ownsPoint[i]))) emit(int(i));
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (!seen[i]) emit(int(i));
+        if (!seen[i] && !adj[i].empty()) emit(int(i));
     return lines;
+}
+
+// A part must lie inside its whole lattice, on the same spacing, with its owned box inside both.
+void checkPart(const ExtractPart& p, const Lattice& L) {
+    for (int a = 0; a < 3; ++a) {
+        if (p.offset[a] < 0 || p.offset[a] + L.dims[a] > p.whole.dims[a] || p.whole.spacing[a] != L.spacing[a])
+            throw Error("extract: the part does not lie on its whole lattice");
+        if (p.ownedLo[a] < p.offset[a] || p.ownedHi[a] > p.offset[a] + L.dims[a] - 1 || p.ownedLo[a] > p.ownedHi[a])
+            throw Error("extract: the owned cells of a part must lie inside its field set");
+    }
 }
 
 }  // namespace
@@ -434,6 +457,22 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         throw Error("extract needs 3-component v and w on one lattice");
     if (faces.dims != dims) throw Error("extract: the face flags were computed for another lattice");
     if (!(o.tolerance > 0) || o.maxDepth < 0) throw Error("extract: tolerance must be positive and maxDepth >= 0");
+    const Dims off = o.part ? o.part->offset : Dims{0, 0, 0};
+    const Lattice& W = o.part ? o.part->whole : L;  // where the points are placed
+    if (o.part) checkPart(*o.part, L);
+    // Which cells and faces this call owns, in whole-lattice indices (all of them without a part).
+    auto ownsCellAt = [&](int i, int j, int k) {
+        if (!o.part) return true;
+        const int c[3] = {i + off[0], j + off[1], k + off[2]};
+        for (int a = 0; a < 3; ++a)
+            if (c[a] < o.part->ownedLo[a] || c[a] >= o.part->ownedHi[a]) return false;
+        return true;
+    };
+    auto ownsFace = [&](const FaceId& f) {
+        int c[3] = {f.n[0], f.n[1], f.n[2]};
+        if (c[f.axis] + off[f.axis] == W.dims[f.axis] - 1) c[f.axis] -= 1;  // a top face of the whole lattice
+        return ownsCellAt(c[0], c[1], c[2]);
+    };
 
     ExtractResult r;
     std::vector<FaceId> kept;
@@ -442,11 +481,15 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         for (int k = 0; k < hi[2]; ++k)
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
-                    ++r.facesTested;
-                    if (faces.mayVanish(a, i, j, k)) kept.push_back({a, {i, j, k}});
+                    const FaceId id{a, {i, j, k}};
+                    const bool owned = ownsFace(id);
+                    r.facesTested += owned;
+                    if (faces.mayVanish(a, i, j, k)) {
+                        kept.push_back(id);
+                        r.facesKept += owned;
+                    }
                 }
     }
-    r.facesKept = kept.size();
 
     DenseSource src(fs, nullptr);
     std::vector<std::vector<Candidate>> perFace(kept.size());
@@ -456,7 +499,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
             faceCorners(fs, id.axis, id.n[0], id.n[1], id.n[2], v, w);
-            if (!faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), fs.fScale, o, perFace[f])) {
+            if (!faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), fs.fScale, o, off, perFace[f])) {
                 degenerate[f] = 1;
                 perFace[f].clear();
             }
@@ -465,7 +508,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<Candidate> cands;
     for (auto& pf : perFace) cands.insert(cands.end(), pf.begin(), pf.end());
     perFace.clear();
-    for (std::uint8_t d : degenerate) r.facesDegenerate += d;
+    for (std::size_t f = 0; f < kept.size(); ++f) r.facesDegenerate += degenerate[f] && ownsFace(kept[f]);
 
     int clusters = 0;
     std::vector<int> cluster = mergeCandidates(cands, clusters);
@@ -482,7 +525,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         const Candidate& cd = cands[rep[c]];
         const FaceId& id = kept[cd.face];
         FaceEval fe(src, dims, id);
-        double u = cd.p[fe.ua()] - id.n[fe.ua()], v = cd.p[fe.va()] - id.n[fe.va()];
+        double u = cd.p[fe.ua()] - (id.n[fe.ua()] + off[fe.ua()]), v = cd.p[fe.va()] - (id.n[fe.va()] + off[fe.va()]);
         FacePoint& fp = pts[c];
         fp.p = cd.p;
         fp.residual = cd.residual;
@@ -492,7 +535,11 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
         fp.swirl = swirl;
     });
-    r.facePoints = pts.size();
+    std::vector<char> ownsPoint(pts.size());
+    for (int c = 0; c < clusters; ++c) {
+        ownsPoint[std::size_t(c)] = ownsFace(kept[cands[rep[c]].face]);
+        r.facePoints += ownsPoint[std::size_t(c)];
+    }
 
     // Each face point lies in the cells on both sides of every face that found it (a cluster on a cell edge
     // was found by the faces meeting there, so it joins all their cells).
@@ -507,7 +554,10 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             cellOf.push_back({(std::size_t(c[2]) * cy + std::size_t(c[1])) * cx + std::size_t(c[0]), cluster[i]});
         }
     }
-    r.lines = walk(pts, linkCells(pts, cellOf), L);
+    auto ownsCell = [&](std::size_t cell) {
+        return ownsCellAt(int(cell % cx), int(cell / cx % cy), int(cell / cx / cy));
+    };
+    r.lines = walk(pts, linkCells(pts, cellOf), W, ownsCell, ownsPoint);
     return r;
 }
 

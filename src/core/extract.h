@@ -1,6 +1,7 @@
 // Explicit PV lines by tensor-product subdivision of the face patches, the paper's baseline, chained into polylines.
 #pragma once
 #include <cstddef>
+#include <optional>
 #include <vector>
 
 #include "core/fields.h"
@@ -9,9 +10,28 @@
 
 namespace pv {
 
+// A piece of a larger lattice, for extraction split over ranks or slabs. The field set holds nodes
+// [offset, offset + dims) of `whole` (and fScale must be the whole lattice's). Points are placed on `whole` exactly as
+// an extraction of the whole lattice places them, and only the links inside cells [ownedLo, ownedHi) of `whole` are
+// chained: pieces whose owned boxes partition the cells give disjoint pieces of the whole lattice's lines, split at
+// the faces between owned boxes (both pieces end at the same point, bit for bit). Each face (and the point a lone
+// vertex is) belongs to the cell above it along its normal, the lattice's top faces to the cell below, and is counted
+// by the piece owning that cell. The piece's lines equal the whole lattice's where the field set reaches
+// kPartMargin cells beyond the owned box (clipped at the lattice) with exact v and w on those nodes.
+struct ExtractPart {
+    Lattice whole;
+    Dims offset{0, 0, 0};
+    Dims ownedLo{0, 0, 0}, ownedHi{0, 0, 0};
+};
+// Cells a piece's field set must reach beyond its owned box: a root on an owned face is merged with the roots the
+// faces sharing its edges found (one cell out), and where it sits on a cell edge, its links are pruned against the
+// links of the cells around that edge, whose points need their own neighbours (a second cell).
+constexpr int kPartMargin = 2;
+
 struct ExtractOptions {
     double tolerance = 1e-5;  // |f| / fScale at a sub-patch centre below which the face point is accepted
     int maxDepth = 30;        // subdivision levels per face before a sub-patch is given up
+    std::optional<ExtractPart> part;  // extract one piece of a larger lattice (distributed extraction)
 };
 
 // One PV line; per point: class (1 = vortex coreline, complex eigenvalues of J; 0 = bifurcation line),

@@ -1,0 +1,119 @@
+// boxFields decodes the leaves over a box; extractContainer runs the part extraction of core/extract.h per z-slab.
+#include "container/box_fields.h"
+
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+
+#include "container/sparse_source.h"
+#include "core/error.h"
+#include "core/line_pieces.h"
+
+namespace pv {
+
+FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
+    const PvbInfo& info = file.info();
+    const Lattice& W = info.lattice;
+    if (!NodeBox{{0, 0, 0}, W.dims}.contains(box) || box.nodeCount() == 0)
+        throw Error("boxFields: the box does not lie in the container's lattice");
+    Lattice L = W;
+    L.dims = box.size;
+    L.origin = W.world(box.lo[0], box.lo[1], box.lo[2]);
+    FieldSet fs;
+    fs.v = Grid(L, 3);
+    fs.w = Grid(L, 3);
+    fs.context = Grid(L, 1);
+    fs.fScale = info.fScale;
+    fs.contextMax = info.contextMax;
+
+    // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
+    // share border nodes, and one writer keeps that free of races.
+    const auto* leaves = file.mask().tree().getFirstLeaf();
+    std::vector<std::size_t> hit;
+    for (std::size_t n = 0; n < file.leafCount(); ++n) {
+        nanovdb::Coord o = leaves[n].origin();
+        bool meets = true;
+        for (int a = 0; a < 3; ++a) meets = meets && o[a] <= box.lo[a] + box.size[a] - 1 && o[a] + kLeafDim >= box.lo[a];
+        if (meets) hit.push_back(n);
+    }
+    std::vector<Brick> bricks(hit.size());
+    tbb::parallel_for(std::size_t(0), hit.size(), [&](std::size_t q) { file.readBrick(hit[q], bricks[q]); });
+    for (std::size_t q = 0; q < hit.size(); ++q) {
+        nanovdb::Coord o = leaves[hit[q]].origin();
+        int lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            lo[a] = std::max(o[a], box.lo[a]);
+            hi[a] = std::min(o[a] + kLeafDim, box.lo[a] + box.size[a] - 1);
+        }
+        const Brick& b = bricks[q];
+        for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+                for (int x = lo[0]; x <= hi[0]; ++x) {
+                    int node = Brick::node(x - o[0], y - o[1], z - o[2]);
+                    int i = x - box.lo[0], j = y - box.lo[1], k = z - box.lo[2];
+                    for (int c = 0; c < 3; ++c) {
+                        fs.v.at(i, j, k)[c] = b.channel(c)[node];
+                        fs.w.at(i, j, k)[c] = b.channel(3 + c)[node];
+                    }
+                    fs.context.at(i, j, k)[0] = b.channel(6)[node];
+                }
+    }
+    return fs;
+}
+
+void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset) {
+    const Dims& whole = file.info().lattice.dims;
+    const pnanovdb_buf_t buf = maskBuffer(file);
+    auto active = [&](int i, int j, int k) {
+        if (i < 0 || j < 0 || k < 0 || i >= whole[0] - 1 || j >= whole[1] - 1 || k >= whole[2] - 1) return false;
+        int leaf = -1, on = 0;
+        pvk::pv_topo_lookup(buf, pvk::ivec3(i, j, k), leaf, on);
+        return on != 0;
+    };
+    const Dims& n = faces.dims;
+    for (int a = 0; a < 3; ++a) {
+        int hx = a == 0 ? n[0] : n[0] - 1, hy = a == 1 ? n[1] : n[1] - 1, hz = a == 2 ? n[2] : n[2] - 1;
+        tbb::parallel_for(0, hz, [&](int k) {
+            for (int j = 0; j < hy; ++j)
+                for (int i = 0; i < hx; ++i) {
+                    std::uint8_t& f = faces.flags[a][faces.faceIndex(a, i, j, k)];
+                    if (!f) continue;
+                    int c[3] = {i + offset[0], j + offset[1], k + offset[2]};
+                    bool upper = active(c[0], c[1], c[2]);
+                    c[a] -= 1;
+                    if (!upper && !active(c[0], c[1], c[2])) f = 0;
+                }
+        });
+    }
+}
+
+ExtractResult extractContainer(const PvbFile& file, const ExtractOptions& options, int z0, int z1, int slabCells) {
+    const Lattice& W = file.info().lattice;
+    const Dims& d = W.dims;
+    if (z0 < 0 || z1 > d[2] - 1 || z0 > z1 || slabCells < 1)
+        throw Error("extractContainer: cells [" + std::to_string(z0) + ", " + std::to_string(z1) +
+                    ") are not a range of the container's " + std::to_string(d[2] - 1) + " cell layers");
+    ExtractResult all;
+    std::vector<PolyLine> pieces;
+    for (int c0 = z0; c0 < z1; c0 += slabCells) {
+        const int c1 = std::min(z1, c0 + slabCells);
+        // Nodes of the slab's cells and kPartMargin cells either side.
+        const int n0 = std::max(0, c0 - kPartMargin), n1 = std::min(d[2] - 1, c1 + kPartMargin);
+        const NodeBox box{{0, 0, n0}, {d[0], d[1], n1 - n0 + 1}};
+        FieldSet fs = boxFields(file, box);
+        FaceFlags faces = computeFaceFlags(fs);
+        restrictToActive(faces, file, box.lo);
+        ExtractOptions o = options;
+        o.part = ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}};
+        ExtractResult r = extractLines(fs, faces, o);
+        all.facesTested += r.facesTested;
+        all.facesKept += r.facesKept;
+        all.facePoints += r.facePoints;
+        all.facesDegenerate += r.facesDegenerate;
+        for (PolyLine& l : r.lines) pieces.push_back(std::move(l));
+    }
+    all.lines = joinPieces(std::move(pieces));
+    return all;
+}
+
+}  // namespace pv
