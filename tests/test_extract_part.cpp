@@ -139,6 +139,17 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         std::vector<int> cuts[3] = {{}, {}, {11, 23}};
         requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs.fScale, cuts));
     }
+    SECTION("tornado and ABC (3D flows, whose J has no zero row), w = a and b, blocks") {
+        for (const char* name : {"tornado", "abc"})
+            for (const char* w : {"a", "b"}) {
+                Grid v = generate(name, {26, 22, 30});
+                FieldSet fs = deriveFields(v, WChoice::parse(w));
+                ExtractResult whole = extractLines(fs, computeFaceFlags(fs));
+                REQUIRE(!whole.lines.empty());
+                std::vector<int> cuts[3] = {{13}, {}, {9, 20}};
+                requireSameAsWhole(whole, extractParts(v, WChoice::parse(w), fs.fScale, cuts));
+            }
+    }
     SECTION("moving center, w = b, blocks split along every axis") {
         Grid v = generate("moving-center", {24, 24, 30});
         FieldSet fs = deriveFields(v, WChoice::parse("b"));
