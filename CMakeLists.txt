@@ -12,6 +12,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The Python module and the ParaView plugin link the layer libraries into shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
@@ -61,6 +63,16 @@ pv_layer(pvcli DIRS src/cli SOURCES ${PV_CLI_SOURCES} LINKS pvinput CLI11::CLI11
 add_executable(pvcast src/cli/main.cpp)
 target_compile_options(pvcast PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast PRIVATE pvcli)
+
+# The Python module (build/python/pvcast*.so, pybind11) and the ParaView plugin (build/paraview/, when ParaView's
+# CMake package is there): front ends beside the CLI, over the same layers.
+# What each may see is one interface target apiece, which the layering probes check too.
+add_library(pvfront_python INTERFACE)
+target_link_libraries(pvfront_python INTERFACE pvinput)
+add_library(pvfront_paraview INTERFACE)
+target_link_libraries(pvfront_paraview INTERFACE pvcontainer)
+add_subdirectory(python)
+add_subdirectory(paraview)
 
 file(GLOB PV_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 foreach(src ${PV_BENCH_SOURCES})
@@ -120,6 +132,21 @@ add_executable(pvcast-gerris-tests tests/test_gerris.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
+
+# The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
+# they exit 77, which CTest reports as skipped.
+foreach(group lines images gil convert errors)
+  add_test(NAME python.${group} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py ${group})
+  set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")
+endforeach()
+# The ParaView tests (label paraview): pvbatch on 1, 2 and 3 MPI ranks; skipped without pvbatch or the plugin.
+foreach(ranks 1 2 3)
+  add_test(NAME paraview.ranks${ranks} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paraview_run.py
+           --ranks ${ranks})
+  set_tests_properties(paraview.ranks${ranks} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 PROCESSORS ${ranks}
+    ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>;PVCAST_PLUGIN=${PVCAST_PARAVIEW_PLUGIN}")
+endforeach()
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()

@@ -65,4 +65,11 @@ function(pv_layering_tests)
   pv_layering_probe(pvinput cli/command_line.h FALSE)
   pv_layering_probe(pvrender container/pvb_file.h TRUE)
   pv_layering_probe(pvinput converter/convert.h TRUE)
+  # The front ends beside the CLI: the Python module renders through the frame API but never sees the CLI; the
+  # ParaView plugin extracts from image data and containers, and sees neither the renderer nor the readers.
+  pv_layering_probe(pvfront_python cli/command_line.h FALSE)
+  pv_layering_probe(pvfront_python render/frame_renderer.h TRUE)
+  pv_layering_probe(pvfront_paraview render/frame_renderer.h FALSE)
+  pv_layering_probe(pvfront_paraview converter/convert.h FALSE)
+  pv_layering_probe(pvfront_paraview container/box_fields.h TRUE)
 endfunction()

@@ -10,15 +10,11 @@
 
 namespace pv {
 
-namespace {
-// A double beyond float range becomes +-Inf explicitly (a plain cast would be undefined behaviour);
-// readers downstream refuse non-finite values with a clear message.
-float narrow(double d) {
+float narrowToFloat(double d) {
     if (d > double(std::numeric_limits<float>::max())) return std::numeric_limits<float>::infinity();
     if (d < -double(std::numeric_limits<float>::max())) return -std::numeric_limits<float>::infinity();
     return float(d);
 }
-}  // namespace
 
 bool hostIsBigEndian() {
     const std::uint16_t one = 1;
@@ -65,7 +61,7 @@ void ArrayReader::readSlices(int k0, int k1, float* out) {
             for (std::size_t i = 0; i < n; ++i) {
                 double d;
                 std::memcpy(&d, p + i * sizeof(double), sizeof(double));
-                out[done + i] = narrow(d);
+                out[done + i] = narrowToFloat(d);
             }
         }
         done += n;

@@ -11,6 +11,9 @@ namespace pv {
 enum class SampleType { Float32, Float64 };
 inline std::size_t sampleBytes(SampleType t) { return t == SampleType::Float32 ? 4 : 8; }
 bool hostIsBigEndian();
+// A double as float, beyond float range as +-Inf explicitly (a plain cast would be undefined behaviour); readers
+// downstream refuse non-finite values with a clear message.
+float narrowToFloat(double d);
 
 // Samples are node-interleaved, x fastest, exactly as VolumeReader hands them out, so z-slice k is one
 // contiguous byte range of the source. Doubles are narrowed to float through a bounded buffer.

@@ -37,28 +37,34 @@ ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
     return [path = in.input, ro] { return openVolume(path, ro); };
 }
 
-FieldSet loadFields(const InputOptions& in, bool timeSeries) {
-    auto reader = inputFactory(in, timeSeries)();
-    if (reader->components() != 3)
-        throw Error("'" + in.input + "' holds " + std::to_string(reader->components()) +
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW) {
+    if (v.components() != 3)
+        throw Error("'" + name + "' holds " + std::to_string(v.components()) +
                     " components per node; a velocity field needs 3");
-    checkDims(reader->lattice().dims, 3);  // the dense path holds the whole field: refuse before allocating
-    Grid v = readVolume(*reader);
-    std::size_t bad = countNonFinite(v);
-    if (bad) throw Error("'" + in.input + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
-    WChoice w = WChoice::parse(in.w);
-    if (w.kind != WChoice::File) return deriveFields(std::move(v), w);
-    // A raw w shares v's geometry unless the command line says otherwise.
-    ReaderOptions ro = readerOptions(in);
-    ro.dims = v.lattice.dims;
-    ro.haveDims = true;
-    ro.origin = v.lattice.origin;
-    ro.spacing = v.lattice.spacing;
-    auto wr = openVolume(w.path, ro);
-    Grid user = readVolume(*wr);
+    checkDims(v.lattice().dims, 3);  // the dense path holds the whole field: refuse before allocating
+    Grid g = readVolume(v);
+    std::size_t bad = countNonFinite(g);
+    if (bad) throw Error("'" + name + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+    if (w.kind != WChoice::File) return deriveFields(std::move(g), w);
+    if (!userW) throw Error("w file '" + w.path + "' was not loaded");
+    Grid user = readVolume(*userW);
     bad = countNonFinite(user);
     if (bad) throw Error("'" + w.path + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
-    return deriveFields(std::move(v), w, &user);
+    return deriveFields(std::move(g), w, &user);
+}
+
+FieldSet loadFields(const InputOptions& in, bool timeSeries) {
+    auto reader = inputFactory(in, timeSeries)();
+    WChoice w = WChoice::parse(in.w);
+    if (w.kind != WChoice::File) return loadFields(*reader, in.input, w, nullptr);
+    // A raw w shares v's geometry unless the command line says otherwise.
+    ReaderOptions ro = readerOptions(in);
+    ro.dims = reader->lattice().dims;
+    ro.haveDims = true;
+    ro.origin = reader->lattice().origin;
+    ro.spacing = reader->lattice().spacing;
+    auto wr = openVolume(w.path, ro);
+    return loadFields(*reader, in.input, w, wr.get());
 }
 
 }  // namespace pv

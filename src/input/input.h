@@ -31,4 +31,8 @@ ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);
 // v on the whole lattice, with w derived or read; for the dense render and extract paths.
 FieldSet loadFields(const InputOptions& in, bool timeSeries);
 
+// The same from open readers (any source, e.g. arrays in memory): v from `v`, named `name` in messages, and for
+// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its words.
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW);
+
 }  // namespace pv

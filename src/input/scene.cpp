@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "container/pvb_file.h"
+#include "core/error.h"
 #include "core/generators.h"
 
 namespace pv {
@@ -30,13 +31,11 @@ namespace {
 
 // The device renders bricks, so a dense input becomes a container in the temp folder. It is unlinked as soon as it
 // is open: the descriptor keeps its bytes readable, and nothing is left behind however the process ends later.
-std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, const InputOptions& in, double radius,
-                                                  bool progress) {
+std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o, bool progress) {
     static std::atomic<int> serial{0};
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("pvcast-render-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".pvb"))
                                  .string();
-    ConvertOptions o = convertOptions(in, radius);
     o.progress = progress;
     convertToPvb(open, path, o);
     std::shared_ptr<const PvbFile> file;
@@ -61,7 +60,29 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     ReaderFactory open = inputFactory(in, timeSeries);
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
-    s.convert = [open, in, progress](double radius) { return temporaryContainer(open, in, radius, progress); };
+    s.convert = [open, in, progress](double radius) {
+        return temporaryContainer(open, convertOptions(in, radius), progress);
+    };
+    return s;
+}
+
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress) {
+    if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
+    Scene s;
+    s.lattice = open()->lattice();
+    s.fields = [open, name, w, openW] {
+        auto v = open();
+        auto user = w.kind == WChoice::File ? openW() : nullptr;
+        return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get()));
+    };
+    s.convert = [open, name, w, openW, progress](double radius) {
+        ConvertOptions o;
+        o.w = w;
+        o.openW = openW;
+        o.radius = radius;
+        o.provenance = "input: " + name + "\n";
+        return temporaryContainer(open, o, progress);
+    };
     return s;
 }
 

@@ -17,4 +17,8 @@ ConvertOptions convertOptions(const InputOptions& in, double radius);
 // `progress`: show the conversion's progress on a terminal.
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress);
 
+// The scene of fields from any readers (arrays in memory): `open` gives v's reader, named `name` in messages; w as
+// the converter takes it, `openW` giving the second field for w = file. Loads nothing until the renderer asks.
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress);
+
 }  // namespace pv

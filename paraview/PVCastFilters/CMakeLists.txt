@@ -1,0 +1,6 @@
+# VTK classes over pvcast's core and container layers (extraction, derived fields, the .pvb format).
+set(BUILD_SHARED_LIBS OFF)  # linked into the plugin's shared object, not a library of its own
+vtk_module_add_module(PVCastFilters
+  CLASSES vtkPVLinesFilter vtkPVBReader
+  PRIVATE_CLASSES vtkPVCastLines)
+vtk_module_link(PVCastFilters PRIVATE pvfront_paraview)

@@ -1,0 +1,236 @@
+// PVLines' pipeline passes: ghost planes and a Z-slab split upstream, then derivePart and a part extraction.
+#include "vtkPVLinesFilter.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "core/error.h"
+#include "core/field_part.h"
+#include "core/line_pieces.h"
+#include "core/mask.h"
+#include "vtkCommunicator.h"
+#include "vtkDataArray.h"
+#include "vtkExtentTranslator.h"
+#include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIntArray.h"
+#include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerRequestKey.h"
+#include "vtkInformationVector.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMultiProcessController.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPVCastLines.h"
+#include "vtkPointData.h"
+#include "vtkPolyData.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
+
+vtkStandardNewMacro(vtkPVLinesFilter);
+
+namespace {
+
+pv::WChoice::Kind kindOf(const std::string& w) {
+    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : pv::WChoice::File;
+}
+
+// A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
+// (no copy), else a narrowed copy (as the CLI's readers narrow float64). Throws pv::Error on bad arrays.
+struct FloatSamples {
+    std::vector<float> copy;
+    const float* data = nullptr;
+    FloatSamples(vtkDataArray* a, const std::string& what) {
+        if (!a) throw pv::Error("PVLines: the input has no point array " + what);
+        if (a->GetNumberOfComponents() != 3)
+            throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") + "' has " +
+                            std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
+        const vtkIdType n = a->GetNumberOfTuples();
+        if (auto* f = vtkFloatArray::FastDownCast(a)) {
+            data = f->GetPointer(0);
+        } else {
+            copy.resize(std::size_t(n) * 3);
+            for (vtkIdType i = 0; i < n; ++i)
+                for (int c = 0; c < 3; ++c) {
+                    const double x = a->GetComponent(i, c);  // beyond float range: +-Inf, refused below
+                    copy[std::size_t(i) * 3 + c] = std::abs(x) > FLT_MAX ? std::copysign(INFINITY, x) : float(x);
+                }
+            data = copy.data();
+        }
+        std::size_t bad = 0;
+        for (std::size_t i = 0; i < std::size_t(n) * 3; ++i) bad += !std::isfinite(data[i]);
+        if (bad)
+            throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") +
+                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+    }
+};
+
+// Nodes a piece owns along one axis: its cells [lo, hi), and the last node where it holds the last cell.
+void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
+    n0 = lo;
+    n1 = hi == dims - 1 ? dims : hi;
+}
+
+}  // namespace
+
+vtkPVLinesFilter::vtkPVLinesFilter() {
+    SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::VECTORS);
+}
+
+void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
+    Superclass::PrintSelf(os, indent);
+    os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
+       << indent << "MinSwirl: " << MinSwirl << "\n";
+}
+
+int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kPartMargin; }
+
+int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+    return 1;
+}
+
+int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
+    vtkInformation* outInfo = out->GetInformationObject(0);
+    vtkInformation* inInfo = in[0]->GetInformationObject(0);
+    using SDDP = vtkStreamingDemandDrivenPipeline;
+    inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
+    inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
+    inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), GhostLevels());
+    // Whole xy planes per piece: each rank then sums the residual scale's planes exactly as one process does.
+    inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
+    return 1;
+}
+
+int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
+    using SDDP = vtkStreamingDemandDrivenPipeline;
+    vtkImageData* img = vtkImageData::GetData(in[0]);
+    vtkPolyData* output = vtkPolyData::GetData(out);
+    vtkInformation* outInfo = out->GetInformationObject(0);
+    const int piece = outInfo->Get(SDDP::UPDATE_PIECE_NUMBER());
+    const int pieces = outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES());
+    vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+    const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
+
+    int whole[6], ext[6], owned[6];
+    in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
+    img->GetExtent(ext);
+    vtkNew<vtkExtentTranslator> translator;
+    const bool hasCells =
+        translator->PieceToExtentThreadSafe(piece, pieces, 0, whole, owned, vtkExtentTranslator::Z_SLAB_MODE, 0) != 0;
+
+    // Everything up to the all-reduce may fail on one rank only; the others must still reach it, so failures
+    // travel in the reduced vector and every rank stops together.
+    pv::Lattice L;
+    pv::ExtractPart part;
+    pv::FieldSet fs;
+    std::string failure;
+    const pv::WChoice::Kind kind = kindOf(W);
+    for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
+    std::vector<double> sums(2 * std::size_t(L.dims[2]) + 1, 0.0);
+    try {
+        if (pieces > 1 && !distributed)
+            throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
+                            "every piece at once (run one piece per MPI rank)");
+        if (!img->GetDirectionMatrix()->IsIdentity())
+            throw pv::Error("PVLines: image data with a direction matrix is not supported");
+        double o[3], s[3];
+        img->GetOrigin(o);
+        img->GetSpacing(s);
+        for (int a = 0; a < 3; ++a) {
+            L.spacing[a] = s[a];
+            L.origin[a] = o[a] + whole[2 * a] * s[a];
+        }
+        pv::NodeBox inBox;
+        for (int a = 0; a < 3; ++a) {
+            inBox.lo[a] = ext[2 * a] - whole[2 * a];
+            inBox.size[a] = ext[2 * a + 1] - ext[2 * a] + 1;
+            part.ownedLo[a] = hasCells ? owned[2 * a] - whole[2 * a] : 0;
+            part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
+        }
+        // The owned cells and kPartMargin more on every side (clipped at the lattice), as nodes.
+        pv::NodeBox box;
+        for (int a = 0; a < 3; ++a) {
+            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kPartMargin);
+            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kPartMargin) - box.lo[a] + 1;
+        }
+        const bool empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
+                           part.ownedLo[2] == part.ownedHi[2];
+        if (!empty) {
+            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
+            std::unique_ptr<FloatSamples> w;
+            if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
+            try {
+                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
+            } catch (const pv::Error&) {
+                throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
+                                " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");
+            }
+            part.whole = L;
+            part.offset = box.lo;
+            // This piece's share of the residual scale: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
+            int x0, x1, y0, y1, z0, z1;
+            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
+            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
+            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
+            const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && box.lo[0] == 0 &&
+                                     box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
+            for (int z = z0; z < z1; ++z) {
+                const int k = z - box.lo[2];
+                double sv = 0, sw = 0;
+                if (wholePlanes) {
+                    sv = pv::sliceSumSquares(fs.v, k);
+                    sw = pv::sliceSumSquares(fs.w, k);
+                } else {  // a piece split across planes: the same sums, in another order
+                    for (int y = y0; y < y1; ++y) {
+                        const int j = y - box.lo[1], i = x0 - box.lo[0];
+                        sv += pv::sumSquares(fs.v.at(i, j, k), 3 * std::size_t(x1 - x0));
+                        sw += pv::sumSquares(fs.w.at(i, j, k), 3 * std::size_t(x1 - x0));
+                    }
+                }
+                sums[std::size_t(z)] = sv;
+                sums[std::size_t(L.dims[2] + z)] = sw;
+            }
+        }
+    } catch (const std::exception& e) {
+        failure = e.what();
+        sums.back() = 1;
+    }
+    std::vector<double> total = sums;
+    if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
+    if (total.back() > 0) {
+        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
+        return 0;
+    }
+    if (part.whole.dims[0] == 0) return 1;  // no cells in this piece: an empty output
+    // The residual scale as deriveFields computes it: plane sums added in plane order.
+    double sv = 0, sw = 0;
+    for (int z = 0; z < L.dims[2]; ++z) {
+        sv += total[std::size_t(z)];
+        sw += total[std::size_t(L.dims[2] + z)];
+    }
+    sv = std::sqrt(sv / double(L.nodeCount()));
+    sw = std::sqrt(sw / double(L.nodeCount()));
+    fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
+    try {
+        pv::ExtractOptions eo;
+        eo.tolerance = Tolerance;
+        eo.part = part;
+        pv::ExtractResult r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
+        pv::keepSwirling(r.lines, MinSwirl);
+        pvcastLinesToPolyData(r.lines, output);
+        // Which piece this is: the point extent it owns and the one its input held (owned plus ghost planes).
+        vtkNew<vtkIntArray> info;
+        info->SetName("pvcast_piece");
+        for (int q = 0; q < 6; ++q) info->InsertNextValue(owned[q]);
+        for (int q = 0; q < 6; ++q) info->InsertNextValue(ext[q]);
+        output->GetFieldData()->AddArray(info);
+    } catch (const std::exception& e) {
+        vtkErrorMacro(<< e.what());
+        return 0;
+    }
+    return 1;
+}

@@ -1,0 +1,72 @@
+<ServerManagerConfiguration>
+  <!-- pvcast's proxies: the PVLines filter on image data and the .pvb container reader. -->
+  <ProxyGroup name="filters">
+    <SourceProxy name="PVLines" class="vtkPVLinesFilter" label="PVLines">
+      <Documentation short_help="Parallel-vectors lines (vortex corelines, bifurcation lines) of a vector field.">
+        The lines where v x w = 0, extracted as `pvcast extract` does (subdivision of the face patches), with w the
+        acceleration (a), the jerk (b) or a second point array. Point arrays: class (1 = vortex coreline),
+        swirling_strength, residual. Distributed over MPI ranks with ghost node planes.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="3"/>
+      </InputProperty>
+      <StringVectorProperty name="Vectors" command="SetInputArrayToProcess" number_of_elements="5"
+                            element_types="0 0 0 0 2" label="Vectors">
+        <ArrayListDomain name="array_list" attribute_type="Vectors" input_domain_name="input_array">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </ArrayListDomain>
+        <Documentation>The velocity field v (3 components per point).</Documentation>
+      </StringVectorProperty>
+      <StringVectorProperty name="W" command="SetW" number_of_elements="1" default_values="a">
+        <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v) or the name of a second point array.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
+        <DoubleRangeDomain name="range" min="1e-12"/>
+        <Documentation>Relative residual |v x w| / (rms|v| rms|w|) at which subdivision stops.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinSwirl" command="SetMinSwirl" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Drop points with a smaller swirling strength (lines are cut there).</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="pvcast"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+  <ProxyGroup name="sources">
+    <SourceProxy name="PVBReader" class="vtkPVBReader" label="PVB Reader">
+      <Documentation short_help="Reads the PV lines and the domain outline of a pvcast .pvb container.">
+        Extracts the container's lines slab by slab from its bricks (the dense grid is never built); output 0 holds
+        the lines, output 1 the outline of the domain.
+      </Documentation>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0">
+        <FileListDomain name="files"/>
+        <Documentation>The .pvb file.</Documentation>
+      </StringVectorProperty>
+      <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
+        <DoubleRangeDomain name="range" min="1e-12"/>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinSwirl" command="SetMinSwirl" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="SlabCells" command="SetSlabCells" number_of_elements="1" default_values="32">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Cell layers extracted at once (memory grows with it).</Documentation>
+      </IntVectorProperty>
+      <OutputPort name="Lines" index="0"/>
+      <OutputPort name="Outline" index="1"/>
+      <Hints>
+        <ReaderFactory extensions="pvb" file_description="pvcast container"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

@@ -1,0 +1,47 @@
+"""Small VTK file helpers for pvcast's ParaView scripts (tests, bench): image data from NumPy arrays as .vti, and
+polydata as .vtp. Imports VTK only (ParaView's, from python3-paraview), so both pvbatch and /usr/bin/python3 use it.
+
+Both write inline binary data, not VTK's default appended data: Debian 12's expat (2.5.0-1+deb12u5, with the
+reparse-deferral change backported) makes VTK 9.2's XML readers fail on appended data, raw or base64 alike
+("Error parsing XML ... not well-formed (invalid token)"), while inline binary reads back.
+"""
+import numpy as np
+from vtkmodules.util import numpy_support
+from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkIOXML import vtkXMLImageDataWriter, vtkXMLPolyDataWriter
+
+
+def write_vti(path, dims, spacing, origin, arrays):
+    """arrays: name -> (nz, ny, nx, 3) (or (n, 3)) values, stored as float32 point arrays."""
+    img = vtkImageData()
+    img.SetDimensions(*dims)
+    img.SetSpacing(*spacing)
+    img.SetOrigin(*origin)
+    for name, a in arrays.items():
+        arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(a, dtype=np.float32).reshape(-1, 3), deep=True)
+        arr.SetName(name)
+        img.GetPointData().AddArray(arr)
+    w = vtkXMLImageDataWriter()
+    w.SetInputData(img)
+    w.SetFileName(path)
+    w.SetDataModeToBinary()
+    w.SetCompressorTypeToNone()
+    if not w.Write():
+        raise RuntimeError("cannot write " + path)
+
+
+def write_vtp(data, path):
+    w = vtkXMLPolyDataWriter()
+    w.SetInputData(data)
+    w.SetFileName(path)
+    w.SetDataModeToBinary()
+    if not w.Write():
+        raise RuntimeError("cannot write " + path)
+
+
+def load_plugin(path, ns):
+    """LoadPlugin into `ns` and the number of ranks pvbatch runs on."""
+    from paraview import servermanager
+    from paraview.simple import LoadPlugin
+    LoadPlugin(path, ns=ns)
+    return servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()

@@ -1,0 +1,54 @@
+// What the module's functions take as their field: a NumPy array read in place, a name the CLI understands, or an
+// opened container; and the checks that turn bad arrays into pvcast.Error with one clear message.
+#pragma once
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+
+#include "container/pvb_file.h"
+#include "converter/memory_reader.h"
+#include "input/input.h"
+
+namespace pvpy {
+
+namespace py = pybind11;
+
+// An opened .pvb (pvcast.open): rendered paged out of core through the frame API, or extracted slab by slab.
+struct Container {
+    std::shared_ptr<const pv::PvbFile> file;
+    std::string path;
+};
+
+// A field argument with everything a reader needs; holds the arrays, so the readers' pointers stay valid.
+struct FieldInput {
+    enum Kind { Array, Name, Opened } kind = Array;
+    py::object keepV, keepW;      // the arrays read in place (Array)
+    pv::MemoryVolume v, w;        // where their samples lie
+    pv::WChoice wChoice;
+    pv::InputOptions in;          // Name: a data set or file, as the CLI's input
+    std::shared_ptr<const pv::PvbFile> file;  // Opened
+
+    pv::ReaderFactory openV() const;
+    pv::ReaderFactory openW() const;  // null unless w is an array
+};
+
+// Geometry and w keywords shared by extract, render and convert.
+struct FieldArgs {
+    py::object spacing, origin, w, dims;
+    double time = 0;
+    std::string array;
+};
+
+// Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with its
+// keywords; throws pv::Error with the message Python shows.
+FieldInput fieldInput(const py::object& v, const FieldArgs& args);
+
+// The lattice a (nz, ny, nx, ...) array spans with these spacing and origin keywords.
+pv::Lattice arrayLattice(const py::array& a, const py::object& spacing, const py::object& origin);
+
+// A 3-vector keyword ((x, y, z) order); throws pv::Error naming `what`.
+pv::Vec3d vec3(const py::object& o, const char* what);
+
+}  // namespace pvpy

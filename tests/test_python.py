@@ -1,0 +1,235 @@
+#!/usr/bin/python3
+"""Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
+
+ctest runs one group per test (python.lines, python.images, python.convert, python.errors) with PYTHONPATH at
+build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
+"""
+import os
+import sys
+import threading
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from test_python_common import (MOVING_CENTER, STUART, Lines, cli, cli_error, max_voxel_distance,  # noqa: E402
+                                moving_center_acceleration, read_vtk_lines, skip, workdir)
+
+try:
+    import numpy as np
+    import pvcast
+except ImportError as e:
+    skip("cannot import the pvcast module (%s) from PYTHONPATH=%s" % (e, os.environ.get("PYTHONPATH", "")))
+
+STUART_DIMS = (40, 24, 36)
+MC_DIMS = (24, 24, 30)
+
+
+def same_file(a, b):
+    with open(a, "rb") as fa, open(b, "rb") as fb:
+        return fa.read() == fb.read()
+
+
+def check_lines_equal_cli(lines, cli_args, d, name):
+    """The module's lines, written as the CLI writes them, equal the CLI's file byte for byte, and parse the same."""
+    ref = os.path.join(d, name + "-cli.vtk")
+    mine = os.path.join(d, name + "-py.vtk")
+    cli("extract", *cli_args, "-o", ref)
+    lines.write_vtk(mine)
+    assert same_file(ref, mine), "%s: the module's lines differ from `pvcast extract %s`" % (name, " ".join(cli_args))
+    r, m = read_vtk_lines(ref), Lines.from_module(lines)
+    assert np.array_equal(r.points, m.points) and r.cells == m.cells and r.closed == m.closed
+    assert np.array_equal(r.cls, m.cls) and np.array_equal(r.swirl, m.swirl) and np.array_equal(r.residual, m.residual)
+    return r
+
+
+def test_lines():
+    d = workdir("py-lines")
+    # Stuart, w = a: three lines at y = 0 (two vortex corelines, one saddle line), in float32 and float64.
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    assert v.shape == (36, 24, 40, 3) and v.dtype == np.float32
+    lines = pvcast.extract(v, spacing=spacing, origin=origin)
+    dims = ["--dims"] + list(STUART_DIMS)
+    check_lines_equal_cli(lines, ["stuart"] + dims, d, "stuart-a")
+    assert len(lines) == 3 and sorted(set(lines.line_class.tolist())) == [0, 1]
+    dist = max_voxel_distance(lines.points, spacing, STUART)
+    assert dist < 0.01, "Stuart lines %.4g voxel from the exact ones" % dist
+    for variant, arr in (("float64", v.astype(np.float64)),
+                         ("non-contiguous", np.concatenate([v, v], axis=-1)[..., :3]),
+                         ("Fortran order", np.asfortranarray(v))):
+        other = pvcast.extract(arr, spacing=spacing, origin=origin)
+        assert np.array_equal(other.points, lines.points) and np.array_equal(other.offsets, lines.offsets), variant
+    # By name, as the CLI's input, and the swirl threshold: the cores swirl at 2/3, the saddle line not at all.
+    assert np.array_equal(pvcast.extract("stuart", dims=STUART_DIMS).points, lines.points)
+    cores = pvcast.extract(v, spacing=spacing, origin=origin, min_swirl=0.5)
+    assert len(cores) == 2 and (cores.line_class == 1).all() and (cores.swirl >= 0.5).all()
+    assert len(cores.points) == int((lines.swirl >= 0.5).sum())
+
+    # Moving center, w = b, and w = a second array (the exact acceleration, as a raw file for the CLI).
+    v, spacing, origin = pvcast.generate("moving-center", dims=MC_DIMS)
+    lines = pvcast.extract(v, spacing=spacing, origin=origin, w="b")
+    check_lines_equal_cli(lines, ["moving-center", "--dims"] + list(MC_DIMS) + ["--w", "b"], d, "mc-b")
+    assert len(lines) == 1 and max_voxel_distance(lines.points, spacing, MOVING_CENTER) < 0.01
+    u = moving_center_acceleration(MC_DIMS, spacing, origin)
+    raw_v, raw_u = os.path.join(d, "mc-v.raw"), os.path.join(d, "mc-u.raw")
+    v.tofile(raw_v)
+    u.tofile(raw_u)
+    lines = pvcast.extract(v, spacing=spacing, origin=origin, w=u)
+    geometry = ["--dims"] + list(MC_DIMS) + ["--spacing"] + list(spacing) + ["--origin"] + list(origin)
+    check_lines_equal_cli(lines, [raw_v] + geometry + ["--w", raw_u], d, "mc-file")
+    assert len(lines) == 1 and max_voxel_distance(lines.points, spacing, MOVING_CENTER) < 0.01
+
+
+def test_images():
+    d = workdir("py-images")
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    view = dict(width=96, height=64, camera_position=(-1.5, -9, 4.2), fov=32)
+    args = ["--width", 96, "--height", 64, "--camera-position", -1.5, -9, 4.2, "--fov", 32, "--backend", "cpu"]
+    ref = os.path.join(d, "cli.png")
+    cli("render", "stuart", "--dims", *STUART_DIMS, *args, "-o", ref)
+    img = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", **view)
+    assert img.shape == (64, 96, 4) and img.dtype == np.uint8
+    assert np.array_equal(img, pvcast.read_png(ref)), "the module's frame differs from `pvcast render`"
+    pvcast.write_png(os.path.join(d, "py.png"), img)
+    assert same_file(ref, os.path.join(d, "py.png"))
+    # DVR and spheres, by name.
+    ref2 = os.path.join(d, "cli-dvr.png")
+    cli("render", "stuart", "--dims", *STUART_DIMS, *args, "--dvr", "on", "--tubes", "sphere", "-o", ref2)
+    img2 = pvcast.render("stuart", dims=STUART_DIMS, backend="cpu", dvr=True, tubes="sphere", **view)
+    assert np.array_equal(img2, pvcast.read_png(ref2))
+    assert not np.array_equal(img, img2)
+
+    # A container, paged out of core in a 3 MiB budget, against the CLI's paged render of the same file; a second
+    # frame of one Renderer session equals a fresh render of that view.
+    pvb = os.path.join(d, "stuart.pvb")
+    cli("convert", "stuart", "--dims", *STUART_DIMS, "-o", pvb)
+    ref3 = os.path.join(d, "cli-paged.png")
+    cli("render", pvb, *args, "--vram-budget", 3, "--host-cache", 1, "-o", ref3)
+    c = pvcast.open(pvb)
+    assert c.dims == STUART_DIMS
+    r = pvcast.Renderer(c, backend="cpu", vram_budget=3, host_cache=1)
+    paged = r.render(**view)
+    assert r.stats["paged"] and r.stats["passes"] > 1, r.stats
+    assert np.array_equal(paged, pvcast.read_png(ref3))
+    assert np.array_equal(paged, img), "the container's frame differs from the dense one"
+    other = dict(view, camera_position=(2, -8, 5))
+    second = r.render(**other)
+    assert np.array_equal(second, pvcast.render(c, backend="cpu", vram_budget=3, host_cache=1, **other))
+    assert not np.array_equal(second, paged)
+
+
+def test_gil():
+    """A render releases the GIL: another Python thread keeps running while it works."""
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    ticks, done = [0], threading.Event()
+
+    def count():
+        while not done.is_set():
+            ticks[0] += 1
+            time.sleep(0.001)
+
+    t = threading.Thread(target=count)
+    t.start()
+    t0 = time.perf_counter()
+    pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=160, height=120, skip="none")
+    seconds = time.perf_counter() - t0
+    done.set()
+    t.join()
+    # Holding the GIL, the counter could not run at all while the frame renders; released, it runs, if slowly on
+    # two busy cores.
+    assert seconds > 0.1, "the frame was too short to tell (%.3f s)" % seconds
+    assert ticks[0] >= 20, "the other thread ran %d times in %.2f s" % (ticks[0], seconds)
+
+
+def test_convert():
+    d = workdir("py-convert")
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    mine, ref = os.path.join(d, "py.pvb"), os.path.join(d, "cli.pvb")
+    cli("convert", "stuart", "--dims", *STUART_DIMS, "-o", ref)
+    st = pvcast.convert(v, mine, spacing=spacing, origin=origin)
+    assert st["leaves"] > 0 and 0 < st["active_fraction"] < 1
+    # Same bricks and mask: the CLI extracts byte-identical lines from both, and renders identical frames.
+    a, b = os.path.join(d, "py.vtk"), os.path.join(d, "cli.vtk")
+    cli("extract", mine, "-o", a)
+    cli("extract", ref, "-o", b)
+    assert same_file(a, b)
+    pa, pb = os.path.join(d, "py.png"), os.path.join(d, "cli.png")
+    cli("render", mine, "--width", 64, "--height", 48, "--backend", "cpu", "-o", pa)
+    cli("render", ref, "--width", 64, "--height", 48, "--backend", "cpu", "-o", pb)
+    assert same_file(pa, pb)
+    # The module's extraction of a container (slab by slab) finds the CLI's lines (extracted from the whole grid).
+    assert Lines.from_module(pvcast.extract(pvcast.open(ref))).canonical() == read_vtk_lines(b).canonical()
+    # w = a second array (the CLI with the same w as a raw file: the same container, by its lines).
+    mv, ms, mo = pvcast.generate("moving-center", dims=MC_DIMS)
+    u = moving_center_acceleration(MC_DIMS, ms, mo)
+    raw_v, raw_u = os.path.join(d, "v.raw"), os.path.join(d, "u.raw")
+    mv.tofile(raw_v)
+    u.tofile(raw_u)
+    cli("convert", raw_v, "--dims", *MC_DIMS, "--spacing", *ms, "--origin", *mo, "--w", raw_u, "-o", ref)
+    pvcast.convert(mv, mine, spacing=ms, origin=mo, w=u)
+    cli("extract", mine, "-o", a)
+    cli("extract", ref, "-o", b)
+    assert same_file(a, b) and len(read_vtk_lines(b).cells) == 1
+    geometry = ["--dims"] + list(STUART_DIMS) + ["--spacing"] + list(spacing) + ["--origin"] + list(origin)
+    # NaN: refused in the converter's words, or replaced as with --nan zero, counted as the CLI counts them.
+    bad = v.copy()
+    bad[3, 4, 5, 1] = np.nan
+    bad.tofile(raw_v)
+    msg = cli_error("convert", raw_v, *geometry, "-o", ref)
+    expect_error(lambda: pvcast.convert(bad, mine, spacing=spacing, origin=origin), msg)
+    code, err = cli("convert", raw_v, *geometry, "--nan", "zero", "-o", ref, "-v", check=False, quiet=False)
+    replaced = pvcast.convert(bad, mine, spacing=spacing, origin=origin, nan="zero")["non_finite"]
+    assert code == 0 and ("replaced %d NaN/Inf values by 0" % replaced) in err, (replaced, err)
+
+
+def expect_error(fn, message):
+    try:
+        fn()
+    except pvcast.Error as e:
+        assert str(e) == message, "message %r, expected %r" % (str(e), message)
+        return
+    raise AssertionError("no pvcast.Error for %r" % message)
+
+
+def test_errors():
+    assert issubclass(pvcast.Error, ValueError)
+    d = workdir("py-errors")
+    v, spacing, origin = pvcast.generate("moving-center", dims=(8, 8, 8))
+    expect_error(lambda: pvcast.extract(np.zeros((4, 5), np.float32)), "v must be shaped (nz, ny, nx, 3); got (4, 5)")
+    expect_error(lambda: pvcast.extract(np.zeros((4, 5, 6, 2))), "v must be shaped (nz, ny, nx, 3); got (4, 5, 6, 2)")
+    expect_error(lambda: pvcast.render(v.astype(np.int64)), "v must hold float32 or float64 values; got int64")
+    expect_error(lambda: pvcast.extract([1, 2, 3]), "v must be a NumPy array shaped (nz, ny, nx, 3); got list")
+    expect_error(lambda: pvcast.extract(v, w=v[:4]), "w must be shaped like v (8, 8, 8, 3); got (4, 8, 8, 3)")
+    expect_error(lambda: pvcast.extract(v, w="c"), "w must be 'a', 'b' or an array shaped like v; got 'c'")
+    expect_error(lambda: pvcast.render(v, skip="all"), "skip must be none, mask or hdda, got 'all'")
+    expect_error(lambda: pvcast.render(v, backend="gpu"), "--backend must be vulkan, cpu or auto, not 'gpu'")
+    # NaN: the CLI's words, with the array's name where the CLI names its file.
+    bad = v.copy()
+    bad[1, 2, 3, 0] = np.inf
+    bad[2, 2, 3, 2] = np.nan
+    raw = os.path.join(d, "nan.raw")
+    bad.tofile(raw)
+    geometry = ["--dims", 8, 8, 8, "--spacing"] + list(spacing) + ["--origin"] + list(origin)
+    msg = cli_error("extract", raw, *geometry, "-o", os.path.join(d, "x.vtk"))
+    assert msg == "'%s' contains 2 NaN/Inf values; refusing" % raw, msg
+    expect_error(lambda: pvcast.extract(bad, spacing=spacing, origin=origin), msg.replace(raw, "v"))
+    expect_error(lambda: pvcast.render(bad, spacing=spacing, origin=origin, backend="cpu"), msg.replace(raw, "v"))
+    expect_error(lambda: pvcast.extract(v, spacing=(1, 0, 1)),
+                 "'v': spacing along axis 1 is 0; it must be positive and finite")
+    # A broken container: the same message as the CLI's.
+    pvb = os.path.join(d, "c.pvb")
+    cli("convert", "moving-center", "--dims", 8, 8, 8, "-o", pvb)
+    data = open(pvb, "rb").read()
+    with open(pvb, "wb") as f:
+        f.write(data[: len(data) // 2])
+    msg = cli_error("render", pvb, "-o", os.path.join(d, "x.png"))
+    expect_error(lambda: pvcast.open(pvb), msg)
+    expect_error(lambda: pvcast.generate("nope"), cli_error("generate", "nope", "-o", os.path.join(d, "x.raw")))
+
+
+TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors}
+
+if __name__ == "__main__":
+    names = sys.argv[1:] or list(TESTS)
+    for n in names:
+        t0 = time.perf_counter()
+        TESTS[n]()
+        print("ok %s (%.1f s)" % (n, time.perf_counter() - t0))
