@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The extraction peer: VTK 9.1's vtkParallelVectors beside pvcast's subdivision on the same v and w, against exact lines."""
+"""The extraction peer: VTK's vtkParallelVectors (python3-paraview's VTK 9.2) beside pvcast's subdivision on the same v and w, against exact lines."""
 import argparse
 import json
 import os

@@ -287,7 +287,7 @@ def section_table1(d, plots, out):
 
 
 def section_peer(d):
-    md = ["## Extraction peer: VTK 9.1 vtkParallelVectors vs pvcast's subdivision",
+    md = ["## Extraction peer: VTK %s vtkParallelVectors vs pvcast's subdivision" % d["machine"].get("vtk", ""),
           "Both read the same v and w (pvcast's w = a, exported as float32). VTK gets hexahedra via "
           "vtkImageDataToPointSet; HigherOrderMethod is not used. Distances are in voxels to the exact lines "
           "(Stuart: y = 0, x − t ∈ {0, −2π} cores and −π saddle; moving centre: x = 3/2 − t/2, y = t/2 − 1/2); "

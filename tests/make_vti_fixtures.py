@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Writes the small VTK fixtures in tests/data/vti/ that tests/test_readers.cpp reads back.
 
-Needs python3-vtk9 (apt-get install -y python3-vtk9) under the system /usr/bin/python3; it is not a
+Needs VTK under the system /usr/bin/python3 (python3-paraview provides it, ParaView's VTK 9.2); it is not a
 build or CI dependency, since the output is committed. Every file holds the same 5x4x3 grid, origin
 (1, 2, 3), spacing (0.5, 0.25, 2), with two 3-component point arrays whose values are short decimals,
 exact in float32 and in any ASCII formatting VTK chooses:
