@@ -1,36 +1,26 @@
 // Frame API benchmark: the first and second frame of one session against a fresh session's frame, per backend
 // and residency (in-core, paged), as JSON: what a front end that keeps its FrameRenderer saves per frame.
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <iostream>
 #include <memory>
 
 #include "container/pvb_file.h"
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
+#include "bench_options.h"
 #include "machine_info.h"
 #include "render/frame_renderer.h"
 
 namespace fs = std::filesystem;
-using json = nlohmann::ordered_json;
+using json = pvbench::Json;
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-struct Options {
-    std::string dataset = "tornado";
-    int dims = 256;
-    int size = 512;
-    std::vector<std::string> backends{"cpu", "vulkan"};
-    double pagedFraction = 0.35;  // the paged rows' pool holds this share of the bricks
-    std::string device;
-};
+using Options = pvbench::FramesOptions;
 
 // The far view, then the same view with new parameters: what a user changes between frames in the viewer.
 pv::RenderOptions farView(const Options& o) {
@@ -103,16 +93,7 @@ json measure(const Options& o, const std::shared_ptr<const pv::PvbFile>& file, c
 
 int main(int argc, char** argv) {
     Options o;
-    CLI::App app{"First and second frame of one FrameRenderer session against a fresh session, per backend"};
-    app.add_option("--dataset", o.dataset, "analytic data set converted for the run")->capture_default_str();
-    app.add_option("--dims", o.dims, "grid nodes per axis")->capture_default_str()->check(CLI::Range(8, 2048));
-    app.add_option("--size", o.size, "frame width and height in pixels")->capture_default_str()->check(CLI::Range(8, 8192));
-    app.add_option("--backends", o.backends, "cpu, vulkan")->delimiter(',')->capture_default_str();
-    app.add_option("--paged-fraction", o.pagedFraction, "pool size of the paged rows, as a share of the bricks")
-        ->capture_default_str()
-        ->check(CLI::Range(0.01, 0.99));
-    app.add_option("--device", o.device, "Vulkan device index or name substring");
-    CLI11_PARSE(app, argc, argv);
+    if (int rc = 0; !pvbench::commandLine(argc, argv, o, rc)) return rc;
     try {
         const fs::path dir = fs::temp_directory_path() / ("pvcast-bench-frames-" + std::to_string(::getpid()));
         fs::create_directories(dir);
@@ -136,12 +117,12 @@ int main(int argc, char** argv) {
             }
         json out;
         out["benchmark"] = "frames";
-        out["machine"] = json::parse(pvbench::machineJson(vkDevice, vkDriver));
+        out["machine"] = pvbench::machineJson(vkDevice, vkDriver);
         out["settings"] = {{"dataset", o.dataset}, {"dims", o.dims}, {"size", o.size}, {"paged_fraction", o.pagedFraction},
                            {"first_frame", "far view, defaults"},
                            {"second_frame", "far view, radius 0.7x, min swirl 0.2, 8 iterations, skip mask"}};
         out["rows"] = rows;
-        std::cout << out.dump(2) << std::endl;
+        std::printf("%s\n", out.dump(2, ' ', false, json::error_handler_t::replace).c_str());
     } catch (const std::exception& e) {
         std::fprintf(stderr, "pvcast-bench-frames: error: %s\n", e.what());
         return 1;

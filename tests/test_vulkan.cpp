@@ -14,6 +14,7 @@
 #include "converter/generator_reader.h"
 #include "render/brick_pager.h"
 #include "core/error.h"
+#include "core/json.h"
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
 #include "render/cpu_renderer.h"
@@ -191,7 +192,7 @@ void checkPagedPools(const std::string& name, pv::Dims dims, const pv::RenderOpt
         vk.uploadPaged(ds.file->maskBytes(), slots);
         pv::RenderStats ps;
         pv::Image img = vk.renderPaged(ds.src->grid(), p, pager, &ps);
-        INFO(pager.stats().json());
+        INFO(pv::jsonText(pager.stats().json()));
         std::size_t diff = 0;
         for (std::size_t i = 0; i < ref.rgba.size(); ++i) diff += ref.rgba[i] != img.rgba[i];
         for (std::size_t i = 0; i < ref.cls.size(); ++i) diff += ref.cls[i] != img.cls[i] || ref.depth[i] != img.depth[i];
@@ -242,7 +243,7 @@ TEST_CASE("vulkan frame layout: a 1x1 ray onto a known tube hits at the cpu's de
     o.camera.position = pv::Vec3d{0.5 + s, 0.5 + s, 2};
     o.camera.target = pv::Vec3d{0.5, 0.5, 2};
     pvk::pv_render_params p = ds.params(o);
-    CHECK_THROWS_AS(vk.render(ds.src->grid(), p), pv::Error);  // nothing uploaded yet
+    CHECK_THROWS_WITH(vk.render(ds.src->grid(), p), Catch::Contains("called before upload"));  // nothing uploaded yet
     pv::uploadContainer(vk, *ds.file);
     pv::RenderStats cs, gs;
     pv::Image cpu = pv::renderCpu(*ds.src, ds.src->grid(), p, &cs);
@@ -329,13 +330,15 @@ TEST_CASE("vulkan refuses inconsistent uploads", "[vulkan]") {
     std::vector<std::int32_t> pages(leaves, 0);
     CHECK_NOTHROW(vk.upload(mask, pages, pool.data(), pool.size()));
     std::vector<std::int32_t> shortTable(leaves - 1, 0);
-    CHECK_THROWS_AS(vk.upload(mask, shortTable, pool.data(), pool.size()), pv::Error);
+    CHECK_THROWS_WITH(vk.upload(mask, shortTable, pool.data(), pool.size()),
+                      Catch::Contains("the page table has " + std::to_string(leaves - 1) + " entries for " + std::to_string(leaves) + " leaves"));
     pages[0] = std::int32_t(leaves);  // one past the last slot
-    CHECK_THROWS_AS(vk.upload(mask, pages, pool.data(), pool.size()), pv::Error);
+    CHECK_THROWS_WITH(vk.upload(mask, pages, pool.data(), pool.size()),
+                      Catch::Contains("the page table names pool slot " + std::to_string(leaves) + " of " + std::to_string(leaves)));
     pages[0] = 0;
-    CHECK_THROWS_AS(vk.upload(mask, pages, pool.data(), pool.size() - 1), pv::Error);
+    CHECK_THROWS_WITH(vk.upload(mask, pages, pool.data(), pool.size() - 1), Catch::Contains("not a whole number of bricks"));
     std::vector<std::uint8_t> notAGrid(mask.size(), 0);
-    CHECK_THROWS_AS(vk.upload(notAGrid, pages, pool.data(), pool.size()), pv::Error);
+    CHECK_THROWS_WITH(vk.upload(notAGrid, pages, pool.data(), pool.size()), Catch::Contains("lacks the NanoVDB magic number"));
     CHECK(vk.validationMessages().empty());
 }
 
