@@ -21,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "paraview"))
 from peer_vtk import EXACT, errors, machine  # noqa: E402  (the VTK peer's exact lines and error measures)
-from pvcast_vtk import write_vti  # noqa: E402
+from pvcast_vtk import nrrd_lattice, write_vti  # noqa: E402
 
 import numpy as np  # noqa: E402
 import vtk  # noqa: E402
@@ -111,9 +111,16 @@ def main():
     work = tempfile.mkdtemp(prefix="pvcast-paraview-bench-")
     sets = QUICK if args.quick else FULL
     cases, metas = [], {}
+    cli = os.path.join(args.build, "bin", "pvcast")
     for name, n in sets:
         meta = json.loads(subprocess.run([exporter, "--dataset", name, "--dims", str(n), "--out", work], check=True,
                                          capture_output=True, text=True).stdout)
+        # The exporter prints the lattice to 6 digits; the generator's own header has it exactly.
+        nhdr = os.path.join(work, name + ".nhdr")
+        subprocess.run([cli, "generate", name, "--dims", str(n), str(n), str(n), "-o", nhdr, "-q"], check=True)
+        meta["dims"], meta["spacing"], meta["origin"] = nrrd_lattice(nhdr)
+        for f in (nhdr, os.path.join(work, name + ".raw")):
+            os.remove(f)
         vti = os.path.join(work, "%s-%d.vti" % (name, n))
         export_vti(meta, vti)
         metas[name] = meta

@@ -5,6 +5,8 @@ Both write inline binary data, not VTK's default appended data: Debian 12's expa
 reparse-deferral change backported) makes VTK 9.2's XML readers fail on appended data, raw or base64 alike
 ("Error parsing XML ... not well-formed (invalid token)"), while inline binary reads back.
 """
+import re
+
 import numpy as np
 from vtkmodules.util import numpy_support
 from vtkmodules.vtkCommonDataModel import vtkImageData
@@ -45,3 +47,13 @@ def load_plugin(path, ns):
     from paraview.simple import LoadPlugin
     LoadPlugin(path, ns=ns)
     return servermanager.vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+
+
+def nrrd_lattice(path):
+    """dims, spacing, origin of a NRRD header `pvcast generate` wrote (its numbers round-trip exactly)."""
+    h = open(path).read()
+    dims = [int(x) for x in re.search(r"sizes: 3 (\d+) (\d+) (\d+)", h).groups()]
+    origin = [float(x) for x in re.search(r"space origin: \(([^)]*)\)", h).group(1).split(",")]
+    dirs = re.findall(r"\(([^)]*)\)", h.split("space directions:")[1].splitlines()[0])
+    spacing = [float(d.split(",")[a]) for a, d in enumerate(dirs)]
+    return dims, spacing, origin

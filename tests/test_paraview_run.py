@@ -12,7 +12,6 @@ Usage: test_paraview_run.py --ranks N   (PVCAST_CLI and PVCAST_PLUGIN from the e
 import argparse
 import json
 import os
-import re
 import shutil
 import subprocess
 import sys
@@ -28,16 +27,6 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 GHOSTS = {"a": 4, "b": 6}  # kPartMargin (2 cells) + the derivatives' reach (2 nodes for a, 4 for b); an array: 2
-
-
-def nrrd_lattice(path):
-    """dims, spacing, origin of a header `pvcast generate` wrote."""
-    h = open(path).read()
-    dims = [int(x) for x in re.search(r"sizes: 3 (\d+) (\d+) (\d+)", h).groups()]
-    origin = [float(x) for x in re.search(r"space origin: \(([^)]*)\)", h).group(1).split(",")]
-    dirs = re.findall(r"\(([^)]*)\)", h.split("space directions:")[1].splitlines()[0])
-    spacing = [float(d.split(",")[a]) for a, d in enumerate(dirs)]
-    return dims, spacing, origin
 
 
 def read_vtp(path):
@@ -94,8 +83,8 @@ def main():
     if args.ranks > 1 and not shutil.which("mpirun"):
         skip("mpirun is not installed (apt-get install openmpi-bin)")
     try:
-        global write_vti
-        from pvcast_vtk import write_vti
+        global write_vti, nrrd_lattice
+        from pvcast_vtk import nrrd_lattice, write_vti
     except ImportError:
         skip("/usr/bin/python3 cannot import vtk (apt-get install python3-paraview)")
 
