@@ -63,6 +63,12 @@ function(pv_layering_tests)
   pv_layering_probe(pvrender converter/convert.h FALSE)
   pv_layering_probe(pvrender input/input.h FALSE)
   pv_layering_probe(pvinput cli/command_line.h FALSE)
+  # The viewer is a front end: nothing the renderer or the input layer is made of may depend on it.
+  pv_layering_probe(pvrender viewer/viewer.h FALSE)
+  pv_layering_probe(pvinput viewer/viewer.h FALSE)
+  if(PV_VIEWER)
+    pv_layering_probe(pvcli viewer/viewer.h TRUE)
+  endif()
   pv_layering_probe(pvrender container/pvb_file.h TRUE)
   pv_layering_probe(pvinput converter/convert.h TRUE)
   # The front ends beside the CLI: the Python module renders through the frame API but never sees the CLI; the
