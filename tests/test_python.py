@@ -78,6 +78,24 @@ def test_lines():
     assert len(lines) == 1 and max_voxel_distance(lines.points, spacing, MOVING_CENTER) < 0.01
 
 
+PVCC = """<?xml version="1.0"?>
+<PVCameraConfiguration description="ParaView camera configuration" version="1.0">
+  <Proxy group="views" type="RenderView" id="1" servers="21">
+%s
+  </Proxy>
+</PVCameraConfiguration>
+"""
+
+
+def pvcc_text(position, focal, up, angle):
+    def prop(name, values):
+        els = "".join('<Element index="%d" value="%r"/>' % (i, float(x)) for i, x in enumerate(values))
+        return '    <Property name="%s" id="1.%s" number_of_elements="%d">%s</Property>' % (name, name, len(values), els)
+    return "\n".join([prop("CameraPosition", position), prop("CameraFocalPoint", focal), prop("CameraViewUp", up),
+                      prop("CenterOfRotation", focal), prop("CameraViewAngle", [angle]),
+                      prop("CameraParallelScale", [1]), prop("CameraParallelProjection", [0])])
+
+
 def test_images():
     d = workdir("py-images")
     v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
@@ -96,6 +114,21 @@ def test_images():
     img2 = pvcast.render("stuart", dims=STUART_DIMS, backend="cpu", dvr=True, tubes="sphere", **view)
     assert np.array_equal(img2, pvcast.read_png(ref2))
     assert not np.array_equal(img, img2)
+    # Colouring by swirl through a colormap and range, cores only, DVR colours, and a ParaView camera file.
+    pvcc = os.path.join(d, "view.pvcc")
+    with open(pvcc, "w") as f:
+        f.write(PVCC % pvcc_text((-1.5, -9, 4.2), (-1.5, 0, 2), (0, 0, 1), 32))
+    colour = ["--color-by", "swirl", "--colormap", "magma", "--color-range", 0.1, 0.6, "--show", "cores",
+              "--dvr", "on", "--dvr-colormap", "cividis", "--dvr-opacity", 0.1]
+    ref4 = os.path.join(d, "cli-colour.png")
+    cli("render", "stuart", "--dims", *STUART_DIMS, "--width", 96, "--height", 64, "--backend", "cpu",
+        "--camera", pvcc, *colour, "-o", ref4)
+    img4 = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=64, camera=pvcc,
+                         color_by="swirl", colormap="magma", color_range=(0.1, 0.6), show="cores", dvr=True,
+                         dvr_colormap="cividis", dvr_opacity=0.1)
+    assert np.array_equal(img4, pvcast.read_png(ref4)), "the module's coloured frame differs from `pvcast render`"
+    assert not np.array_equal(img4, pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96,
+                                                  height=64, camera=pvcc, dvr=True))
 
     # A container, paged out of core in a 3 MiB budget, against the CLI's paged render of the same file; a second
     # frame of one Renderer session equals a fresh render of that view.
@@ -201,6 +234,14 @@ def test_errors():
     expect_error(lambda: pvcast.extract(v, w="c"), "w must be 'a', 'b' or an array shaped like v; got 'c'")
     expect_error(lambda: pvcast.render(v, skip="all"), "skip must be none, mask or hdda, got 'all'")
     expect_error(lambda: pvcast.render(v, backend="gpu"), "--backend must be vulkan, cpu or auto, not 'gpu'")
+    expect_error(lambda: pvcast.render(v, color_by="speed"), "color_by must be class or swirl, got 'speed'")
+    expect_error(lambda: pvcast.render(v, colormap="jet"),
+                 "unknown colormap 'jet' (known: ramp, viridis, magma, inferno, plasma, cividis)")
+    expect_error(lambda: pvcast.render(v, color_range=(1, 0)), "color_range needs two finite numbers lo < hi")
+    expect_error(lambda: pvcast.render(v, show="saddles"),
+                 "show lists cores and/or bifurcations (or is none), got 'saddles'")
+    expect_error(lambda: pvcast.render(v, camera="x.pvcc", fov=20),
+                 "camera (a .pvcc file) excludes camera_position, camera_target, camera_up and fov")
     # NaN: the CLI's words, with the array's name where the CLI names its file.
     bad = v.copy()
     bad[1, 2, 3, 0] = np.inf
