@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -110,8 +111,17 @@ json measureFrames(const Options& o, const Case& c, std::string& device, std::st
 }
 
 // The viewer under Xvfb: its frame log gives every presented frame's time, ImGui and the present included.
+// A case's name as a file name part: case names hold spaces and carets ("stuart 128^3"), and the command below
+// goes through a shell.
+std::string slug(const std::string& name) {
+    std::string s = name;
+    for (char& ch : s)
+        if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '-') ch = '-';
+    return s;
+}
+
 json measureViewer(const Options& o, const Case& c, const fs::path& dir) {
-    const fs::path script = dir / "orbit.txt", log = dir / ("frames-" + c.name + ".jsonl");
+    const fs::path script = dir / "orbit.txt", log = dir / ("frames-" + slug(c.name) + ".jsonl");
     std::ofstream(script) << "wait\norbit " << o.orbitDegrees << " 0 " << o.orbitFrames << "\nwait\nquit\n";
     std::string cmd = "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 800) + " " + o.viewer + " view " + c.in.input + " --width " + std::to_string(o.size) + " --height " +
                       std::to_string(o.size) + " --backend " + o.backend + " --coarse-stride " + std::to_string(o.coarse) +
