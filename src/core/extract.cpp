@@ -21,6 +21,20 @@ using extract::FaceEval;
 using extract::FaceId;
 using extract::FacePoint;
 
+namespace {
+
+// A part must lie inside its whole lattice, on the same spacing, with its owned box inside both.
+void checkPart(const ExtractPart& p, const Lattice& L) {
+    for (int a = 0; a < 3; ++a) {
+        if (p.offset[a] < 0 || p.offset[a] + L.dims[a] > p.whole.dims[a] || p.whole.spacing[a] != L.spacing[a])
+            throw Error("extract: the part does not lie on its whole lattice");
+        if (p.ownedLo[a] < p.offset[a] || p.ownedHi[a] > p.offset[a] + L.dims[a] - 1 || p.ownedLo[a] > p.ownedHi[a])
+            throw Error("extract: the owned cells of a part must lie inside its field set");
+    }
+}
+
+}  // namespace
+
 ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const ExtractOptions& o) {
     const Lattice& L = fs.v.lattice;
     const Dims& dims = L.dims;
@@ -28,6 +42,22 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         throw Error("extract needs 3-component v and w on one lattice");
     if (faces.dims != dims) throw Error("extract: the face flags were computed for another lattice");
     if (!(o.tolerance > 0) || o.maxDepth < 0) throw Error("extract: tolerance must be positive and maxDepth >= 0");
+    const Dims off = o.part ? o.part->offset : Dims{0, 0, 0};
+    const Lattice& W = o.part ? o.part->whole : L;  // where the points are placed
+    if (o.part) checkPart(*o.part, L);
+    // Which cells and faces this call owns, in whole-lattice indices (all of them without a part).
+    auto ownsCellAt = [&](int i, int j, int k) {
+        if (!o.part) return true;
+        const int c[3] = {i + off[0], j + off[1], k + off[2]};
+        for (int a = 0; a < 3; ++a)
+            if (c[a] < o.part->ownedLo[a] || c[a] >= o.part->ownedHi[a]) return false;
+        return true;
+    };
+    auto ownsFace = [&](const FaceId& f) {
+        int c[3] = {f.n[0], f.n[1], f.n[2]};
+        if (c[f.axis] + off[f.axis] == W.dims[f.axis] - 1) c[f.axis] -= 1;  // a top face of the whole lattice
+        return ownsCellAt(c[0], c[1], c[2]);
+    };
 
     ExtractResult r;
     std::vector<FaceId> kept;
@@ -36,11 +66,15 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         for (int k = 0; k < hi[2]; ++k)
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
-                    ++r.facesTested;
-                    if (faces.mayVanish(a, i, j, k)) kept.push_back({a, {i, j, k}});
+                    const FaceId id{a, {i, j, k}};
+                    const bool owned = ownsFace(id);
+                    r.facesTested += owned;
+                    if (faces.mayVanish(a, i, j, k)) {
+                        kept.push_back(id);
+                        r.facesKept += owned;
+                    }
                 }
     }
-    r.facesKept = kept.size();
 
     DenseSource src(fs, nullptr);
     const extract::ResidualScale scale(fs.fScale);
@@ -51,7 +85,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
             faceCorners(fs, id.axis, id.n[0], id.n[1], id.n[2], v, w);
-            if (!extract::faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), scale, o, perFace[f])) {
+            if (!extract::faceRoots(src, dims, id, int(f), pvk::pv_face_control_points(v, w), scale, o, off, perFace[f])) {
                 degenerate[f] = 1;
                 perFace[f].clear();
             }
@@ -60,7 +94,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<Candidate> cands;
     for (auto& pf : perFace) cands.insert(cands.end(), pf.begin(), pf.end());
     perFace.clear();
-    for (std::uint8_t d : degenerate) r.facesDegenerate += d;
+    for (std::size_t f = 0; f < kept.size(); ++f) r.facesDegenerate += degenerate[f] && ownsFace(kept[f]);
 
     int clusters = 0;
     std::vector<int> cluster = extract::mergeCandidates(cands, clusters);
@@ -77,7 +111,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         const Candidate& cd = cands[rep[c]];
         const FaceId& id = kept[cd.face];
         FaceEval fe(src, dims, id, scale.wUnit);
-        double u = cd.p[fe.ua()] - id.n[fe.ua()], v = cd.p[fe.va()] - id.n[fe.va()];
+        double u = cd.p[fe.ua()] - (id.n[fe.ua()] + off[fe.ua()]), v = cd.p[fe.va()] - (id.n[fe.va()] + off[fe.va()]);
         FacePoint& fp = pts[c];
         fp.p = cd.p;
         fp.residual = cd.residual;
@@ -87,7 +121,11 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
         fp.swirl = swirl;
     });
-    r.facePoints = pts.size();
+    std::vector<char> ownsPoint(pts.size());
+    for (int c = 0; c < clusters; ++c) {
+        ownsPoint[std::size_t(c)] = ownsFace(kept[cands[rep[c]].face]);
+        r.facePoints += ownsPoint[std::size_t(c)];
+    }
 
     // Each face point lies in the cells on both sides of every face that found it (a cluster on a cell edge
     // was found by the faces meeting there, so it joins all their cells).
@@ -102,7 +140,10 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             cellOf.push_back({(std::size_t(c[2]) * cy + std::size_t(c[1])) * cx + std::size_t(c[0]), cluster[i]});
         }
     }
-    r.lines = extract::walk(pts, extract::linkCells(pts, cellOf), L);
+    auto ownsCell = [&](std::size_t cell) {
+        return ownsCellAt(int(cell % cx), int(cell / cx % cy), int(cell / cx / cy));
+    };
+    r.lines = extract::walk(pts, extract::linkCells(pts, cellOf), W, ownsCell, ownsPoint);
     return r;
 }
 

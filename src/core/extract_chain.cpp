@@ -33,13 +33,13 @@ std::vector<Link> linkCells(const std::vector<FacePoint>& pts, std::vector<std::
         std::size_t n = e - s;
         if (n == 2) {
             int a = cellOf[s].second, b = cellOf[s + 1].second;
-            links.push_back({a, b, linkScore(pts[a], pts[b])});
+            links.push_back({a, b, linkScore(pts[a], pts[b]), cellOf[s].first});
         } else if (n > 2) {
             std::vector<Link> cand;
             for (std::size_t i = s; i < e; ++i)
                 for (std::size_t j = i + 1; j < e; ++j) {
                     int a = cellOf[i].second, b = cellOf[j].second;
-                    cand.push_back({a, b, linkScore(pts[a], pts[b])});
+                    cand.push_back({a, b, linkScore(pts[a], pts[b]), cellOf[s].first});
                 }
             std::stable_sort(cand.begin(), cand.end(), [](const Link& x, const Link& y) { return x.score > y.score; });
             std::vector<int> used;
@@ -58,7 +58,8 @@ std::vector<Link> linkCells(const std::vector<FacePoint>& pts, std::vector<std::
 }
 
 
-std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> links, const Lattice& L) {
+std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> links, const Lattice& L,
+                           const std::function<bool(std::size_t)>& ownsCell, const std::vector<char>& ownsPoint) {
     // A point on a cell edge or corner can collect more than two links; keep the two that fit the line best.
     std::stable_sort(links.begin(), links.end(), [](const Link& x, const Link& y) { return x.score > y.score; });
     std::vector<std::vector<int>> adj(pts.size());
@@ -68,6 +69,14 @@ std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> 
         adj[l.a].push_back(int(kept.size()));
         adj[l.b].push_back(int(kept.size()));
         kept.push_back(l);
+    }
+    std::vector<char> linked(pts.size(), 0);
+    for (const Link& l : kept) linked[l.a] = linked[l.b] = 1;
+    kept.erase(std::remove_if(kept.begin(), kept.end(), [&](const Link& l) { return !ownsCell(l.cell); }), kept.end());
+    for (auto& a : adj) a.clear();
+    for (std::size_t li = 0; li < kept.size(); ++li) {
+        adj[kept[li].a].push_back(int(li));
+        adj[kept[li].b].push_back(int(li));
     }
     std::vector<char> usedLink(kept.size(), 0), seen(pts.size(), 0);
     std::vector<PolyLine> lines;
@@ -95,9 +104,9 @@ std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> 
         lines.push_back(std::move(pl));
     };
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (!seen[i] && adj[i].size() <= 1) emit(int(i));
+        if (!seen[i] && (adj[i].size() == 1 || (!linked[i] && ownsPoint[i]))) emit(int(i));
     for (std::size_t i = 0; i < pts.size(); ++i)
-        if (!seen[i]) emit(int(i));
+        if (!seen[i] && !adj[i].empty()) emit(int(i));
     return lines;
 }
 

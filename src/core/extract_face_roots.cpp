@@ -143,7 +143,7 @@ Polish polish(const FaceEval& fe, double& u, double& v, double& fn, double& radi
 }  // namespace
 
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
-               const ResidualScale& scale, const ExtractOptions& o, std::vector<Candidate>& out) {
+               const ResidualScale& scale, const ExtractOptions& o, const Dims& offset, std::vector<Candidate>& out) {
     FaceEval fe(src, dims, f, scale.wUnit);
     struct Node {
         Patch p;
@@ -174,7 +174,7 @@ bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int fa
         if (pr == Polish::Singular) return false;
         if (pr == Polish::Outside || fn >= tol) continue;
         Candidate c;
-        c.p = {double(f.n[0]), double(f.n[1]), double(f.n[2])};
+        c.p = {double(f.n[0] + offset[0]), double(f.n[1] + offset[1]), double(f.n[2] + offset[2])};  // whole lattice
         c.p[fe.ua()] += u;
         c.p[fe.va()] += v;
         c.residual = float(fn / scale.fUnit);

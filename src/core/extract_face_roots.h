@@ -98,7 +98,7 @@ struct ResidualScale {
 // for a degenerate face, where f vanishes along a curve or an area: subdividing along the whole zero set would
 // cost ~1/tolerance points per face, and they would belong to a PV surface, not to a line.
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
-               const ResidualScale& scale, const ExtractOptions& o, std::vector<Candidate>& out);
+               const ResidualScale& scale, const ExtractOptions& o, const Dims& offset, std::vector<Candidate>& out);
 
 }  // namespace extract
 }  // namespace pv
