@@ -122,7 +122,7 @@ pv::ExtractResult linesOf(const std::string& loc) {
 
 }  // namespace
 
-TEST_CASE("the wake of a turning gerris3D sphere has a vortex coreline on its axis; a still one's has none", "[gerris]") {
+TEST_CASE("the wake of a turning gerris3D sphere has a vortex coreline on its axis, a still one's none", "[gerris]") {
     requireGerris3D();
     // On the axis v = (u, 0, 0) and a = (u du/dx, 0, 0) are parallel by symmetry whether or not the sphere turns;
     // the swirl the turning surface sheds gives J complex eigenvalues there, so the axis is a vortex coreline.
