@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 
 #include "converter/text_parse.h"
+#include "converter/text_scanner.h"
 #include "converter/volume_reader.h"
 #include "core/error.h"
 
@@ -43,18 +43,24 @@ bool naturalLess(const std::string& a, const std::string& b) {
 }
 
 std::vector<std::string> fromListFile(const std::string& listPath) {
-    std::ifstream in(listPath);
-    if (!in) throw Error("cannot open frame list '" + listPath + "'");
+    SharedFile file;
+    try {
+        file = openShared(listPath);  // a regular file only: reading a FIFO would block
+    } catch (const Error& e) {
+        std::string m = e.what();  // "cannot open '<list>': why" -> "cannot open frame list '<list>': why"
+        if (m.rfind("cannot open '", 0) == 0) m.insert(12, "frame list ");
+        throw Error(m);
+    }
+    TextScanner in(file, 0, file->size());
     const std::filesystem::path dir = std::filesystem::path(listPath).parent_path();
     std::vector<std::string> out;
     std::string line;
-    while (std::getline(in, line)) {
+    while (in.line(line, 4096)) {
         line = text::trim(line);
         if (line.empty() || line[0] == '#') continue;
         std::filesystem::path p(line);
         out.push_back(p.is_relative() ? (dir / p).string() : line);
     }
-    if (in.bad()) throw Error("cannot read frame list '" + listPath + "'");
     if (out.empty()) throw Error("frame list '" + listPath + "' names no files");
     return out;
 }

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 
 #include "converter/text_parse.h"
+#include "converter/text_scanner.h"
 #include "core/error.h"
 
 namespace pv {
@@ -136,16 +136,16 @@ private:
 };
 
 GerrisLocation Parser::run() {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) throw Error("cannot open '" + path_ + "'");
+    const SharedFile file = openShared(path_);  // a regular file only: a FIFO or a device is refused, not read
+    TextScanner in(file, 0, file->size());
     std::string line;
-    if (!std::getline(in, line))
+    if (!in.line(line))
         throw Error("'" + path_ + "': empty file; expected a Gerris OutputLocation header '# 1:t 2:x 3:y 4:z ...'");
     const Columns cols = parseHeader(path_, line);
     for (std::size_t i = 0; i < cols.names.size(); ++i) out_.header += (i ? " " : "") + cols.names[i];
     std::vector<double> f;
     std::size_t lineNo = 1;
-    while (std::getline(in, line)) {
+    while (in.line(line)) {
         ++lineNo;
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
         // Gerris writes the header again when a run restarts into the same file.
@@ -166,7 +166,6 @@ GerrisLocation Parser::run() {
         }
         step_.push_back({f[1], f[2], float(f[cols.u]), float(f[cols.v]), lineNo});
     }
-    if (in.bad()) throw Error("cannot read '" + path_ + "'");
     if (step_.empty() && out_.times.empty()) throw Error("'" + path_ + "': no data lines after the header");
     finishStep();
     return std::move(out_);

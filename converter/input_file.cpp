@@ -1,7 +1,6 @@
 // pread-based input: no shared file position, so seeking readers never disturb each other.
 #include "converter/input_file.h"
 
-#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -10,24 +9,17 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace pv {
 
-InputFile::InputFile(const std::string& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw Error("cannot open '" + path + "': " + std::strerror(errno));
+InputFile::InputFile(const std::string& path) : path_(path), fd_(path) {
     struct stat st {};
-    if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-        const int err = errno;
-        ::close(fd_);
-        throw Error("cannot open '" + path + "': " + (S_ISREG(st.st_mode) ? std::strerror(err) : "not a regular file"));
-    }
+    if (::fstat(fd_.get(), &st) != 0) throw Error("cannot open '" + path + "': " + std::strerror(errno));
     size_ = std::uint64_t(st.st_size);
 }
 
-InputFile::~InputFile() {
-    if (fd_ >= 0) ::close(fd_);
-}
+InputFile::~InputFile() = default;
 
 std::size_t InputFile::readSome(std::uint64_t offset, void* out, std::size_t n) const {
     std::size_t done = 0;
@@ -35,7 +27,7 @@ std::size_t InputFile::readSome(std::uint64_t offset, void* out, std::size_t n) 
     while (done < n) {
         // Linux caps one read at about 2 GiB; asking for less keeps every call well inside that.
         const std::size_t ask = std::min<std::size_t>(n - done, std::size_t(1) << 30);
-        const ssize_t got = ::pread(fd_, bytes + done, ask, off_t(offset + done));
+        const ssize_t got = ::pread(fd_.get(), bytes + done, ask, off_t(offset + done));
         if (got < 0) {
             if (errno == EINTR) continue;
             throw Error("cannot read '" + path_ + "': " + std::strerror(errno));

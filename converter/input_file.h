@@ -5,11 +5,14 @@
 #include <memory>
 #include <string>
 
+#include "core/files.h"
+
 namespace pv {
 
 class InputFile {
 public:
-    // Throws pv::Error("cannot open '<path>': <reason>"); directories and other non-regular files are refused.
+    // Throws pv::Error("cannot open '<path>': <reason>"); directories, FIFOs and devices are refused without blocking
+    // (core/files.h), and the file counts as an open input (no output may replace it) while this object lives.
     explicit InputFile(const std::string& path);
     ~InputFile();
     InputFile(const InputFile&) = delete;
@@ -26,7 +29,7 @@ public:
 
 private:
     std::string path_;
-    int fd_ = -1;
+    InputFd fd_;
     std::uint64_t size_ = 0;
 };
 

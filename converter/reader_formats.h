@@ -21,7 +21,10 @@ std::unique_ptr<VolumeReader> openGerrisVolume(const std::string& path, const Re
 // openVolume with the shape made explicit (openVolume itself asks for a Volume).
 std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const ReaderOptions& opts, Shape shape);
 
-// Throws pv::Error("'<path>': ...") unless the dims fit the shape and the memory limit of checkDims,
+// The largest float32 payload a header may claim (1 PiB): beyond it no file on any disk could hold the data.
+constexpr std::size_t kMaxLatticeBytes = std::size_t(1) << 50;
+
+// Throws pv::Error("'<path>': ...") unless the dims fit the shape and kMaxLatticeBytes,
 // the spacing is positive and finite, the origin finite and 1 <= components <= 1024.
 void checkLattice(const std::string& path, const Lattice& l, int components, Shape shape);
 

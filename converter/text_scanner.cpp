@@ -59,7 +59,8 @@ bool TextScanner::line(std::string& out, std::size_t maxLen) {
     if (c < 0) return false;
     while (c >= 0 && c != '\n') {
         if (out.size() >= maxLen)
-            throw Error("'" + path() + "': header line longer than " + std::to_string(maxLen) + " bytes");
+            throw Error("'" + path() + "': a line longer than " + std::to_string(maxLen) + " bytes at byte " +
+                        std::to_string(position()) + " (binary data where text was expected?)");
         out.push_back(char(c));
         c = get();
     }

@@ -28,7 +28,10 @@ void checkLattice(const std::string& path, const Lattice& l, int components, Sha
             throw Error(where + "a 2D frame needs dims NX NY 1 with NX, NY >= 2, got " + text::dimsText(l.dims));
     } else {
         try {
-            checkDims(l.dims, components);
+            // Streaming readers hold a few planes, not the lattice: the bound here only rules out dims no file could
+            // back (the formats then check the data's size against them); what is allocated whole checks the
+            // machine's memory where it allocates (dense loads, generators, Gerris text).
+            checkDims(l.dims, components, kMaxLatticeBytes);
         } catch (const Error& e) {
             throw Error(where + e.what());
         }

@@ -5,10 +5,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <zstd.h>
+
 #include <cerrno>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 
+#include "container/halo.h"
+#include "container/mask_check.h"
 #include "core/error.h"
+#include "core/files.h"
 
 namespace pv {
 
@@ -35,6 +42,8 @@ std::uint32_t headerChecksum(const PvbHeader& h) { return checksum(&h, offsetof(
 
 PvbWriter::PvbWriter(const std::string& path, std::size_t leafCount)
     : file_(path), table_(leafCount), written_(leafCount, false), offset_(sizeof(PvbHeader)) {
+    // The header goes in last, over a placeholder, and the container is read back: neither works on a pipe.
+    if (file_.direct()) throw Error("cannot write '" + path + "': a .pvb container must be a regular file");
     PvbHeader placeholder{};
     file_.write(&placeholder, sizeof placeholder);
 }
@@ -90,7 +99,10 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
 // ---------------------------------------------------------------- reader
 
 bool isPvbFile(const std::string& path) {
-    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    // Only a regular file can be a container; anything else (a FIFO would block) is left to the readers to refuse.
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return false;
+    int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) return false;
     char magic[8] = {0};
     bool ok = ::pread(fd, magic, sizeof magic, 0) == ssize_t(sizeof magic) && std::memcmp(magic, kPvbMagic, 8) == 0;
@@ -98,31 +110,71 @@ bool isPvbFile(const std::string& path) {
     return ok;
 }
 
-PvbFile::PvbFile(const std::string& path) : path_(path) {
-    fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    if (fd_ < 0) throw Error("cannot open '" + path + "': " + std::strerror(errno));
+namespace {
+
+std::string number(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
+// The header's geometry and scales: finite, positive where they must be, and representable as the floats the
+// kernel computes in. Returns what is wrong, or an empty string.
+std::string headerProblem(const PvbHeader& h, const Lattice& L) {
+    double nodes = 1;
+    for (int a = 0; a < 3; ++a) {
+        if (h.dims[a] < 2) return "its dims must be at least 2 per axis";
+        nodes *= double(h.dims[a]);
+        if (!(std::isfinite(h.spacing[a]) && h.spacing[a] >= 1e-30 && h.spacing[a] <= 1e30))
+            return "its spacing " + number(h.spacing[a]) + " is not a positive float";
+        if (!(std::abs(h.origin[a]) <= 1e30 && std::abs(L.upper()[a]) <= 1e30)) return "its bounding box is not finite";
+    }
+    if (nodes > double(std::uint64_t(1) << 48)) return "its dims describe more than 2^48 nodes";
+    double diagonal = 0;
+    for (int a = 0; a < 3; ++a) diagonal += std::pow((h.dims[a] - 1) * h.spacing[a], 2);
+    diagonal = std::sqrt(diagonal);
+    if (!(std::isfinite(h.radius) && h.radius > 0 && h.radius <= diagonal))
+        return "its mask radius " + number(h.radius) + " is not between 0 and the domain's diagonal " + number(diagonal);
+    const double wander = newtonWander(h.radius, L);
+    if (!(std::abs(h.wander - wander) <= 1e-9 * wander))
+        return "its halo was sized for a wander of " + number(h.wander) + ", not the " + number(wander) + " its radius implies";
+    if (!(std::isfinite(h.fScale) && h.fScale > 0 && h.fScale < 1e30)) return "its residual scale " + number(h.fScale) + " is not positive";
+    if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
+        return "its context maximum " + number(h.contextMax) + " is not positive";
+    if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
+    return "";
+}
+
+}  // namespace
+
+PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
+    const std::string corrupt = "'" + path + "' is corrupt: ";
     struct stat st {};
-    if (::fstat(fd_, &st) != 0) throw Error("cannot stat '" + path + "': " + std::strerror(errno));
+    if (::fstat(fd_.get(), &st) != 0) throw Error("cannot stat '" + path + "': " + std::strerror(errno));
     fileSize_ = std::uint64_t(st.st_size);
     if (fileSize_ < sizeof(PvbHeader)) throw Error("'" + path + "' is too short to be a .pvb container");
-    preadAll(fd_, &header_, sizeof header_, 0, path, "header");
+    preadAll(fd_.get(), &header_, sizeof header_, 0, path, "header");
     const PvbHeader& h = header_;
     if (std::memcmp(h.magic, kPvbMagic, 8) != 0) throw Error("'" + path + "' is not a .pvb container (bad magic)");
     if (h.version != kPvbVersion || h.headerBytes != sizeof(PvbHeader))
         throw Error("'" + path + "' is a .pvb container of version " + std::to_string(h.version) + "; this pvcast reads version " +
                     std::to_string(kPvbVersion));
-    if (h.headerCrc != headerChecksum(h)) throw Error("'" + path + "' is corrupt: header checksum mismatch");
-    // Sections must lie inside the file, in order, before anything is allocated from their sizes.
+    if (h.headerCrc != headerChecksum(h)) throw Error(corrupt + "header checksum mismatch");
+    // Sections must lie inside the file, in the writer's order, before anything is allocated from their sizes.
     auto inside = [&](std::uint64_t off, std::uint64_t size) { return off <= fileSize_ && size <= fileSize_ - off; };
     if (!inside(h.maskOffset, h.maskSize) || h.leafCount > fileSize_ / sizeof(BrickEntry) ||
         !inside(h.tableOffset, h.leafCount * sizeof(BrickEntry)) || !inside(h.provOffset, h.provSize))
         throw Error("'" + path + "' is truncated or corrupt: a section lies past the end of the file");
+    if (h.maskOffset < sizeof(PvbHeader) || h.tableOffset < h.maskOffset + h.maskSize ||
+        h.provOffset < h.tableOffset + h.leafCount * sizeof(BrickEntry))
+        throw Error(corrupt + "its sections overlap");
     for (int a = 0; a < 3; ++a) {
         info_.lattice.dims[a] = h.dims[a];
         info_.lattice.origin[a] = h.origin[a];
         info_.lattice.spacing[a] = h.spacing[a];
-        if (h.dims[a] < 2 || !(h.spacing[a] > 0)) throw Error("'" + path + "' is corrupt: bad dims or spacing");
     }
+    const std::string bad = headerProblem(h, info_.lattice);
+    if (!bad.empty()) throw Error(corrupt + bad);
     info_.wKind = h.wKind;
     info_.radius = h.radius;
     info_.wander = h.wander;
@@ -130,29 +182,37 @@ PvbFile::PvbFile(const std::string& path) : path_(path) {
     info_.contextMax = h.contextMax;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
-    preadAll(fd_, buf.data(), h.maskSize, h.maskOffset, path, "mask grid");
-    if (checksum(buf.data(), h.maskSize) != h.maskCrc) throw Error("'" + path + "' is corrupt: mask grid checksum mismatch");
+    preadAll(fd_.get(), buf.data(), h.maskSize, h.maskOffset, path, "mask grid");
+    if (checksum(buf.data(), h.maskSize) != h.maskCrc) throw Error(corrupt + "mask grid checksum mismatch");
+    const MaskFacts facts = checkMaskGrid(buf.data(), h.maskSize, info_.lattice, path);
     handle_ = nanovdb::GridHandle<nanovdb::HostBuffer>(std::move(buf));
     mask_ = handle_.grid<nanovdb::ValueMask>();
-    if (!mask_) throw Error("'" + path + "' is corrupt: its mask is not a NanoVDB Mask grid");
-    if (mask_->tree().nodeCount(0) != h.leafCount)
-        throw Error("'" + path + "' is corrupt: the brick table does not match the mask's leaves");
+    if (!mask_) throw Error(corrupt + "its mask is not a NanoVDB Mask grid");
+    if (facts.leaves != h.leafCount) throw Error(corrupt + "the brick table does not match the mask's leaves");
+    if (facts.activeVoxels != h.activeVoxels)
+        throw Error(corrupt + "the header counts " + std::to_string(h.activeVoxels) + " active cells but the mask holds " +
+                    std::to_string(facts.activeVoxels));
+    if (h.rawBrickBytes != h.leafCount * std::uint64_t(kBrickFloats) * sizeof(float))
+        throw Error(corrupt + "its decoded size does not match its leaf count");
 
     table_.resize(h.leafCount);
-    preadAll(fd_, table_.data(), table_.size() * sizeof(BrickEntry), h.tableOffset, path, "brick table");
+    preadAll(fd_.get(), table_.data(), table_.size() * sizeof(BrickEntry), h.tableOffset, path, "brick table");
     if (checksum(table_.data(), table_.size() * sizeof(BrickEntry)) != h.tableCrc)
-        throw Error("'" + path + "' is corrupt: brick table checksum mismatch");
-    for (const BrickEntry& e : table_)
+        throw Error(corrupt + "brick table checksum mismatch");
+    // A brick is one zstd frame of at most compressBound(one brick) bytes, between the header and the mask.
+    const std::uint64_t maxFrame = ZSTD_COMPRESSBOUND(std::uint64_t(kBrickFloats) * sizeof(float));
+    for (const BrickEntry& e : table_) {
         if (!inside(e.offset, e.size)) throw Error("'" + path + "' is truncated: a brick lies past the end of the file");
+        if (e.size == 0 || e.size > maxFrame || e.offset < sizeof(PvbHeader) || e.offset + e.size > h.maskOffset)
+            throw Error(corrupt + "a brick's offset or size is out of range");
+    }
     info_.provenance.resize(h.provSize);
-    preadAll(fd_, &info_.provenance[0], h.provSize, h.provOffset, path, "provenance");
+    preadAll(fd_.get(), &info_.provenance[0], h.provSize, h.provOffset, path, "provenance");
     if (checksum(info_.provenance.data(), info_.provenance.size()) != h.provCrc)
-        throw Error("'" + path + "' is corrupt: provenance checksum mismatch");
+        throw Error(corrupt + "provenance checksum mismatch");
 }
 
-PvbFile::~PvbFile() {
-    if (fd_ >= 0) ::close(fd_);
-}
+PvbFile::~PvbFile() = default;
 
 std::uint64_t PvbFile::compressedBytes() const {
     std::uint64_t n = 0;
@@ -165,10 +225,14 @@ void PvbFile::readBrick(std::size_t leaf, Brick& out) const {
     const BrickEntry& e = table_[leaf];
     thread_local std::vector<char> frame;
     frame.resize(e.size);
-    preadAll(fd_, frame.data(), e.size, e.offset, path_, "brick");
+    preadAll(fd_.get(), frame.data(), e.size, e.offset, path_, "brick");
     if (checksum(frame.data(), e.size) != e.crc)
         throw Error("'" + path_ + "' is corrupt: checksum mismatch in brick " + std::to_string(leaf));
-    decodeBrick(frame.data(), e.size, out);
+    try {
+        decodeBrick(frame.data(), e.size, out);
+    } catch (const Error& err) {
+        throw Error("'" + path_ + "' is corrupt: brick " + std::to_string(leaf) + ": " + err.what());
+    }
 }
 
 }  // namespace pv

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/files.h"
 #include "container/brick_codec.h"
 #include "core/grid.h"
 #include "container/pvb_format.h"
@@ -65,7 +66,7 @@ public:
 
 private:
     std::string path_;
-    int fd_ = -1;
+    InputFd fd_;  // closed even when the constructor throws
     std::uint64_t fileSize_ = 0;
     PvbHeader header_{};
     PvbInfo info_;
@@ -74,7 +75,7 @@ private:
     std::vector<BrickEntry> table_;
 };
 
-// True when the file starts with the .pvb magic.
+// True when the path is a regular file that starts with the .pvb magic (never blocks on a FIFO).
 bool isPvbFile(const std::string& path);
 
 }  // namespace pv

@@ -2,11 +2,21 @@
 #include "core/grid.h"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "core/error.h"
+#include "core/files.h"
 
 namespace pv {
+
+namespace {
+std::string gib(double bytes) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g GiB", bytes / double(1 << 30));
+    return buf;
+}
+}  // namespace
 
 bool Lattice::sameAs(const Lattice& o) const {
     if (dims != o.dims) return false;
@@ -22,10 +32,13 @@ void checkDims(const Dims& dims, int components, std::size_t maxBytes) {
         if (dims[a] < 2)
             throw Error("dims must be at least 2 in every axis, got " + std::to_string(dims[0]) + " " +
                         std::to_string(dims[1]) + " " + std::to_string(dims[2]));
-    double bytes = double(dims[0]) * dims[1] * dims[2] * components * sizeof(float);
+    const double bytes = double(dims[0]) * dims[1] * dims[2] * components * sizeof(float);
+    const bool machine = maxBytes == 0;
+    if (machine) maxBytes = availableMemoryBytes();
     if (bytes > double(maxBytes))
         throw Error("dims " + std::to_string(dims[0]) + " " + std::to_string(dims[1]) + " " + std::to_string(dims[2]) +
-                    " would need " + std::to_string(bytes / double(1 << 30)) + " GiB in memory; refusing");
+                    " would need " + gib(bytes) + " in memory, more than the " + gib(double(maxBytes)) +
+                    (machine ? " this machine has available" : " allowed") + "; refusing");
 }
 
 std::size_t countNonFinite(const Grid& g) {

@@ -41,8 +41,9 @@ struct Grid {
     const Dims& dims() const { return lattice.dims; }
 };
 
-// Throws pv::Error when dims are not positive or would need more than `maxBytes` to hold.
-void checkDims(const Dims& dims, int components, std::size_t maxBytes = std::size_t(64) << 30);
+// Throws pv::Error when dims are not positive or would need more than `maxBytes` to hold; 0 means the memory this
+// machine has available now (availableMemoryBytes in core/files.h), so a lying header fails before any allocation.
+void checkDims(const Dims& dims, int components, std::size_t maxBytes = 0);
 
 // Number of non-finite values (NaN or Inf) in the grid.
 std::size_t countNonFinite(const Grid& g);

@@ -1,0 +1,233 @@
+// The mask grid's structural checks: every offset, count, origin and active bit, then NanoVDB's GridValidator.
+#include "container/mask_check.h"
+
+#include <iostream>  // GridValidator.h uses std::cerr without including it
+
+#include <nanovdb/NanoVDB.h>
+#include <nanovdb/util/GridValidator.h>
+
+#include <algorithm>
+#include <bitset>
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+
+namespace pv {
+
+namespace {
+
+using Grid = nanovdb::NanoGrid<nanovdb::ValueMask>;
+using TreeData = nanovdb::NanoTree<nanovdb::ValueMask>::DataType;
+using RootData = nanovdb::NanoRoot<nanovdb::ValueMask>::DataType;
+using Tile = RootData::Tile;
+using UpperData = nanovdb::NanoUpper<nanovdb::ValueMask>::DataType;
+using LowerData = nanovdb::NanoLower<nanovdb::ValueMask>::DataType;
+using LeafData = nanovdb::NanoLeaf<nanovdb::ValueMask>::DataType;
+
+constexpr std::uint64_t kGridBytes = sizeof(nanovdb::GridData);
+constexpr std::uint64_t kTreeBytes = sizeof(TreeData);
+
+// A node array: the byte range [begin, begin + count * stride) of the buffer.
+struct Level {
+    std::uint64_t begin = 0, count = 0, stride = 0;
+    std::uint64_t end() const { return begin + count * stride; }
+    // Index of the node at `addr`, or -1 when addr is not a node boundary inside the array.
+    // Offsets are signed and relative to a node; unsigned arithmetic wraps a wild one out of range instead of into UB.
+    std::int64_t indexOf(std::uint64_t from, std::int64_t offset) const {
+        const std::uint64_t addr = from + std::uint64_t(offset);
+        if (addr < begin || count == 0) return -1;
+        const std::uint64_t rel = addr - begin;
+        if (rel % stride != 0 || rel / stride >= count) return -1;
+        return std::int64_t(rel / stride);
+    }
+};
+
+class Checker {
+public:
+    Checker(const std::uint8_t* p, std::uint64_t size, const Lattice& L, const std::string& path)
+        : p_(p), size_(size), L_(L), path_(path) {
+        for (int a = 0; a < 3; ++a) cells_[a] = L.dims[a] - 1;
+    }
+    MaskFacts run();
+
+private:
+    [[noreturn]] void fail(const std::string& what) const {
+        throw Error("'" + path_ + "' is corrupt: its mask grid " + what);
+    }
+    template <class T>
+    const T& at(std::uint64_t offset) const { return *reinterpret_cast<const T*>(p_ + offset); }
+    void checkGridHeader();
+    void checkLayout();
+    void checkRoot();
+    template <class NodeData, int Log2Dim, int ChildTotal>
+    void checkInternal(const Level& level, const Level& children, std::vector<nanovdb::Coord>& origins,
+                       std::vector<nanovdb::Coord>& childOrigins, const char* name, const char* childName);
+    void checkLeaves();
+
+    const std::uint8_t* p_;
+    std::uint64_t size_;
+    const Lattice& L_;
+    std::string path_;
+    int cells_[3];
+    Level upper_, lower_, leaf_;
+    std::uint64_t rootAt_ = 0;
+    std::vector<nanovdb::Coord> upperOrigin_, lowerOrigin_, leafOrigin_;  // as the paths from the root imply
+    MaskFacts facts_;
+};
+
+void Checker::checkGridHeader() {
+    if (reinterpret_cast<std::uintptr_t>(p_) % NANOVDB_DATA_ALIGNMENT != 0) fail("is not 32-byte aligned in memory");
+    if (size_ < kGridBytes + kTreeBytes + sizeof(RootData) || size_ % NANOVDB_DATA_ALIGNMENT != 0)
+        fail("section has " + std::to_string(size_) + " bytes, not a NanoVDB grid's size");
+    const auto& g = at<nanovdb::GridData>(0);
+    if (g.mMagic != NANOVDB_MAGIC_NUMBER) fail("lacks the NanoVDB magic number");
+    if (g.mVersion.getMajor() != NANOVDB_MAJOR_VERSION_NUMBER)
+        fail("is NanoVDB version " + std::to_string(g.mVersion.getMajor()) + ", not " +
+             std::to_string(NANOVDB_MAJOR_VERSION_NUMBER));
+    if (g.mGridType != nanovdb::GridType::Mask) fail("is not a Mask grid");
+    if (g.mGridClass >= nanovdb::GridClass::End) fail("has an unknown grid class");
+    if (g.mGridIndex != 0 || g.mGridCount != 1)
+        fail("claims to be grid " + std::to_string(g.mGridIndex) + " of " + std::to_string(g.mGridCount) + ", not the only one");
+    if (g.mGridSize != size_)
+        fail("claims " + std::to_string(g.mGridSize) + " bytes but its section holds " + std::to_string(size_));
+    if (g.mBlindMetadataCount != 0) fail("carries blind data, which a container's mask never has");
+    // The index-to-world map must be the lattice's: index (i, j, k) is the cell whose lowest node is (i, j, k).
+    for (int a = 0; a < 3; ++a) {
+        const double h = L_.spacing[a], scale = g.mMap.mMatD[4 * a], shift = g.mMap.mVecD[a];
+        const double tol = 1e-9 * (std::abs(L_.origin[a]) + h * L_.dims[a]);
+        if (!(std::abs(scale - h) <= 1e-9 * h) || !(std::abs(shift - L_.origin[a]) <= tol))
+            fail("maps index space onto a different lattice than the header's (axis " + std::to_string(a) + ")");
+        for (int b = 0; b < 3; ++b)
+            if (b != a && g.mMap.mMatD[3 * a + b] != 0) fail("has a rotated or sheared map");
+    }
+}
+
+void Checker::checkLayout() {
+    const auto& t = at<TreeData>(kGridBytes);
+    // NanoVDB lays a grid out as grid | tree | root | tiles | upper nodes | lower nodes | leaves.
+    if (t.mNodeOffset[3] != kTreeBytes) fail("does not have its root right after its tree");
+    rootAt_ = kGridBytes + kTreeBytes;
+    const std::uint64_t maxTiles = (size_ - rootAt_ - sizeof(RootData)) / sizeof(Tile);
+    const std::uint32_t tiles = at<RootData>(rootAt_).mTableSize;
+    if (tiles > maxTiles) fail("root claims " + std::to_string(tiles) + " tiles, more than its section holds");
+    std::uint64_t next = rootAt_ + sizeof(RootData) + std::uint64_t(tiles) * sizeof(Tile);
+    Level* levels[3] = {&leaf_, &lower_, &upper_};
+    const std::uint64_t strides[3] = {sizeof(LeafData), sizeof(LowerData), sizeof(UpperData)};
+    static const char* const names[3] = {"leaf", "lower", "upper"};
+    for (int l = 2; l >= 0; --l) {
+        Level& v = *levels[l];
+        v.stride = strides[l];
+        v.count = t.mNodeCount[l];
+        v.begin = kGridBytes + t.mNodeOffset[l];
+        if (v.count == 0) {
+            v.begin = next;
+            continue;
+        }
+        if (t.mNodeOffset[l] > size_ || v.begin < next || v.count > (size_ - std::min(size_, v.begin)) / v.stride)
+            fail("places its " + std::to_string(v.count) + " " + names[l] + " nodes outside their part of the section");
+        next = v.end();
+    }
+    if (upper_.count == 0 && (lower_.count || leaf_.count)) fail("has nodes that no root tile can reach");
+    facts_.leaves = leaf_.count;
+}
+
+void Checker::checkRoot() {
+    const auto& root = at<RootData>(rootAt_);
+    std::vector<std::uint64_t> keys;
+    std::vector<char> used(upper_.count, 0);
+    upperOrigin_.resize(upper_.count);
+    const Tile* tiles = reinterpret_cast<const Tile*>(p_ + rootAt_ + sizeof(RootData));
+    for (std::uint32_t i = 0; i < root.mTableSize; ++i) {
+        const Tile& t = tiles[i];
+        if (!t.isChild()) continue;  // a constant tile: the lookups report it empty, which it is for a converter
+        const std::int64_t u = upper_.indexOf(rootAt_, t.child);
+        if (u < 0) fail("root tile " + std::to_string(i) + " points outside the upper nodes");
+        if (used[std::size_t(u)]++) fail("reaches upper node " + std::to_string(u) + " twice");
+        const nanovdb::Coord o = t.origin();
+        for (int a = 0; a < 3; ++a)
+            if (o[a] < 0 || o[a] >= cells_[a]) fail("has a root tile outside the lattice's cells");
+        upperOrigin_[std::size_t(u)] = o;
+        keys.push_back(t.key);
+    }
+    std::sort(keys.begin(), keys.end());
+    if (std::adjacent_find(keys.begin(), keys.end()) != keys.end()) fail("has two root tiles with the same key");
+    if (keys.size() != upper_.count) fail("has upper nodes that no root tile reaches");
+}
+
+// Upper (Log2Dim 5) and lower (4) nodes alike: the stored origin matches the path, every child bit points at a
+// node of the next level that nothing else points at.
+template <class NodeData, int Log2Dim, int ChildTotal>
+void Checker::checkInternal(const Level& level, const Level& children, std::vector<nanovdb::Coord>& origins,
+                            std::vector<nanovdb::Coord>& childOrigins, const char* name, const char* childName) {
+    constexpr std::uint32_t kChildren = 1u << (3 * Log2Dim);
+    constexpr int kMask = (1 << (Log2Dim + ChildTotal)) - 1;
+    std::vector<char> used(children.count, 0);
+    childOrigins.resize(children.count);
+    std::uint64_t reached = 0;
+    for (std::uint64_t n = 0; n < level.count; ++n) {
+        const std::uint64_t addr = level.begin + n * level.stride;
+        const auto& node = at<NodeData>(addr);
+        const nanovdb::Coord o = origins[std::size_t(n)];
+        if ((node.mBBox.min() & ~kMask) != o) fail(std::string("has a ") + name + " node whose origin is not where its parent puts it");
+        for (auto it = node.mChildMask.beginOn(); it; ++it) {
+            const std::uint32_t c = *it;
+            if (c >= kChildren) fail(std::string("has a corrupt ") + name + " child mask");
+            const std::int64_t k = children.indexOf(addr, node.mTable[c].child);
+            if (k < 0) fail(std::string("has a ") + name + " node pointing outside the " + childName + " nodes");
+            if (used[std::size_t(k)]++) fail(std::string("reaches ") + childName + " node " + std::to_string(k) + " twice");
+            const std::uint32_t m = c & ((1u << 2 * Log2Dim) - 1);
+            childOrigins[std::size_t(k)] = o + nanovdb::Coord(int(c >> 2 * Log2Dim) << ChildTotal,
+                                                             int(m >> Log2Dim) << ChildTotal,
+                                                             int(m & ((1u << Log2Dim) - 1)) << ChildTotal);
+            ++reached;
+        }
+    }
+    if (reached != children.count) fail(std::string("has ") + childName + " nodes that no " + name + " node reaches");
+}
+
+void Checker::checkLeaves() {
+    for (std::uint64_t n = 0; n < leaf_.count; ++n) {
+        const auto& leaf = at<LeafData>(leaf_.begin + n * leaf_.stride);
+        const nanovdb::Coord o = leafOrigin_[std::size_t(n)];
+        if ((leaf.mBBoxMin & ~7) != o) fail("has a leaf whose origin is not where its parent puts it");
+        for (int a = 0; a < 3; ++a)
+            if (o[a] < 0 || o[a] >= cells_[a]) fail("has a leaf outside the lattice's cells");
+        // Bit (x << 6) | (y << 3) | z is cell o + (x, y, z): no active cell may lie past the lattice's last cell.
+        for (int x = 0; x < 8; ++x) {
+            const std::uint64_t word = leaf.mValueMask.template getWord<std::uint64_t>(x);
+            facts_.activeVoxels += std::bitset<64>(word).count();
+            if (!word) continue;
+            for (int b = 0; b < 64; ++b)
+                if ((word >> b) & 1) {
+                    const int y = b >> 3, z = b & 7;
+                    if (o[0] + x >= cells_[0] || o[1] + y >= cells_[1] || o[2] + z >= cells_[2])
+                        fail("has active cells outside the lattice");
+                }
+        }
+    }
+}
+
+MaskFacts Checker::run() {
+    checkGridHeader();
+    checkLayout();
+    checkRoot();
+    checkInternal<UpperData, 5, 7>(upper_, lower_, upperOrigin_, lowerOrigin_, "upper", "lower");
+    checkInternal<LowerData, 4, 3>(lower_, leaf_, lowerOrigin_, leafOrigin_, "lower", "leaf");
+    checkLeaves();
+    if (at<TreeData>(kGridBytes).mVoxelCount != facts_.activeVoxels)
+        fail("counts " + std::to_string(at<TreeData>(kGridBytes).mVoxelCount) + " active voxels but holds " +
+             std::to_string(facts_.activeVoxels));
+    // Safe now: every offset NanoVDB's validator and checksum follow has been checked above.
+    const std::string verdict = nanovdb::GridValidator<nanovdb::ValueMask>::check(*reinterpret_cast<const Grid*>(p_), true);
+    if (!verdict.empty()) fail("fails NanoVDB's validation: " + verdict);
+    return facts_;
+}
+
+}  // namespace
+
+MaskFacts checkMaskGrid(const std::uint8_t* grid, std::uint64_t size, const Lattice& lattice, const std::string& path) {
+    return Checker(grid, size, lattice, path).run();
+}
+
+}  // namespace pv
