@@ -111,6 +111,8 @@ catch_discover_tests(pvcast-tests)
 # CTest reports as skipped (visibly), never as passed.
 add_executable(pvcast-vulkan-tests tests/test_vulkan.cpp)
 target_compile_options(pvcast-vulkan-tests PRIVATE ${PV_WARNINGS})
+target_compile_definitions(pvcast-vulkan-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
+add_dependencies(pvcast-vulkan-tests pvcast)
 target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 

@@ -13,61 +13,18 @@
 #include <vector>
 
 #include "cli/command_line.h"
+#include "cli_run.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int status;
-    std::string err, out;
-};
-
-// A scratch directory per test case, removed afterwards.
-struct Scratch {
-    fs::path dir;
-    Scratch() {
-        dir = fs::temp_directory_path() / ("pvcast-cli-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
-        fs::create_directories(dir);
-    }
-    ~Scratch() { fs::remove_all(dir); }
-    std::string operator/(const std::string& name) const { return (dir / name).string(); }
-    std::size_t fileCount() const { return std::size_t(std::distance(fs::directory_iterator(dir), fs::directory_iterator())); }
-    static int& counter() {
-        static int c = 0;
-        return c;
-    }
-};
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path);
-    std::stringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
-
-Run pvcast(const Scratch& s, const std::string& args) {
-    std::string cmd = std::string(PV_CLI_PATH) + " " + args + " >" + (s / "stdout.txt") + " 2>" + (s / "stderr.txt") + " </dev/null";
-    int rc = std::system(cmd.c_str());
-    Run r{WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(s / "stderr.txt"), slurp(s / "stdout.txt")};
-    fs::remove(s / "stdout.txt");
-    fs::remove(s / "stderr.txt");
-    return r;
-}
-
-void writeFloats(const std::string& path, const std::vector<float>& v) {
-    std::ofstream f(path, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
-}
-
-// One line on stderr, naming the problem, non-zero exit.
-void requireCleanFailure(const Run& r, const std::string& mentions) {
-    INFO("stderr: " << r.err);
-    REQUIRE(r.status != 0);
-    REQUIRE(r.err.rfind("pvcast: error: ", 0) == 0);
-    REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    REQUIRE(r.err.find(mentions) != std::string::npos);
-}
+using pvtest::Run;
+using pvtest::Scratch;
+using pvtest::pvcast;
+using pvtest::requireCleanFailure;
+using pvtest::slurp;
+using pvtest::writeFloats;
 
 }  // namespace
 

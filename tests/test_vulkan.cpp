@@ -21,6 +21,7 @@
 #include "render/vk_check.h"
 #include "render/vk_context.h"
 #include "render/vulkan_renderer.h"
+#include "pvb_crafts.h"
 
 namespace fs = std::filesystem;
 
@@ -388,4 +389,18 @@ TEST_CASE("vulkan result codes are named in errors", "[vulkan]") {
     CHECK_NOTHROW(PV_VK_CHECK(VK_SUCCESS));
     CHECK_THROWS_WITH(PV_VK_CHECK(VK_ERROR_OUT_OF_HOST_MEMORY),
                       Catch::Contains("VK_ERROR_OUT_OF_HOST_MEMORY") && Catch::Contains("Vulkan:"));
+}
+
+TEST_CASE("the Vulkan render refuses crafted containers with one line, never a blank image", "[vulkan][hostile]") {
+    requireVulkan();
+    pvcraft::Scratch s;
+    const std::string base = pvcraft::baseContainer(s);
+    for (const pvcraft::Craft& c : pvcraft::crafts()) {
+        INFO(c.what);
+        const std::string path = pvcraft::craftFile(s, base, c);
+        pvtest::requireCleanFailure(pvtest::pvcast(s, "render " + path + " --backend vulkan --device llvmpipe --width 16 "
+                                                      "--height 16 -o " + (s / "x.png")),
+                                    c.message);
+        CHECK_FALSE(fs::exists(s / "x.png"));
+    }
 }

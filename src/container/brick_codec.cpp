@@ -5,6 +5,7 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 
@@ -62,6 +63,10 @@ void decodeBrick(const void* frame, std::size_t size, Brick& out) {
         for (int byte = 0; byte < 4; ++byte)
             for (int i = 0; i < kBrickNodes; ++i) d[i * 4 + byte] = static_cast<unsigned char>(plane[byte * kBrickNodes + i]);
     }
+    // The converter never stores NaN or Inf (it refuses them or zeroes them), and the kernel would carry them into
+    // the image: a brick holding any is damaged or forged, whatever its checksum says.
+    for (float x : out.data)
+        if (!std::isfinite(x)) throw Error("corrupt brick: it holds NaN or Inf values");
 }
 
 std::uint32_t checksum(const void* data, std::size_t size) {

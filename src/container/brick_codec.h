@@ -30,7 +30,7 @@ struct Brick {
 // Shuffling groups the slowly varying exponent bytes, which is worth about 1.3x over plain zstd on floats.
 std::string encodeBrick(const Brick& b, int level = 3);
 
-// Inverse of encodeBrick; throws pv::Error on a corrupt or wrong-sized frame.
+// Inverse of encodeBrick; throws pv::Error on a corrupt or wrong-sized frame, or one holding NaN or Inf.
 void decodeBrick(const void* frame, std::size_t size, Brick& out);
 
 // CRC-32 (zlib's) of a byte range: the container's checksum.

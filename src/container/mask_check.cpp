@@ -25,6 +25,8 @@ using UpperData = nanovdb::NanoUpper<nanovdb::ValueMask>::DataType;
 using LowerData = nanovdb::NanoLower<nanovdb::ValueMask>::DataType;
 using LeafData = nanovdb::NanoLeaf<nanovdb::ValueMask>::DataType;
 
+const char* article(const char* name) { return name[0] == 'u' ? "has an " : "has a "; }
+
 constexpr std::uint64_t kGridBytes = sizeof(nanovdb::GridData);
 constexpr std::uint64_t kTreeBytes = sizeof(TreeData);
 
@@ -169,12 +171,12 @@ void Checker::checkInternal(const Level& level, const Level& children, std::vect
         const std::uint64_t addr = level.begin + n * level.stride;
         const auto& node = at<NodeData>(addr);
         const nanovdb::Coord o = origins[std::size_t(n)];
-        if ((node.mBBox.min() & ~kMask) != o) fail(std::string("has a ") + name + " node whose origin is not where its parent puts it");
+        if ((node.mBBox.min() & ~kMask) != o) fail(std::string(article(name)) + name + " node whose origin is not where its parent puts it");
         for (auto it = node.mChildMask.beginOn(); it; ++it) {
             const std::uint32_t c = *it;
             if (c >= kChildren) fail(std::string("has a corrupt ") + name + " child mask");
             const std::int64_t k = children.indexOf(addr, node.mTable[c].child);
-            if (k < 0) fail(std::string("has a ") + name + " node pointing outside the " + childName + " nodes");
+            if (k < 0) fail(std::string(article(name)) + name + " node pointing outside the " + childName + " nodes");
             if (used[std::size_t(k)]++) fail(std::string("reaches ") + childName + " node " + std::to_string(k) + " twice");
             const std::uint32_t m = c & ((1u << 2 * Log2Dim) - 1);
             childOrigins[std::size_t(k)] = o + nanovdb::Coord(int(c >> 2 * Log2Dim) << ChildTotal,
