@@ -68,8 +68,9 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     auto reader1 = std::make_unique<SlabReader>(openV, opts, st, capacity);
     const Lattice L = reader1->lattice();
     const Dims& n = L.dims;
-    // Only the dims check: memory is bounded by the slab windows, not by the lattice's size.
+    // Memory is bounded by the slab windows (a few dozen whole node planes of v and w), not by the lattice's size.
     checkDims(n, 1, ~std::size_t(0));
+    checkDims({n[0], n[1], 6 * capacity}, 3);
     const Dims cells{n[0] - 1, n[1] - 1, n[2] - 1};
     const std::size_t cellCount = std::size_t(cells[0]) * cells[1] * cells[2];
     const int rows = (cells[2] + kLeafDim - 1) / kLeafDim;
@@ -78,9 +79,10 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     tbb::combinable<float> contextMax([] { return 0.f; });
     Progress bar("convert", std::size_t(2 * rows), opts.progress);
 
+    if (!(opts.radius >= 0 && std::isfinite(opts.radius)))
+        throw Error("--radius must be a positive number of world units, got " + std::to_string(opts.radius));
     double radius = opts.radius > 0 ? opts.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
-    Dims dil;
-    for (int a = 0; a < 3; ++a) dil[a] = int(std::ceil(radius / L.spacing[a] - 1e-9));
+    const Dims dil = maskDilation(radius, L);  // refuses a radius beyond the domain, at most the grid's cells
     LeafGrid lg{{(cells[0] + 7) / 8, (cells[1] + 7) / 8, (cells[2] + 7) / 8}};
     std::vector<std::uint8_t> leafOn(lg.count(), 0);
     TopologyBuilder topo(L);
@@ -196,7 +198,7 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     std::uint64_t activeLeaves = 0;
     for (auto x : leafOn) activeLeaves += x;
     Dims leafHalo;
-    for (int a = 0; a < 3; ++a) leafHalo[a] = (int(std::ceil(wander / L.spacing[a])) + 1 + 7) / 8;
+    for (int a = 0; a < 3; ++a) leafHalo[a] = std::min((int(std::min(std::ceil(wander / L.spacing[a]), 1e9)) + 1 + 7) / 8, lg.n[a]);
     std::vector<std::uint8_t> dataLeaf = leafOn;
     dilateBox(dataLeaf, lg.n, leafHalo);
     for (int k = 0; k < lg.n[2]; ++k)

@@ -5,9 +5,12 @@
 #include <charconv>
 #include <cmath>
 
+#include "converter/reader_formats.h"
 #include "converter/text_parse.h"
 #include "converter/text_scanner.h"
 #include "core/error.h"
+#include "core/printable.h"
+#include "core/files.h"
 
 namespace pv {
 
@@ -32,10 +35,10 @@ Columns parseHeader(const std::string& path, const std::string& line) {
         const std::size_t colon = w[i].find(':');
         const auto number = text::parseInt(w[i].substr(0, colon == std::string::npos ? 0 : colon));
         if (colon == std::string::npos || !number || *number != (long long)i || colon + 1 == w[i].size())
-            throw Error("'" + path + "': header entry '" + w[i] + "' is not '" + std::to_string(i) + ":NAME'; " + expected);
+            throw Error("'" + path + "': header entry '" + shown(w[i]) + "' is not '" + std::to_string(i) + ":NAME'; " + expected);
         const std::string name = w[i].substr(colon + 1);
         if (i <= 4 && text::lower(name) != kFixed[i - 1])
-            throw Error("'" + path + "': header column " + std::to_string(i) + " is '" + name + "', not '" +
+            throw Error("'" + path + "': header column " + std::to_string(i) + " is '" + shown(name) + "', not '" +
                         kFixed[i - 1] + "'; " + expected);
         if (i > 4 && name == "U") c.u = i - 1;
         if (i > 4 && name == "V") c.v = i - 1;
@@ -74,7 +77,7 @@ void parseFields(const std::string& path, const std::string& s, std::size_t line
         if (r.ec != std::errc() || r.ptr != e) {
             const std::string name = out.size() < c.count ? c.names[out.size()] : "past the header's columns";
             throw Error("'" + path + "': line " + std::to_string(lineNo) + ": field " + std::to_string(out.size() + 1) +
-                        " (" + name + ") '" + std::string(p, e) + "' is not a number");
+                        " (" + shown(name) + ") '" + shown(std::string(p, e)) + "' is not a number");
         }
         out.push_back(x);
         p = e;
@@ -122,6 +125,8 @@ public:
 private:
     void finishStep();                 // maps the samples of the current step onto the grid
     void setLattice();                 // from opts, or fitted to the first step's points
+    void checkGridSize() const;        // the points must cover the grid, and a step must fit in memory
+    void checkStepMemory(std::size_t steps) const;
     std::size_t nodeOf(const Sample& s) const;
     std::string where(std::size_t line) const { return "'" + path_ + "': line " + std::to_string(line); }
 
@@ -179,6 +184,8 @@ void Parser::setLattice() {
         l = {opts_.dims, opts_.origin, opts_.spacing};
         l.origin[2] = 0;
         l.spacing[2] = 1;
+        checkLattice(path_, l, 2, Shape::Frame);
+        checkGridSize();
         return;
     }
     std::vector<double> xs, ys;
@@ -188,9 +195,30 @@ void Parser::setLattice() {
     l.spacing[2] = 1;
     fitAxis(path_, xs, "x", l.dims[0], l.origin[0], l.spacing[0]);
     fitAxis(path_, ys, "y", l.dims[1], l.origin[1], l.spacing[1]);
-    if (double(l.dims[0]) * double(l.dims[1]) > 1e9)
-        throw Error("'" + path_ + "': the points span a grid of " + text::dimsText(l.dims) +
-                    " nodes, too many for one step; give --dims, --origin and --spacing");
+    checkGridSize();
+}
+
+// Before anything is allocated per node: a solid may hide some of the grid's points, never most of them, so a few
+// lines cannot imply a huge lattice; and each step's (u, v) must fit the memory this machine has.
+void Parser::checkGridSize() const {
+    const Lattice& l = out_.lattice;
+    const double nodes = double(l.dims[0]) * double(l.dims[1]);
+    if (nodes > 8 * double(step_.size()))
+        throw Error("'" + path_ + "': the first step's " + std::to_string(step_.size()) + " points are too few for the " +
+                    std::to_string(l.dims[0]) + "x" + std::to_string(l.dims[1]) + " grid " +
+                    (opts_.haveDims ? "of --dims" : "they span") + " (" + numberText(nodes) +
+                    " nodes); a solid can hide some points, not most: give --dims, --origin and --spacing of the "
+                    "sampled grid");
+    checkStepMemory(1);
+}
+
+void Parser::checkStepMemory(std::size_t steps) const {
+    const double bytes = double(steps) * double(out_.lattice.dims[0]) * double(out_.lattice.dims[1]) * 2 * sizeof(float);
+    const double avail = double(availableMemoryBytes());
+    if (bytes > avail)
+        throw Error("'" + path_ + "': " + std::to_string(steps) + " steps on a grid of " + text::dimsText(out_.lattice.dims) +
+                    " need " + numberText(std::round(bytes / double(1 << 20))) + " MiB, more than the " +
+                    numberText(std::round(avail / double(1 << 20))) + " MiB this machine has available; refusing");
 }
 
 std::size_t Parser::nodeOf(const Sample& s) const {
@@ -214,6 +242,7 @@ void Parser::finishStep() {
         throw Error("'" + path_ + "': ragged steps: t = " + numberText(t_) + " has " + std::to_string(step_.size()) +
                     " points (ending at line " + std::to_string(step_.back().line) + ") but t = " +
                     numberText(out_.times[0]) + " has " + std::to_string(count0_));
+    if (!first) checkStepMemory(out_.times.size() + 1);
     seen_.assign(nodes, 0);
     const std::size_t base = out_.uv.size();
     out_.uv.resize(base + 2 * nodes, 0.f);  // zero: the no-slip velocity of the solid's skipped points

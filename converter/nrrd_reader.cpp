@@ -13,6 +13,7 @@
 #include "converter/text_scanner.h"
 #include "converter/zlib_sources.h"
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace pv {
 
@@ -58,7 +59,7 @@ std::optional<Vec3d> parseVector(const std::string& text) {
 std::vector<std::optional<Vec3d>> parseDirections(const std::string& path, const std::string& value) {
     std::vector<std::optional<Vec3d>> out;
     std::size_t i = 0;
-    const std::string bad = "'" + path + "': cannot parse 'space directions: " + value + "'";
+    const std::string bad = "'" + path + "': cannot parse 'space directions: " + shown(value) + "'";
     while ((i = value.find_first_not_of(" \t", i)) != std::string::npos) {
         if (value[i] == '(') {
             std::size_t close = value.find(')', i);
@@ -81,19 +82,19 @@ void checkMagic(const std::string& path, const std::string& line) {
     if (line.size() != 8 || line.compare(0, 4, "NRRD") != 0)
         throw Error("'" + path + "' is not a NRRD file (first line is not NRRD0001..NRRD0005)");
     if (line.compare(4, 3, "000") != 0 || line[7] < '1' || line[7] > '5')
-        throw Error("'" + path + "': unsupported NRRD version '" + line + "' (need NRRD0001..NRRD0005)");
+        throw Error("'" + path + "': unsupported NRRD version '" + shown(line) + "' (need NRRD0001..NRRD0005)");
 }
 
 void parseField(const std::string& path, int lineNo, const std::string& line, NrrdHeader& h) {
     const std::size_t colon = line.find(':');
     if (colon == std::string::npos)
-        throw Error("'" + path + "' line " + std::to_string(lineNo) + ": expected 'field: value', got '" + line + "'");
+        throw Error("'" + path + "' line " + std::to_string(lineNo) + ": expected 'field: value', got '" + shown(line) + "'");
     if (colon + 1 < line.size() && line[colon + 1] == '=') return;  // "key:=value" pairs carry no geometry
     const std::string key = lower(trim(line.substr(0, colon)));
     const std::string value = trim(line.substr(colon + 1));
     auto intOf = [&](const std::string& s) {
         auto v = parseInt(s);
-        if (!v) throw Error("'" + path + "': '" + key + ": " + value + "' is not an integer");
+        if (!v) throw Error("'" + path + "': '" + shown(key + ": " + value) + "' is not an integer");
         return *v;
     };
     if (key == "dimension") {
@@ -111,19 +112,19 @@ void parseField(const std::string& path, int lineNo, const std::string& line, Nr
         h.kinds = words(lower(value));
     } else if (key == "space origin") {
         h.origin = parseVector(value);
-        if (!h.origin) throw Error("'" + path + "': cannot parse 'space origin: " + value + "'");
+        if (!h.origin) throw Error("'" + path + "': cannot parse 'space origin: " + shown(value) + "'");
     } else if (key == "spacings") {
         std::vector<double> s;
         for (const auto& w : words(value)) {
             auto x = parseDouble(w);
-            if (!x) throw Error("'" + path + "': cannot parse 'spacings: " + value + "'");
+            if (!x) throw Error("'" + path + "': cannot parse 'spacings: " + shown(value) + "'");
             s.push_back(*x);
         }
         h.spacings = s;
     } else if (key == "space directions") {
         h.directions = parseDirections(path, value);
     } else if (key == "space dimension") {
-        if (intOf(value) != 3) throw Error("'" + path + "': space dimension " + value + " is not supported (need 3)");
+        if (intOf(value) != 3) throw Error("'" + path + "': space dimension " + shown(value) + " is not supported (need 3)");
     } else if (key == "data file" || key == "datafile") {
         h.dataFile = value;
     } else if (key == "line skip" || key == "lineskip") {
@@ -174,8 +175,8 @@ std::size_t sampleSize(const std::string& path, const NrrdHeader& h) {
     if (h.type == "float") return 4;
     if (h.type == "double") return 8;
     for (const char* t : kIntegerTypes)
-        if (h.type == t) throw Error("'" + path + "': unsupported NRRD type '" + h.type + "' (only float and double)");
-    throw Error("'" + path + "': unknown NRRD type '" + h.type + "'");
+        if (h.type == t) throw Error("'" + path + "': unsupported NRRD type '" + shown(h.type) + "' (only float and double)");
+    throw Error("'" + path + "': unknown NRRD type '" + shown(h.type) + "'");
 }
 
 // Fills dims, components, origin and spacing from the header; rejects anything not axis-aligned.
@@ -198,7 +199,7 @@ Lattice latticeOf(const std::string& path, const NrrdHeader& h, int& components)
                         " entries but dimension is " + std::to_string(h.dimension));
         if (first && (h.kinds[0] == "domain" || h.kinds[0] == "space"))
             throw Error("'" + path + "': the first axis of a 4-D NRRD must hold the vector components, but its kind is '" +
-                        h.kinds[0] + "'");
+                        shown(h.kinds[0]) + "'");
     }
 
     Lattice l;
@@ -240,10 +241,10 @@ std::unique_ptr<VolumeReader> openNrrdVolume(const std::string& nhdrPath, Shape 
     if (h.encoding.empty()) throw Error("'" + nhdrPath + "' has no 'encoding:' line");
     const bool gzip = h.encoding == "gzip" || h.encoding == "gz";
     if (h.encoding != "raw" && !gzip)
-        throw Error("'" + nhdrPath + "': unsupported NRRD encoding '" + h.encoding + "' (only raw and gzip)");
-    if (h.endian.empty()) throw Error("'" + nhdrPath + "' has no 'endian:' line (required for " + h.type + ")");
+        throw Error("'" + nhdrPath + "': unsupported NRRD encoding '" + shown(h.encoding) + "' (only raw and gzip)");
+    if (h.endian.empty()) throw Error("'" + nhdrPath + "' has no 'endian:' line (required for " + shown(h.type) + ")");
     if (h.endian != "little" && h.endian != "big")
-        throw Error("'" + nhdrPath + "': unknown endian '" + h.endian + "' (need little or big)");
+        throw Error("'" + nhdrPath + "': unknown endian '" + shown(h.endian) + "' (need little or big)");
     if (h.lineSkip < 0 || h.byteSkip < -1)
         throw Error("'" + nhdrPath + "': line skip must be >= 0 and byte skip >= -1");
     if (gzip && h.byteSkip == -1)
@@ -257,7 +258,7 @@ std::unique_ptr<VolumeReader> openNrrdVolume(const std::string& nhdrPath, Shape 
     if (!h.dataFile.empty()) {
         const auto w = words(h.dataFile);
         if (h.dataFile == "LIST" || (w.size() >= 4 && w[0].find('%') != std::string::npos))
-            throw Error("'" + nhdrPath + "': multi-file data ('data file: " + h.dataFile + "') is not supported");
+            throw Error("'" + nhdrPath + "': multi-file data ('data file: " + shown(h.dataFile) + "') is not supported");
         fs::path p(h.dataFile);
         if (p.is_relative()) p = fs::path(nhdrPath).parent_path() / p;
         dataFile = openShared(p.string());

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <charconv>
 
+#include "core/printable.h"
+
 namespace pv::text {
 
 namespace {
@@ -65,7 +67,7 @@ std::string sizeVerdict(std::uint64_t have, std::uint64_t need) { return have < 
 std::string quotedList(const std::vector<std::string>& names) {
     if (names.empty()) return "none";
     std::string out;
-    for (const auto& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
+    for (const auto& n : names) out += (out.empty() ? "'" : ", '") + shown(n) + "'";  // names come from files
     return out;
 }
 

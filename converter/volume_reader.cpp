@@ -46,7 +46,7 @@ void checkLattice(const std::string& path, const Lattice& l, int components, Sha
 
 namespace {
 
-enum class Format { Raw, Nrrd, VtkLegacy, Vti, Vdb, Gerris, Unknown };
+enum class Format { Raw, Nrrd, VtkLegacy, Vti, Vdb, Gerris, Pvb, Unknown };
 
 Format byExtension(const std::string& path) {
     const std::string ext = text::lower(std::filesystem::path(path).extension().string());
@@ -55,6 +55,7 @@ Format byExtension(const std::string& path) {
     if (ext == ".vtk") return Format::VtkLegacy;
     if (ext == ".vti") return Format::Vti;
     if (ext == ".vdb") return Format::Vdb;
+    if (ext == ".pvb") return Format::Pvb;
     return Format::Unknown;
 }
 
@@ -70,6 +71,7 @@ Format byContent(const std::string& path) {
     // OpenVDB files start with the 64-bit magic number 0x56444220 (" BDV" little-endian).
     if (n >= 8 && std::memcmp(head, "\x20\x42\x44\x56\0\0\0\0", 8) == 0) return Format::Vdb;
     if (looksLikeGerrisLocation(s)) return Format::Gerris;
+    if (n >= 8 && std::memcmp(head, "PVBRICK\0", 8) == 0) return Format::Pvb;
     return Format::Unknown;
 }
 
@@ -78,7 +80,10 @@ Format byContent(const std::string& path) {
 std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
     Format f = byExtension(path);
     if (f == Format::Unknown) f = byContent(path);
-    else if (f == Format::Raw && byContent(path) == Format::Gerris) f = Format::Gerris;  // solver output named .dat
+    else if (f == Format::Raw) {
+        const Format c = byContent(path);  // solver output named .dat, or a container renamed
+        if (c == Format::Gerris || c == Format::Pvb) f = c;
+    }
     if (f == Format::Unknown && opts.haveDims) f = Format::Raw;
     switch (f) {
         case Format::Raw: return openRawVolume(path, opts, shape);
@@ -87,6 +92,9 @@ std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const Reade
         case Format::Vti: return openVtiVolume(path, opts, shape);
         case Format::Vdb: return openVdbVolume(path, opts, shape);
         case Format::Gerris: return openGerrisVolume(path, opts, shape);
+        case Format::Pvb:
+            throw Error("'" + path + "' is a .pvb container, which is converter output, not input: render, extract or "
+                        "info it directly, or convert the field it was made from");
         case Format::Unknown: break;
     }
     throw Error("'" + path +

@@ -17,6 +17,7 @@
 #include "converter/text_parse.h"
 #include "converter/zlib_sources.h"
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace pv {
 
@@ -77,14 +78,14 @@ void XMLCALL onStart(void* user, const XML_Char* el, const XML_Char** atts) {
             return;
         }
         if (!d.sawRoot) {
-            if (name != "VTKFile") return stopWith(d, "not a VTK XML file (root element is <" + name + ">)");
+            if (name != "VTKFile") return stopWith(d, "not a VTK XML file (root element is <" + shown(name) + ">)");
             d.sawRoot = true;
             d.fileType = attr(atts, "type");
             d.byteOrder = attr(atts, "byte_order");
             d.headerType = attr(atts, "header_type");
             d.compressor = attr(atts, "compressor");
             if (d.fileType != "ImageData")
-                return stopWith(d, "unsupported VTK XML file type '" + d.fileType + "' (only ImageData)");
+                return stopWith(d, "unsupported VTK XML file type '" + shown(d.fileType) + "' (only ImageData)");
         } else if (name == "ImageData") {
             d.sawImageData = true;
             d.wholeExtent = attr(atts, "WholeExtent");
@@ -168,11 +169,11 @@ std::vector<double> numbers(const std::string& path, const std::string& what, co
     std::vector<double> out;
     for (const auto& w : words(s)) {
         auto v = parseDouble(w);
-        if (!v) throw Error("'" + path + "': cannot parse " + what + " '" + s + "'");
+        if (!v) throw Error("'" + path + "': cannot parse " + what + " '" + shown(s) + "'");
         out.push_back(*v);
     }
     if (out.size() != n)
-        throw Error("'" + path + "': " + what + " '" + s + "' has " + std::to_string(out.size()) + " numbers, need " +
+        throw Error("'" + path + "': " + what + " '" + shown(s) + "' has " + std::to_string(out.size()) + " numbers, need " +
                     std::to_string(n));
     return out;
 }
@@ -185,12 +186,12 @@ Lattice latticeOf(const std::string& path, const VtiDocument& d) {
     std::vector<long long> ext;
     for (const auto& w : words(d.wholeExtent)) {
         auto v = parseInt(w);
-        if (!v) throw Error("'" + path + "': cannot parse WholeExtent '" + d.wholeExtent + "'");
+        if (!v) throw Error("'" + path + "': cannot parse WholeExtent '" + shown(d.wholeExtent) + "'");
         ext.push_back(*v);
     }
-    if (ext.size() != 6) throw Error("'" + path + "': WholeExtent '" + d.wholeExtent + "' needs 6 integers");
+    if (ext.size() != 6) throw Error("'" + path + "': WholeExtent '" + shown(d.wholeExtent) + "' needs 6 integers");
     if (!d.pieceExtent.empty() && words(d.pieceExtent) != words(d.wholeExtent))
-        throw Error("'" + path + "': piece Extent '" + d.pieceExtent + "' differs from WholeExtent '" + d.wholeExtent +
+        throw Error("'" + path + "': piece Extent '" + shown(d.pieceExtent) + "' differs from WholeExtent '" + shown(d.wholeExtent) +
                     "'; only whole-extent pieces are supported");
     Lattice l;
     const std::vector<double> o = d.origin.empty() ? std::vector<double>{0, 0, 0} : numbers(path, "Origin", d.origin, 3);
@@ -202,14 +203,14 @@ Lattice latticeOf(const std::string& path, const VtiDocument& d) {
         for (int c = 0; c < 3; ++c) {
             const double v = dir[std::size_t(3 * r + c)];
             if ((r == c) ? !(v > 0 && std::isfinite(v)) : v != 0)
-                throw Error("'" + path + "': Direction '" + d.direction +
+                throw Error("'" + path + "': Direction '" + shown(d.direction) +
                             "' is not axis-aligned with positive axes; only such image orientations are supported");
         }
     for (std::size_t a = 0; a < 3; ++a) {
         const long long lo = ext[2 * a], hi = ext[2 * a + 1];
         const long long n = hi - lo + 1;
         if (lo < -(1LL << 40) || hi > (1LL << 40) || n < 1 || n > std::numeric_limits<int>::max())
-            throw Error("'" + path + "': WholeExtent '" + d.wholeExtent + "' gives " + std::to_string(n) +
+            throw Error("'" + path + "': WholeExtent '" + shown(d.wholeExtent) + "' gives " + std::to_string(n) +
                         " nodes along axis " + std::to_string(a));
         l.dims[a] = int(n);
         l.spacing[a] = s[a] * dir[4 * a];
@@ -229,15 +230,15 @@ Encoding encodingOf(const std::string& path, const VtiDocument& d) {
     if (d.headerType == "UInt64")
         e.headerBytes = 8;
     else if (!d.headerType.empty() && d.headerType != "UInt32")
-        throw Error("'" + path + "': unsupported header_type '" + d.headerType + "' (need UInt32 or UInt64)");
+        throw Error("'" + path + "': unsupported header_type '" + shown(d.headerType) + "' (need UInt32 or UInt64)");
     if (d.byteOrder == "BigEndian")
         e.bigEndian = true;
     else if (!d.byteOrder.empty() && d.byteOrder != "LittleEndian")
-        throw Error("'" + path + "': unknown byte_order '" + d.byteOrder + "'");
+        throw Error("'" + path + "': unknown byte_order '" + shown(d.byteOrder) + "'");
     if (d.compressor == "vtkZLibDataCompressor")
         e.compressed = true;
     else if (!d.compressor.empty())
-        throw Error("'" + path + "': compressor '" + d.compressor + "' is not supported (only vtkZLibDataCompressor)");
+        throw Error("'" + path + "': compressor '" + shown(d.compressor) + "' is not supported (only vtkZLibDataCompressor)");
     return e;
 }
 
@@ -407,10 +408,10 @@ std::unique_ptr<VolumeReader> openVtiVolume(const std::string& path, const Reade
             src = decodeBase64(s, e, need, what);
             description += " base64";
         } else {
-            throw Error("'" + path + "': unknown AppendedData encoding '" + d.appendedEncoding + "' (need raw or base64)");
+            throw Error("'" + path + "': unknown AppendedData encoding '" + shown(d.appendedEncoding) + "' (need raw or base64)");
         }
     } else {
-        throw Error(what + ": unknown format '" + a.format + "' (need ascii, binary or appended)");
+        throw Error(what + ": unknown format '" + shown(a.format) + "' (need ascii, binary or appended)");
     }
     return std::make_unique<ArrayReader>(path, l, comps, type, e.bigEndian, std::move(src), description);
 }

@@ -11,6 +11,7 @@
 #include "converter/text_parse.h"
 #include "converter/text_scanner.h"
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace pv {
 
@@ -88,14 +89,14 @@ std::string LegacyParser::word(const char* what) {
 long long LegacyParser::integer(const char* what) {
     const std::string w = word(what);
     auto v = parseInt(w);
-    if (!v) fail(std::string("expected ") + what + ", got '" + w + "'");
+    if (!v) fail(std::string("expected ") + what + ", got '" + shown(w) + "'");
     return *v;
 }
 
 double LegacyParser::number(const char* what) {
     const std::string w = word(what);
     auto v = parseDouble(w);
-    if (!v) fail(std::string("expected ") + what + ", got '" + w + "'");
+    if (!v) fail(std::string("expected ") + what + ", got '" + shown(w) + "'");
     return *v;
 }
 
@@ -135,7 +136,7 @@ void LegacyParser::array(const std::string& name, const std::string& type, long 
     if (std::uint64_t(tuples) > 8 * file_->size() || count > 8 * file_->size() + 8)
         fail("array '" + name + "' claims " + std::to_string(count) + " values, more than the file can hold (truncated)");
     std::uint64_t each = binaryBytes(type);
-    if (each == 0 && type != "bit") fail("cannot read VTK array '" + name + "' of type '" + type + "'");
+    if (each == 0 && type != "bit") fail("cannot read VTK array '" + shown(name) + "' of type '" + shown(type) + "'");
     if (binary_) scan_.skipLine();  // binary data starts after the header line's newline
     LegacyArray a;
     a.name = unescape(name);
@@ -156,7 +157,7 @@ void LegacyParser::parse() {
     if (!scan_.line(line, 1024)) fail("file ends after the first line (truncated)");  // the title
     if (!scan_.line(line, 256)) fail("file ends before the ASCII/BINARY line (truncated)");
     const std::string format = lower(trim(line));
-    if (format != "ascii" && format != "binary") fail("third line must be ASCII or BINARY, got '" + trim(line) + "'");
+    if (format != "ascii" && format != "binary") fail("third line must be ASCII or BINARY, got '" + shown(trim(line)) + "'");
     binary_ = format == "binary";
 
     bool sawDataset = false;
@@ -166,10 +167,10 @@ void LegacyParser::parse() {
         if (k == "dataset") {
             const std::string kind = word("a dataset type");
             if (lower(kind) != "structured_points")
-                fail("unsupported VTK dataset '" + kind + "' (only STRUCTURED_POINTS)");
+                fail("unsupported VTK dataset '" + shown(kind) + "' (only STRUCTURED_POINTS)");
             sawDataset = true;
         } else if (!sawDataset) {
-            fail("expected 'DATASET STRUCTURED_POINTS', got '" + key + "'");
+            fail("expected 'DATASET STRUCTURED_POINTS', got '" + shown(key) + "'");
         } else if (k == "dimensions") {
             for (int a = 0; a < 3; ++a) {
                 const long long d = integer("DIMENSIONS values");
@@ -208,14 +209,14 @@ void LegacyParser::parse() {
                 array(name, type, comps, tuples, true);
             }
         } else if (section_ == Section::None) {
-            fail("unsupported VTK keyword '" + key + "' before POINT_DATA or CELL_DATA");
+            fail("unsupported VTK keyword '" + shown(key) + "' before POINT_DATA or CELL_DATA");
         } else if (k == "scalars") {
             const std::string name = word("a scalars name"), type = lower(word("a data type"));
             std::string next = word("LOOKUP_TABLE");
             long long comps = 1;
             if (lower(next) != "lookup_table") {
                 auto c = parseInt(next);
-                if (!c) fail("expected a component count or LOOKUP_TABLE after SCALARS, got '" + next + "'");
+                if (!c) fail("expected a component count or LOOKUP_TABLE after SCALARS, got '" + shown(next) + "'");
                 comps = *c;
                 next = word("LOOKUP_TABLE");
             }
@@ -246,7 +247,7 @@ void LegacyParser::parse() {
         } else if (k == "metadata") {
             skipMetadata();
         } else {
-            fail("unsupported VTK keyword '" + key + "'");
+            fail("unsupported VTK keyword '" + shown(key) + "'");
         }
     }
     if (!sawDataset) fail("no DATASET line");

@@ -331,3 +331,26 @@ TEST_CASE("Gerris steps as converter input: one step per frame, time step checke
                         Contains("holds 2 time steps; a frame of a --time-series must hold one"));
     REQUIRE_THROWS_WITH(pv::openVolume(dir.file("f0.txt"), {}), Contains("holds a single time step (t = 0)"));
 }
+
+TEST_CASE("Gerris points or --dims implying a huge grid fail before anything is allocated", "[gerris]") {
+    TempDir dir;
+    // Ten points whose coordinates span 10001 x 10000 nodes: 0.8 GB of (u, v) for a 200-byte file.
+    std::string text = std::string(kHeader) + "\n";
+    for (auto [x, y] : {std::pair{0, 0}, {1, 0}, {10000, 0}, {0, 1}, {0, 9999}, {1, 1}, {5, 5}, {7, 3}, {2, 2}, {3, 3}})
+        text += "0 " + std::to_string(x) + " " + std::to_string(y) + " 0 0.25 0 1 0 0\n";
+    writeBytes(dir.file("bomb.txt"), text);
+    CHECK_THAT(readError(dir.file("bomb.txt")),
+               Contains("10 points are too few for the 10001x10000 grid they span (100010000 nodes)"));
+    // The same guard holds for a grid from the command line; absurd --dims never reach the allocation.
+    writeBytes(dir.file("ok.txt"), joined(kHeader, smallLines()));
+    pv::ReaderOptions o;
+    o.haveDims = true;
+    o.spacing = {0.5, 0.5, 1};
+    o.dims = {100000, 100000, 1};
+    CHECK_THAT(readError(dir.file("ok.txt"), o), Contains("too few for the 100000x100000 grid of --dims"));
+    o.dims = {1, 3, 1};
+    CHECK_THAT(readError(dir.file("ok.txt"), o), Contains("a 2D frame needs dims NX NY 1"));
+    o.dims = {4, 3, 1};
+    o.spacing = {0.5, std::nan(""), 1};
+    CHECK_THAT(readError(dir.file("ok.txt"), o), Contains("spacing along axis 1 is nan"));
+}

@@ -1,6 +1,10 @@
 // The CLI11 definitions of generate, extract and render, and their conversion into a Command.
 #include "cli/command_line.h"
 
+#include <cmath>
+#include <cstdio>
+#include <utility>
+
 #include "core/error.h"
 #include "core/generators.h"
 
@@ -9,11 +13,11 @@ namespace pv {
 namespace {
 
 void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::vector<double>& spacing,
-                     std::vector<double>& origin) {
+                     std::vector<double>& origin, bool containers = true) {
     std::string names;
     for (const auto& g : generators()) names += (names.empty() ? "" : ", ") + g.name;
-    sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: .pvb, .nhdr/.nrrd, .vtk, .vti, .vdb, Gerris OutputLocation text, or raw (with --dims)")
-        ;
+    sub->add_option("input", c.in.input, "a data set (" + names + ") or a file: " + (containers ? ".pvb, " : "") +
+                                              ".nhdr/.nrrd, .vtk, .vti, .vdb, Gerris OutputLocation text, or raw (with --dims)");
     sub->add_option("--dims", dims, "NX NY NZ: resolution of a data set, or of a raw file")->expected(3);
     sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
     sub->add_option("--origin", origin, "OX OY OZ of a raw file (world units)")->expected(3);
@@ -39,6 +43,38 @@ void addVerbosity(CLI::App* sub, Command& c) {
 }
 
 Vec3d vec3Of(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+std::string numberText(double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%g", x);
+    return buf;
+}
+
+// CLI11 reads "nan", "inf" and 1e30 as doubles, and its PositiveNumber lets NaN through (NaN <= 0 is false).
+void requireFinite(const char* option, const std::vector<double>& values) {
+    for (double x : values)
+        if (!std::isfinite(x)) throw CLI::ValidationError(option, "must be finite, got " + numberText(x));
+}
+
+// A size in MiB: finite, within [least, 1 PiB] (beyond that the byte count overflows), and above 0 when least is 0
+// but zero is not allowed.
+void requireMiB(const char* option, double mib, bool zeroAllowed) {
+    constexpr double kMaxMiB = double(std::uint64_t(1) << 30);  // 1 PiB
+    if (!std::isfinite(mib) || mib < 0 || (!zeroAllowed && mib == 0) || mib > kMaxMiB)
+        throw CLI::ValidationError(option, "must be " + std::string(zeroAllowed ? "a non-negative" : "a positive") +
+                                               " number of MiB up to 1073741824 (1 PiB), got " + numberText(mib));
+}
+
+// The subcommand argv names, if it names an unknown one: CLI11 would only say "A subcommand is required".
+void checkSubcommand(CLI::App& app, int argc, const char* const* argv) {
+    if (argc < 2 || argv[1][0] == '-') return;
+    for (const CLI::App* sub : app.get_subcommands({}))
+        if (sub->get_name() == argv[1]) return;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+    throw CLI::ParseError("unknown subcommand '" + std::string(argv[1]) + "' (pvcast knows " + names + ")",
+                          CLI::ExitCodes::ExtrasError);
+}
 
 bool onOff(const std::string& s, const char* what) {
     if (s == "on") return true;
@@ -68,7 +104,7 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     addVerbosity(extract_, cmd_);
 
     convert_ = app_.add_subcommand("convert", "convert a field into a sparse .pvb brick container");
-    addInputOptions(convert_, cmd_, dims_, spacing_, origin_);
+    addInputOptions(convert_, cmd_, dims_, spacing_, origin_, false);  // a container is output, not input
     addWOption(convert_, cmd_);
     convert_->add_option("-o,--output", cmd_.output, "output .pvb file")->required();
     convert_->add_option("--radius", cmd_.render.radius, "tube radius the mask is dilated by, world units (default: one voxel)");
@@ -110,15 +146,15 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     render_->add_flag("--list-devices", cmd_.listDevices, "print the Vulkan devices and exit");
     render_->add_option("--vram-budget", cmd_.vramBudgetMiB,
                         "MiB of device memory for bricks, topology and buffers; beyond it bricks are paged in on "
-                        "demand (default: the device heap less a margin; CPU: half the RAM)")
-        ->check(CLI::PositiveNumber);
+                        "demand (default: the device heap less a margin; CPU: half the RAM)");
     render_->add_option("--host-cache", cmd_.hostCacheMiB, "MiB of decoded bricks kept on the host when paging")
-        ->check(CLI::NonNegativeNumber);
+        ->capture_default_str();
     render_->add_option("--stats-json", cmd_.statsJson, "write work and paging counters of the frame to this JSON file");
     addVerbosity(render_, cmd_);
 }
 
 Command CommandLine::parse(int argc, const char* const* argv) {
+    checkSubcommand(app_, argc, argv);
     app_.parse(argc, argv);
     Command c = cmd_;
     // input and -o are required everywhere except for `render --list-devices`.
@@ -132,14 +168,18 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     else c.kind = Command::Render;
     if (!dims_.empty()) {
         for (double d : dims_)
-            if (d != double(int(d)) || d < 1) throw CLI::ValidationError("--dims", "must be three positive integers");
+            if (!(d >= 1 && d <= 2147483647.0) || d != std::floor(d))
+                throw CLI::ValidationError("--dims", "must be three positive integers");
         c.in.dims = {int(dims_[0]), int(dims_[1]), int(dims_[2])};
     }
     if (!spacing_.empty()) {
         c.in.spacing = vec3Of(spacing_);
         for (double s : spacing_)
-            if (!(s > 0)) throw CLI::ValidationError("--spacing", "must be positive");
+            if (!(s > 0)) throw CLI::ValidationError("--spacing", "must be positive, got " + numberText(s));
     }
+    for (auto [name, values] : {std::pair{"--spacing", &spacing_}, {"--origin", &origin_}, {"--camera-position", &camPos_},
+                                {"--camera-target", &camTarget_}, {"--camera-up", &camUp_}, {"--background", &background_}})
+        requireFinite(name, *values);
     if (!origin_.empty()) c.in.origin = vec3Of(origin_);
     if (!camPos_.empty()) c.render.camera.position = vec3Of(camPos_);
     if (!camTarget_.empty()) c.render.camera.target = vec3Of(camTarget_);
@@ -163,7 +203,20 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (c.nan != "refuse" && c.nan != "zero") throw CLI::ValidationError("--nan", "must be refuse or zero, got '" + c.nan + "'");
     if (c.in.type != "f32" && c.in.type != "f64") throw CLI::ValidationError("--type", "must be f32 or f64");
     if (c.in.endian != "little" && c.in.endian != "big") throw CLI::ValidationError("--endian", "must be little or big");
-    if (!(c.in.dt > 0)) throw CLI::ValidationError("--dt", "must be positive");
+    if (!(c.in.dt > 0 && std::isfinite(c.in.dt))) throw CLI::ValidationError("--dt", "must be positive and finite");
+    requireFinite("--time", {c.in.time});
+    // --radius is optional (0 picks one voxel), but when given it must be a radius: never a silent fallback for NaN.
+    CLI::App* sub = render_->parsed() ? render_ : convert_->parsed() ? convert_ : nullptr;
+    if (sub && sub->count("--radius") && !(c.render.radius > 0 && std::isfinite(c.render.radius)))
+        throw CLI::ValidationError("--radius", "must be a positive number of world units, got " + numberText(c.render.radius));
+    if (render_->parsed()) {
+        if (render_->count("--vram-budget")) requireMiB("--vram-budget", c.vramBudgetMiB, false);
+        requireMiB("--host-cache", c.hostCacheMiB, true);
+        requireFinite("--fov", {c.render.camera.fovDeg});
+        requireFinite("--min-swirl", {c.render.minSwirl});
+    }
+    if (!(c.tolerance > 0 && std::isfinite(c.tolerance))) throw CLI::ValidationError("--tolerance", "must be positive and finite");
+    if (c.zstdLevel < 1 || c.zstdLevel > 22) throw CLI::ValidationError("--level", "must be a zstd level from 1 to 22");
     return c;
 }
 

@@ -4,7 +4,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "core/error.h"
 
 namespace pv {
 
@@ -141,6 +146,27 @@ void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
     }
 }
 
+Dims maskDilation(double radius, const Lattice& L) {
+    double diagonal = 0;
+    for (int a = 0; a < 3; ++a) diagonal += std::pow((L.dims[a] - 1) * L.spacing[a], 2);
+    diagonal = std::sqrt(diagonal);
+    auto text = [](double x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%g", x);
+        return std::string(buf);
+    };
+    if (!(radius > 0 && std::isfinite(radius)))
+        throw Error("--radius must be a positive number of world units, got " + text(radius));
+    if (radius > diagonal)
+        throw Error("--radius " + text(radius) + " is larger than the whole domain (its diagonal is " + text(diagonal) +
+                    "); the tube radius is in world units, by default one voxel (" +
+                    text(std::max({L.spacing[0], L.spacing[1], L.spacing[2]})) + ")");
+    Dims d;
+    for (int a = 0; a < 3; ++a)
+        d[a] = int(std::min(std::ceil(radius / L.spacing[a] - 1e-9), double(std::max(L.dims[a] - 1, 0))));
+    return d;
+}
+
 PvMask computeMask(const FieldSet& fs, double radius) { return computeMask(fs, computeFaceFlags(fs), radius); }
 
 PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
@@ -163,7 +189,7 @@ PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius) {
     for (auto x : raw) rawCount += x;
     m.rawFraction = double(rawCount) / double(total);
 
-    for (int a = 0; a < 3; ++a) m.dilation[a] = radius > 0 ? int(std::ceil(radius / fs.v.lattice.spacing[a] - 1e-9)) : 0;
+    if (radius > 0 || !(radius >= 0)) m.dilation = maskDilation(radius, fs.v.lattice);
     dilateBox(raw, c, m.dilation);
     m.active = std::move(raw);
     std::size_t activeCount = 0;

@@ -58,6 +58,12 @@ struct PvMask {
 void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
 
 // A cell is active when any of its six faces may vanish; then the mask is dilated by `radius` (world units).
+// The cells the mask is dilated by along each axis for tubes of `radius` (world units): ceil(radius / spacing), at
+// most the cell count, since a dilation past the grid changes nothing (and would cost time for nothing). Throws
+// pv::Error for a radius that is not positive and finite or that exceeds the domain's diagonal: no tube of that
+// size can be meant.
+Dims maskDilation(double radius, const Lattice& L);
+
 PvMask computeMask(const FieldSet& fs, double radius);
 PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius);
 
