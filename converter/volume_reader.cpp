@@ -93,6 +93,7 @@ std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const Reade
         case Format::Vdb: return openVdbVolume(path, opts, shape);
         case Format::Gerris: return openGerrisVolume(path, opts, shape);
         case Format::Pvb:
+            { InputFile probe(path); }  // a FIFO or directory named .pvb is refused as what it is
             throw Error("'" + path + "' is a .pvb container, which is converter output, not input: render, extract or "
                         "info it directly, or convert the field it was made from");
         case Format::Unknown: break;

@@ -45,8 +45,9 @@ TEST_CASE("info, extract and the CPU render refuse crafted containers with one l
         else
             pvtest::requireCleanFailure(pvtest::pvcast(s, "info " + path), c.message);
         pvtest::requireCleanFailure(pvtest::pvcast(s, "extract " + path + " -o " + (s / "x.vtk")), c.message);
-        pvtest::requireCleanFailure(
-            pvtest::pvcast(s, "render " + path + " --backend cpu --width 16 --height 16 -o " + (s / "x.png")), c.message);
+        const pvtest::Run r = pvtest::pvcast(s, "render " + path + " --backend cpu --width 16 --height 16 -o " + (s / "x.png"));
+        pvtest::requireCleanFailure(r, c.message);
+        CHECK(r.err.find("--radius") == std::string::npos);  // the container is at fault, not an option never given
         CHECK(s.fileCount() == 2);  // base.pvb and crafted.pvb: no output, no temporary
     }
 }

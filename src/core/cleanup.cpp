@@ -61,8 +61,13 @@ void installHandlers() {
 }  // namespace
 
 int registerTempPath(const std::string& path) {
-    static std::once_flag once;
-    std::call_once(once, installHandlers);
+    {
+        // Checked on every registration (a handful per run), not once: a disposition reset to the default since,
+        // by a library or a test harness, gets the cleanup again.
+        static std::mutex m;
+        std::lock_guard<std::mutex> lock(m);
+        installHandlers();
+    }
     if (path.empty() || path.size() >= PATH_MAX) throw Error("internal: temporary path of " + std::to_string(path.size()) + " bytes");
     for (int i = 0; i < kSlots; ++i) {
         int expected = kFree;

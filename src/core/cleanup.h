@@ -3,8 +3,8 @@
 // A killed conversion must not leave "out.pvb.tmp-PID-..." behind. The registry is a fixed table that a signal
 // handler can walk without locks or allocation: on SIGINT, SIGTERM, SIGHUP, SIGQUIT, SIGPIPE or SIGXFSZ it unlinks
 // every registered path, restores the default action and re-raises the signal, so the process still dies of it
-// (exit status, core dump) exactly as it would have. The handlers are installed on the first registration, and only
-// over signals whose disposition is still the default: a program's own handler or an ignored signal (nohup) stays.
+// (exit status, core dump) exactly as it would have. The handlers are installed when a path is registered, and only
+// over signals whose disposition is the default: a program's own handler or an ignored signal (nohup) stays.
 #pragma once
 #include <string>
 
