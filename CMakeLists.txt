@@ -122,5 +122,8 @@ target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
 
+# The cylinder data set script checks its options before it simulates anything (no Gerris needed for that).
+add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_make_dataset.sh)
+
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()

@@ -9,22 +9,32 @@ root="$(cd "$here/../.." && pwd)"
 
 size=640x80 level=6 jobs="$(nproc)" out="$root/cylinder.pvb" work="" quiet=0
 pvcast="${PVCAST:-$root/build/bin/pvcast}"
+bad() { echo "cylinder: $*" >&2; exit 2; }
+check_only=0  # --check: validate the options and stop (./run does this before it builds)
+[ "${1:-}" != "--check" ] || { check_only=1; shift; }
 while [ $# -gt 0 ]; do
   case "$1" in
-    --size) size="$2"; shift 2 ;;
-    --level) level="$2"; shift 2 ;;
-    --jobs) jobs="$2"; shift 2 ;;
-    --out|-o) out="$2"; shift 2 ;;
-    --work) work="$2"; shift 2 ;;
+    --size|--level|--jobs|--out|-o|--work)
+      [ $# -ge 2 ] && [ -n "$2" ] || bad "$1 needs a value (see the usage line in $0)"
+      case "$1" in
+        --size) size="$2" ;; --level) level="$2" ;; --jobs) jobs="$2" ;; --out|-o) out="$2" ;; --work) work="$2" ;;
+      esac
+      shift 2 ;;
     -q|--quiet) quiet=1; shift ;;
-    *) echo "cylinder: unknown option '$1' (see the usage line in $0)" >&2; exit 2 ;;
+    *) bad "unknown option '$1' (see the usage line in $0)" ;;
   esac
 done
-[[ "$size" =~ ^([0-9]+)x([0-9]+)$ ]] || { echo "cylinder: --size must be NXxNY, got '$size'" >&2; exit 2; }
+# Every value is checked before anything runs: a typo must not start an hour of simulation.
+[[ "$size" =~ ^([1-9][0-9]{0,8})x([1-9][0-9]{0,8})$ ]] || bad "--size must be NXxNY (positive integers), got '$size'"
 nx="${BASH_REMATCH[1]}" ny="${BASH_REMATCH[2]}"
-[ "$nx" -ge 2 ] && [ "$ny" -ge 2 ] || { echo "cylinder: --size needs at least 2x2" >&2; exit 2; }
-[[ "$level" =~ ^[1-9]$ ]] || { echo "cylinder: --level must be 1..9, got '$level'" >&2; exit 2; }
-[[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "cylinder: --jobs must be a positive integer" >&2; exit 2; }
+[ "$nx" -ge 2 ] && [ "$ny" -ge 2 ] || bad "--size needs at least 2x2, got '$size'"
+[ "$nx" -le 4096 ] && [ "$ny" -le 4096 ] || bad "--size allows at most 4096 points per axis, got '$size'"
+# Below level 4 a cell (1/16) is as wide as the cylinder's radius: the solid is not resolved at all.
+[[ "$level" =~ ^[4-9]$ ]] || bad "--level must be 4..9 (Gerris refinement of the unit boxes), got '$level'"
+[[ "$jobs" =~ ^[1-9][0-9]{0,2}$ ]] && [ "$jobs" -le 256 ] || bad "--jobs must be an integer from 1 to 256, got '$jobs'"
+[ ! -d "$out" ] || bad "-o names a directory: '$out'"
+[ -d "$(dirname "$out")" ] || bad "-o: the directory of '$out' does not exist"
+[ "$check_only" -eq 0 ] || exit 0
 command -v gerris2D >/dev/null || { echo "cylinder: gerris2D not found (./run dataset cylinder installs it)" >&2; exit 1; }
 [ -x "$pvcast" ] || { echo "cylinder: $pvcast not found; build first (./run build)" >&2; exit 1; }
 out="$(realpath -m "$out")"

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The cylinder data set script refuses bad options with one line and exit 2, before it simulates anything.
+set -uo pipefail
+script="$(dirname "$0")/../datasets/cylinder/make_dataset.sh"
+fail=0
+expect() {  # expect MESSAGE ARGS...: exit 2, one line on stderr containing MESSAGE
+  local want="$1"; shift
+  local err rc
+  err="$(PVCAST=/nonexistent "$script" "$@" 2>&1 >/dev/null)"; rc=$?
+  if [ "$rc" -ne 2 ] || [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ] || [[ "$err" != *"$want"* ]]; then
+    echo "FAIL: make_dataset.sh $* -> exit $rc: $err (wanted exit 2 and '$want')"; fail=1
+  fi
+}
+expect "--level must be 4..9" --level 99
+expect "--level must be 4..9" --level 2
+expect "--level must be 4..9" --level x
+expect "--level needs a value" --level
+expect "--size must be NXxNY" --size 640by80
+expect "--size needs at least 2x2" --size 1x80
+expect "--size allows at most 4096" --size 100000x80
+expect "--size must be NXxNY" --size 0x80
+expect "--jobs must be an integer from 1 to 256" --jobs 0
+expect "--jobs must be an integer from 1 to 256" --jobs 9999
+expect "-o names a directory" -o /tmp
+expect "does not exist" -o /nonexistent-dir/c.pvb
+expect "unknown option '--levle'" --levle 6
+# Good options pass the check (and --check stops there: nothing is simulated).
+PVCAST=/nonexistent "$script" --check --size 380x47 --level 6 --jobs 2 -o /tmp/c.pvb || { echo "FAIL: good options refused"; fail=1; }
+exit "$fail"
