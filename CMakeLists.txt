@@ -29,6 +29,27 @@ find_package(Boost REQUIRED)
 find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
+# Instrumented builds, each in its own build folder (./run test --sanitize: build-sanitize/, ./run fuzz: build-fuzz/).
+# Every report is fatal, so a sanitizer finding fails the test or is a fuzzer finding.
+option(PV_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PV_FUZZ "build only the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(PV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PV_FUZZ needs clang (configure with CXX=clang++); libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/cmake/sanitize_ignore.txt)
+  add_link_options(-fsanitize=address,undefined)
+elseif(PV_SANITIZE)
+  # UBSan recovers here so that cmake/ubsan.supp can silence third-party headers at run time (GCC has no ignore
+  # list); UBSAN_OPTIONS=halt_on_error=1 still makes every other report fatal.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/cmake/sanitize_ignore.txt)
+  endif()
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings on for our own code; third-party headers come in as SYSTEM so the tree stays warning-free.
 set(PV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
@@ -46,6 +67,11 @@ pv_layer(pvcontainer DIRS src/container SOURCES src/container/*.cpp LINKS pvcore
 pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
          LINKS pvcontainer ZLIB::ZLIB EXPAT::EXPAT ${OPENVDB_LIB} ${IMATH_LIB})
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+
+if(PV_FUZZ)
+  add_subdirectory(fuzz)
+  return()  # the fuzz build needs the reader and container layers only
+endif()
 
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
 pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG)

@@ -1,11 +1,15 @@
-// OpenVDB input (.vdb): one Vec3f/Vec3d grid, loaded whole (it is sparse) and densified slab by slab over its
-// active-voxel bounding box. The only file that includes OpenVDB (its headers are slow to compile).
+// OpenVDB input (.vdb): one Vec3f/Vec3d grid, loaded whole (it is sparse; the file's other grids are loaded too, then
+// dropped) and densified slab by slab over its active-voxel bounding box. The only file that includes OpenVDB (its
+// headers are slow to compile).
+#include <openvdb/io/Stream.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Dense.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <istream>
+#include <streambuf>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -14,6 +18,7 @@
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace pv {
 
@@ -44,21 +49,55 @@ std::string bboxText(const openvdb::CoordBBox& b) {
            ")";
 }
 
+// The validated input file as a std::istream for OpenVDB, read with pread through InputFile.
+class InputStreamBuf : public std::streambuf {
+public:
+    explicit InputStreamBuf(const InputFile& f) : file_(f), buf_(std::size_t(1) << 16) {}
+
+protected:
+    int_type underflow() override {
+        if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+        const std::size_t n = file_.readSome(pos_, buf_.data(), buf_.size());
+        if (n == 0) return traits_type::eof();
+        setg(buf_.data(), buf_.data(), buf_.data() + n);
+        pos_ += n;
+        return traits_type::to_int_type(*gptr());
+    }
+    pos_type seekoff(off_type off, std::ios_base::seekdir dir, std::ios_base::openmode) override {
+        const std::int64_t here = std::int64_t(pos_) - std::int64_t(egptr() - gptr());
+        const std::int64_t base = dir == std::ios_base::beg ? 0 : dir == std::ios_base::cur ? here : std::int64_t(file_.size());
+        return seekpos(pos_type(base + off), std::ios_base::in);
+    }
+    pos_type seekpos(pos_type p, std::ios_base::openmode) override {
+        if (p < 0 || std::uint64_t(std::streamoff(p)) > file_.size()) return pos_type(off_type(-1));
+        pos_ = std::uint64_t(std::streamoff(p));
+        setg(buf_.data(), buf_.data(), buf_.data());
+        return p;
+    }
+
+private:
+    const InputFile& file_;
+    std::vector<char> buf_;
+    std::uint64_t pos_ = 0;
+};
+
 VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape shape) {
     path_ = path;
-    {
-        // Our own open first: clear messages for a missing file or one that is not a VDB at all.
-        InputFile probe(path);
-        unsigned char magic[8] = {};
-        if (probe.readSome(0, magic, 8) != 8 || std::memcmp(magic, "\x20\x42\x44\x56\0\0\0\0", 8) != 0)
-            throw Error("'" + path + "' is not an OpenVDB file (bad magic number)");
-    }
-    openvdb::io::File file(path);
-    // Whole-grid (eager) loading: the grid is sparse in memory already, and OpenVDB's delayed loading hangs
-    // or faults on a file whose leaf data was cut off, where eager loading throws an IoError we can report.
-    file.open(false);
+    // Our own open first: clear messages for a missing file, a FIFO or one that is not a VDB at all.
+    const InputFile input(path);
+    unsigned char magic[8] = {};
+    if (input.readSome(0, magic, 8) != 8 || std::memcmp(magic, "\x20\x42\x44\x56\0\0\0\0", 8) != 0)
+        throw Error("'" + path + "' is not an OpenVDB file (bad magic number)");
+    // OpenVDB's reader does not check its stream after each read: past the end of a damaged file it loops on the
+    // last size word it read (a metadata count gone wild kept it allocating for minutes). A stream that throws on
+    // the first failed read stops it there. io::Stream reads every grid eagerly (delayed loading hangs or faults on
+    // a file whose leaf data was cut off); all grids are loaded, then the chosen one kept.
+    InputStreamBuf buf(input);
+    std::istream in(&buf);
+    in.exceptions(std::ios::failbit | std::ios::badbit);
+    openvdb::io::Stream stream(in, false);
+    const openvdb::GridPtrVecPtr grids = stream.getGrids();
     std::vector<std::string> names, vectors;
-    const openvdb::GridPtrVecPtr grids = file.readAllGridMetadata();  // keep alive: the loop walks it
     for (const auto& g : *grids) {
         names.push_back(g->getName() + " (" + g->valueType() + ")");
         if (g->isType<openvdb::Vec3SGrid>() || g->isType<openvdb::Vec3DGrid>()) vectors.push_back(g->getName());
@@ -70,10 +109,10 @@ VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape s
             throw Error("'" + path + "' has several Vec3 grids (" + text::quotedList(vectors) + "); pick one with --grid");
         name = vectors[0];
     } else if (std::find(vectors.begin(), vectors.end(), name) == vectors.end()) {
-        throw Error("'" + path + "' has no Vec3 grid '" + name + "' (grids: " + text::quotedList(names) + ")");
+        throw Error("'" + path + "' has no Vec3 grid '" + shown(name) + "' (grids: " + text::quotedList(names) + ")");
     }
-    grid_ = file.readGrid(name);
-    file.close();
+    for (const auto& g : *grids)
+        if (g->getName() == name && !grid_) grid_ = g;
 
     const openvdb::math::Transform& xf = grid_->transform();
     if (!xf.isLinear()) throw Error("'" + path + "': grid '" + name + "' has a non-linear (frustum) transform; unsupported");
@@ -129,6 +168,11 @@ std::unique_ptr<VolumeReader> openVdbVolume(const std::string& path, const Reade
         return std::make_unique<VdbReader>(path, opts, shape);
     } catch (const Error&) {
         throw;
+    } catch (const std::ios_base::failure&) {
+        throw Error("cannot read '" + path + "': it ends inside what OpenVDB expects to read (truncated or damaged)");
+    } catch (const std::bad_alloc&) {
+        // OpenVDB sizes its buffers from the file's own words: a damaged one asks for more than any machine has.
+        throw Error("cannot read '" + path + "': OpenVDB could not allocate what the file claims to hold (damaged?)");
     } catch (const openvdb::Exception& e) {
         throw Error("cannot read '" + path + "': " + e.what());
     } catch (const std::exception& e) {

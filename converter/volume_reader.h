@@ -56,7 +56,7 @@ protected:
 // the dims and the data size against the file before any large allocation; throws pv::Error.
 // Memory: raw, NRRD, legacy VTK and raw-appended .vti (compressed or not) stream from the file;
 // base64 .vti arrays (inline binary or appended base64) are decoded into memory at open (zlib blocks
-// stay compressed until read); .vdb grids are loaded whole, which costs their sparse size.
+// stay compressed until read); a .vdb file's grids are all loaded whole, which costs their sparse size.
 std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts);
 
 // Stacks 2D frames (each a file openVolume understands, with dims NX NY 1 and 2 or 3 components) into the

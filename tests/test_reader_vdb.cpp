@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -106,6 +108,24 @@ TEST_CASE("OpenVDB Vec3 grids", "[readers]") {
             REQUIRE(got.data == g.data);
         }
         REQUIRE(refused > 10);
+        // The fuzzer's finding: a blosc chunk's size word gone wild made OpenVDB allocate from it (std::bad_alloc,
+        // an abort under ASan). The chunk is found by its layout: an int64 size, then blosc's header (version 2)
+        // repeating the size as cbytes at byte 12.
+        std::size_t chunk = 0;
+        for (std::size_t p = 8; p + 24 < bytes.size() && chunk == 0; ++p) {
+            std::int64_t n = 0;
+            std::uint32_t cbytes = 0;
+            std::memcpy(&n, &bytes[p], 8);
+            std::memcpy(&cbytes, &bytes[p + 20], 4);
+            if (n > 16 && n < std::int64_t(bytes.size()) && bytes[p + 8] == 2 && cbytes == std::uint64_t(n)) chunk = p;
+        }
+        REQUIRE(chunk > 0);
+        std::string wild = bytes;
+        const std::uint64_t huge = 0x00ffffff00ffffffull;
+        std::memcpy(&wild[chunk], &huge, 8);
+        writeBytes(dir.file("wild.vdb"), wild);
+        REQUIRE_THROWS_WITH(pv::openVolume(dir.file("wild.vdb"), o),
+                            Contains("wild.vdb") && Contains("OpenVDB could not allocate what the file claims"));
         writeBytes(dir.file("fake.vdb"), "not a vdb at all");
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("fake.vdb"), o), Contains("not an OpenVDB file"));
     }

@@ -1,0 +1,21 @@
+# libFuzzer targets, one per reader and one for .pvb containers (built only with -DPV_FUZZ=ON and clang; ./run fuzz).
+# The libraries are instrumented too (fuzzer-no-link, ASan, UBSan), so coverage and reports reach into them.
+set(PV_FUZZ_READERS raw nrrd vtk vti vdb gerris)
+set(id 1)
+foreach(reader ${PV_FUZZ_READERS})
+  add_executable(fuzz-${reader} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_readers.cpp)
+  target_compile_definitions(fuzz-${reader} PRIVATE PV_FUZZ_READER=${id})
+  target_link_libraries(fuzz-${reader} PRIVATE pvconverter)
+  target_link_options(fuzz-${reader} PRIVATE -fsanitize=fuzzer)
+  list(APPEND PV_FUZZERS fuzz-${reader})
+  math(EXPR id "${id} + 1")
+endforeach()
+add_executable(fuzz-pvb ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_pvb.cpp)
+target_include_directories(fuzz-pvb PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # pvb_craft.h: the checksum fixer
+target_link_libraries(fuzz-pvb PRIVATE pvcontainer)
+target_link_options(fuzz-pvb PRIVATE -fsanitize=fuzzer)
+list(APPEND PV_FUZZERS fuzz-pvb)
+add_executable(pvcast-fuzz-seeds ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.cpp)
+target_link_libraries(pvcast-fuzz-seeds PRIVATE pvconverter)
+target_include_directories(pvcast-fuzz-seeds SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+add_custom_target(fuzzers DEPENDS ${PV_FUZZERS} pvcast-fuzz-seeds)
