@@ -1,4 +1,4 @@
-// Shared pieces of the Table 1 and adaptive benchmarks: options, JSON, views, frame timing, image comparison, Vulkan hooks.
+// Shared pieces of the benchmarks that render: views, backends, frame timing, image comparison, Vulkan hooks.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -11,68 +11,23 @@
 #include <string>
 #include <vector>
 
-#include "core/dense_source.h"
+#include "bench_json.h"
+#include "bench_options.h"
+#include "container/pvb_file.h"
 #include "core/fields.h"
 #include "core/generators.h"
 #include "core/mask.h"
-#include "container/pvb_file.h"
-#include "container/sparse_source.h"
-#include "bench_args.h"
 #include "machine_info.h"
-#include "render/cpu_renderer.h"
+#include "render/frame_renderer.h"
 #include "render/render_options.h"
 #include "render/vk_context.h"
 
-#include "render/vulkan_renderer.h"
-
 namespace pvbench {
-
-// ---- JSON -------------------------------------------------------------------------------------------------------
-
-inline std::string jnum(double v, const char* f = "%.6g") {
-    if (!std::isfinite(v)) return "null";  // JSON has no NaN/Inf; a missing ratio reads as null
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, v);
-    return buf;
-}
-inline std::string jstr(const std::string& s) { return jsonQuote(s); }
-
-// Builds one JSON object in insertion order, so the output reads in the order the benchmark measured it.
-class Obj {
-public:
-    Obj& num(const std::string& k, double v, const char* f = "%.6g") { return raw(k, jnum(v, f)); }
-    Obj& integer(const std::string& k, long long v) { return raw(k, std::to_string(v)); }
-    Obj& str(const std::string& k, const std::string& v) { return raw(k, jstr(v)); }
-    Obj& boolean(const std::string& k, bool v) { return raw(k, v ? "true" : "false"); }
-    Obj& raw(const std::string& k, const std::string& json) {
-        body_ += (body_.empty() ? "" : ", ") + jstr(k) + ": " + json;
-        return *this;
-    }
-    std::string json() const { return "{" + body_ + "}"; }
-
-private:
-    std::string body_;
-};
-
-inline std::string jarr(const std::vector<std::string>& items, const std::string& sep = ", ") {
-    std::string r = "[";
-    for (std::size_t i = 0; i < items.size(); ++i) r += (i ? sep : "") + items[i];
-    return r + "]";
-}
-inline std::string jvec(const pv::Vec3d& v) { return "[" + jnum(v[0]) + ", " + jnum(v[1]) + ", " + jnum(v[2]) + "]"; }
-inline std::string jdims(const pv::Dims& d) {
-    return "[" + std::to_string(d[0]) + ", " + std::to_string(d[1]) + ", " + std::to_string(d[2]) + "]";
-}
-
-// ---- command line -----------------------------------------------------------------------------------------------
 
 // ---- views ------------------------------------------------------------------------------------------------------
 
 inline pv::Vec3d domainLo(const pv::Lattice& L) { return L.origin; }
 inline pv::Vec3d domainHi(const pv::Lattice& L) { return L.upper(); }
-inline pv::Vec3d lerp(const pv::Vec3d& a, const pv::Vec3d& b, double t) {
-    return {a[0] + t * (b[0] - a[0]), a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2])};
-}
 
 // The paper's two views: the default far view that frames the whole domain, and a close-up from inside the
 // bounding box (30% along the diagonal) looking at the centre, where most rays start inside the data.
@@ -82,17 +37,15 @@ struct View {
 };
 inline std::vector<View> paperViews(const pv::Lattice& L) {
     View far{"far", {}};
-    View close{"close-up", {}};
-    close.camera.position = lerp(domainLo(L), domainHi(L), 0.3);
-    close.camera.target = lerp(domainLo(L), domainHi(L), 0.5);
+    View close{"close-up", pv::closeUpCamera(domainLo(L), domainHi(L))};
     return {far, close};
 }
-inline std::string cameraJson(const pv::CameraSpec& c) {
-    Obj o;
-    o.raw("position", c.position ? jvec(*c.position) : "\"default far view\"");
-    o.raw("target", c.target ? jvec(*c.target) : "\"domain centre\"");
-    o.num("fov_deg", c.fovDeg);
-    return o.json();
+inline Json cameraJson(const pv::CameraSpec& c) {
+    Json o;
+    o["position"] = c.position ? vec3(*c.position) : Json("default far view");
+    o["target"] = c.target ? vec3(*c.target) : Json("domain centre");
+    o["fov_deg"] = num(c.fovDeg);
+    return o;
 }
 
 using pv::skipName;
@@ -101,27 +54,56 @@ using pv::skipName;
 
 struct Frame {
     pv::Image image;
-    pv::RenderStats stats;
+    pv::RenderStats stats;  // the ray casting only: data preparation happens in the warm-up frame
 };
 
-// One way to turn render parameters into a frame: CPU over a dense or sparse source, or a Vulkan device.
+// A non-owning handle, for data a benchmark keeps on its stack while renderers use it.
+template <class T>
+std::shared_ptr<const T> borrowed(const T& x) {
+    return std::shared_ptr<const T>(std::shared_ptr<const T>(), &x);
+}
+
+// One way to render: the frame API over dense fields or a container, on one backend. `base` holds the frame's
+// size, radius and knobs; each run sets its camera and skip mode.
 struct Backend {
     std::string name;
-    pvk::pv_render_params base;  // lattice, residual scale and radius of this backend's data; camera etc. set per run
-    std::function<Frame(const pvk::pv_render_params&)> render;
+    pv::RenderOptions base;
+    std::shared_ptr<pv::FrameRenderer> renderer;
+    std::function<Frame(const pv::RenderOptions&)> render;  // renderer's frames (a test may script its own)
 };
 
-inline Backend cpuBackend(const std::string& name, const pvk::FieldSource& src, const pvk::pv_grid& grid,
-                          const pvk::pv_render_params& base) {
-    Backend b;
-    b.name = name;
-    b.base = base;
-    b.render = [&src, grid](const pvk::pv_render_params& p) {
-        Frame f;
-        f.image = pv::renderCpu(src, grid, p, &f.stats);
-        return f;
-    };
-    return b;
+inline Backend frameBackend(const std::string& name, const pv::Scene& s, const std::string& backend,
+                            const pv::RenderOptions& base) {
+    pv::RendererOptions ro;
+    ro.backend = backend;
+    auto r = std::make_shared<pv::FrameRenderer>(s, ro);
+    return Backend{name, base, r, [r](const pv::RenderOptions& o) {
+                       pv::Frame f = r->render(o);
+                       return Frame{std::move(f.image), f.stats.work};
+                   }};
+}
+
+inline Backend denseBackend(const std::string& name, std::shared_ptr<const pv::FieldSet> fs, const pv::RenderOptions& base) {
+    pv::Scene s;
+    s.lattice = fs->v.lattice;
+    s.fields = [fs] { return fs; };
+    return frameBackend(name, s, "cpu", base);
+}
+
+inline Backend containerBackend(const std::string& name, std::shared_ptr<const pv::PvbFile> file, const std::string& backend,
+                                const pv::RenderOptions& base) {
+    pv::Scene s;
+    s.container = std::move(file);
+    return frameBackend(name, s, backend, base);
+}
+
+// A 32x32 frame outside the timings: the mask, decoding, upload, thread pools and pipeline compilation happen
+// here. Returns that frame's stats: its prepareSeconds is what making the data resident took (the mask, for dense
+// fields), its activeFraction the mask's.
+inline pv::FrameStats warm(Backend& b) {
+    pv::RenderOptions o = b.base;
+    o.width = o.height = 32;
+    return b.renderer->render(o).stats;
 }
 
 inline double median(std::vector<double> v) {
@@ -162,115 +144,80 @@ inline double linePixelFraction(const pv::Image& a) {
     return a.cls.empty() ? 0.0 : double(n) / double(a.cls.size());
 }
 
-inline std::string statsJson(const pv::RenderStats& s) {
-    Obj o;
-    o.integer("samples", (long long)s.samples).integer("seeds", (long long)s.seeds).integer("hits", (long long)s.hits);
+inline Json statsJson(const pv::RenderStats& s) {
+    Json o;
+    o["samples"] = s.samples;
+    o["seeds"] = s.seeds;
+    o["hits"] = s.hits;
     // Work efficiency: the share of Newton descents that ended on a visible tube (1.0 = no wasted descents).
-    o.num("work_efficiency", s.seeds ? double(s.hits) / double(s.seeds) : NAN);
-    return o.json();
+    o["work_efficiency"] = num(s.seeds ? double(s.hits) / double(s.seeds) : NAN);
+    return o;
 }
 
 // ---- Vulkan -----------------------------------------------------------------------------------------------------
 
 // Device list for the JSON, whatever the renderer's state: it tells a reader which driver the Vulkan columns mean.
-inline std::string vulkanDevicesJson(std::string* firstName = nullptr, std::string* firstDriver = nullptr) {
+inline Json vulkanDevicesJson(std::string* firstName = nullptr, std::string* firstDriver = nullptr) {
     try {
-        std::vector<std::string> items;
+        Json items = Json::array();
         for (const auto& d : pv::VulkanContext::listDevices()) {
-            items.push_back(jstr(d.describe()));
+            items.push_back(d.describe());
             if (firstName && firstName->empty() && d.unusable.empty()) {
                 *firstName = d.name;
                 if (firstDriver) *firstDriver = d.driverName + " " + d.driverInfo;
             }
         }
-        return jarr(items);
+        return items;
     } catch (const std::exception& e) {
-        return jarr({jstr(std::string("no Vulkan: ") + e.what())});
+        return Json::array({std::string("no Vulkan: ") + e.what()});
     }
 }
 
-// The Vulkan backend behind one interface, so the benchmarks need no #if of their own. The renderer takes
-// containers only (topology + brick pool), so a Vulkan column always renders from a .pvb.
+// Whether the Vulkan columns run, and on what: the benchmarks' Vulkan backends are frame API renderers over
+// containers (the device renders bricks), made per data set by backend().
 class VulkanBench {
 public:
-    // Creates the renderer unless disabled; `why()` says what is missing when available() is false.
     explicit VulkanBench(bool wanted) {
         if (!wanted) {
             why_ = "disabled by --no-vulkan";
             return;
         }
-        try {
-            std::string reason;
-            if (!pv::vulkanAvailable(&reason)) {
-                why_ = "no usable Vulkan device: " + reason;
-                return;
-            }
-            renderer_ = std::make_unique<pv::VulkanRenderer>(pv::VulkanOptions{});
-            device_ = renderer_->deviceName();
-            driver_ = renderer_->driverName();
-        } catch (const std::exception& e) {
-            why_ = std::string("Vulkan renderer failed to start: ") + e.what();
-            renderer_.reset();
-        }
+        std::string reason;
+        if (pv::vulkanAvailable(&reason)) available_ = true;
+        else why_ = "no usable Vulkan device: " + reason;
     }
-    bool available() const { return renderer_ != nullptr; }
+    bool available() const { return available_; }
     const std::string& why() const { return why_; }
     const std::string& device() const { return device_; }
     const std::string& driver() const { return driver_; }
 
-    // Uploads a container's topology and every brick; frames then render from it until the next upload.
-    void uploadContainer(const pv::PvbFile& file) { pv::uploadContainer(*renderer_, file); }
-    Frame render(const pvk::pv_grid& grid, const pvk::pv_render_params& p) {
-        Frame f;
-        f.image = renderer_->render(grid, p, &f.stats);
-        return f;
+    Backend backend(const std::string& name, std::shared_ptr<const pv::PvbFile> file, const pv::RenderOptions& base) {
+        Backend b = containerBackend(name, std::move(file), "vulkan", base);
+        device_ = b.renderer->deviceName();
+        driver_ = b.renderer->driverName();
+        return b;
     }
-    std::string json() const {
-        Obj o;
-        o.boolean("available", available());
-        if (!available()) o.str("why", why_);
-        o.str("device", device_).str("driver", driver_);
-        o.raw("devices", vulkanDevicesJson());
-        return o.json();
+    Json json() const {
+        Json o;
+        o["available"] = available();
+        if (!available()) o["why"] = why_;
+        o["device"] = device_;
+        o["driver"] = driver_;
+        o["devices"] = vulkanDevicesJson();
+        return o;
     }
 
 private:
+    bool available_ = false;
     std::string why_, device_, driver_;
-    std::unique_ptr<pv::VulkanRenderer> renderer_;
 };
 
 // The machine block with the Vulkan device the columns ran on (or the first usable one when the renderer did not start).
-inline std::string machineJsonWithVulkan(const VulkanBench& vk) {
+inline Json machineJsonWithVulkan(const VulkanBench& vk) {
     std::string name = vk.device(), driver = vk.driver();
     if (name.empty()) vulkanDevicesJson(&name, &driver);
     return machineJson(name.empty() ? "none" : name, driver.empty() ? "none" : driver);
 }
-
-// How often each configuration is timed. Every one runs `repeat` times, and a short one keeps running (up to
-// `maxRepeat`) until its frames add up to `minSeconds`: the median of two millisecond frames on a shared two-core
-// machine moved ratios by 30% between runs. A configuration whose first frame took longer than `longSeconds` runs
-// once: noise is small against such a frame, and repeating the skip-none frames would multiply a full run's hours.
-// A configuration's time is its fastest frame: noise on a shared machine only ever slows a frame down, and a
-// neighbour's burst that hit two of three frames moved the median of one configuration 35% against another.
-struct Timing {
-    int repeat = 3;
-    double longSeconds = 1e30;
-    double minSeconds = 0;
-    int maxRepeat = 15;
-    std::string describe() const {
-        char b[256];
-        std::snprintf(b, sizeof b,
-                      "fastest of at least %d frames (more, up to %d, until a configuration's frames add up to %g s), "
-                      "configurations interleaved round-robin",
-                      repeat, std::max(repeat, maxRepeat), minSeconds);
-        std::string s = b;
-        if (longSeconds < 1e29) {
-            std::snprintf(b, sizeof b, "; frames over %g s run once", longSeconds);
-            s += b;
-        }
-        return s;
-    }
-};
 
 // Timing of several (backend, skip) frames, run interleaved round-robin so drift and noise hit every configuration
 // alike; the last frame of each configuration is kept for image comparisons.
@@ -281,7 +228,7 @@ struct Config {
     Frame last;
     double best() const { return seconds.empty() ? NAN : *std::min_element(seconds.begin(), seconds.end()); }
 };
-inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk::pv_render_params(const Config&)>& params,
+inline void runInterleaved(std::vector<Config>& configs, const std::function<pv::RenderOptions(const Config&)>& params,
                            const Timing& t) {
     const int rounds = std::max(t.repeat, t.maxRepeat);
     for (int r = 0; r < rounds; ++r) {
@@ -302,44 +249,20 @@ inline void runInterleaved(std::vector<Config>& configs, const std::function<pvk
 }
 
 // Times the given skip modes of one backend on the same parameters, interleaved; the configs in that order.
-inline std::vector<Config> timeSkips(Backend& b, const pvk::pv_render_params& base, const std::vector<int>& skips,
+inline std::vector<Config> timeSkips(Backend& b, const pv::RenderOptions& base, const std::vector<int>& skips,
                                      const Timing& t) {
     std::vector<Config> cs;
     for (int s : skips) cs.push_back({&b, s, {}, {}});
     runInterleaved(
         cs,
         [&](const Config& c) {
-            pvk::pv_render_params p = base;
-            p.skip = c.skip;
-            return p;
+            pv::RenderOptions o = base;
+            o.skip = c.skip;
+            return o;
         },
         t);
     return cs;
 }
-
-// The timing options of the benches that time frames: --repeat, --long, --min-seconds, and what --quick
-// changes of them unless given.
-struct TimingArgs {
-    Timing timing{3, 10, 1.0};  // frames slower than 10 s run once; short ones repeat to 1 s
-    bool repeatSet = false, longSet = false, minSet = false;
-    static constexpr const char* kHelp =
-        "  --long: a configuration whose first frame exceeds SECONDS is not repeated (default 10)\n"
-        "  --min-seconds: a shorter configuration repeats (up to 15 frames) until its frames add up to S (1)\n";
-    // Takes option s (and its value) when it is one of these; false otherwise.
-    bool take(const std::string& s, const std::function<std::string()>& next) {
-        if (s == "--repeat") timing.repeat = std::stoi(next()), repeatSet = true;
-        else if (s == "--long") timing.longSeconds = std::stod(next()), longSet = true;
-        else if (s == "--min-seconds") timing.minSeconds = std::stod(next()), minSet = true;
-        else return false;
-        return true;
-    }
-    // --quick: 3 repeats, --long 2, --min-seconds 0.5.
-    void quick() {
-        if (!repeatSet) timing.repeat = 3;
-        if (!longSet) timing.longSeconds = 2;
-        if (!minSet) timing.minSeconds = 0.5;
-    }
-};
 
 // Memory a dense field set of n^3 nodes needs while it is derived (v, J, w, context, mask and slack), in bytes.
 inline double denseBytesNeeded(const pv::Dims& d) { return double(d[0]) * d[1] * d[2] * 4.0 * 24.0; }

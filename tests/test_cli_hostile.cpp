@@ -27,7 +27,7 @@ namespace {
 
 // A regression that blocks on a FIFO would hang the suite: `timeout` turns it into a failed check instead.
 Run bounded(const Scratch& s, const std::string& args) {
-    return pvtest::pvcast(s, args, std::string("timeout 30 ") + PV_CLI_PATH);
+    return pvtest::pvcastWith(s, std::string("timeout 30 ") + PV_CLI_PATH, args);
 }
 
 bool isFifo(const std::string& p) {

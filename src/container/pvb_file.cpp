@@ -233,6 +233,7 @@ void PvbFile::readBrick(std::size_t leaf, Brick& out) const {
     } catch (const Error& err) {
         throw Error("'" + path_ + "' is corrupt: brick " + std::to_string(leaf) + ": " + err.what());
     }
+    bricksRead_.fetch_add(1, std::memory_order_relaxed);
 }
 
 }  // namespace pv
