@@ -146,7 +146,7 @@ TEST_CASE("bad option values are parse errors", "[cli]") {
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--dims", "8", "8", "1.5"}),
                       Contains("--dims: must be three positive integers"));
     CHECK_THROWS_WITH(parse({"render", "stuart"}), Contains("--output is required"));
-    CHECK_THROWS_WITH(parse({"frobnicate"}), Contains("A subcommand is required"));
+    CHECK_THROWS_WITH(parse({"frobnicate"}), Contains("unknown subcommand 'frobnicate' (pvcast knows generate"));
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--skip", "some"}),
                       Contains("--skip: must be none, mask or hdda, got 'some'"));
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--filter", "off", "--skip", "hdda"}),
