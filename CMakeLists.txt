@@ -12,6 +12,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+# The Python module and the ParaView plugin link the layer libraries into shared objects.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
@@ -105,6 +107,16 @@ add_executable(pvcast src/cli/main.cpp)
 target_compile_options(pvcast PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast PRIVATE pvcli)
 
+# The Python module (build/python/pvcast*.so, pybind11) and the ParaView plugin (build/paraview/, when ParaView's
+# CMake package is there): front ends beside the CLI, over the same layers.
+# What each may see is one interface target apiece, which the layering probes check too.
+add_library(pvfront_python INTERFACE)
+target_link_libraries(pvfront_python INTERFACE pvinput)
+add_library(pvfront_paraview INTERFACE)
+target_link_libraries(pvfront_paraview INTERFACE pvcontainer)
+add_subdirectory(python)
+add_subdirectory(paraview)
+
 # Every bench/*.cpp is one benchmark executable, except the benches' option parsing: a library, so tests parse
 # the option structs without running a benchmark.
 add_library(pvbenchoptions STATIC bench/bench_options.cpp)
@@ -176,6 +188,20 @@ catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CO
 # The cylinder data set script checks its options before it simulates anything (no Gerris needed for that).
 add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_make_dataset.sh)
 
+# The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
+# they exit 77, which CTest reports as skipped.
+foreach(group lines images gil convert errors)
+  add_test(NAME python.${group} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py ${group})
+  set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")
+endforeach()
+# The ParaView tests (label paraview): pvbatch on 1, 2 and 3 MPI ranks; skipped without pvbatch or the plugin.
+foreach(ranks 1 2 3)
+  add_test(NAME paraview.ranks${ranks} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paraview_run.py
+           --ranks ${ranks})
+  set_tests_properties(paraview.ranks${ranks} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 PROCESSORS ${ranks}
+    ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>;PVCAST_PLUGIN=${PVCAST_PARAVIEW_PLUGIN}")
+endforeach()
 # The viewer's tests run `pvcast view` under xvfb-run on lavapipe; without Xvfb or a presentable surface they exit
 # 77 (skipped). One Xvfb at a time: `xvfb-run -a` races for display numbers, and two viewers would share two cores.
 if(PV_VIEWER)
