@@ -31,6 +31,27 @@ find_package(Boost REQUIRED)
 find_package(Vulkan REQUIRED)
 find_program(GLSLC glslc REQUIRED)
 
+# Instrumented builds, each in its own build folder (./run test --sanitize: build-sanitize/, ./run fuzz: build-fuzz/).
+# Every report is fatal, so a sanitizer finding fails the test or is a fuzzer finding.
+option(PV_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PV_FUZZ "build only the libFuzzer targets in fuzz/ (needs clang)" OFF)
+if(PV_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PV_FUZZ needs clang (configure with CXX=clang++); libFuzzer is part of clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/cmake/sanitize_ignore.txt)
+  add_link_options(-fsanitize=address,undefined)
+elseif(PV_SANITIZE)
+  # UBSan recovers here so that cmake/ubsan.supp can silence third-party headers at run time (GCC has no ignore
+  # list); UBSAN_OPTIONS=halt_on_error=1 still makes every other report fatal.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    add_compile_options(-fsanitize-ignorelist=${CMAKE_SOURCE_DIR}/cmake/sanitize_ignore.txt)
+  endif()
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Warnings on for our own code; third-party headers come in as SYSTEM so the tree stays warning-free.
 set(PV_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
@@ -48,6 +69,11 @@ pv_layer(pvcontainer DIRS src/container SOURCES src/container/*.cpp LINKS pvcore
 pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
          LINKS pvcontainer ZLIB::ZLIB EXPAT::EXPAT ${OPENVDB_LIB} ${IMATH_LIB})
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+
+if(PV_FUZZ)
+  add_subdirectory(fuzz)
+  return()  # the fuzz build needs the reader and container layers only
+endif()
 
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
 pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG EXPAT::EXPAT)
@@ -149,6 +175,8 @@ catch_discover_tests(pvcast-tests)
 # CTest reports as skipped (visibly), never as passed.
 add_executable(pvcast-vulkan-tests ${PV_VULKAN_TEST_SOURCES})
 target_compile_options(pvcast-vulkan-tests PRIVATE ${PV_WARNINGS})
+target_compile_definitions(pvcast-vulkan-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>")
+add_dependencies(pvcast-vulkan-tests pvcast)
 target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 
@@ -157,6 +185,9 @@ add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_stree
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter pvrender Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
+
+# The cylinder data set script checks its options before it simulates anything (no Gerris needed for that).
+add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_make_dataset.sh)
 
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.

@@ -15,6 +15,7 @@
 #include "converter/topology.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/mask.h"
 
 namespace pv {
 
@@ -34,8 +35,10 @@ Plan makePlan(const Lattice& L, const ConvertOptions& opts) {
     p.rows = (p.cells[2] + kLeafDim - 1) / kLeafDim;
     p.kind = opts.w.kind;
     p.capacity = windowPlanes(p.kind);
+    if (!(opts.radius >= 0 && std::isfinite(opts.radius)))
+        throw Error("--radius must be a positive number of world units, got " + std::to_string(opts.radius));
     p.radius = opts.radius > 0 ? opts.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
-    for (int a = 0; a < 3; ++a) p.dilation[a] = int(std::ceil(p.radius / L.spacing[a] - 1e-9));
+    p.dilation = maskDilation(p.radius, L);  // refuses a radius beyond the domain, at most the grid's cells
     p.leaves = {{(p.cells[0] + 7) / 8, (p.cells[1] + 7) / 8, (p.cells[2] + 7) / 8}};
     return p;
 }
@@ -95,9 +98,10 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     { AtomicFile probe(outPath); }  // fail before any work when the output cannot be written
 
     auto reader1 = std::make_unique<SlabReader>(openV, opts, st, windowPlanes(opts.w.kind));
+    // Memory is bounded by the slab windows (a few dozen whole node planes of v and w), not by the lattice's size.
+    checkDims(reader1->lattice().dims, 1, ~std::size_t(0));
+    checkDims({reader1->lattice().dims[0], reader1->lattice().dims[1], 6 * windowPlanes(opts.w.kind)}, 3);
     Plan plan = makePlan(reader1->lattice(), opts);
-    // Only the dims check: memory is bounded by the slab windows, not by the lattice's size.
-    checkDims(plan.L.dims, 1, ~std::size_t(0));
     if (opts.minStrength < 0 || !std::isfinite(opts.minStrength))
         throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
     if (opts.minStrength > 0) plan.minRate = strengthRate(opts.minStrength, rmsOfV(openV, opts, plan, st), plan.L);
@@ -116,12 +120,14 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     st.maskSeconds += convert::since(tm);
 
     PvbWriter writer(outPath, layout.leafCount);
+    const std::uint64_t activeCells = maskStream.activeCells();
     {
         SlabReader reader2(openV, opts, st, plan.capacity);
         convert::runBrickPass(plan, layout, reader2, writer, opts.zstdLevel, st, bar);
+        // Published while the reader is still open: the open-input table then still holds every file it reads (a
+        // NRRD header's data file too), so an output naming one of them is refused instead of replacing it.
+        writer.finish(headerInfo(plan, sums, layout, opts), layout.maskBuffer, activeCells);
     }
-    const std::uint64_t activeCells = maskStream.activeCells();
-    writer.finish(headerInfo(plan, sums, layout, opts), layout.maskBuffer, activeCells);
 
     st.leaves = layout.leafCount;
     st.activeLeaves = layout.activeLeaves;

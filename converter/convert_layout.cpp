@@ -21,7 +21,8 @@ BrickLayout layoutBricks(const Plan& plan, const std::vector<std::uint8_t>& leaf
     out.wander = newtonWander(plan.radius, L);
     for (auto x : leafOn) out.activeLeaves += x;
     Dims leafHalo;
-    for (int a = 0; a < 3; ++a) leafHalo[a] = (int(std::ceil(out.wander / L.spacing[a])) + 1 + 7) / 8;
+    for (int a = 0; a < 3; ++a)
+        leafHalo[a] = std::min((int(std::min(std::ceil(out.wander / L.spacing[a]), 1e9)) + 1 + 7) / 8, lg.n[a]);
     std::vector<std::uint8_t> dataLeaf = leafOn;
     dilateBox(dataLeaf, lg.n, leafHalo);
     for (int k = 0; k < lg.n[2]; ++k)

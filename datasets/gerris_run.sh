@@ -10,18 +10,27 @@
 parse_options() {
   jobs="$(nproc)" out="$root/$name.pvb" work="" quiet=0
   pvcast="${PVCAST:-$root/build/bin/pvcast}"
+  bad() { echo "$name: $*" >&2; exit 2; }
+  local check_only=0  # --check: validate the options and stop (./run does this before it builds)
+  [ "${1:-}" != "--check" ] || { check_only=1; shift; }
   while [ $# -gt 0 ]; do
     case "$1" in
-      --level) level="$2"; shift 2 ;;
-      --jobs) jobs="$2"; shift 2 ;;
-      --out|-o) out="$2"; shift 2 ;;
-      --work) work="$2"; shift 2 ;;
+      --level|--jobs|--out|-o|--work)
+        [ $# -ge 2 ] && [ -n "$2" ] || bad "$1 needs a value (see the usage line in datasets/$name/make_dataset.sh)"
+        case "$1" in
+          --level) level="$2" ;; --jobs) jobs="$2" ;; --out|-o) out="$2" ;; --work) work="$2" ;;
+        esac
+        shift 2 ;;
       -q|--quiet) quiet=1; shift ;;
-      *) echo "$name: unknown option '$1' (see the usage line in datasets/$name/make_dataset.sh)" >&2; exit 2 ;;
+      *) bad "unknown option '$1' (see the usage line in datasets/$name/make_dataset.sh)" ;;
     esac
   done
-  [[ "$level" =~ ^${levels}$ ]] || { echo "$name: --level must match ${levels}, got '$level'" >&2; exit 2; }
-  [[ "$jobs" =~ ^[1-9][0-9]*$ ]] || { echo "$name: --jobs must be a positive integer" >&2; exit 2; }
+  # Every value is checked before anything runs: a typo must not start an hour of simulation.
+  [[ "$level" =~ ^${levels}$ ]] || bad "--level must match ${levels} (Gerris refinement of the unit boxes), got '$level'"
+  [[ "$jobs" =~ ^[1-9][0-9]{0,2}$ ]] && [ "$jobs" -le 256 ] || bad "--jobs must be an integer from 1 to 256, got '$jobs'"
+  [ ! -d "$out" ] || bad "-o names a directory: '$out'"
+  [ -d "$(dirname "$out")" ] || bad "-o: the directory of '$out' does not exist"
+  [ "$check_only" -eq 0 ] || exit 0
   command -v "$solver" >/dev/null || { echo "$name: $solver not found (./run dataset $name installs it)" >&2; exit 1; }
   [ -x "$pvcast" ] || { echo "$name: $pvcast not found; build first (./run build)" >&2; exit 1; }
   out="$(realpath -m "$out")"

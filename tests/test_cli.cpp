@@ -13,31 +13,19 @@
 #include <vector>
 
 #include "cli/command_line.h"
+#include "cli_run.h"
 #include "core/json.h"
-#include "process_run.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-using pvtest::pvcast;
 using pvtest::Run;
 using pvtest::Scratch;
+using pvtest::pvcast;
+using pvtest::requireCleanFailure;
 using pvtest::slurp;
-
-void writeFloats(const std::string& path, const std::vector<float>& v) {
-    std::ofstream f(path, std::ios::binary);
-    f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));
-}
-
-// One line on stderr, naming the problem, non-zero exit.
-void requireCleanFailure(const Run& r, const std::string& mentions) {
-    INFO("stderr: " << r.err);
-    REQUIRE(r.status != 0);
-    REQUIRE(r.err.rfind("pvcast: error: ", 0) == 0);
-    REQUIRE(std::count(r.err.begin(), r.err.end(), '\n') == 1);
-    REQUIRE(r.err.find(mentions) != std::string::npos);
-}
+using pvtest::writeFloats;
 
 // What stands at a failing run's output path before the run, and must stand there after it: a failed run neither
 // replaces, truncates nor removes an earlier output.
@@ -158,7 +146,7 @@ TEST_CASE("bad option values are parse errors", "[cli]") {
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--dims", "8", "8", "1.5"}),
                       Contains("--dims: must be three positive integers"));
     CHECK_THROWS_WITH(parse({"render", "stuart"}), Contains("--output is required"));
-    CHECK_THROWS_WITH(parse({"frobnicate"}), Contains("A subcommand is required"));
+    CHECK_THROWS_WITH(parse({"frobnicate"}), Contains("unknown subcommand 'frobnicate' (pvcast knows generate"));
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--skip", "some"}),
                       Contains("--skip: must be none, mask or hdda, got 'some'"));
     CHECK_THROWS_WITH(parse({"render", "stuart", "-o", "x.png", "--filter", "off", "--skip", "hdda"}),

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/atomic_file.h"
+#include "core/files.h"
 #include "container/brick_codec.h"
 #include "core/grid.h"
 #include "container/pvb_format.h"
@@ -69,7 +70,7 @@ public:
 
 private:
     std::string path_;
-    int fd_ = -1;
+    InputFd fd_;  // closed even when the constructor throws
     std::uint64_t fileSize_ = 0;
     PvbHeader header_{};
     PvbInfo info_;
@@ -79,7 +80,7 @@ private:
     mutable std::atomic<std::uint64_t> bricksRead_{0};
 };
 
-// True when the file starts with the .pvb magic.
+// True when the path is a regular file that starts with the .pvb magic (never blocks on a FIFO).
 bool isPvbFile(const std::string& path);
 
 }  // namespace pv

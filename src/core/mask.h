@@ -69,6 +69,12 @@ void keepStrongFaces(FaceFlags& faces, const FieldSet& fs, float minRate);
 // Dilates a dense per-cell flag array (x fastest, dims c) by d[a] cells along each axis.
 void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
 
+// The cells the mask is dilated by along each axis for tubes of `radius` (world units): ceil(radius / spacing), at
+// most the cell count, since a dilation past the grid changes nothing (and would cost time for nothing). Throws
+// pv::Error for a radius that is not positive and finite or that exceeds the domain's diagonal: no tube of that
+// size can be meant.
+Dims maskDilation(double radius, const Lattice& L);
+
 // A cell is active when any of its six faces may vanish and it passes the strength criterion at minRate (0: every
 // cell passes); then the mask is dilated by `radius` (world units).
 PvMask computeMask(const FieldSet& fs, double radius, float minRate = 0);
