@@ -170,6 +170,14 @@ target_compile_definitions(pvcast-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcas
 add_dependencies(pvcast-tests pvcast)
 target_link_libraries(pvcast-tests PRIVATE pvcli pvbenchoptions Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-tests)
+# CTest splits a test name at ';', and each half then matches no Catch2 test case, which passes having run nothing.
+file(GLOB PV_TEST_SOURCES ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+foreach(f IN LISTS PV_TEST_SOURCES)
+  file(STRINGS "${f}" pv_semicolon_names REGEX "TEST_CASE\\(\"[^\"]*;")
+  if(pv_semicolon_names)
+    message(FATAL_ERROR "${f}: a TEST_CASE name holds ';', which CTest would split into names that run nothing")
+  endif()
+endforeach()
 
 # Device tests get their own binary and the `vulkan` label; without any Vulkan device they exit 77, which
 # CTest reports as skipped (visibly), never as passed.

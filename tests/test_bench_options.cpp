@@ -86,7 +86,7 @@ TEST_CASE("bench_table1: explicit sizes and timing survive --quick, in either or
     REQUIRE_THROWS_WITH(parse<O>({"--frobnicate"}), Catch::Contains("--frobnicate"));
 }
 
-TEST_CASE("bench_adaptive: explicit lists survive --quick, in either order; sections are checked", "[bench]") {
+TEST_CASE("bench_adaptive: explicit lists survive --quick, in either order, and sections are checked", "[bench]") {
     using O = pvbench::AdaptiveOptions;
     const O quick = parse<O>({"--quick"});
     CHECK(quick.radii == std::vector<double>{0.5, 1, 2, 4, 8});

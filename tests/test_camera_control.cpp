@@ -46,7 +46,7 @@ TEST_CASE("an orbit turns about the view-up axis, keeps its distance and returns
     CHECK(dist(top.up, pv::Vec3d{-1, 0, 0}) < 1e-12);
 }
 
-TEST_CASE("pan moves eye and focal point together; dolly divides their distance", "[camera]") {
+TEST_CASE("pan moves eye and focal point together, and dolly divides their distance", "[camera]") {
     const pv::CameraSpec c = camera();
     const pv::CameraSpec p = pv::pan(c, 0.5, 0.25);
     const double height = 3 * std::tan(15 * M_PI / 180) * 2;  // the view's height at the focal point, fov 30

@@ -22,7 +22,7 @@ TEST_CASE("cpu: a paged second frame loads only the bricks the first did not lea
     pvtest::checkPagedSecondFrame("cpu");
 }
 
-TEST_CASE("cpu: dense fields load once; the mask is recomputed only for a wider radius", "[frame]") {
+TEST_CASE("cpu: dense fields load once, and the mask is recomputed only for a wider radius", "[frame]") {
     int loads = 0, masks = 0;
     pv::Scene s;
     s.lattice = pv::generate("stuart", {36, 36, 36}, 0).lattice;

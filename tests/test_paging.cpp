@@ -195,7 +195,7 @@ TEST_CASE("a pool that cannot hold one sample's bricks is refused instead of loo
     CHECK_THROWS_WITH(pv::BrickPager(*c.file, 0, 0), Catch::Contains("the brick pool has no slots"));
 }
 
-TEST_CASE("bricksPerSample bounds the leaves within a descent's reach; minPoolSlots the pool", "[paging]") {
+TEST_CASE("bricksPerSample bounds the leaves within a descent's reach, and minPoolSlots the pool", "[paging]") {
     pv::Lattice L;
     L.dims = {128, 128, 128};
     L.spacing = {1, 1, 1};
