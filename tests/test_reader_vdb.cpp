@@ -124,8 +124,14 @@ TEST_CASE("OpenVDB Vec3 grids", "[readers]") {
         const std::uint64_t huge = 0x00ffffff00ffffffull;
         std::memcpy(&wild[chunk], &huge, 8);
         writeBytes(dir.file("wild.vdb"), wild);
+#if defined(__SANITIZE_ADDRESS__)
+        // ASan's throwing operator new reports an allocation this large as fatal instead of throwing bad_alloc
+        // (allocator_may_return_null covers malloc and nothrow new only), so only the normal build can check it.
+        WARN("ASan build: the wild blosc size word is not read (OpenVDB's allocation would abort the run)");
+#else
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("wild.vdb"), o),
                             Contains("wild.vdb") && Contains("OpenVDB could not allocate what the file claims"));
+#endif
         writeBytes(dir.file("fake.vdb"), "not a vdb at all");
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("fake.vdb"), o), Contains("not an OpenVDB file"));
     }
