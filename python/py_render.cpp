@@ -5,7 +5,6 @@
 
 #include <array>
 #include <cmath>
-#include <sstream>
 #include <vector>
 
 #include "core/error.h"
@@ -143,14 +142,10 @@ pv::RenderOptions renderOptions(const FrameArgs& a) {
             throw pv::Error("color_range needs two finite numbers lo < hi");
         o.colorRange = std::array<double, 2>{r[0], r[1]};
     }
-    o.showCores = o.showBifurcations = false;
-    if (a.show != "none") {
-        std::stringstream list(a.show);
-        for (std::string item; std::getline(list, item, ',');) {
-            if (item == "cores") o.showCores = true;
-            else if (item == "bifurcations") o.showBifurcations = true;
-            else throw pv::Error("show lists cores and/or bifurcations (or is none), got '" + a.show + "'");
-        }
+    try {
+        pv::applyShowList(o, a.show);
+    } catch (const pv::Error& e) {
+        throw pv::Error(std::string("show ") + e.what());
     }
     o.quiet = true;
     return o;

@@ -3,7 +3,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <utility>
 
 #include "core/error.h"
@@ -224,14 +223,10 @@ void CommandLine::parseColouring(RenderOptions& r) const {
             throw CLI::ValidationError("--color-range", "needs two finite numbers LO < HI");
         r.colorRange = std::array<double, 2>{colorRange_[0], colorRange_[1]};
     }
-    r.showCores = r.showBifurcations = false;
-    if (show_ != "none") {
-        std::stringstream list(show_);
-        for (std::string item; std::getline(list, item, ',');) {
-            if (item == "cores") r.showCores = true;
-            else if (item == "bifurcations") r.showBifurcations = true;
-            else throw CLI::ValidationError("--show", "lists cores and/or bifurcations (or is none), got '" + show_ + "'");
-        }
+    try {
+        applyShowList(r, show_);
+    } catch (const Error& e) {
+        throw CLI::ValidationError("--show", e.what());
     }
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "container/halo.h"
 #include "core/error.h"
@@ -35,6 +36,17 @@ int colormapId(const std::string& name) {
         known += std::string(i ? ", " : "") + kColormaps[i];
     }
     throw Error("unknown colormap '" + name + "' (known: " + known + ")");
+}
+
+void applyShowList(RenderOptions& o, const std::string& list) {
+    o.showCores = o.showBifurcations = false;
+    if (list == "none") return;
+    std::stringstream items(list);
+    for (std::string item; std::getline(items, item, ',');) {
+        if (item == "cores") o.showCores = true;
+        else if (item == "bifurcations") o.showBifurcations = true;
+        else throw Error("lists cores and/or bifurcations (or is none), got '" + list + "'");
+    }
 }
 
 std::array<double, 2> colorRange(const RenderOptions& o, double contextMax) {

@@ -63,6 +63,9 @@ double minStrengthOf(const RenderOptions& o, const DataScales& s);
 const char* colormapName(int id);
 // The id of a colormap name; throws pv::Error naming the known ones.
 int colormapId(const std::string& name);
+// Sets o.showCores and o.showBifurcations from a --show list ("cores", "bifurcations", both comma-separated, or
+// "none"); throws pv::Error whose text follows the option's name ("lists cores and/or ...").
+void applyShowList(RenderOptions& o, const std::string& list);
 
 // The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2.
 std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
