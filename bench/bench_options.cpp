@@ -146,6 +146,19 @@ void define(CLI::App& app, FoundationOptions& o) {
 }
 
 template <>
+void define(CLI::App& app, TubesOptions& o) {
+    app.description("Tube fidelity benchmark: the issue's tornado view and close-ups, the sphere wake, and the analytic "
+                    "fields against their exact lines, rendered with the cubic and the trilinear reconstruction (and "
+                    "by --before, an older pvcast); pixels outside the tubes, holes, frame times; JSON on stdout, "
+                    "images and side-by-side PNGs in --out.");
+    app.add_option("--before", o.before, "an older pvcast binary rendering the same views (its -v frame time and PNG)");
+    app.add_option("--sphere", o.sphere, "the sphere wake: a Gerris points file or .pvb of ./run dataset sphere");
+    app.add_option("--out", o.out, "directory for the PNGs")->capture_default_str();
+    app.add_option("--repeat", o.repeat, "frames per configuration; the fastest counts")->check(atLeast(1));
+    app.add_flag("--quick", o.quick, "the tornado 128^3 views only");
+}
+
+template <>
 void define(CLI::App& app, ConvertBenchOptions& o) {
     app.description("Converter benchmark: raw float32 inputs on disk converted to .pvb; throughput, peak RSS and the "
                     "time of each pass as JSON on stdout.");
@@ -260,6 +273,7 @@ PV_BENCH_OPTIONS(OutOfCoreOptions)
 PV_BENCH_OPTIONS(SkipParityOptions)
 PV_BENCH_OPTIONS(ExportFieldsOptions)
 PV_BENCH_OPTIONS(FramesOptions)
+PV_BENCH_OPTIONS(TubesOptions)
 #undef PV_BENCH_OPTIONS
 
 }  // namespace pvbench

@@ -125,6 +125,15 @@ struct FramesOptions {
     std::string device;
 };
 
+// pvcast-bench-tubes
+struct TubesOptions {
+    std::string before;            // an older pvcast binary to render the same views with (empty: none)
+    std::string sphere;            // the sphere data set's wake step (a Gerris points file or a .pvb), optional
+    std::string out = ".";         // where the images go
+    int repeat = 3;                // frames per configuration, fastest counts
+    bool quick = false;            // tornado 128^3 views only
+};
+
 // Parses a benchmark's command line (argv[0] is the program) into its options. Throws CLI11's errors, all
 // std::exceptions, with CLI11's message: a bad value, an unknown option, and --help (CLI::CallForHelp) alike.
 template <class Options>

@@ -46,7 +46,7 @@ Winner winningSeed(const pvk::FieldSource& src, const pvk::pv_grid& g, const pvk
         pvk::vec3 n;
         int cls;
         float swirl;
-        float th = pvk::pv_try_seed(&src, g, p, o, d, x, t0, t1, n, cls, swirl);
+        float th = pvk::pv_try_seed(&src, g, p, o, d, x, t0, t1, best, n, cls, swirl);
         if (th >= 0.0f && th < best) {
             best = th;
             w.found = true;

@@ -104,10 +104,14 @@ void defineExtract(py::module_& m) {
     m.def(
         "extract",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array) {
+           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array,
+           const std::string& reconstruction) {
             FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
             pv::ExtractOptions eo;
             eo.tolerance = tolerance;
+            if (reconstruction != "cubic" && reconstruction != "linear")
+                throw pv::Error("reconstruction must be cubic or linear, got '" + reconstruction + "'");
+            eo.cubic = reconstruction == "cubic";
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
@@ -119,6 +123,7 @@ void defineExtract(py::module_& m) {
         py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
         py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",
+        py::arg("reconstruction") = pv::ExtractOptions{}.cubic ? "cubic" : "linear",
         R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
@@ -127,7 +132,8 @@ v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied on
 spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
 w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
 tolerance: the relative residual at which subdivision stops (--tolerance).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).)");
+min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).
+reconstruction: "cubic" (the default) or "linear", where the points are placed and classified (--reconstruction).)");
 }
 
 }  // namespace pvpy

@@ -104,6 +104,7 @@ struct FrameArgs {
     py::object colorRange;
     std::string show;
     py::object camera;
+    std::string reconstruction;
 };
 
 pv::RenderOptions renderOptions(const FrameArgs& a) {
@@ -129,6 +130,9 @@ pv::RenderOptions renderOptions(const FrameArgs& a) {
     if (a.tubes != "cylinder" && a.tubes != "sphere")
         throw pv::Error("tubes must be cylinder or sphere, got '" + a.tubes + "'");
     o.spheres = a.tubes == "sphere";
+    if (a.reconstruction != "cubic" && a.reconstruction != "linear")
+        throw pv::Error("reconstruction must be cubic or linear, got '" + a.reconstruction + "'");
+    o.cubic = a.reconstruction == "cubic";
     o.dvr = a.dvr;
     o.dvrOpacity = a.dvrOpacity;
     o.dvrColormap = pv::colormapId(a.dvrColormap);
@@ -176,18 +180,20 @@ const pv::RendererOptions kRenderer;
         py::arg("dvr") = kFrame.dvr, py::arg("dvr_opacity") = kFrame.dvrOpacity,                                    \
         py::arg("dvr_colormap") = pv::colormapName(kFrame.dvrColormap), py::arg("color_by") = "class",             \
         py::arg("colormap") = pv::colormapName(kFrame.colormap), py::arg("color_range") = py::none(),              \
-        py::arg("show") = "cores,bifurcations", py::arg("camera") = py::none()
+        py::arg("show") = "cores,bifurcations", py::arg("camera") = py::none(),                                    \
+        py::arg("reconstruction") = kFrame.cubic ? "cubic" : "linear"
 // The frame keywords as lambda parameters, and as the FrameArgs they fill.
 #define PV_FRAME_PARAMS                                                                                              \
     int width, int height, const py::object &position, const py::object &target, const py::object &up,             \
         const py::object &fov, double radius, const py::object &background, double minSwirl, int iterations,       \
         double step, const std::string &skip, const std::string &tubes, bool dvr, double dvrOpacity,                \
         const std::string &dvrColormap, const std::string &colorBy, const std::string &colormap,                    \
-        const py::object &colorRange, const std::string &show, const py::object &camera
+        const py::object &colorRange, const std::string &show, const py::object &camera,                            \
+        const std::string &reconstruction
 #define PV_FRAME_VALUES                                                                                              \
     FrameArgs {                                                                                                      \
         width, height, position, target, up, fov, radius, background, minSwirl, iterations, step, skip, tubes, dvr, \
-            dvrOpacity, dvrColormap, colorBy, colormap, colorRange, show, camera                                     \
+            dvrOpacity, dvrColormap, colorBy, colormap, colorRange, show, camera, reconstruction                     \
     }
 #define PV_RENDERER_ARGS                                                                                              \
     py::arg("spacing") = py::none(), py::arg("origin") = py::none(), py::arg("w") = py::none(),                      \

@@ -53,6 +53,8 @@ struct vec4 {
     vec4() : x(0.f), y(0.f), z(0.f), w(0.f) {}
     vec4(float a, float b, float c, float d) : x(a), y(b), z(c), w(d) {}
     vec4(const vec3& v, float d) : x(v.x), y(v.y), z(v.z), w(d) {}
+    float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : (i == 2 ? z : w)); }
+    float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : (i == 2 ? z : w)); }
 };
 
 inline vec3 operator+(vec3 a, vec3 b) { return vec3(a.x + b.x, a.y + b.y, a.z + b.z); }

@@ -84,6 +84,8 @@ PV_INLINE bool pv_locate(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3) t) 
     return inside;
 }
 
+#include "pv_cubic.h"
+
 // ---------------------------------------------------------------- f = v x w and its Jacobian
 
 PV_INLINE pv_fgrad pv_cross_jacobian(pv_sample s) {
@@ -269,10 +271,18 @@ PV_INLINE vec3 pv_face_eval(pv_face_bez p, float u, float v) {
 
 // ---------------------------------------------------------------- eigenvalues of J
 
+// The class boundary's dead band: a root is a coreline where the characteristic cubic's discriminant, relative to
+// the size of its two terms, exceeds this (see pv_classify). The ratio has no units and lies in [-1, 1], so the band
+// is the same for v and c v and for fine and coarse grids; float noise in J moves a ratio near 0 by far less.
+const float PV_CLASS_DEAD_BAND = 1e-3f;
+
 // J's columns are dv/dx_j. Classifies by the discriminant of the characteristic cubic and returns the swirling
 // strength |Im lambda| of the complex pair (0 when all eigenvalues are real). J is divided by its largest entry
 // m first: the cubic's terms go with m^6, which for a field scaled by 1e-7 (or 1e7) leaves the float range and
 // made every point a bifurcation; on J / m the test is the same for v and c v, and swirl scales back by m.
+// The discriminant disc = q^2/4 + p^3/27 is compared relative to |q^2/4| + |p^3/27|: the class then changes where
+// the discriminant changes sign (up to the dead band), a clean band along a line whose J varies continuously,
+// instead of at an absolute threshold that depends on how large J's entries are against each other.
 PV_INLINE int pv_classify(vec3 c0, vec3 c1, vec3 c2, PV_OUT(float) swirl) {
     float m = max(max(max(abs(c0.x), abs(c1.x)), max(abs(c2.x), abs(c0.y))),
                   max(max(abs(c1.y), abs(c2.y)), max(abs(c0.z), max(abs(c1.z), abs(c2.z)))));
@@ -288,10 +298,10 @@ PV_INLINE int pv_classify(vec3 c0, vec3 c1, vec3 c2, PV_OUT(float) swirl) {
     // lambda = mu + tr/3 turns it into mu^3 + p mu + q = 0.
     float p = s2 - tr * tr / 3.0f;
     float q = -2.0f * tr * tr * tr / 27.0f + tr * s2 / 3.0f - det;
-    float disc = 0.25f * q * q + p * p * p / 27.0f;
-    // A repeated real root sits at disc == 0; the relative margin (the entries are at most 1 here) keeps float
-    // noise from calling it complex.
-    if (disc <= 1e-9f) return PV_CLASS_BIFURCATION;
+    float qq = 0.25f * q * q, pp = p * p * p / 27.0f;
+    float disc = qq + pp;
+    // A triple root (p = q = 0) has no sign to read: it is real.
+    if (!(disc > PV_CLASS_DEAD_BAND * (qq + abs(pp)))) return PV_CLASS_BIFURCATION;
     float sd = sqrt(disc);
     float r1 = -0.5f * q + sd, r2 = -0.5f * q - sd;
     float u = sign(r1) * pow(abs(r1), 1.0f / 3.0f);
@@ -329,7 +339,12 @@ struct pv_newton_params {
     float max_wander;  // give up once an iterate is further than this from the seed (world units)
     float w_unit;      // the power of two that w is scaled by (see above)
     float min_rate;    // the strength criterion: a root counts only in a cell where |J| >= min_rate (pv_cell_strong)
+    int cubic;         // 1: polish every root on the tricubic Catmull-Rom reconstruction (pv_cubic.h); 0: trilinear
 };
+
+// Newton steps of the cubic polish: it starts on the trilinear root, within a small fraction of a voxel of the cubic
+// one, where Newton converges quadratically; two steps reach the float noise floor.
+const int PV_CUBIC_STEPS = 2;
 
 struct pv_root {
     vec3 x;
@@ -338,6 +353,11 @@ struct pv_root {
     int ok;
     int cls;
     float swirl;
+    vec3 x_lin;        // the trilinear root that the face test and the strength criterion admitted: what the mask saw
+    vec3 to_critical;  // -J^-1 v at x: the Newton step onto the nearest zero of v (a critical point); 1e30 when J is singular
+    float w_to_zero;   // |(grad w)^-1 w| at x: how far the nearest zero of w is, to first order (1e30: none)
+    int unreached;     // 1 when the descent could not be evaluated where it had to be (beyond the wander bound, outside
+                       // the lattice, or where the source holds no data): no verdict on whether a line is there
 };
 
 // Evaluates v, w and grad f at x, reusing `cell_data` when x stays in the cell already loaded.
@@ -380,19 +400,56 @@ PV_INLINE vec3 pv_newton_step(pv_fgrad d) {
     return -d.g[m] * (d.f[m] / best);
 }
 
-// Descends from seed x0 onto a nearby PV line. Classifies the root by the eigenvalues of J there.
+// -J^-1 v for J's columns c0, c1, c2 (dv/dx_j): where v would vanish to first order, relative to the point. Its length
+// is a distance, so it does not change when v is scaled. 1e30 where J is singular to float precision.
+PV_INLINE vec3 pv_to_critical(vec3 v, vec3 c0, vec3 c1, vec3 c2) {
+    vec3 r0 = cross(c1, c2), r1 = cross(c2, c0), r2 = cross(c0, c1);
+    float det = dot(c0, r0);
+    float m = length(c0) * length(c1) * length(c2);
+    if (!(abs(det) > 1e-6f * m)) return vec3(1e30f);
+    return -vec3(dot(r0, v), dot(r1, v), dot(r2, v)) / det;
+}
+
+// A PV line is where grad f has rank 2 (v . f = 0 takes the third). Where f vanishes over a surface or a region
+// (v3 = w3 = 0, the paper's special case, as in the planar part of the tornado; v or w vanishing identically),
+// grad f has rank 1 or 0 and a root is wherever rounding put it: a sheet of roots with random tangents, drawn as a
+// saw blade or a ball of shards. The rank is read relative to what the product rule lets grad f be,
+// |grad v| |w| + |v| |grad w|, so the test has no units and does not change when v or w is scaled.
+const float PV_LINE_RANK = 1e-4f;
+
+// sigma2 / (|grad v|_F |w| + |v| |grad w|_F) up to a factor of at most sqrt 3: |grad f_k x grad f_l| of the best pair
+// over the largest |grad f_k| estimates grad f's second singular value.
+PV_INLINE float pv_line_rank(pv_sample s, pv_fgrad d) {
+    int k, l;
+    float det = pv_best_pair(d, k, l);
+    float g1 = max(max(length(d.g[0]), length(d.g[1])), length(d.g[2]));
+    float dv = sqrt(dot(s.dv[0], s.dv[0]) + dot(s.dv[1], s.dv[1]) + dot(s.dv[2], s.dv[2]));
+    float dw = sqrt(dot(s.dw[0], s.dw[0]) + dot(s.dw[1], s.dw[1]) + dot(s.dw[2], s.dw[2]));
+    float scale = dv * length(s.w) + length(s.v) * dw;
+    if (!(g1 > 0.0f && scale > 0.0f)) return 0.0f;
+    return sqrt(det) / (g1 * scale);
+}
+
+// Descends from x0 onto a nearby PV line, all evaluations within the wander bound of `anchor` (the ray sample
+// that seeded this work: the paged reach and the container's halo are sized around it). Classifies the root by the
+// eigenvalues of J there.
 //
 // Newton iterations with step halving: a full step can overshoot where f is far from linear, so up to four
 // steps (1, 1/2, 1/4, 1/8) are tried until one lowers |f|; none doing so ends the descent. The wander bound keeps
 // every sample near the seed, so a sparse source that holds the leaves around the active ones gives exactly the
-// dense answer.
+// dense answer. With np.cubic the root found on the trilinear interpolant is then polished on the tricubic one:
+// the face test and the strength criterion judge the trilinear root (that is what the mask's Bernstein test is exact
+// for), and the polish is a function of that root alone, so every skip mode still draws the same lines. The polish
+// reads one node beyond each point it evaluates: the host keeps the wander bound a voxel inside the container's halo
+// for it and pages in the reach with that voxel added (descentWander and descentReach, container/halo.h).
 //
 // Every evaluation (the seed, each trial step, the final root) goes through the one pv_eval call of a single
 // flat loop: lavapipe runs each call site's cell load (48 reads) once per pass whether or not any lane needs it,
 // and GPU lanes at different iterations stay in step.
-PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0) {
+PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0, vec3 anchor) {
     pv_root r;
     r.x = x0; r.tangent = vec3(0.0f); r.residual = 1e30f; r.ok = 0; r.cls = PV_CLASS_NONE; r.swirl = 0.0f;
+    r.x_lin = x0; r.to_critical = vec3(1e30f); r.w_to_zero = 1e30f; r.unreached = 0;
     ivec3 cell = ivec3(-1);
     pv_cell cd;
     pv_sample s;
@@ -404,18 +461,47 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
     vec3 step = vec3(0.0f);
     int it = 0;          // Newton steps taken
     int tries = 0;       // trial steps of the current iteration that failed to lower |f|
-    int phase = 0;       // 0: the seed; 1: a trial step; 2: the root's own cell, for the face test below
+    // 0: the start; 1: a trial step; 2: the root's own cell, for the face test; 3: the cubic polish's start (the
+    // trilinear root); 4: a cubic trial step
+    int phase = 0;
     while (true) {
         pv_sample sn;
         pv_fgrad dn;
-        bool ok = (phase != 1 || length(xn - x0) <= np.max_wander) && pv_eval(field, g, xn, np.w_unit, cell, cd, sn, dn);
-        if (phase == 2) {
-            if (!ok) return r;
-            break;
+        bool ok;
+        if (phase >= 3) {
+            ok = length(xn - anchor) <= np.max_wander && pv_cubic_sample(field, g, xn, np.w_unit, sn);
+            dn = pv_cross_jacobian(sn);
+        } else {
+            ok = length(xn - anchor) <= np.max_wander && pv_eval(field, g, xn, np.w_unit, cell, cd, sn, dn);
         }
-        if (phase == 0) {
-            if (!ok) return r;
+        if (phase == 2) {
+            // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
+            // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
+            // An angle test would reject genuine lines too, since w = a vanishes on the Stuart lines. So the root
+            // must lie in a cell the conservative face test admits: then every root the unfiltered march accepts is
+            // one the filter can reach. A rejected trial step may have left another cell loaded, so the root's
+            // cell is evaluated once more (it reloads only when it differs).
+            if (!ok || !pv_cell_may_hold_line(cd) || !pv_cell_strong(cd, g.inv_spacing, np.min_rate)) return r;
+            r.x_lin = x;
+            if (np.cubic == 0) break;
+            phase = 3;
+            it = 0;
+            continue;
+        }
+        if (phase == 0 || phase == 3) {
+            if (!ok) {
+                r.unreached = 1;
+                return r;
+            }
             s = sn; d = dn; res = length(dn.f) * inv_scale;
+        } else if (phase == 4) {
+            float rn = ok ? length(dn.f) * inv_scale : 1e30f;
+            if (rn < res) {
+                x = xn; s = sn; d = dn; res = rn;
+                ++it;
+            } else {
+                it = PV_CUBIC_STEPS;  // at the noise floor (or pushed out of reach): keep the best point
+            }
         } else {
             float rn = ok ? length(dn.f) * inv_scale : 1e30f;
             if (rn < res) {
@@ -429,6 +515,20 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
                 it = np.iterations;  // no trial step improved: stop
             }
         }
+        if (phase >= 3) {
+            if (it < PV_CUBIC_STEPS && res > 0.0f) {
+                step = pv_newton_step(d);
+                // A step of a ten-thousandth of a cell changes neither the tube nor the class: take it unevaluated.
+                if (length(step * g.inv_spacing) <= 1e-4f) {
+                    x += step;
+                    break;
+                }
+                xn = x + step;
+                phase = 4;
+                continue;
+            }
+            break;
+        }
         if (it < np.iterations && res > np.tol) {
             step = pv_newton_step(d);
             tries = 0;
@@ -439,21 +539,24 @@ PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, ve
         r.x = x;
         r.residual = res;
         if (res > np.accept) return r;
-        // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
-        // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
-        // An angle test would reject genuine lines too, since w = a vanishes on the Stuart lines. So the root
-        // must lie in a cell the conservative face test admits: then every root the unfiltered march accepts is
-        // one the filter can reach. A rejected trial step may have left another cell loaded, so the root's
-        // cell is evaluated once more (it reloads only when it differs).
         xn = x;
         phase = 2;
     }
-    if (!pv_cell_may_hold_line(cd) || !pv_cell_strong(cd, g.inv_spacing, np.min_rate)) return r;
+    r.x = x;
+    r.residual = res;
+    if (res > np.accept) return r;
     r.tangent = pv_tangent(d);
-    if (dot(r.tangent, r.tangent) <= 0.0f) return r;
+    if (dot(r.tangent, r.tangent) <= 0.0f || !(pv_line_rank(s, d) >= PV_LINE_RANK)) return r;
     r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);
+    r.to_critical = pv_to_critical(s.v, s.dv[0], s.dv[1], s.dv[2]);
+    r.w_to_zero = length(pv_to_critical(s.w, s.dw[0], s.dw[1], s.dw[2]));
     r.ok = 1;
     return r;
+}
+
+// A descent whose wander bound is centred on its own start: a seed.
+PV_INLINE pv_root pv_newton(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0) {
+    return pv_newton_from(field, g, np, x0, x0);
 }
 
 // True when the seed's cell lies within ceil(radius / spacing) cells of the root's cell along every axis: a seed

@@ -179,28 +179,191 @@ PV_INLINE bool pv_same_block(ivec3 a, ivec3 b, int ext) {
     return (a.x ^ b.x) < ext && (a.y ^ b.y) < ext && (a.z ^ b.z) < ext;
 }
 
-// Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1, and through
-// n, cls and swirl the hit's normal, line class and swirling strength.
+// The tube about a PV line is the set of points at distance radius from it. A root and its tangent give only a
+// local cylinder, which sticks out of that set where the line bends or kinks at a cell face (the shards of a tube
+// made of per-root cylinders). So a hit on the local cylinder is projected back onto the line (a Newton descent
+// from the hit's foot on the local axis, whose minimum-norm steps then run perpendicular to the line; where the foot
+// lands beside the hit's own, it slides along the line and projects again) and the ray is intersected again with
+// the cylinder about that foot point, until the hit lies at the radius from its own foot: within
+// PV_TUBE_SETTLE * radius across the line and PV_TUBE_SLIDE * radius along it. A hit that does not settle in
+// PV_TUBE_PROJECTIONS projections falls back to the sphere of the radius about the last foot point: every point of it
+// lies within the radius of the line, so the fallback can leave a dent where a line kinks but never a shard.
+const int PV_TUBE_PROJECTIONS = 4;
+const float PV_TUBE_SETTLE = 0.02f;
+const float PV_TUBE_SLIDE = 0.25f;
+// Where the line stops being drawn (the swirl filter, a hidden class, the strength criterion, the data's end) the
+// tube gets a round cap: the visible end is bracketed between the last foot point drawn and the first one not drawn
+// and bisected on the line PV_CAP_STEPS times, and the ray is intersected with the sphere of the radius about it.
+const int PV_CAP_STEPS = 4;
+// Near a zero of both v and w (a critical point of v, where w = a or b vanishes too) grad f vanishes, Newton from
+// the side converges onto the point instead of the line, and the tangent there says nothing: a tuft of shards. A
+// root closer than PV_CRITICAL_REACH * radius to such a point draws the sphere of the radius about the point itself,
+// which lies inside the tube of every line through it, so the line through a critical point stays one tube.
+const float PV_CRITICAL_REACH = 0.1f;
+// A hit lies at most this many radii from a foot point within the wander bound of its seed (early termination).
+const float PV_TUBE_REACH = 1.1f;
+
+PV_INLINE bool pv_root_shown(pv_render_params p, pv_root r) {
+    return r.ok != 0 && r.swirl >= p.min_swirl && pv_class_shown(p, r.cls);
+}
+
+// Whether the root sits near a point where both v and w vanish, the critical point being r.x + r.to_critical.
+PV_INLINE bool pv_root_critical(pv_render_params p, pv_root r) {
+    return length(r.to_critical) < PV_CRITICAL_REACH * p.radius && r.w_to_zero < PV_CRITICAL_REACH * p.radius;
+}
+
+// Tries one seed: Newton onto the line, filters, and intersects the tube (see PV_TUBE_PROJECTIONS). Returns the
+// hit's t or -1, and through n, cls and swirl the hit's normal, line class and swirling strength: the class and swirl
+// of the hit's own foot point, so that every pixel of a tube takes its class from the same place on the line and a
+// class change along a line is a clean band, whichever seeds found the pixels. `best` is the nearest hit the ray has
+// so far, a point settled on a tube: a seed whose first, local hit lies behind it is not refined, since on the same
+// tube it would settle on that very point, and most seeds of a ray find the same tube. The march's sequence of hits
+// is the same in every skip mode and every paging pass, so the images stay identical.
 // Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
+//
+// Every descent (the seed's, each projection, each bisection step) is the one pv_newton_from call of a single loop:
+// lavapipe pays for each call site on every pass. All of them keep within the wander bound of the seed x, so a paged
+// frame reads only the bricks the seed requested and early termination stays exact. The seed's own descent is
+// trilinear only: most seeds find no line near the ray, and the cubic polish is kept for the hits.
 PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec3 o, vec3 d, vec3 x, float t0,
-                            float t1, PV_OUT(vec3) n, PV_OUT(int) cls, PV_OUT(float) swirl) {
-    pv_root r = pv_newton(field, g, p.newton, x);
+                            float t1, float best, PV_OUT(vec3) n, PV_OUT(int) cls, PV_OUT(float) swirl) {
     cls = PV_CLASS_NONE;
-    swirl = r.swirl;
-    // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
-    // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
-    if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
-    // Roots stay within newton.max_wander of the seed, which keeps early termination exact (see pv_trace).
-    if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
-    if (r.swirl < p.min_swirl) return -1.0f;
-    // A hidden class is skipped like a weak tube: the march goes on to whatever lies behind it.
-    if (!pv_class_shown(p, r.cls)) return -1.0f;
-    float th;
-    if (p.tubes == PV_TUBE_SPHERE) th = pv_ray_sphere(o, d, r.x, p.radius, t0, n);
-    else th = pv_ray_cylinder(o, d, r.x, r.tangent, p.radius, max(p.radius, p.voxel), t0, n);
-    if (th > t1) th = -1.0f;
-    if (th >= 0.0f) cls = r.cls;
-    return th;
+    swirl = 0.0f;
+    n = vec3(0.0f);
+    float r = p.radius;
+    float result = -1.0f;
+    // 0: the seed's own descent; 1: projecting a hit onto the line; 2: bisecting for the line's visible end;
+    // 3: polishing a sphere's centre
+    int mode = 0;
+    int k = 0;           // projections made
+    vec3 start = x;
+    vec3 h = x;          // the hit being projected
+    float th = -1.0f;    // its ray parameter (hn: the cylinder normal there)
+    vec3 hn = vec3(0.0f);
+    vec3 good = x;       // mode 2: a foot point that is drawn, its class and swirl, and a point past the visible end
+    int good_cls = PV_CLASS_NONE;
+    float good_swirl = 0.0f;
+    vec3 bad = x;
+    int b = 0;
+    pv_newton_params np = p.newton;
+    for (int iter = 0; iter < 1 + PV_TUBE_PROJECTIONS + PV_CAP_STEPS; ++iter) {
+        np.cubic = mode == 0 ? 0 : p.newton.cubic;
+        pv_root rt = pv_newton_from(field, g, np, start, x);
+        bool shown = pv_root_shown(p, rt);
+        // A descent that did not converge says nothing about the line (a poor start where the line kinks): no cap,
+        // no hit from this seed.
+        bool lost = rt.unreached != 0 || !(rt.residual <= p.newton.accept);
+        if (mode == 2) {
+            if (shown) { good = rt.x; good_cls = rt.cls; good_swirl = rt.swirl; }
+            else if (!lost) bad = rt.x;
+            if (++b < PV_CAP_STEPS && !lost) {
+                start = 0.5f * (good + bad);
+                continue;
+            }
+            result = pv_ray_sphere(o, d, good, r, t0, n);
+            cls = good_cls;
+            swirl = good_swirl;
+            break;
+        }
+        if (mode == 0) {
+            swirl = rt.swirl;
+            // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
+            // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
+            if (rt.ok == 0 || !pv_seed_captures(g, x, rt.x_lin, r)) return -1.0f;
+            if (pv_dist_to_ray(rt.x, o, d) > r + p.voxel) return -1.0f;
+            // A weak tube or a hidden class is skipped: the march goes on to whatever lies behind it.
+            if (!shown) return -1.0f;
+        } else if (!shown) {
+            if (mode == 3) break;
+            // The foot point lies beyond the data: the line leaves the domain, whose faces cut the tube (hits are
+            // clipped to [t0, t1]); the sphere about the last foot point inside fills the tube up to the face.
+            vec3 lt;
+            ivec3 lc;
+            if (!pv_locate(g, start, lc, lt) || !pv_locate(g, rt.x, lc, lt)) {
+                result = pv_ray_sphere(o, d, good, r, t0, n);
+                cls = good_cls;
+                swirl = good_swirl;
+                break;
+            }
+            // Too far from the seed to say: another seed nearer the hit answers for it. Lost where the line bends
+            // too sharply for the projection: the sphere about the last foot point, which lies inside the tube.
+            if (rt.unreached != 0) break;
+            if (lost) {
+                result = pv_ray_sphere(o, d, good, r, t0, n);
+                cls = good_cls;
+                swirl = good_swirl;
+                break;
+            }
+            // The hit's foot point is on the line but not drawn: the ray passes the line's visible end. Bisect for it.
+            bad = rt.x;
+            mode = 2;
+            b = 0;
+            start = 0.5f * (good + bad);
+            continue;
+        }
+        if (pv_root_critical(p, rt)) {
+            vec3 c = rt.x + rt.to_critical;
+            if (length(c - x) <= p.newton.max_wander) {
+                result = pv_ray_sphere(o, d, c, r, t0, n);
+                cls = rt.cls;
+                swirl = rt.swirl;
+            }
+            break;
+        }
+        if (p.tubes == PV_TUBE_SPHERE) {
+            if (mode == 0 && p.newton.cubic != 0) {
+                start = rt.x;
+                mode = 3;
+                continue;
+            }
+            result = pv_ray_sphere(o, d, rt.x, r, t0, n);
+            cls = rt.cls;
+            swirl = rt.swirl;
+            break;
+        }
+        if (mode == 1) {
+            ++k;
+            vec3 e = h - rt.x;
+            float along = dot(e, rt.tangent);
+            vec3 perp = e - rt.tangent * along;
+            float dist = length(perp);
+            if (abs(dist - r) <= PV_TUBE_SETTLE * r && abs(along) <= PV_TUBE_SLIDE * r) {
+                result = th;
+                n = perp / dist;
+                cls = rt.cls;
+                swirl = rt.swirl;
+                break;
+            }
+            if (k >= PV_TUBE_PROJECTIONS) {
+                // Not settled: where a line kinks no foot point may lie square to the hit, and the nearest line
+                // point is the kink itself, about which the tube is a sphere.
+                result = pv_ray_sphere(o, d, rt.x, r, t0, n);
+                cls = rt.cls;
+                swirl = rt.swirl;
+                break;
+            }
+            if (abs(along) > PV_TUBE_SLIDE * r) {
+                // Landed beside the hit's foot (where the line bends, the start was off the line): slide along the
+                // line to it and project the same hit again.
+                start = rt.x + rt.tangent * along;
+                continue;
+            }
+        }
+        good = rt.x;
+        good_cls = rt.cls;
+        good_swirl = rt.swirl;
+        th = pv_ray_cylinder(o, d, rt.x, rt.tangent, r, 1e30f, t0, hn);
+        if (th < 0.0f || (mode == 0 && th > best)) break;
+        h = o + d * th;
+        // Newton's minimum-norm steps are perpendicular to the line only once they are near it; from the hit itself
+        // the foot lands up to a third of a radius along the line. Starting from the hit's foot on the current axis,
+        // which is that close to the line, lands on the hit's own foot point.
+        start = rt.x + rt.tangent * dot(h - rt.x, rt.tangent);
+        mode = 1;
+    }
+    if (result > t1) result = -1.0f;
+    if (result < 0.0f) cls = PV_CLASS_NONE;
+    return result;
 }
 
 PV_INLINE pv_ray_state pv_ray_begin() {
@@ -216,11 +379,12 @@ PV_INLINE pv_ray_state pv_ray_begin() {
     return s;
 }
 
-// Asks for the bricks a Newton descent seeded at x can read: the cells within max_wander of the seed. Asking
+// Asks for the bricks a Newton descent seeded at x can read: the cells within its reach of the seed. Asking
 // for all of them at once lets one pass load a sample's whole neighbourhood, so every suspended sample can
 // complete once its requests are served, however small the pool.
 PV_INLINE int pv_require_reach(pv_field_t field, pv_grid g, pv_render_params p, vec3 x, float key) {
-    vec3 w = vec3(p.newton.max_wander);
+    // The cubic stencil reads a node beyond each point it evaluates (descentReach, container/halo.h).
+    vec3 w = vec3(p.newton.max_wander + (p.newton.cubic != 0 ? p.voxel : 0.0f));
     ivec3 top = g.dims - ivec3(2);
     ivec3 lo = clamp(ivec3(floor((x - w - g.origin) * g.inv_spacing)), ivec3(0), top);
     ivec3 hi = clamp(ivec3(floor((x + w - g.origin) * g.inv_spacing)), ivec3(0), top);
@@ -244,8 +408,7 @@ PV_INLINE int pv_trace_run(pv_field_t field, pv_grid g, pv_render_params p, vec3
     if (s.phase == PV_RAY_MARCH) {
         // A hit found from a seed at t lies no nearer than t - reach_back, so once the march passes
         // best + reach_back no later seed can win: that is this loop's early termination.
-        float half_len = max(p.radius, p.voxel);
-        float reach_back = p.newton.max_wander + sqrt(p.radius * p.radius + half_len * half_len);
+        float reach_back = p.newton.max_wander + PV_TUBE_REACH * p.radius;
         // Three nested loops ("while-while", Aila & Laine 2009). The innermost walks the samples inside one
         // topology node with a single mask read each; the middle one looks the next node up (and jumps over it
         // when it is empty and skip is hdda); the outer one runs the descent at a sample that seeds. SIMD lanes
@@ -288,7 +451,7 @@ PV_INLINE int pv_trace_run(pv_field_t field, pv_grid g, pv_render_params p, vec3
             vec3 n;
             int cls;
             float swirl;
-            float th = pv_try_seed(field, g, p, o, d, x, t0, t1, n, cls, swirl);
+            float th = pv_try_seed(field, g, p, o, d, x, t0, t1, s.best, n, cls, swirl);
             // A load outside the requested reach (which the wander bound rules out) still stays exact.
             if (pv_take_miss(field) != 0) return 0;
             stats.seeds += 1;

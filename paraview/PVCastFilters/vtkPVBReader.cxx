@@ -59,6 +59,7 @@ int vtkPVBReader::RequestData(vtkInformation* request, vtkInformationVector**, v
         const int z0 = int(cells * piece / pieces), z1 = int(cells * (piece + 1) / pieces);
         pv::ExtractOptions eo;
         eo.tolerance = Tolerance;
+        eo.cubic = Cubic != 0;
         pv::ExtractResult r;
         if (z1 > z0) r = pv::extractContainer(file, eo, z0, z1, SlabCells);
         pv::keepSwirling(r.lines, MinSwirl);

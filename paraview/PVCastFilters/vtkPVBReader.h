@@ -26,6 +26,9 @@ public:
     vtkGetMacro(Tolerance, double);
     vtkSetMacro(MinSwirl, double);
     vtkGetMacro(MinSwirl, double);
+    // 1: points placed and classified on the tricubic reconstruction (pvcast extract --reconstruction cubic).
+    vtkSetMacro(Cubic, int);
+    vtkGetMacro(Cubic, int);
     // Cell layers per slab (memory: about 28 bytes per node of a slab's planes).
     vtkSetClampMacro(SlabCells, int, 1, 1 << 20);
     vtkGetMacro(SlabCells, int);
@@ -47,6 +50,7 @@ private:
     std::string FileName;
     double Tolerance = 1e-5;
     double MinSwirl = 0;
+    int Cubic = 1;
     int SlabCells = 32;
     std::shared_ptr<const pv::PvbFile> Opened;
     std::string OpenedName;

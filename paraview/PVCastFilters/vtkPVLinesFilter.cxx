@@ -218,6 +218,7 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     try {
         pv::ExtractOptions eo;
         eo.tolerance = Tolerance;
+        eo.cubic = Cubic != 0;
         eo.part = part;
         pv::ExtractResult r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
         pv::keepSwirling(r.lines, MinSwirl);

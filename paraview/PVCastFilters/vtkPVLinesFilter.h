@@ -29,6 +29,9 @@ public:
     // Points with a smaller swirling strength are dropped (lines are cut there); 0 keeps all.
     vtkSetMacro(MinSwirl, double);
     vtkGetMacro(MinSwirl, double);
+    // 1: points placed and classified on the tricubic reconstruction (pvcast extract --reconstruction cubic).
+    vtkSetMacro(Cubic, int);
+    vtkGetMacro(Cubic, int);
 
     // Ghost node planes asked of the input for this W.
     int GhostLevels() const;
@@ -47,4 +50,5 @@ private:
     std::string W = "a";
     double Tolerance = 1e-5;
     double MinSwirl = 0;
+    int Cubic = 1;
 };

@@ -37,6 +37,11 @@
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Drop points with a smaller swirling strength (lines are cut there).</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Cubic" command="SetCubic" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Place and classify the points on the tricubic Catmull-Rom reconstruction (pvcast extract
+        --reconstruction cubic, the default); off: trilinear.</Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="pvcast"/>
       </Hints>
@@ -58,6 +63,9 @@
       <DoubleVectorProperty name="MinSwirl" command="SetMinSwirl" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Cubic" command="SetCubic" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+      </IntVectorProperty>
       <IntVectorProperty name="SlabCells" command="SetSlabCells" number_of_elements="1" default_values="32">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Cell layers extracted at once (memory grows with it).</Documentation>

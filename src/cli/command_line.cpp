@@ -86,6 +86,13 @@ void checkSubcommand(CLI::App& app, int argc, const char* const* argv) {
                           CLI::ExitCodes::ExtrasError);
 }
 
+// --reconstruction for extract, render and view.
+void addReconstructionOption(CLI::App* sub, std::string& value, const std::string& what) {
+    sub->add_option("--reconstruction", value, "cubic (tricubic Catmull-Rom, C1 across cell faces) or linear "
+                                               "(trilinear): " + what)
+        ->capture_default_str();
+}
+
 bool onOff(const std::string& s, const char* what) {
     if (s == "on") return true;
     if (s == "off") return false;
@@ -111,6 +118,7 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
     extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
         ->capture_default_str();
+    addReconstructionOption(extract_, reconstruction_, "where the points are placed and classified");
     const std::string strengthDefault = std::to_string(kDefaultMinStrength).substr(0, 3);
     addStrengthOption(extract_, cmd_, (strengthDefault + "; a container's own").c_str());
     addVerbosity(extract_, cmd_);
@@ -169,6 +177,7 @@ void CommandLine::addRenderOptions(CLI::App* sub) {
     sub->add_option("--skip", skip_, "empty-space skipping: none, mask (per-cell filter) or hdda (default: also "
                                       "jump over empty leaves and nodes)");
     sub->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
+    addReconstructionOption(sub, reconstruction_, "what the roots and tubes are polished on");
     sub->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
     sub->add_option("--context-max", r.contextMax, "the vorticity magnitude at the top of the context's transfer "
                                                    "function (default: the data's largest)")
@@ -238,6 +247,7 @@ Command CommandLine::parseOnto(const Command& base, const std::vector<std::strin
     filter_ = "on";
     skip_ = skipName(r.skip);
     tubes_ = r.spheres ? "sphere" : "cylinder";
+    reconstruction_ = r.cubic ? "cubic" : "linear";
     dvr_ = r.dvr ? "on" : "off";
     colorBy_ = r.colorBy == pvk::PV_COLOR_SWIRL ? "swirl" : "class";
     colormap_ = colormapName(r.colormap);
@@ -301,6 +311,9 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (tubes_ != "cylinder" && tubes_ != "sphere")
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
     c.render.spheres = tubes_ == "sphere";
+    if (reconstruction_ != "cubic" && reconstruction_ != "linear")
+        throw CLI::ValidationError("--reconstruction", "must be cubic or linear, got '" + reconstruction_ + "'");
+    c.render.cubic = reconstruction_ == "cubic";
     parseColouring(c.render);
     if (c.coarseStride < 1 || c.coarseStride > 16 || (c.coarseStride & (c.coarseStride - 1)) != 0)
         throw CLI::ValidationError("--coarse-stride", "must be 1, 2, 4, 8 or 16");

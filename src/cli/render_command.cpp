@@ -60,6 +60,7 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (o.stepVoxels != d.stepVoxels) s << " --step " << num(o.stepVoxels);
     if (o.skip != d.skip) s << " --skip " << skipName(o.skip);
     if (o.spheres) s << " --tubes sphere";
+    if (o.cubic != d.cubic) s << " --reconstruction " << (o.cubic ? "cubic" : "linear");
     if (o.dvr) s << " --dvr on";
     if (o.dvrOpacity != d.dvrOpacity) s << " --dvr-opacity " << num(o.dvrOpacity);
     if (o.dvrColormap != d.dvrColormap) s << " --dvr-colormap " << colormapName(o.dvrColormap);

@@ -123,6 +123,7 @@ int runExtract(const Command& c) {
     auto t2 = Clock::now();
     ExtractOptions eo;
     eo.tolerance = c.tolerance;
+    eo.cubic = c.render.cubic;
     ExtractResult r = extractLines(fs, faces, eo);
     verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
                    std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");

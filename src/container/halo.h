@@ -13,4 +13,16 @@ inline double newtonWander(double radius, const Lattice& L) {
     return radius + 2.0 * std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
+// The tricubic polish reads one node beyond the cell it evaluates in (its 4^3 stencil), so with it the descents keep
+// one voxel inside the halo's wander: every cell either reconstruction reads then lies in the halo.
+inline double descentWander(double wander, const Lattice& L, bool cubic) {
+    return wander - (cubic ? std::max({L.spacing[0], L.spacing[1], L.spacing[2]}) : 0.0);
+}
+
+// How far from its seed a sample's descents read data: their wander bound plus the cubic stencil's voxel. A paged
+// sample requests the bricks of this reach (pv_require_reach), and the pool is sized for it.
+inline double descentReach(double descentWander, const Lattice& L, bool cubic) {
+    return descentWander + (cubic ? std::max({L.spacing[0], L.spacing[1], L.spacing[2]}) : 0.0);
+}
+
 }  // namespace pv

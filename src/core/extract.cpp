@@ -114,9 +114,19 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         double u = cd.p[fe.ua()] - (id.n[fe.ua()] + off[fe.ua()]), v = cd.p[fe.va()] - (id.n[fe.va()] + off[fe.va()]);
         FacePoint& fp = pts[c];
         fp.p = cd.p;
+        fp.at = cd.p;
         fp.residual = cd.residual;
         fp.tangent = pvk::pv_tangent(pvk::pv_cross_jacobian(fe.sampleVoxel(u, v)));
         pvk::pv_sample s = fe.sampleWorld(u, v, invSpacing);
+        if (o.cubic) {
+            // A written point's cubic stencil reaches two nodes past its face, which a part's margin holds.
+            double pu = u, pv = v, fn = 0;
+            extract::polishCubic(fe, pu, pv, fn);
+            fp.at[fe.ua()] += pu - u;
+            fp.at[fe.va()] += pv - v;
+            fp.residual = float(fn / scale.fUnit);
+            s = fe.cubicWorld(pu, pv, invSpacing);
+        }
         float swirl = 0;
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
         fp.swirl = swirl;

@@ -32,6 +32,10 @@ struct ExtractOptions {
     double tolerance = 1e-5;  // |f| / fScale at a sub-patch centre below which the face point is accepted
     int maxDepth = 30;        // subdivision levels per face before a sub-patch is given up
     std::optional<ExtractPart> part;  // extract one piece of a larger lattice (distributed extraction)
+    // Polish every written point on the tricubic Catmull-Rom reconstruction (shaders/pv_cubic.h) and classify it
+    // there: the lines the renderer draws by default, and far closer to the exact lines than the trilinear ones.
+    // The face roots, their merging and the chaining stay trilinear: the Bernstein filter is exact for those.
+    bool cubic = true;
 };
 
 // One PV line; per point: class (1 = vortex coreline, complex eigenvalues of J; 0 = bifurcation line),

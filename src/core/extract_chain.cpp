@@ -86,7 +86,7 @@ std::vector<PolyLine> walk(const std::vector<FacePoint>& pts, std::vector<Link> 
         while (true) {
             seen[cur] = 1;
             const FacePoint& fp = pts[cur];
-            pl.points.push_back(L.world(fp.p[0], fp.p[1], fp.p[2]));
+            pl.points.push_back(L.world(fp.at[0], fp.at[1], fp.at[2]));
             pl.cls.push_back(fp.cls);
             pl.swirl.push_back(fp.swirl);
             pl.residual.push_back(fp.residual);

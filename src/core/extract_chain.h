@@ -14,7 +14,8 @@ namespace extract {
 
 // A merged face point with everything the chaining and the output need.
 struct FacePoint {
-    std::array<double, 3> p;   // voxel coordinates
+    std::array<double, 3> p;   // voxel coordinates of the root found on the face's patch, which the chaining reads
+    std::array<double, 3> at;  // where the point is written: p, or p polished on the tricubic reconstruction
     pvk::vec3 tangent;         // unit, voxel coordinates; zero where the line direction is undefined
     int cls;
     float swirl, residual;

@@ -28,6 +28,8 @@ const double kSingular = 1e-12;
 const int kMinDepth = 3;
 // A guard on the work per face (the singular test already stops most faces whose zero set is a curve).
 const int kPatchBudget = 1 << 16;
+// The furthest one step of the cubic polish may move a root, in voxels: the two reconstructions differ by far less.
+const double kPolishReach = 0.25;
 
 // The bi-quadratic patch over a sub-square, in double so deep levels keep the signs the hull test reads.
 struct Patch {
@@ -87,8 +89,8 @@ void subdivide(const Patch& p, Patch out[4]) {
 struct FaceLinearization {
     double aa = 0, ab = 0, bb = 0, af = 0, bf = 0, vw = 0;
 
-    FaceLinearization(const FaceEval& fe, double u, double v) {
-        pvk::pv_sample s = fe.sampleVoxel(u, v);
+    FaceLinearization(const FaceEval& fe, double u, double v) : FaceLinearization(fe, fe.sampleVoxel(u, v)) {}
+    FaceLinearization(const FaceEval& fe, const pvk::pv_sample& s) {
         pvk::pv_fgrad d = pvk::pv_cross_jacobian(s);
         for (int k = 0; k < 3; ++k) {
             double a = d.g[k][fe.ua()], b = d.g[k][fe.va()], f = d.f[k];
@@ -141,6 +143,27 @@ Polish polish(const FaceEval& fe, double& u, double& v, double& fn, double& radi
 }
 
 }  // namespace
+
+void polishCubic(const FaceEval& fe, double& u, double& v, double& fn) {
+    auto norm = [&](double a, double b) {
+        pvk::pv_sample s = fe.cubicVoxel(a, b);
+        return double(pvk::length(pvk::cross(s.v, s.w)));
+    };
+    fn = norm(u, v);
+    for (int it = 0; it < 4; ++it) {
+        FaceLinearization g(fe, fe.cubicVoxel(u, v));
+        if (g.singular()) return;
+        double det = g.det();
+        double du = -(g.bb * g.af - g.ab * g.bf) / det, dv = -(g.aa * g.bf - g.ab * g.af) / det;
+        // The cubic root is within a small fraction of a voxel of the trilinear one; a long step is a wrong branch.
+        if (!(std::abs(du) <= kPolishReach && std::abs(dv) <= kPolishReach)) return;
+        double fnn = norm(u + du, v + dv);
+        if (!(fnn < fn)) return;  // at the float noise floor
+        u += du;
+        v += dv;
+        fn = fnn;
+    }
+}
 
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
                const ResidualScale& scale, const ExtractOptions& o, const Dims& offset, std::vector<Candidate>& out) {

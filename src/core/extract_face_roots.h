@@ -41,7 +41,8 @@ struct Candidate {
 class FaceEval {
 public:
     // w is scaled by wUnit as the kernel's Newton descent scales it (see pv_newton_params).
-    FaceEval(const DenseSource& src, const Dims& dims, const FaceId& f, float wUnit) : axis_(f.axis) {
+    FaceEval(const DenseSource& src, const Dims& dims, const FaceId& f, float wUnit)
+        : src_(&src), dims_(dims[0], dims[1], dims[2]), wUnit_(wUnit), axis_(f.axis) {
         faceAxes(f.axis, ua_, va_);
         int c[3] = {f.n[0], f.n[1], f.n[2]};
         tn_ = 0.f;
@@ -70,10 +71,23 @@ public:
         pvk::pv_sample s = sampleVoxel(u, v);
         return pvk::length(pvk::cross(s.v, s.w));
     }
+    // The tricubic Catmull-Rom reconstruction (shaders/pv_cubic.h) in the same cell and coordinates: its polynomial
+    // continues smoothly a little beyond the face, where a polished root may lie. Per voxel, or per world unit.
+    pvk::pv_sample cubicVoxel(double u, double v) const { return cubic(u, v, pvk::vec3(1.f)); }
+    pvk::pv_sample cubicWorld(double u, double v, pvk::vec3 invSpacing) const { return cubic(u, v, invSpacing); }
     int ua() const { return ua_; }
     int va() const { return va_; }
 
 private:
+    pvk::pv_sample cubic(double u, double v, pvk::vec3 invSpacing) const {
+        pvk::pv_sample s;
+        pvk::pv_cubic_sample_cell(src_, dims_, cell_, local(u, v), invSpacing, wUnit_, s);
+        return s;
+    }
+
+    const DenseSource* src_;
+    pvk::ivec3 dims_;
+    float wUnit_;
     int axis_, ua_, va_;
     float tn_;
     pvk::ivec3 cell_;
@@ -99,6 +113,11 @@ struct ResidualScale {
 // cost ~1/tolerance points per face, and they would belong to a PV surface, not to a line.
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,
                const ResidualScale& scale, const ExtractOptions& o, const Dims& offset, std::vector<Candidate>& out);
+
+// Moves a face root (u, v) onto the tricubic reconstruction's root in the face's plane: Gauss-Newton on the 3x2
+// system, from the trilinear root, which lies a small fraction of a voxel away; fn gets |f| there (w scaled by the
+// FaceEval's wUnit). Keeps (u, v) where the cubic system is singular or no step lowers |f|.
+void polishCubic(const FaceEval& fe, double& u, double& v, double& fn);
 
 }  // namespace extract
 }  // namespace pv

@@ -1,4 +1,5 @@
-// The analytic fields of DESIGN.md section 3: Stuart, moving center, Crawfis tornado, ABC and Borromean rings.
+// The analytic fields of DESIGN.md section 3 (Stuart, moving center, Crawfis tornado, ABC, Borromean rings) and a
+// Burgers vortex, whose coreline runs through a stagnation point.
 #include "core/generators.h"
 
 #include <tbb/blocked_range.h>
@@ -105,6 +106,19 @@ Vec3d borromean(const Vec3d& p) {
     return out;
 }
 
+// The Burgers vortex: axial strain alpha = 1 (inflow v_r = -r/2, outflow v_z = z) and swirl of circulation
+// 2 pi * 0.18 in a Gaussian core of radius 0.3, so the solid-body rate on the axis is 0.18 / 0.3^2 = 2. Its axis
+// x = y = 0 is a vortex coreline (v || a there), and v = 0 at the origin: a critical point on the line, where w = a
+// and w = b vanish too.
+Vec3d burgers(const Vec3d& p) {
+    const double strain = 1.0, circ = 0.18, core = 0.3;
+    double x = p[0], y = p[1], z = p[2];
+    double u = (x * x + y * y) / (core * core);
+    // (1 - exp(-u)) / u without cancellation near the axis.
+    double g = circ / (core * core) * (u > 0 ? -std::expm1(-u) / u : 1.0);
+    return {-0.5 * strain * x - g * y, -0.5 * strain * y + g * x, strain * z};
+}
+
 }  // namespace
 
 const std::vector<GeneratorInfo>& generators() {
@@ -114,6 +128,7 @@ const std::vector<GeneratorInfo>& generators() {
         {"tornado", "Crawfis' tornado on the unit cube", {128, 128, 128}, {0, 0, 0}, {1, 1, 1}},
         {"abc", "ABC flow, A=sqrt3 B=sqrt2 C=1: dense PV lines", {128, 128, 128}, {0, 0, 0}, {2 * kPi, 2 * kPi, 2 * kPi}},
         {"borromean", "Borromean rings of three elliptic flux tubes", {128, 128, 128}, {-kPi, -kPi, -kPi}, {kPi, kPi, kPi}},
+        {"burgers", "Burgers vortex: a coreline through a stagnation point", {64, 64, 64}, {-1, -1, -1}, {1, 1, 1}},
     };
     return list;
 }
@@ -130,6 +145,7 @@ Vec3d evaluate(const std::string& name, const Vec3d& x, double time) {
     if (name == "tornado") return tornado(x, time);
     if (name == "abc") return abc(x);
     if (name == "borromean") return borromean(x);
+    if (name == "burgers") return burgers(x);
     throw Error("unknown data set '" + name + "'");
 }
 

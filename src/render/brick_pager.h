@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "container/brick_cache.h"
+#include "container/halo.h"
+#include "core/kernel.h"
 #include "core/grid.h"
 
 namespace pv {
@@ -49,6 +51,11 @@ std::size_t bricksPerSample(double wander, const Lattice& L);
 // it must fit; a wider one is tracked lazily and needs only the leaves one descent actually reads, for which 16
 // slots leave room (a descent of 10 Newton steps reads a few).
 std::size_t minPoolSlots(double wander, const Lattice& L);
+
+// The reach (world units) a frame's samples request bricks for: descentReach of its Newton parameters.
+inline double sampleReach(const pvk::pv_render_params& p, const Lattice& L) {
+    return descentReach(p.newton.max_wander, L, p.newton.cubic != 0);
+}
 
 class BrickPager {
 public:

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "container/halo.h"
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
 #include "core/dense_source.h"
@@ -225,7 +226,7 @@ void FrameRenderer::Impl::replan(const pvk::pv_render_params& p) {
                                  : vk                  ? defaultDeviceBudget(vk->deviceHeapBytes())
                                                        : defaultHostBudget();
     const std::uint64_t overhead = frameOverheadBytes(file->leafCount(), file->header().maskSize, p.width, p.height);
-    const PoolPlan next = planPool(budget, overhead, file->leafCount(), minPoolSlots(p.newton.max_wander, file->info().lattice));
+    const PoolPlan next = planPool(budget, overhead, file->leafCount(), minPoolSlots(sampleReach(p, file->info().lattice), file->info().lattice));
     if (planned && next.inCore == plan.inCore && next.slots == plan.slots) return;
     dropResident();
     plan = next;
@@ -255,7 +256,7 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
                  "; its mask holds no weaker lines");
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.
-    p.newton.max_wander = std::min(p.newton.max_wander, float(info.wander));
+    p.newton.max_wander = std::min(p.newton.max_wander, float(descentWander(info.wander, info.lattice, oo.cubic)));
     replan(p);
     st.plan = plan;
     const Dims& n = info.lattice.dims;

@@ -24,7 +24,7 @@ bool RenderOptions::operator==(const RenderOptions& o) const {
            skip == o.skip && spheres == o.spheres && dvr == o.dvr && dvrOpacity == o.dvrOpacity &&
            dvrColormap == o.dvrColormap && colorBy == o.colorBy && colormap == o.colormap && colorRange == o.colorRange &&
            showCores == o.showCores && showBifurcations == o.showBifurcations && minStrength == o.minStrength &&
-           contextMax == o.contextMax;
+           contextMax == o.contextMax && cubic == o.cubic;
 }
 
 const char* colormapName(int id) { return id >= 0 && id < pvk::PV_CMAP_COUNT ? kColormaps[id] : "unknown"; }
@@ -112,7 +112,8 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.newton.accept = float(o.accept);
     setResidualScale(p.newton, s.fScale);
     p.newton.min_rate = strengthRate(minStrengthOf(o, s), s.vScale, L);
-    p.newton.max_wander = float(newtonWander(p.radius, L));
+    p.newton.cubic = o.cubic ? 1 : 0;
+    p.newton.max_wander = float(descentWander(newtonWander(p.radius, L), L, o.cubic));
     return p;
 }
 

@@ -24,6 +24,7 @@ struct RenderOptions {
     double accept = 1e-3;    // and accepts a root at |f| <= accept * fScale
     int skip = pvk::PV_SKIP_HDDA;  // none: Newton everywhere; mask: per-cell filter; hdda: also skip empty nodes
     bool spheres = false;
+    bool cubic = true;       // roots and tubes on the tricubic Catmull-Rom reconstruction; false: trilinear
     bool dvr = false;
     double dvrOpacity = 0.05;
     double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's largest

@@ -117,7 +117,7 @@ Image VulkanRenderer::renderPaged(const pvk::pv_grid& grid, const pvk::pv_render
         m.rebind = true;
     }
     // The host's bound on a sample's reach, the one minPoolSlots sizes the pool by, picks the pipeline variant.
-    m.lazyReach = bricksPerSample(params.newton.max_wander, pager.file().info().lattice) > PV_EAGER_LEAVES;
+    m.lazyReach = bricksPerSample(sampleReach(params, pager.file().info().lattice), pager.file().info().lattice) > PV_EAGER_LEAVES;
     m.prepareFrame(params);
     VulkanPasses passes(m, grid, params, bandRays, pager);
     return renderPagedFrame(passes, pager, m.gridW, m.gridH, rows, stats, nullptr, m.log);

@@ -13,6 +13,7 @@ namespace {
 
 const char* const kSkips[] = {"none", "mask", "hdda"};
 const char* const kTubes[] = {"cylinder", "sphere"};
+const char* const kReconstructions[] = {"linear", "cubic"};
 const char* const kColorBy[] = {"class", "swirl"};
 
 // A combo over the colormaps; `withRamp` offers the context volume's blue-to-red ramp too.
@@ -46,6 +47,8 @@ void tubeWidgets(RenderOptions& f, const RadiusLimits& lim) {
     ImGui::Combo("skip", &f.skip, kSkips, 3);
     int tubes = f.spheres ? 1 : 0;
     if (ImGui::Combo("tubes", &tubes, kTubes, 2)) f.spheres = tubes == 1;
+    int cubic = f.cubic ? 1 : 0;
+    if (ImGui::Combo("reconstruction", &cubic, kReconstructions, 2)) f.cubic = cubic == 1;
     ImGui::Checkbox("corelines", &f.showCores);
     ImGui::SameLine();
     ImGui::Checkbox("bifurcations", &f.showBifurcations);
