@@ -93,11 +93,11 @@ PV_INLINE bool pv_cubic_sample_cell(pv_field_t field, ivec3 dims, ivec3 c, vec3 
     return true;
 }
 
-// The same at world point x; false outside the lattice too.
+// The same at world point x; false outside the lattice too (beyond the margin Newton may extrapolate into).
 PV_INLINE bool pv_cubic_sample(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_OUT(pv_sample) s) {
     ivec3 c;
     vec3 t;
-    bool inside = pv_locate(g, x, c, t);
+    bool inside = pv_locate_near(g, x, c, t);
     bool ok = pv_cubic_sample_cell(field, g.dims, c, t, g.inv_spacing, w_unit, s);
     return inside && ok;
 }

@@ -71,17 +71,33 @@ PV_INLINE pv_sample pv_trilinear(pv_cell c, vec3 t, vec3 inv_spacing) {
     return s;
 }
 
-// The cell that holds world point x (clamped to the lattice) and the local coordinates of x in it.
-// Returns false when x lies outside the lattice by more than a tiny margin.
-PV_INLINE bool pv_locate(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3) t) {
+// The cell that holds world point x (clamped to the lattice) and the local coordinates of x in it, which leave
+// [0, 1] where x lies beyond the border cell. Returns false when x lies outside the lattice by more than `margin`
+// (in cells along each axis).
+PV_INLINE bool pv_locate_margin(pv_grid g, vec3 x, vec3 margin, PV_OUT(ivec3) cell, PV_OUT(vec3) t) {
     vec3 idx = (x - g.origin) * g.inv_spacing;
     vec3 hi = vec3(g.dims - ivec3(1));
-    float eps = 1e-4f;
-    bool inside = idx.x >= -eps && idx.y >= -eps && idx.z >= -eps &&
-                  idx.x <= hi.x + eps && idx.y <= hi.y + eps && idx.z <= hi.z + eps;
+    bool inside = idx.x >= -margin.x && idx.y >= -margin.y && idx.z >= -margin.z &&
+                  idx.x <= hi.x + margin.x && idx.y <= hi.y + margin.y && idx.z <= hi.z + margin.z;
     cell = clamp(ivec3(floor(idx)), ivec3(0), g.dims - ivec3(2));
     t = idx - vec3(cell);
     return inside;
+}
+
+// Whether x lies in the lattice (up to a tiny margin).
+PV_INLINE bool pv_locate(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3) t) {
+    return pv_locate_margin(g, x, vec3(1e-4f), cell, t);
+}
+
+// How far a Newton evaluation may reach beyond the lattice, on the border cell's interpolant continued, in units of
+// the largest spacing: a line that leaves the domain has its roots at the border, and a step across it would
+// otherwise end the descent there and leave the tube's end without roots.
+const float PV_EXTRAPOLATE = 0.5f;
+
+// pv_locate, but true up to PV_EXTRAPOLATE voxels beyond the lattice.
+PV_INLINE bool pv_locate_near(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3) t) {
+    float reach = PV_EXTRAPOLATE * max(max(g.spacing.x, g.spacing.y), g.spacing.z);
+    return pv_locate_margin(g, x, g.inv_spacing * reach + vec3(1e-4f), cell, t);
 }
 
 #include "pv_cubic.h"
@@ -366,7 +382,7 @@ PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_INO
                        PV_INOUT(pv_cell) cell_data, PV_OUT(pv_sample) s, PV_OUT(pv_fgrad) d) {
     ivec3 c;
     vec3 t;
-    if (!pv_locate(g, x, c, t)) return false;
+    if (!pv_locate_near(g, x, c, t)) return false;
     if (c != cell) {
         cell = c;
         cell_data = pv_load_cell(field, c);

@@ -240,7 +240,8 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
     vec3 h = x;          // the hit being projected
     float th = -1.0f;    // its ray parameter (hn: the cylinder normal there)
     vec3 hn = vec3(0.0f);
-    vec3 good = x;       // mode 2: a foot point that is drawn, its class and swirl, and a point past the visible end
+    vec3 good = x;       // the last foot point drawn, its tangent, class and swirl; mode 2: a point past the end
+    vec3 good_t = vec3(0.0f);
     int good_cls = PV_CLASS_NONE;
     float good_swirl = 0.0f;
     vec3 bad = x;
@@ -276,11 +277,18 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
         } else if (!shown) {
             if (mode == 3) break;
             // The foot point lies beyond the data: the line leaves the domain, whose faces cut the tube (hits are
-            // clipped to [t0, t1]); the sphere about the last foot point inside fills the tube up to the face.
+            // clipped to [t0, t1]). Within a radius of the last foot point inside, the tube is the cylinder about it
+            // once that foot is a projected one (a seed's own trilinear tangent can be off near the border, which
+            // made shards there); else the sphere about it fills the tube up to the face.
             vec3 lt;
             ivec3 lc;
             if (!pv_locate(g, start, lc, lt) || !pv_locate(g, rt.x, lc, lt)) {
-                result = pv_ray_sphere(o, d, good, r, t0, n);
+                if (k > 0 && abs(dot(h - good, good_t)) <= r) {
+                    result = th;
+                    n = hn;
+                } else {
+                    result = pv_ray_sphere(o, d, good, r, t0, n);
+                }
                 cls = good_cls;
                 swirl = good_swirl;
                 break;
@@ -350,6 +358,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
             }
         }
         good = rt.x;
+        good_t = rt.tangent;
         good_cls = rt.cls;
         good_swirl = rt.swirl;
         th = pv_ray_cylinder(o, d, rt.x, rt.tangent, r, 1e30f, t0, hn);

@@ -137,6 +137,7 @@ TEST_CASE("the cubic polish moves Newton's trilinear roots by a small fraction o
     for (const char* w : {"a", "b"}) {
         pv::FieldSet fs = pv::deriveFields(pv::generate("stuart", {64, 64, 64}), pv::WChoice::parse(w));
         pv::RenderOptions o;
+        o.cubic = true;
         pv_render_params p = pv::makeRenderParams(o, fs);
         pv::DenseSource src(fs, nullptr);
         const pv_grid g = src.grid();

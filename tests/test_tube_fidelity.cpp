@@ -30,8 +30,8 @@ pv::FieldSet fields(const std::string& name, int n, const char* w = "a") {
 pvbench::TubeFidelity measure(const Case& c, bool cubic, int& tubes) {
     pv::FieldSet fs = fields(c.name, c.dims);
     pv::RenderOptions o;
-    o.width = 240;
-    o.height = 180;
+    o.width = 480;
+    o.height = 360;
     o.camera = c.camera;
     o.cubic = cubic;
     o.showBifurcations = !c.coresOnly;
@@ -71,7 +71,7 @@ const std::vector<Case>& cases() {
         {"stuart", 128, pvtest::stuartLines(), {}},
         // Close-ups: a core and the saddle line from a few tube radii, along and across the lines.
         {"stuart", 128, pvtest::stuartLines(), look({0.3, -0.45, 1.9}, {2.0, 0.0, 2.0})},
-        {"stuart", 128, pvtest::stuartLines(), look({-3.3, 0.35, 1.5}, {-3.14159, 0.0, 2.0})},
+        {"stuart", 128, pvtest::stuartLines(), look({-1.6, 0.5, 1.6}, {2.0 - 3.14159265, 0.0, 2.0})},
         {"moving-center", 64, pvtest::movingCenterLines(), {}},
         {"moving-center", 64, pvtest::movingCenterLines(), look({1.0, -1.2, 1.6}, {0.5, 0.5, 2.0})},
         // The Burgers vortex's coreline through its stagnation point, where v, a and b vanish: one tube, no tuft.

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/extract.h"
 #include "core/fields.h"
 #include "core/generators.h"
 
@@ -102,6 +103,7 @@ bool onOff(const std::string& s, const char* what) {
 }  // namespace
 
 CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex corelines, bifurcation lines) of flow fields") {
+    reconstruction_ = RenderOptions{}.cubic ? "cubic" : "linear";
     app_.require_subcommand(1);
     app_.set_version_flag("--version", PV_VERSION);
 
@@ -118,7 +120,8 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
     extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
         ->capture_default_str();
-    addReconstructionOption(extract_, reconstruction_, "where the points are placed and classified");
+    extractReconstruction_ = ExtractOptions{}.cubic ? "cubic" : "linear";
+    addReconstructionOption(extract_, extractReconstruction_, "where the points are placed and classified");
     const std::string strengthDefault = std::to_string(kDefaultMinStrength).substr(0, 3);
     addStrengthOption(extract_, cmd_, (strengthDefault + "; a container's own").c_str());
     addVerbosity(extract_, cmd_);
@@ -311,9 +314,10 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (tubes_ != "cylinder" && tubes_ != "sphere")
         throw CLI::ValidationError("--tubes", "must be cylinder or sphere, got '" + tubes_ + "'");
     c.render.spheres = tubes_ == "sphere";
-    if (reconstruction_ != "cubic" && reconstruction_ != "linear")
-        throw CLI::ValidationError("--reconstruction", "must be cubic or linear, got '" + reconstruction_ + "'");
-    c.render.cubic = reconstruction_ == "cubic";
+    const std::string& rec = extract_->parsed() ? extractReconstruction_ : reconstruction_;
+    if (rec != "cubic" && rec != "linear")
+        throw CLI::ValidationError("--reconstruction", "must be cubic or linear, got '" + rec + "'");
+    c.render.cubic = rec == "cubic";
     parseColouring(c.render);
     if (c.coarseStride < 1 || c.coarseStride > 16 || (c.coarseStride & (c.coarseStride - 1)) != 0)
         throw CLI::ValidationError("--coarse-stride", "must be 1, 2, 4, 8 or 16");

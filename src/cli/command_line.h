@@ -60,7 +60,8 @@ private:
     CLI::App app_;
     Command cmd_;
     std::vector<double> dims_, spacing_, origin_, camPos_, camTarget_, camUp_, background_;
-    std::string filter_ = "on", skip_, tubes_ = "cylinder", dvr_ = "off", reconstruction_ = "cubic";
+    std::string filter_ = "on", skip_, tubes_ = "cylinder", dvr_ = "off";
+    std::string reconstruction_, extractReconstruction_;  // render and view, extract: their defaults differ
     std::string colorBy_ = "class", colormap_ = "viridis", dvrColormap_ = "ramp", show_ = "cores,bifurcations";
     std::vector<double> colorRange_;
     CLI::App* generate_ = nullptr;
