@@ -8,7 +8,7 @@
 
 #include "bench_common.h"
 #include "core/dense_source.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 #include "core/generators.h"
 #include "core/mask.h"
 #include "machine_info.h"
@@ -26,7 +26,9 @@ pvbench::Json benchOne(const std::string& name, const pvbench::FoundationOptions
     pv::PvMask mask;
     double maskS = pvbench::medianSeconds(a.repeat, [&] { mask = pv::computeMask(fs, radius); });
     pv::ExtractResult lines;
-    double extractS = pvbench::medianSeconds(a.repeat, [&] { lines = pv::extractLines(fs, pv::computeFaceFlags(fs)); });
+    pv::LineOptions lo;
+    lo.minStrength = 0;  // every line, as the mask below keeps every cell
+    double extractS = pvbench::medianSeconds(a.repeat, [&] { lines = pv::extractFieldLines(fs, lo); });
     // Side by side in one run, interleaved, so machine noise hits both alike; each one's fastest frame (ray
     // casting only: the renderer's own mask is computed before the first frame's clock starts).
     pvbench::Backend b = pvbench::denseBackend("cpu-dense", pvbench::borrowed(fs), o);

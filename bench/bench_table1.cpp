@@ -13,7 +13,7 @@
 #include "bench_common.h"
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 #include "core/line_stats.h"
 
 namespace {
@@ -74,8 +74,9 @@ Json benchOne(const std::string& name, const std::function<pv::Grid()>& load, co
 
     // The baseline: Bernstein face flags plus subdivision to 1e-5, as the paper's "PV baseline" column.
     int baseRepeat = std::min(a.timing.repeat, 3);
-    pv::ExtractOptions eo;
-    eo.tolerance = 1e-5;
+    pv::LineOptions lo;
+    lo.tolerance = 1e-5;
+    lo.minStrength = minStrength;
     pv::ExtractResult lines;
     auto strongFaces = [&] {
         pv::FaceFlags f = pv::computeFaceFlags(fs);
@@ -83,7 +84,7 @@ Json benchOne(const std::string& name, const std::function<pv::Grid()>& load, co
         return f;
     };
     double flagsS = pvbench::medianSeconds(baseRepeat, [&] { (void)strongFaces(); });
-    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractLines(fs, strongFaces(), eo); });
+    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractFieldLines(fs, lo); });
     pv::PvMask mask;
     double filterS = pvbench::medianSeconds(baseRepeat, [&] { mask = pv::computeMask(fs, radius, minRate); });
     const pv::CorelineRoughness rough = pv::corelineRoughness(lines.lines, fs.v.lattice);

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "bench_common.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 
 namespace {
 
@@ -63,12 +63,13 @@ int main(int argc, char** argv) {
         o["v_file"] = stem + "-v.f32";
         o["w_file"] = stem + "-w.f32";
         if (args.extract) {
-            pv::ExtractOptions eo;
-            eo.tolerance = 1e-5;
+            pv::LineOptions lo;
+            lo.tolerance = 1e-5;
+            lo.minStrength = 0;  // every line, as the peer's filter finds them
             pv::ExtractResult r;
             std::vector<double> all;
             for (int k = 0; k < args.repeat; ++k)
-                all.push_back(pvbench::medianSeconds(1, [&] { r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo); }));
+                all.push_back(pvbench::medianSeconds(1, [&] { r = pv::extractFieldLines(fs, lo); }));
             writeLines(stem + "-lines.json", r);
             std::size_t pts = 0;
             for (const auto& l : r.lines) pts += l.points.size();

@@ -46,7 +46,9 @@ for c in cases:
     reader.PointArrayStatus = ["v", "w"]
     reader.UpdatePipeline()
     if "pvlines" in c["methods"]:
-        best, times, lines = timed(lambda: PVLines(Input=reader, Vectors=["POINTS", "v"], W="a"), c["repeat"])
+        # No strength criterion: the VTK filters have none, and every line counts against theirs.
+        best, times, lines = timed(lambda: PVLines(Input=reader, Vectors=["POINTS", "v"], W="a", MinStrength=0),
+                                   c["repeat"])
         out["pvlines"] = {"seconds": best, "all_seconds": times}
         save(servermanager.Fetch(lines), os.path.join(work, "%s-pvlines-%d.vtp" % (c["name"], ranks)))
         Delete(lines)

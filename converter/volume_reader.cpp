@@ -10,6 +10,7 @@
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
 #include "core/error.h"
+#include "core/lattice_check.h"
 
 namespace pv {
 
@@ -36,11 +37,10 @@ void checkLattice(const std::string& path, const Lattice& l, int components, Sha
             throw Error(where + e.what());
         }
     }
-    for (int a = 0; a < 3; ++a) {
-        if (!(std::isfinite(l.spacing[a]) && l.spacing[a] > 0))
-            throw Error(where + "spacing along axis " + std::to_string(a) + " is " + text::numberText(l.spacing[a]) +
-                        "; it must be positive and finite");
-        if (!std::isfinite(l.origin[a])) throw Error(where + "the origin is not finite");
+    try {
+        checkSpacing(l);
+    } catch (const Error& e) {
+        throw Error(where + e.what());
     }
 }
 

@@ -1,7 +1,9 @@
 # The ParaView plugin (PVLines filter, .pvb reader) into build/paraview/PVCast/, when ParaView's CMake package is
 # installed (Debian's paraview-dev). Only the RemotingCore component is asked for: without components, ParaView's
 # config looks for the development files of every library VTK was built with (HDF5, LZ4, ...), which paraview-dev
-# does not pull in. Without ParaView the plugin is left out and the `paraview` tests report skipped.
+# does not pull in, and asking for RemotingServerManager too wants double-conversion's. Its imported target exists
+# all the same, and PVCastFilters links it (PVLines' W domain, the class colour map). Without ParaView the plugin
+# is left out and the `paraview` tests report skipped.
 enable_language(C)  # VTK's package search compiles C probes
 include(GNUInstallDirs)
 find_package(ParaView 5.11 QUIET COMPONENTS RemotingCore)

@@ -13,16 +13,18 @@ from vtkmodules.vtkCommonDataModel import vtkImageData
 from vtkmodules.vtkIOXML import vtkXMLImageDataWriter, vtkXMLPolyDataWriter
 
 
-def write_vti(path, dims, spacing, origin, arrays):
-    """arrays: name -> (nz, ny, nx, 3) (or (n, 3)) values, stored as float32 point arrays."""
+def write_vti(path, dims, spacing, origin, arrays, cell_arrays=None):
+    """arrays: name -> (nz, ny, nx, 3) (or (n, 3)) values, stored as float32 point arrays; cell_arrays likewise
+    per cell."""
     img = vtkImageData()
     img.SetDimensions(*dims)
     img.SetSpacing(*spacing)
     img.SetOrigin(*origin)
-    for name, a in arrays.items():
-        arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(a, dtype=np.float32).reshape(-1, 3), deep=True)
-        arr.SetName(name)
-        img.GetPointData().AddArray(arr)
+    for data, named in ((img.GetPointData(), arrays), (img.GetCellData(), cell_arrays or {})):
+        for name, a in named.items():
+            arr = numpy_support.numpy_to_vtk(np.ascontiguousarray(a, dtype=np.float32).reshape(-1, 3), deep=True)
+            arr.SetName(name)
+            data.AddArray(arr)
     w = vtkXMLImageDataWriter()
     w.SetInputData(img)
     w.SetFileName(path)

@@ -6,7 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/generators.h"
-#include "input/scene.h"
+#include "input/convert_input.h"
 #include "py_input.h"
 
 namespace pvpy {
@@ -15,23 +15,18 @@ void defineConvert(py::module_& m) {
     m.def(
         "convert",
         [](const py::object& v, const std::string& output, const py::object& spacing, const py::object& origin,
-           const py::object& w, double radius, const std::string& nan, int level, const py::object& dims, double time,
-           const std::string& array, bool progress) {
-            if (nan != "refuse" && nan != "zero") throw pv::Error("nan must be refuse or zero, got '" + nan + "'");
+           const py::object& w, double radius, const std::string& nan, int level, const py::object& minStrength,
+           const py::object& dims, double time, const std::string& array, bool progress) {
+            pv::ConvertParams p;
+            p.radius = radius;
+            p.nan = nan;
+            p.level = level;
+            p.minStrength = minStrength.is_none() ? -1.0 : minStrength.cast<double>();
+            p.progress = progress;
             FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
-            pv::ConvertOptions o;
-            if (f.kind == FieldInput::Name) {
-                o = pv::convertOptions(f.in, radius);
-            } else {
-                o.w = f.wChoice;
-                o.openW = f.openW();
-                o.radius = radius;
-                o.provenance = "input: NumPy array\n";
-            }
-            o.nanToZero = nan == "zero";
-            o.zstdLevel = level;
-            o.progress = progress;
+            const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
+                                                                    : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
             pv::ConvertStats st;
             {
                 py::gil_scoped_release release;
@@ -49,9 +44,9 @@ void defineConvert(py::module_& m) {
         },
         py::arg("v"), py::arg("output"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("radius") = 0.0, py::arg("nan") = "refuse", py::arg("level") = 3,
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "", py::arg("progress") = false,
-        R"(Converts v into a .pvb container, as `pvcast convert` does (radius, nan and level as its --radius, --nan,
---level). An array is streamed slab by slab out of its own memory: no copy of it is made. Returns statistics.)");
+        py::arg("min_strength") = py::none(), py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "", py::arg("progress") = false,
+        R"(Converts v into a .pvb container, as `pvcast convert` does (radius, nan, level and min_strength as its
+--radius, --nan, --level and --min-strength; None: 0.1, recorded in the container). An array is streamed slab by slab out of its own memory: no copy of it is made. Returns statistics.)");
 
     m.def(
         "generate",

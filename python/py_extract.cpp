@@ -1,13 +1,12 @@
-// pvcast.extract and pvcast.Lines: the explicit lines of the CLI's `extract`, as NumPy arrays.
+// pvcast.extract and pvcast.Lines: the explicit lines of the CLI's `extract`, as NumPy arrays and as vtkPolyData.
+#include <pybind11/eval.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include "container/box_fields.h"
-#include "core/extract.h"
-#include "core/line_pieces.h"
-#include "core/mask.h"
+#include "container/extract_lines.h"
+#include "core/line_stats.h"
 #include "core/vtk_write.h"
-#include "input/scene.h"
+#include "input/extract_input.h"
 #include "py_input.h"
 
 namespace pvpy {
@@ -15,14 +14,15 @@ namespace pvpy {
 namespace {
 
 // The lines of one extraction, flattened the way VTK stores polylines: points of line i are
-// points[offsets[i]:offsets[i + 1]].
+// points[offsets[i]:offsets[i + 1]]; per line its id, whether it is closed, its length and coreline share.
 struct Lines {
     pv::ExtractResult result;
     py::array_t<double> points;
-    py::array_t<std::int64_t> offsets;
+    py::array_t<std::int64_t> offsets, lineId;
     py::array_t<std::int32_t> cls;
     py::array_t<float> swirl, residual;
     py::array_t<bool> closed;
+    py::array_t<double> length, coreShare;
 
     explicit Lines(pv::ExtractResult r) : result(std::move(r)) {
         std::size_t n = 0;
@@ -30,21 +30,32 @@ struct Lines {
         const std::size_t L = result.lines.size();
         points = py::array_t<double>({py::ssize_t(n), py::ssize_t(3)});
         offsets = py::array_t<std::int64_t>(py::ssize_t(L + 1));
+        lineId = py::array_t<std::int64_t>(py::ssize_t(L));
         cls = py::array_t<std::int32_t>(py::ssize_t(n));
         swirl = py::array_t<float>(py::ssize_t(n));
         residual = py::array_t<float>(py::ssize_t(n));
         closed = py::array_t<bool>(py::ssize_t(L));
+        length = py::array_t<double>(py::ssize_t(L));
+        coreShare = py::array_t<double>(py::ssize_t(L));
         auto p = points.mutable_unchecked<2>();
         auto o = offsets.mutable_unchecked<1>();
+        auto id = lineId.mutable_unchecked<1>();
         auto c = cls.mutable_unchecked<1>();
         auto s = swirl.mutable_unchecked<1>();
         auto r2 = residual.mutable_unchecked<1>();
         auto cl = closed.mutable_unchecked<1>();
+        auto len = length.mutable_unchecked<1>();
+        auto share = coreShare.mutable_unchecked<1>();
         py::ssize_t q = 0;
         for (std::size_t i = 0; i < L; ++i) {
             const pv::PolyLine& l = result.lines[i];
-            o(py::ssize_t(i)) = q;
-            cl(py::ssize_t(i)) = l.closed;
+            const py::ssize_t li = py::ssize_t(i);
+            const pv::LineMeasure m = pv::measureLine(l);
+            o(li) = q;
+            id(li) = std::int64_t(i);
+            cl(li) = l.closed;
+            len(li) = m.length;
+            share(li) = m.coreShare;
             for (std::size_t k = 0; k < l.points.size(); ++k, ++q) {
                 for (int a = 0; a < 3; ++a) p(q, a) = l.points[k][std::size_t(a)];
                 c(q) = l.cls[k];
@@ -56,35 +67,78 @@ struct Lines {
     }
 };
 
-// What `pvcast extract` does for each kind of input, with the per-point swirl threshold after it.
-pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo) {
-    std::shared_ptr<const pv::PvbFile> file = f.file;
-    if (f.kind == FieldInput::Name && pv::isContainerInput(f.in)) file = std::make_shared<const pv::PvbFile>(f.in.input);
-    if (file) return pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
-    pv::FieldSet fs;
-    if (f.kind == FieldInput::Name) {
-        fs = pv::loadFields(f.in, false);
-    } else {
-        auto v = f.openV()();
-        pv::ReaderFactory openW = f.openW();
-        auto w = openW ? openW() : nullptr;
-        fs = pv::loadFields(*v, "v", f.wChoice, w.get());
-    }
-    return pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
+// What `pvcast extract` does for each kind of input, through the same library calls.
+pv::ExtractResult extractField(const FieldInput& f, const pv::LineOptions& o) {
+    if (f.kind == FieldInput::Opened) return pv::extractContainerLines(*f.file, o);
+    if (f.kind == FieldInput::Name) return pv::extractInput(f.in, false, o);
+    return pv::extractInput(f.openV(), "v", f.wChoice, f.openW(), o);
 }
+
+// Lines.to_vtk: the vtkPolyData PVLines outputs (pvcastLinesToPolyData in the plugin), built with ParaView's VTK
+// (`import vtk` of python3-paraview), so it goes straight into a pipeline or a writer.
+const char* kToVtk = R"(
+def _lines_to_vtk(lines):
+    import numpy as np
+    from vtkmodules.util import numpy_support as ns
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+    def cells(ids, starts):
+        a = vtkCellArray()
+        a.SetData(ns.numpy_to_vtkIdTypeArray(np.asarray(starts, dtype=ns.ID_TYPE_CODE), deep=True),
+                  ns.numpy_to_vtkIdTypeArray(np.asarray(ids, dtype=ns.ID_TYPE_CODE), deep=True))
+        return a
+    o = lines.offsets
+    count = np.diff(o)
+    verts = np.flatnonzero(count == 1)
+    polys = np.flatnonzero(count >= 2)
+    conn, starts = [], [0]
+    for i in polys:  # a closed line repeats its first point index
+        ids = list(range(o[i], o[i + 1])) + ([o[i]] if lines.closed[i] else [])
+        conn += ids
+        starts.append(starts[-1] + len(ids))
+    pd = vtkPolyData()
+    pts = vtkPoints()
+    pts.SetData(ns.numpy_to_vtk(np.ascontiguousarray(lines.points), deep=True))
+    pd.SetPoints(pts)
+    pd.SetVerts(cells(o[verts], np.arange(len(verts) + 1)))
+    pd.SetLines(cells(conn, starts))
+    def add(data, name, values):
+        a = ns.numpy_to_vtk(np.ascontiguousarray(values), deep=True)
+        a.SetName(name)
+        data.AddArray(a)
+    add(pd.GetPointData(), "class", lines.line_class)
+    add(pd.GetPointData(), "swirling_strength", lines.swirl)
+    add(pd.GetPointData(), "residual", lines.residual)
+    pd.GetPointData().SetActiveScalars("class")
+    order = np.concatenate([verts, polys])  # VTK numbers vertex cells before line cells
+    add(pd.GetCellData(), "line_id", lines.line_id[order])
+    add(pd.GetCellData(), "closed", lines.closed[order].astype(np.uint8))
+    add(pd.GetCellData(), "length", lines.length[order])
+    add(pd.GetCellData(), "coreline_share", lines.coreline_share[order])
+    return pd
+)";
 
 }  // namespace
 
 void defineExtract(py::module_& m) {
+    py::dict ns;
+    ns["__builtins__"] = py::module_::import("builtins");
+    py::exec(kToVtk, ns);
+    py::object toVtk = ns["_lines_to_vtk"];
     py::class_<Lines>(m, "Lines", "Explicit PV lines: points (N, 3) in world coordinates (x, y, z), offsets (L + 1) "
                                   "with line i = points[offsets[i]:offsets[i + 1]], per point line_class (1 = vortex "
-                                  "coreline, 0 = bifurcation line), swirl and residual, per line closed.")
+                                  "coreline, 0 = bifurcation line), swirl and residual, per line line_id, closed, "
+                                  "length (world units) and coreline_share (the share of its length that is vortex "
+                                  "coreline). A line of one point is an isolated point.")
         .def_readonly("points", &Lines::points)
         .def_readonly("offsets", &Lines::offsets)
         .def_readonly("line_class", &Lines::cls)
         .def_readonly("swirl", &Lines::swirl)
         .def_readonly("residual", &Lines::residual)
+        .def_readonly("line_id", &Lines::lineId)
         .def_readonly("closed", &Lines::closed)
+        .def_readonly("length", &Lines::length)
+        .def_readonly("coreline_share", &Lines::coreShare)
         .def_property_readonly("faces_tested", [](const Lines& l) { return l.result.facesTested; })
         .def_property_readonly("faces_kept", [](const Lines& l) { return l.result.facesKept; })
         .def_property_readonly("face_points", [](const Lines& l) { return l.result.facePoints; })
@@ -96,29 +150,38 @@ void defineExtract(py::module_& m) {
                 pv::writeVtkLines(path, l.result);
             },
             py::arg("path"), "Writes the lines as `pvcast extract -o` does: legacy VTK polydata, atomically.")
+        .def(
+            "to_vtk", [toVtk](const py::object& self) { return toVtk(self); },
+            "The lines as a vtkPolyData (ParaView's VTK, `import vtk`), with the arrays PVLines outputs: per point "
+            "class, swirling_strength, residual; per cell line_id, closed, length, coreline_share.")
         .def("__repr__", [](const Lines& l) {
-            return "<pvcast.Lines: " + std::to_string(l.result.lines.size()) + " lines, " +
-                   std::to_string(l.points.shape(0)) + " points>";
+            return "<pvcast.Lines: " + pv::lineSummary(l.result.lines) + ", " + std::to_string(l.points.shape(0)) +
+                   " points>";
         });
 
     m.def(
         "extract",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array) {
+           double tolerance, double minSwirl, const py::object& minStrength, const py::object& dims, double time,
+           const std::string& array) {
             FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
-            pv::ExtractOptions eo;
-            eo.tolerance = tolerance;
+            pv::LineOptions o;
+            o.tolerance = tolerance;
+            o.minSwirl = minSwirl;
+            o.minStrength = minStrength.is_none() ? -1.0 : minStrength.cast<double>();
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
-                r = extractInput(f, eo);
-                pv::keepSwirling(r.lines, minSwirl);
+                r = extractField(f, o);
             }
+            for (const std::string& n : r.notes)
+                if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
             return Lines(std::move(r));
         },
         py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
-        py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",
+        py::arg("w") = py::none(), py::arg("tolerance") = pv::LineOptions{}.tolerance, py::arg("min_swirl") = 0.0,
+        py::arg("min_strength") = py::none(), py::arg("dims") = py::none(), py::arg("time") = 0.0,
+        py::arg("array") = "",
         R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
@@ -126,8 +189,10 @@ v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied on
    array as its --dims, --time, --array), or a Container from pvcast.open (extracted slab by slab).
 spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
 w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
-tolerance: the relative residual at which subdivision stops (--tolerance).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).)");
+tolerance: the relative residual at which subdivision stops (--tolerance; at least 1e-7, float32's resolution).
+min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).
+min_strength: the strength criterion (--min-strength): keep lines only where |J| >= S rms|v| / L; None: 0.1, or
+   the criterion a container records (a lower one warns: its mask holds no weaker lines).)");
 }
 
 }  // namespace pvpy

@@ -42,8 +42,13 @@ class Renderer {
 public:
     Renderer(const py::object& v, const FieldArgs& args, const pv::RendererOptions& o) : input_(fieldInput(v, args)) {
         pv::Scene scene = sceneOf(input_, o.progress);
+        // A frame's notes (the CLI's, e.g. a criterion below the container's), kept until the GIL is back, then
+        // warned; the backend's choice at construction stays as silent as before.
+        pv::RendererOptions withNotes = o;
+        withNotes.note = [this](const std::string& n) { notes_.push_back(n); };
         py::gil_scoped_release release;
-        renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), o);
+        renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), withNotes);
+        notes_.clear();
     }
 
     py::array_t<std::uint8_t> render(const pv::RenderOptions& ro) {
@@ -53,6 +58,10 @@ public:
             f = renderer_->render(ro);
         }
         stats_ = f.stats;
+        std::vector<std::string> notes;
+        notes.swap(notes_);
+        for (const std::string& n : notes)
+            if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
         return imageArray(std::move(f.image));
     }
 
@@ -77,6 +86,7 @@ public:
 
 private:
     FieldInput input_;  // owns the arrays the scene reads
+    std::vector<std::string> notes_;
     std::unique_ptr<pv::FrameRenderer> renderer_;
     pv::FrameStats stats_;
 };

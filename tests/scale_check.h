@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "core/dense_source.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 #include "render/cpu_renderer.h"
 #include "render/render_options.h"
 
@@ -33,11 +33,7 @@ inline pv::Image renderOf(const pv::FieldSet& fs, bool dvr) {
 }
 
 // The extraction as `pvcast extract` runs it: with the default strength criterion.
-inline pv::ExtractResult linesOf(const pv::FieldSet& fs) {
-    pv::FaceFlags faces = pv::computeFaceFlags(fs);
-    pv::keepStrongFaces(faces, fs, pv::strengthRate(pv::kDefaultMinStrength, fs.vScale, fs.v.lattice));
-    return pv::extractLines(fs, faces);
-}
+inline pv::ExtractResult linesOf(const pv::FieldSet& fs) { return pv::extractFieldLines(fs, {}); }
 
 // Exact scalings (powers of two) leave every float operation exact: the lines must come out bit for bit, with
 // swirl (1 / time) scaled by c, and the image byte for byte. Any absolute tolerance left would show here.

@@ -277,3 +277,37 @@ TEST_CASE("2D frames stack into a space-time field whose Stuart lines come out",
     CHECK(e.out.find("2 lines (1 vortex corelines, 1 bifurcation lines)") != std::string::npos);
     requireCleanFailure(pvcast(s, "info '" + (s / "nothing*.raw") + "'" + geometry), "nothing");
 }
+
+TEST_CASE("extract counts lines and isolated points apart, and refuses what it cannot honour", "[cli]") {
+    Scratch s;
+    Run e = pvcast(s, "extract tornado --dims 24 24 24 -o " + (s / "t.vtk"));
+    INFO(e.err);
+    REQUIRE(e.status == 0);
+    // The counts the file holds: single points are VERTICES, polylines LINES.
+    std::istringstream vtk(slurp(s / "t.vtk"));
+    std::size_t verts = 0, lines = 0;
+    for (std::string w; vtk >> w;) {
+        if (w == "VERTICES") vtk >> verts;
+        if (w == "LINES") vtk >> lines;
+    }
+    REQUIRE(verts > 0);
+    CHECK(e.out.find("wrote " + std::to_string(lines) + " lines (") == 0);
+    CHECK(e.out.find(" and " + std::to_string(verts) + " isolated points to ") != std::string::npos);
+
+    const std::string out = " -o " + (s / "x.vtk");
+    requireCleanFailure(pvcast(s, "extract stuart --dims 16 16 16 --tolerance 5e-8" + out),
+                        "--tolerance 5e-08 is below 1e-07, float32's resolution");
+    REQUIRE(pvcast(s, "generate stuart --dims 16 16 16 -o " + (s / "st.nhdr")).status == 0);
+    requireCleanFailure(pvcast(s, "extract " + (s / "st.raw") + " --dims 16 16 16 --spacing 1 1 1e300" + out),
+                        "spacing along axis 2 is 1e+300; pvcast computes in float32, so it must lie between 1e-30 and 1e30");
+    CHECK(!fs::exists(s / "x.vtk"));
+
+    // Below a container's recorded criterion: the lines are its mask's, and a note says so (render says the same).
+    REQUIRE(pvcast(s, "convert stuart --dims 16 16 16 -q -o " + (s / "st.pvb")).status == 0);
+    Run n = pvcast(s, "extract " + (s / "st.pvb") + " --min-strength 0.05" + out);
+    INFO(n.err);
+    CHECK(n.status == 0);
+    CHECK(n.err == "pvcast: note: --min-strength 0.05 is below the container's 0.1; its mask holds no weaker lines\n");
+    Run q = pvcast(s, "extract " + (s / "st.pvb") + " --min-strength 0.05 -q" + out);
+    CHECK(q.err.empty());
+}

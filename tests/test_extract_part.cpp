@@ -1,17 +1,11 @@
-// Extraction split into parts (ExtractPart, derivePart, extractContainer) gives the whole lattice's lines point
-// for point, and joinPieces / keepSwirling do what they say.
+// Extraction split into parts (ExtractPart, derivePart) gives the whole lattice's lines point for point, and
+// joinPieces / keepSwirling do what they say (containers and the strength criterion: test_extract_lines.cpp).
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <filesystem>
 #include <map>
 #include <set>
 #include <tuple>
-#include <unistd.h>
 
-#include "container/box_fields.h"
-#include "container/sparse_source.h"
-#include "converter/convert.h"
-#include "converter/generator_reader.h"
 #include "core/error.h"
 #include "core/extract.h"
 #include "core/field_part.h"
@@ -160,31 +154,6 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         std::vector<int> cuts[3] = {{12}, {9}, {10, 19}};
         requireSameAsWhole(whole, extractParts(v, WChoice::parse("b"), fs.fScale, cuts));
     }
-}
-
-TEST_CASE("a container's lines, slab by slab, equal the dense extraction of its bricks", "[extract][part]") {
-    namespace fs = std::filesystem;
-    const fs::path out = fs::temp_directory_path() / ("pvcast-part-" + std::to_string(::getpid()) + ".pvb");
-    ConvertOptions o;
-    o.w = WChoice::parse("a");
-    convertToPvb([] { return openGenerator("stuart", {40, 24, 36}, 0.0); }, out.string(), o);
-    {
-        PvbFile file(out.string());
-        SparseSource src(file);
-        FieldSet dense = denseFields(src);
-        FaceFlags faces = computeFaceFlags(dense);
-        restrictToActive(faces, src);
-        ExtractResult whole = extractLines(dense, faces);
-        for (int slab : {5, 32}) {
-            ExtractResult r = extractContainer(file, {}, 0, 35, slab);
-            CHECK(r.facesKept == whole.facesKept);
-            CHECK(r.facePoints == whole.facePoints);
-            CHECK(lineSet(r.lines) == lineSet(whole.lines));
-        }
-        CHECK_THROWS_WITH(extractContainer(file, {}, 0, 36),
-                          "extractContainer: cells [0, 36) are not a range of the container's 35 cell layers");
-    }
-    fs::remove(out);
 }
 
 TEST_CASE("joinPieces joins at shared ends, closes loops, and leaves the rest", "[extract][part]") {

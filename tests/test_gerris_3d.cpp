@@ -8,7 +8,7 @@
 #include "converter/gerris_location.h"
 #include "converter/volume_reader.h"
 #include "core/error.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 #include "core/fields.h"
 #include "core/mask.h"
 #include "gerris_util.h"
@@ -115,9 +115,7 @@ double axisCorelineLength(const pv::ExtractResult& r, double radius) {
 
 pv::ExtractResult linesOf(const std::string& loc) {
     const pv::FieldSet fs = pv::deriveFields(pv::readVolume(*pv::openVolume(loc, {})), pv::WChoice::parse("a"));
-    pv::FaceFlags faces = pv::computeFaceFlags(fs);
-    pv::keepStrongFaces(faces, fs, pv::strengthRate(pv::kDefaultMinStrength, fs.vScale, fs.v.lattice));
-    return pv::extractLines(fs, faces);
+    return pv::extractFieldLines(fs, {});
 }
 
 }  // namespace

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "converter/volume_reader.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
 #include "core/fields.h"
 #include "core/line_stats.h"
 #include "core/mask.h"
@@ -56,9 +56,7 @@ pv::CorelineRoughness roughness(const std::vector<std::string>& frames, int ever
     pv::ReaderOptions ro;
     ro.dt = kH * every;
     const pv::FieldSet fs = pv::deriveFields(pv::readVolume(*pv::openTimeSeries(picked, ro)), pv::WChoice::parse("a"));
-    pv::FaceFlags faces = pv::computeFaceFlags(fs);
-    pv::keepStrongFaces(faces, fs, pv::strengthRate(pv::kDefaultMinStrength, fs.vScale, fs.v.lattice));
-    const pv::ExtractResult r = pv::extractLines(fs, faces);
+    const pv::ExtractResult r = pv::extractFieldLines(fs, {});
     lines = r.lines.size();
     return pv::corelineRoughness(r.lines, fs.v.lattice, 8.0 / every, {0.5, -1, 0}, {3.0, 1, 10});
 }

@@ -1,5 +1,7 @@
 """The pvbatch side of the ParaView tests: loads the plugin, runs each case test_paraview_run.py prepared (PVLines on
-a .vti, the .pvb reader) and writes every rank's output as case-rankR.vtp for the driver to compare.
+a .vti, the .pvb reader, inputs PVLines must refuse) and writes every rank's output as case-rankR.vtp, the error
+text of each refused case to refused.json and what the GUI would show (W's choices, the class colour map, the
+menu category, the defaults) to ui.json, for the driver to compare.
 
 Usage: [mpirun -np N] pvbatch --force-offscreen-rendering test_paraview.py PLUGIN WORKDIR
 """
@@ -9,22 +11,55 @@ import sys
 
 from paraview import servermanager
 from paraview.simple import *  # noqa: F401,F403
+from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "paraview"))
 from pvcast_vtk import load_plugin, write_vtp as save  # noqa: E402
 
 plugin, work = sys.argv[1], sys.argv[2]
 ranks = load_plugin(plugin, globals())
+errors = vtkStringOutputWindow()  # what vtkErrorMacro prints, per case
+vtkOutputWindow.SetInstance(errors)
+
+
+def lines_filter(c):
+    reader = XMLImageDataReader(FileName=[c["vti"]])
+    reader.PointArrayStatus = c.get("arrays", [])
+    if c.get("cell_arrays"):
+        reader.CellArrayStatus = c["cell_arrays"]
+    src = PVLines(Input=reader)
+    src.Vectors = c.get("vectors", ["POINTS", "v"])
+    for name, value in c.get("properties", {}).items():
+        setattr(src, name, value)
+    return reader, src
 
 
 with open(os.path.join(work, "cases.json")) as f:
     cases = json.load(f)
+refused, ui = {}, {}
 for c in cases:
+    if c["kind"] == "refuse":
+        _, src = lines_filter(c)
+        errors.Initialize()
+        src.UpdatePipeline()
+        refused[c["name"]] = errors.GetOutput()
+        continue
     if c["kind"] == "filter":
-        reader = XMLImageDataReader(FileName=[c["vti"]])
-        reader.PointArrayStatus = c["arrays"]
-        src = PVLines(Input=reader)
-        src.Vectors = ["POINTS", "v"]
-        src.W = c["w"]
+        reader, src = lines_filter(c)
+        if c["name"] == "mc-array":  # what the GUI shows: W's dropdown, the defaults, the menu, the colour map
+            reader.UpdatePipeline()
+            fresh = PVLines(Input=reader)
+            domain = fresh.GetProperty("W").SMProperty.FindDomain("vtkSMStringListDomain")
+            domain.Update(None)
+            ui["w_choices"] = [domain.GetString(i) for i in range(domain.GetNumberOfStrings())]
+            ui["defaults"] = {"W": fresh.W, "MinStrength": fresh.MinStrength, "MinSwirl": fresh.MinSwirl,
+                              "Tolerance": fresh.Tolerance}
+            hints = fresh.SMProxy.GetHints()
+            ui["menus"] = [hints.GetNestedElement(i).GetAttribute("category") for i in range(hints.GetNumberOfNestedElements())
+                           if hints.GetNestedElement(i).GetName() == "ShowInMenu"]
+            lut = GetColorTransferFunction("class")
+            ui["class_lut"] = {"categorical": lut.InterpretValuesAsCategories, "annotations": list(lut.Annotations),
+                               "colors": list(lut.IndexedColors)}
+            Delete(fresh)
     else:
         src = OpenDataFile(c["pvb"])  # the reader factory picks PVBReader by the .pvb extension
         assert src.GetXMLName() == "PVBReader", src.GetXMLName()
@@ -33,5 +68,9 @@ for c in cases:
     for r in range(ranks):
         save(servermanager.Fetch(src, r) if ranks > 1 else servermanager.Fetch(src),
              os.path.join(work, "%s-rank%d.vtp" % (c["name"], r)))
+with open(os.path.join(work, "refused.json"), "w") as f:
+    json.dump(refused, f)
+with open(os.path.join(work, "ui.json"), "w") as f:
+    json.dump(ui, f)
 with open(os.path.join(work, "ranks.txt"), "w") as f:
     f.write("%d\n" % ranks)

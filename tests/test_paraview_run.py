@@ -1,11 +1,16 @@
 #!/usr/bin/python3
 """ParaView tests: PVLines under pvbatch, serial or under `mpirun -np N`, and the .pvb reader, against the CLI.
 
-On Stuart (w = a) and the moving center (w = b, and w = a second point array: its exact acceleration), whose lines
-run along z and so cross every rank boundary of the Z-slab split: the union of the ranks' lines equals the CLI's
-segment for segment, joined at the shared end points they are the CLI's lines, each rank read only its slab plus
-the ghost planes PVLines asked for, and every point lies within 0.01 voxel of the exact line. The reader's lines
-equal `pvcast extract` on the same container. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
+Every case's lines, the ranks' outputs taken together, are the CLI's lines point for point (order, direction and
+where a loop starts aside): whole, each on one rank, the rank whose cells hold its first point, on Stuart (w = a)
+and the moving center (w = b, and w = a second point array: its exact acceleration), whose lines run along z and
+so cross every rank boundary of the Z-slab split; on Borromean rings with the default strength criterion and with
+none; on a moving center two cells deep (more ranks than z-slabs at 3 ranks); and for the .pvb reader. Each rank
+read only its slab plus the ghost planes PVLines asked for, and every point of the analytic cases lies within
+0.01 voxel of the exact line. The per-line cell arrays hold each line's id, closed flag, length and coreline
+share. What the CLI refuses (nz = 1, 1x1x1, spacing 0, 1e300 or negative, a tolerance below float32's) PVLines
+refuses in its words, and cell-data vectors with a clear one. W's dropdown, the defaults, the Filters category and
+the class colour map are what a GUI user gets. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
 
 Usage: test_paraview_run.py --ranks N   (PVCAST_CLI and PVCAST_PLUGIN from the environment)
 """
@@ -18,7 +23,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_python_common import (MOVING_CENTER, STUART, Lines, cli, max_voxel_distance,  # noqa: E402
+from test_python_common import (MOVING_CENTER, STUART, Lines, cli, cli_error, max_voxel_distance,  # noqa: E402
                                 moving_center_acceleration, read_vtk_lines, skip, workdir)
 
 import numpy as np  # noqa: E402
@@ -26,11 +31,14 @@ import numpy as np  # noqa: E402
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "paraview"))
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-GHOSTS = {"a": 4, "b": 6}  # kPartMargin (2 cells) + the derivatives' reach (2 nodes for a, 4 for b); an array: 2
+# kLineMargin (3 cells: kPartMargin and one for the strength criterion) + the derivatives' reach (2 nodes for a,
+# 4 for b, 0 for an array).
+GHOSTS = {"a": 5, "b": 7}
+GHOSTS_ARRAY = 3
 
 
 def read_vtp(path):
-    """A rank's output: its lines, and the pvcast_piece field array (owned and input point extents), if any."""
+    """A rank's output: its lines, the pvcast_piece field array (owned and input point extents), the polydata."""
     import vtk
     from vtk.util import numpy_support
     r = vtk.vtkXMLPolyDataReader()
@@ -47,6 +55,7 @@ def read_vtp(path):
             loop = len(c) > 2 and c[0] == c[-1]
             cells.append(c[:-1] if loop else c)
             closed.append(loop)
+
     def data(name):
         a = pd.GetPointData().GetArray(name)
         return numpy_support.vtk_to_numpy(a) if a is not None and len(pts) else []
@@ -70,6 +79,24 @@ def merge(parts):
                  np.concatenate(res))
 
 
+def check_cell_data(lines, pd, case):
+    """The per-line cell arrays: the line's index, closed flag, length and share of coreline, from its points."""
+    from vtk.util import numpy_support
+    cd = pd.GetCellData()
+    got = {n: numpy_support.vtk_to_numpy(cd.GetArray(n)) for n in ("line_id", "closed", "length", "coreline_share")}
+    assert all(len(v) == len(lines.cells) for v in got.values()), case
+    assert sorted(got["line_id"].tolist()) == list(range(len(lines.cells))), case
+    for c, cell in enumerate(lines.cells):
+        pts = np.array([pd.GetPoint(i) for i in cell])
+        ring = np.vstack([pts, pts[:1]]) if lines.closed[c] else pts
+        seg = np.linalg.norm(np.diff(ring, axis=0), axis=1)
+        core = (lines.cls[cell + cell[:1]] if lines.closed[c] else lines.cls[cell]) == 1
+        share = (0.5 * seg * (core[:-1].astype(float) + core[1:])).sum() / seg.sum() if seg.sum() > 0 else float(core[0])
+        assert got["closed"][c] == lines.closed[c], (case, c)
+        assert abs(got["length"][c] - seg.sum()) <= 1e-9 * max(1.0, seg.sum()), (case, c, got["length"][c], seg.sum())
+        assert abs(got["coreline_share"][c] - share) < 1e-9, (case, c)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ranks", type=int, default=1)
@@ -89,34 +116,63 @@ def main():
         skip("/usr/bin/python3 cannot import vtk (apt-get install python3-paraview)")
 
     d = workdir("paraview-np%d" % args.ranks)
-    cases, exact, lattices = [], {}, {}
-    for name, dims in (("stuart", (40, 24, 36)), ("moving-center", (24, 24, 30))):
+    cases, lattices = [], {}
+    fields = (("stuart", (40, 24, 36)), ("moving-center", (24, 24, 30)), ("borromean", (24, 24, 24)),
+              ("mc-thin", (24, 24, 3)))
+    for name, dims in fields:
         nhdr = os.path.join(d, name + ".nhdr")
-        cli("generate", name, "--dims", *dims, "-o", nhdr)
+        cli("generate", "moving-center" if name == "mc-thin" else name, "--dims", *dims, "-o", nhdr)
         dims, spacing, origin = nrrd_lattice(nhdr)
         v = np.fromfile(os.path.join(d, name + ".raw"), dtype="<f4").reshape(dims[2], dims[1], dims[0], 3)
         arrays = {"v": v}
         if name == "moving-center":
             arrays["u"] = moving_center_acceleration(dims, spacing, origin)
             arrays["u"].tofile(os.path.join(d, "u.raw"))
-        vti = os.path.join(d, name + ".vti")
-        write_vti(vti, dims, spacing, origin, arrays)
-        lattices[name] = (dims, spacing)
-    specs = [("stuart-a", "stuart", "a", ["v"], STUART), ("mc-b", "moving-center", "b", ["v"], MOVING_CENTER),
-             ("mc-array", "moving-center", "u", ["v", "u"], MOVING_CENTER)]
+        write_vti(os.path.join(d, name + ".vti"), dims, spacing, origin, arrays)
+        lattices[name] = (dims, spacing, origin)
+    # case, field, w, arrays, exact lines (or None), PVLines properties and the CLI's flags for them
+    specs = [("stuart-a", "stuart", "a", ["v"], STUART, {}, []),
+             ("mc-b", "moving-center", "b", ["v"], MOVING_CENTER, {}, []),
+             ("mc-array", "moving-center", "u", ["v", "u"], MOVING_CENTER, {}, []),
+             ("borromean", "borromean", "a", ["v"], None, {}, []),
+             ("borromean-s0", "borromean", "a", ["v"], None, {"MinStrength": 0.0}, ["--min-strength", 0]),
+             ("mc-thin", "mc-thin", "a", ["v"], MOVING_CENTER, {}, [])]
     refs = {}
-    for case, field, w, arrays, lines in specs:
+    for case, field, w, arrays, exact, props, flags in specs:
         vti = os.path.join(d, field + ".vti")
         ref = os.path.join(d, case + "-cli.vtk")
-        cli("extract", vti, "--array", "v", "--w", os.path.join(d, "u.raw") if w == "u" else w, "-o", ref)
-        refs[case] = (read_vtk_lines(ref), field, w, lines)
-        cases.append({"kind": "filter", "name": case, "vti": vti, "w": w, "arrays": arrays})
+        cli("extract", vti, "--array", "v", "--w", os.path.join(d, "u.raw") if w == "u" else w, *flags, "-o", ref)
+        refs[case] = (read_vtk_lines(ref), field, w, exact)
+        props = dict(props, W=w)
+        cases.append({"kind": "filter", "name": case, "vti": vti, "arrays": arrays, "properties": props})
     pvb = os.path.join(d, "stuart.pvb")
     cli("convert", os.path.join(d, "stuart.vti"), "--array", "v", "-o", pvb)
     ref = os.path.join(d, "reader-cli.vtk")
     cli("extract", pvb, "-o", ref)
     refs["reader"] = (read_vtk_lines(ref), "stuart", None, STUART)
     cases.append({"kind": "reader", "name": "reader", "pvb": pvb})
+
+    # What PVLines must refuse, each with the words the CLI prints for the same .vti (less its "'path': ").
+    v8 = np.zeros((8, 8, 8, 3), np.float32)
+    v8[..., 0] = 1
+    refusals = {}
+    for name, dims, spacing, flags in (("nz1", (8, 8, 1), (1, 1, 1), []), ("one", (1, 1, 1), (1, 1, 1), []),
+                                       ("spacing0", (8, 8, 8), (1, 0, 1), []),
+                                       ("spacing1e300", (8, 8, 8), (1, 1, 1e300), []),
+                                       ("negative", (8, 8, 8), (-0.5, 1, 1), []),
+                                       ("tolerance", (8, 8, 8), (1, 1, 1), ["--tolerance", 1e-9])):
+        vti = os.path.join(d, name + ".vti")
+        write_vti(vti, dims, spacing, (0, 0, 0), {"v": v8.reshape(-1, 3)[:dims[0] * dims[1] * dims[2]]})
+        msg = cli_error("extract", vti, "--array", "v", *flags, "-o", os.path.join(d, "x.vtk"))
+        refusals[name] = msg[len("'%s': " % vti):] if msg.startswith("'%s': " % vti) else msg
+        props = {"Tolerance": 1e-9} if flags else {}
+        cases.append({"kind": "refuse", "name": name, "vti": vti, "arrays": ["v"], "properties": props})
+    vti = os.path.join(d, "cells.vti")
+    write_vti(vti, (32, 32, 4), (1, 1, 1), (0, 0, 0), {"v": v8.reshape(-1, 3)[:1].repeat(32 * 32 * 4, 0)},
+              {"vc": np.ones((31 * 31 * 3, 3), np.float32)})
+    refusals["cells"] = "PVLines: the vectors 'vc' are cell data; PVLines needs them on the points"
+    cases.append({"kind": "refuse", "name": "cells", "vti": vti, "arrays": ["v"], "cell_arrays": ["vc"],
+                  "vectors": ["CELLS", "vc"]})
     with open(os.path.join(d, "cases.json"), "w") as f:
         json.dump(cases, f)
 
@@ -131,33 +187,53 @@ def main():
     ranks = int(open(os.path.join(d, "ranks.txt")).read())
     assert ranks == args.ranks, "pvbatch ran %d partitions, not %d" % (ranks, args.ranks)
 
-    for case, (ref, field, w, exactLines) in refs.items():
-        dims, spacing = lattices[field]
+    for case, (ref, field, w, exact) in refs.items():
+        dims, spacing, origin = lattices[field]
         outs = [read_vtp(os.path.join(d, "%s-rank%d.vtp" % (case, r))) for r in range(ranks)]
         union = merge([o[0] for o in outs])
-        assert union.segments() == ref.segments(), "%s: the ranks' segments differ from the CLI's" % case
-        assert union.joined().canonical() == ref.canonical(), "%s: the joined lines differ from the CLI's" % case
-        dist = max_voxel_distance(union.points, spacing, exactLines)
-        assert dist < 0.01, "%s: %.4g voxel from the exact lines" % (case, dist)
-        if ranks > 1:  # every line runs along z, across the slabs: split into more pieces than lines
-            assert len(union.cells) > len(ref.cells), "%s: %d pieces for %d lines" % (case, len(union.cells), len(ref.cells))
-        for r, (lines, info, _) in enumerate(outs):
+        # Whole lines, the CLI's, point for point: nothing left to join.
+        assert union.canonical() == ref.canonical(), "%s: the ranks' lines differ from the CLI's (%d lines, CLI %d)" % (
+            case, len(union.cells), len(ref.cells))
+        if exact:
+            dist = max_voxel_distance(union.points, spacing, exact)
+            assert dist < 0.01, "%s: %.4g voxel from the exact lines" % (case, dist)
+        crossing = 0
+        for r, (lines, info, pd) in enumerate(outs):
+            check_cell_data(lines, pd, "%s rank %d" % (case, r))
             if case == "reader":
                 continue
-            assert len(lines.cells) > 0, "%s: rank %d found no line" % (case, r)
             owned, got = info[:6], info[6:]
-            g = GHOSTS.get(w, 2)
+            if owned[5] <= owned[4]:  # a rank without cells (more ranks than z-slabs) holds no line
+                assert len(lines.cells) == 0, "%s: rank %d owns no cells but holds lines" % (case, r)
+                continue
+            for c in lines.cells:  # each line on the rank whose cells hold its first point; some reach beyond
+                z = (lines.points[c][:, 2] - origin[2]) / spacing[2]
+                assert owned[4] - 1e-3 <= z[0] <= owned[5] + 1e-3, "%s: rank %d holds a line starting at z %g" % (case, r, z[0])
+                crossing += bool(z.min() < owned[4] - 1e-3 or z.max() > owned[5] + 1e-3)
+            g = GHOSTS.get(w, GHOSTS_ARRAY)
             want_lo, want_hi = max(0, owned[4] - g), min(dims[2] - 1, owned[5] + g)
             assert (got[4], got[5]) == (want_lo, want_hi), "%s: rank %d read z %s for owned %s" % (case, r, got[4:], owned[4:])
             assert got[:4] == [0, dims[0] - 1, 0, dims[1] - 1] and owned[:4] == got[:4]
-        print("ok %s: %d lines, %d pieces on %d rank(s), max %.2g voxel from the exact lines" %
-              (case, len(ref.cells), len(union.cells), ranks, dist))
+        if ranks > 1 and case in ("stuart-a", "mc-b", "mc-array", "mc-thin"):  # lines along z: joined across ranks
+            assert crossing > 0, "%s: no line reaches beyond its rank's slab" % case
+        print("ok %s: %d lines on %d rank(s), %d joined across ranks" % (case, len(ref.cells), ranks, crossing))
     _, _, outline = read_vtp(os.path.join(d, "reader-outline.vtp"))
     assert outline.GetNumberOfPoints() == 8 and outline.GetNumberOfCells() == 12
-    dims, spacing = lattices["stuart"]
     b = outline.GetBounds()
     assert abs(b[0] + 6) < 1e-6 and abs(b[1] - 3) < 1e-6 and abs(b[4] - 1) < 1e-6 and abs(b[5] - 3) < 1e-6, b
     print("ok reader outline")
+
+    got = json.load(open(os.path.join(d, "refused.json")))
+    for name, words in refusals.items():
+        assert words in got.get(name, ""), "%s: PVLines said %r, not %r" % (name, got.get(name), words)
+    print("ok refusals: %s" % ", ".join(sorted(refusals)))
+    ui = json.load(open(os.path.join(d, "ui.json")))
+    assert ui["w_choices"] == ["a", "b", "v", "u"], ui["w_choices"]
+    assert ui["defaults"] == {"W": "a", "MinStrength": 0.1, "MinSwirl": 0.0, "Tolerance": 1e-05}, ui["defaults"]
+    assert ui["menus"] == ["Flow"], ui["menus"]
+    assert ui["class_lut"] == {"categorical": 1, "annotations": ["0", "bifurcation line", "1", "vortex coreline"],
+                               "colors": [0.95, 0.8, 0.1, 0.15, 0.75, 0.2]}, ui["class_lut"]
+    print("ok W choices, defaults, menu, class colour map")
 
 
 if __name__ == "__main__":

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
-ctest runs one group per test (python.lines, python.images, python.convert, python.errors) with PYTHONPATH at
+ctest runs one group per test (python.lines, .images, .gil, .convert, .errors, .agree, .vtk) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
 import os
@@ -266,7 +266,98 @@ def test_errors():
     expect_error(lambda: pvcast.generate("nope"), cli_error("generate", "nope", "-o", os.path.join(d, "x.raw")))
 
 
-TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors}
+def test_agree():
+    """extract gives the CLI's lines by every door (array, name, container by name and opened), under every
+    strength criterion, with the CLI's per-line figures, summary, note and refusals."""
+    import warnings
+    d = workdir("py-agree")
+    dims = (32, 32, 32)
+    v, spacing, origin = pvcast.generate("borromean", dims=dims)
+    pvb = os.path.join(d, "b.pvb")
+    cli("convert", "borromean", "--dims", *dims, "-o", pvb)
+    counts = {}
+    for strength in (None, 0.0, 0.3):
+        flag = [] if strength is None else ["--min-strength", strength]
+        kw = {} if strength is None else {"min_strength": strength}
+        dense = pvcast.extract(v, spacing=spacing, origin=origin, **kw)
+        check_lines_equal_cli(dense, ["borromean", "--dims", *dims, *flag], d, "dense-%s" % strength)
+        check_lines_equal_cli(pvcast.extract("borromean", dims=dims, **kw), ["borromean", "--dims", *dims, *flag], d,
+                              "name-%s" % strength)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            for lines in (pvcast.extract(pvb, **kw), pvcast.extract(pvcast.open(pvb), **kw)):
+                check_lines_equal_cli(lines, [pvb, *flag], d, "container-%s" % strength)
+        notes = [str(w.message) for w in caught]
+        if strength == 0.0:  # below the container's 0.1, by both doors
+            assert notes == ["--min-strength 0 is below the container's 0.1; its mask holds no weaker lines"] * 2, notes
+        else:
+            assert notes == [], notes
+        counts[strength] = len(dense)
+    # The criterion is what removes the weak lines: the default keeps far fewer than 0, and 0.3 fewer still.
+    assert counts[0.0] > 2 * counts[None] > 2 * counts[0.3] > 0, counts
+
+    # Per line: id, closed, length and coreline share, as the points say; the repr counts isolated points apart.
+    lines = pvcast.extract(v, spacing=spacing, origin=origin, min_strength=0.0)
+    o, p, cls = lines.offsets, lines.points, lines.line_class
+    assert list(lines.line_id) == list(range(len(lines)))
+    singles = 0
+    for i in range(len(lines)):
+        pts = p[o[i]:o[i + 1]]
+        ring = np.vstack([pts, pts[:1]]) if lines.closed[i] else pts
+        seg = np.linalg.norm(np.diff(ring, axis=0), axis=1)
+        assert abs(lines.length[i] - seg.sum()) <= 1e-12 * max(1.0, seg.sum())
+        c = np.append(cls[o[i]:o[i + 1]], cls[o[i]])[:len(ring)] == 1
+        share = (0.5 * seg * (c[:-1].astype(float) + c[1:])).sum() / seg.sum() if seg.sum() > 0 else float(c[0])
+        assert abs(lines.coreline_share[i] - share) < 1e-12, (i, lines.coreline_share[i], share)
+        singles += o[i + 1] - o[i] == 1
+    assert singles > 0
+    polys = len(lines) - singles
+    assert repr(lines).startswith("<pvcast.Lines: %d lines (" % polys), repr(lines)
+    assert (" and %d isolated points, %d points>" % (singles, len(p))) in repr(lines), repr(lines)
+
+    # What the CLI refuses, in its words.
+    msg = cli_error("extract", "borromean", "--dims", *dims, "--tolerance", 5e-8, "-o", os.path.join(d, "x.vtk"))
+    expect_error(lambda: pvcast.extract(v, spacing=spacing, origin=origin, tolerance=5e-8), msg)
+    expect_error(lambda: pvcast.extract(pvcast.open(pvb), tolerance=5e-8), msg)
+    expect_error(lambda: pvcast.extract(v, spacing=(1, 1, 1e300)),
+                 "'v': spacing along axis 2 is 1e+300; pvcast computes in float32, so it must lie between 1e-30 and 1e30")
+
+
+def test_vtk():
+    """Lines.to_vtk: ParaView's VTK polydata with the arrays PVLines outputs (skipped without `import vtk`)."""
+    try:
+        from vtkmodules.util import numpy_support as ns
+    except ImportError:
+        skip("/usr/bin/python3 cannot import vtk (apt-get install python3-paraview)")
+    v, spacing, origin = pvcast.generate("borromean", dims=(24, 24, 24))
+    lines = pvcast.extract(v, spacing=spacing, origin=origin, min_strength=0.0)
+    pd = lines.to_vtk()
+    assert pd.GetClassName() == "vtkPolyData"
+    o = lines.offsets
+    count = np.diff(o)
+    assert pd.GetNumberOfVerts() == int((count == 1).sum()) > 0 and pd.GetNumberOfLines() == int((count > 1).sum())
+    assert np.array_equal(ns.vtk_to_numpy(pd.GetPoints().GetData()), lines.points)
+    for name, values in (("class", lines.line_class), ("swirling_strength", lines.swirl), ("residual", lines.residual)):
+        assert np.array_equal(ns.vtk_to_numpy(pd.GetPointData().GetArray(name)), values), name
+    assert pd.GetPointData().GetScalars().GetName() == "class"
+    # Cells: vertices first, then polylines (a closed one repeating its first point), each with its line's figures.
+    order = np.concatenate([np.flatnonzero(count == 1), np.flatnonzero(count > 1)])
+    cd = pd.GetCellData()
+    assert np.array_equal(ns.vtk_to_numpy(cd.GetArray("line_id")), order)
+    assert np.array_equal(ns.vtk_to_numpy(cd.GetArray("closed")), lines.closed[order].astype(np.uint8))
+    assert np.array_equal(ns.vtk_to_numpy(cd.GetArray("length")), lines.length[order])
+    assert np.array_equal(ns.vtk_to_numpy(cd.GetArray("coreline_share")), lines.coreline_share[order])
+    from vtkmodules.vtkCommonCore import vtkIdList
+    ids = vtkIdList()
+    for c in range(pd.GetNumberOfCells()):
+        pd.GetCellPoints(c, ids)
+        i = order[c]
+        want = list(range(o[i], o[i + 1])) + ([o[i]] if lines.closed[i] else [])
+        assert [ids.GetId(k) for k in range(ids.GetNumberOfIds())] == want, c
+
+
+TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors,
+         "agree": test_agree, "vtk": test_vtk}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -10,10 +10,11 @@ namespace pv {
 class PvbFile;
 }
 
-// Output 0: the lines `pvcast extract` finds in the container (class, swirling_strength, residual per point),
-// extracted in z-slabs from the bricks of each slab only (extractContainer), so memory stays at one slab of the
-// container's lattice. Output 1: the outline of the domain. Piece p of n extracts its share of the cell layers;
-// lines crossing into another piece end on the face between them (the same point in both pieces).
+// Output 0: the lines `pvcast extract` finds in the container (the arrays of pvcastLinesToPolyData), extracted in
+// z-slabs from the bricks of each slab only (extractContainerLines, with the container's recorded strength
+// criterion unless MinStrength >= 0), so memory stays at one slab of the container's lattice. Output 1: the outline
+// of the domain. Under MPI piece p of n extracts its share of the cell layers, and lines crossing into another
+// piece are joined across the ranks (pvcastJoinAcrossRanks): each line whole, on the rank holding its first cell.
 class PVCASTFILTERS_EXPORT vtkPVBReader : public vtkPolyDataAlgorithm {
 public:
     static vtkPVBReader* New();
@@ -26,6 +27,9 @@ public:
     vtkGetMacro(Tolerance, double);
     vtkSetMacro(MinSwirl, double);
     vtkGetMacro(MinSwirl, double);
+    // The strength criterion; < 0: the one the container records.
+    vtkSetMacro(MinStrength, double);
+    vtkGetMacro(MinStrength, double);
     // Cell layers per slab (memory: about 28 bytes per node of a slab's planes).
     vtkSetClampMacro(SlabCells, int, 1, 1 << 20);
     vtkGetMacro(SlabCells, int);
@@ -47,6 +51,7 @@ private:
     std::string FileName;
     double Tolerance = 1e-5;
     double MinSwirl = 0;
+    double MinStrength = -1;
     int SlabCells = 32;
     std::shared_ptr<const pv::PvbFile> Opened;
     std::string OpenedName;

@@ -1,13 +1,18 @@
-// pvcastLinesToPolyData: one pass over the lines filling points, cells and point arrays.
+// pvcastLinesToPolyData: one pass over the lines filling points, cells, point arrays and per-line cell arrays.
 #include "vtkPVCastLines.h"
 
+#include "core/line_stats.h"
 #include "vtkCellArray.h"
+#include "vtkCellData.h"
+#include "vtkDoubleArray.h"
 #include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
 #include "vtkIntArray.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkPoints.h"
 #include "vtkPolyData.h"
+#include "vtkUnsignedCharArray.h"
 
 void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* out) {
     vtkNew<vtkPoints> points;
@@ -18,7 +23,10 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     cls->SetName("class");
     swirl->SetName("swirling_strength");
     residual->SetName("residual");
-    for (const pv::PolyLine& l : lines) {
+    // VTK numbers the vertex cells before the line cells: the per-line arrays follow that order.
+    std::vector<std::size_t> vertLines, polyLines;
+    for (std::size_t q = 0; q < lines.size(); ++q) {
+        const pv::PolyLine& l = lines[q];
         const vtkIdType base = points->GetNumberOfPoints();
         for (std::size_t i = 0; i < l.points.size(); ++i) {
             points->InsertNextPoint(l.points[i].data());
@@ -29,12 +37,29 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
         const vtkIdType n = vtkIdType(l.points.size());
         if (n == 1) {
             verts->InsertNextCell(1, &base);
+            vertLines.push_back(q);
         } else if (n >= 2) {
             polylines->InsertNextCell(n + (l.closed ? 1 : 0));
             for (vtkIdType i = 0; i < n; ++i) polylines->InsertCellPoint(base + i);
             if (l.closed) polylines->InsertCellPoint(base);
+            polyLines.push_back(q);
         }
     }
+    vtkNew<vtkIdTypeArray> id;
+    vtkNew<vtkUnsignedCharArray> closed;
+    vtkNew<vtkDoubleArray> length, share;
+    id->SetName("line_id");
+    closed->SetName("closed");
+    length->SetName("length");
+    share->SetName("coreline_share");
+    for (const auto* group : {&vertLines, &polyLines})
+        for (std::size_t q : *group) {
+            const pv::LineMeasure m = pv::measureLine(lines[q]);
+            id->InsertNextValue(vtkIdType(q));
+            closed->InsertNextValue(lines[q].closed ? 1 : 0);
+            length->InsertNextValue(m.length);
+            share->InsertNextValue(m.coreShare);
+        }
     out->SetPoints(points);
     out->SetLines(polylines);
     out->SetVerts(verts);
@@ -42,4 +67,8 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     out->GetPointData()->AddArray(swirl);
     out->GetPointData()->AddArray(residual);
     out->GetPointData()->SetActiveScalars("class");
+    out->GetCellData()->AddArray(id);
+    out->GetCellData()->AddArray(closed);
+    out->GetCellData()->AddArray(length);
+    out->GetCellData()->AddArray(share);
 }

@@ -6,6 +6,8 @@
 
 class vtkPolyData;
 
-// Polylines (a closed line repeats its first point index), lone points as vertices, and the point arrays
-// `class` (int), `swirling_strength` and `residual` (float) that `pvcast extract` writes; points in double.
+// Polylines (a closed line repeats its first point index), lone points as vertices, the point arrays `class`
+// (int), `swirling_strength` and `residual` (float) that `pvcast extract` writes, and per line (cell) its
+// `line_id` (its index in `lines`), `closed` (0/1), `length` and `coreline_share` (core/line_stats.h); points in
+// double. Python's Lines.to_vtk builds the same arrays.
 void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* out);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "container/extract_lines.h"
 #include "core/error.h"
 #include "core/field_part.h"
 #include "core/line_pieces.h"
@@ -25,6 +26,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVCastJoin.h"
 #include "vtkPVCastLines.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -43,12 +45,16 @@ pv::WChoice::Kind kindOf(const std::string& w) {
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what) {
+    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
+        const std::string name = a->GetName() ? a->GetName() : "";
         if (a->GetNumberOfComponents() != 3)
-            throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") + "' has " +
+            throw pv::Error("PVLines: the point array '" + name + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
         const vtkIdType n = a->GetNumberOfTuples();
+        if (n != nodes)
+            throw pv::Error("PVLines: the point array '" + name + "' holds " + std::to_string(n) + " tuples for " +
+                            std::to_string(nodes) + " points");
         if (auto* f = vtkFloatArray::FastDownCast(a)) {
             data = f->GetPointer(0);
         } else {
@@ -83,10 +89,10 @@ vtkPVLinesFilter::vtkPVLinesFilter() {
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
-       << indent << "MinSwirl: " << MinSwirl << "\n";
+       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n";
 }
 
-int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kPartMargin; }
+int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
 
 int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -115,22 +121,34 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
     const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
 
-    int whole[6], ext[6], owned[6];
+    int whole[6], ext[6], owned[6] = {0, -1, 0, -1, 0, -1};
     in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
     img->GetExtent(ext);
     vtkNew<vtkExtentTranslator> translator;
     const bool hasCells =
         translator->PieceToExtentThreadSafe(piece, pieces, 0, whole, owned, vtkExtentTranslator::Z_SLAB_MODE, 0) != 0;
 
-    // Everything up to the all-reduce may fail on one rank only; the others must still reach it, so failures
-    // travel in the reduced vector and every rank stops together.
+    // Every step below that may fail on one rank only is followed by a collective that tells the others, so all
+    // ranks stop together instead of waiting for one that gave up.
+    auto agree = [&](std::string& failure) {
+        double bad = failure.empty() ? 0 : 1, any = bad;
+        if (distributed) controller->AllReduce(&bad, &any, 1, vtkCommunicator::MAX_OP);
+        if (any == 0) return true;
+        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
+        return false;
+    };
+    pv::LineOptions lo;
+    lo.tolerance = Tolerance;
+    lo.minStrength = MinStrength;
+    lo.minSwirl = MinSwirl;
     pv::Lattice L;
     pv::ExtractPart part;
     pv::FieldSet fs;
+    bool empty = true;
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(L.dims[2]) + 1, 0.0);
+    std::vector<double> sums(2 * std::size_t(std::max(L.dims[2], 0)), 0.0);
     try {
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
@@ -144,6 +162,12 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             L.spacing[a] = s[a];
             L.origin[a] = o[a] + whole[2 * a] * s[a];
         }
+        pv::checkLineInput(L, lo);  // the CLI's checks and words, before anything is split or read
+        int association = -1;
+        vtkDataArray* vectors = GetInputArrayToProcess(0, img, association);
+        if (vectors && association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
+            throw pv::Error("PVLines: the vectors '" + std::string(vectors->GetName() ? vectors->GetName() : "") +
+                            "' are cell data; PVLines needs them on the points (apply Cell Data to Point Data first)");
         pv::NodeBox inBox;
         for (int a = 0; a < 3; ++a) {
             inBox.lo[a] = ext[2 * a] - whole[2 * a];
@@ -151,18 +175,20 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             part.ownedLo[a] = hasCells ? owned[2 * a] - whole[2 * a] : 0;
             part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
         }
-        // The owned cells and kPartMargin more on every side (clipped at the lattice), as nodes.
+        // The owned cells and kLineMargin more on every side (clipped at the lattice), as nodes.
         pv::NodeBox box;
         for (int a = 0; a < 3; ++a) {
-            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kPartMargin);
-            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kPartMargin) - box.lo[a] + 1;
+            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kLineMargin);
+            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kLineMargin) - box.lo[a] + 1;
         }
-        const bool empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
-                           part.ownedLo[2] == part.ownedHi[2];
+        empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
+                part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
+            FloatSamples v(vectors, "of vectors", img->GetNumberOfPoints());
             std::unique_ptr<FloatSamples> w;
-            if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
+            if (kind == pv::WChoice::File)
+                w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
+                                                   img->GetNumberOfPoints());
             try {
                 fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
             } catch (const pv::Error&) {
@@ -171,7 +197,7 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             }
             part.whole = L;
             part.offset = box.lo;
-            // This piece's share of the residual scale: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
+            // This piece's share of the scales: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
             int x0, x1, y0, y1, z0, z1;
             ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
             ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
@@ -197,16 +223,11 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
         }
     } catch (const std::exception& e) {
         failure = e.what();
-        sums.back() = 1;
     }
+    if (!agree(failure)) return 0;
     std::vector<double> total = sums;
     if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-    if (total.back() > 0) {
-        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
-        return 0;
-    }
-    if (part.whole.dims[0] == 0) return 1;  // no cells in this piece: an empty output
-    // The residual scale as deriveFields computes it: plane sums added in plane order.
+    // The scales as deriveFields computes them: plane sums added in plane order.
     double sv = 0, sw = 0;
     for (int z = 0; z < L.dims[2]; ++z) {
         sv += total[std::size_t(z)];
@@ -215,13 +236,18 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     sv = std::sqrt(sv / double(L.nodeCount()));
     sw = std::sqrt(sw / double(L.nodeCount()));
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
+    fs.vScale = sv;
+    std::vector<pv::PolyLine> lines;
     try {
-        pv::ExtractOptions eo;
-        eo.tolerance = Tolerance;
-        eo.part = part;
-        pv::ExtractResult r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
-        pv::keepSwirling(r.lines, MinSwirl);
-        pvcastLinesToPolyData(r.lines, output);
+        if (!empty) lines = pv::extractFieldLines(fs, lo, part).lines;
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    try {
+        if (distributed) lines = pvcastJoinAcrossRanks(std::move(lines), part, !empty, controller);
+        pv::keepSwirling(lines, MinSwirl);
+        pvcastLinesToPolyData(lines, output);
         // Which piece this is: the point extent it owns and the one its input held (owned plus ghost planes).
         vtkNew<vtkIntArray> info;
         info->SetName("pvcast_piece");

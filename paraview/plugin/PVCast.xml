@@ -3,9 +3,11 @@
   <ProxyGroup name="filters">
     <SourceProxy name="PVLines" class="vtkPVLinesFilter" label="PVLines">
       <Documentation short_help="Parallel-vectors lines (vortex corelines, bifurcation lines) of a vector field.">
-        The lines where v x w = 0, extracted as `pvcast extract` does (subdivision of the face patches), with w the
-        acceleration (a), the jerk (b) or a second point array. Point arrays: class (1 = vortex coreline),
-        swirling_strength, residual. Distributed over MPI ranks with ghost node planes.
+        The lines where v x w = 0, extracted as `pvcast extract` does (subdivision of the face patches, the strength
+        criterion, min swirl), with w the acceleration (a), the jerk (b) or a second point array. Point arrays: class
+        (1 = vortex coreline, 0 = bifurcation line; a categorical colour map), swirling_strength, residual. Cell
+        arrays, one value per line: line_id, closed, length, coreline_share. Distributed over MPI ranks with ghost
+        node planes; lines crossing ranks are joined, so every rank count gives the serial lines.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -27,18 +29,29 @@
         <Documentation>The velocity field v (3 components per point).</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="W" command="SetW" number_of_elements="1" default_values="a">
-        <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v) or the name of a second point array.</Documentation>
+        <PVCastWDomain name="w_choices">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </PVCastWDomain>
+        <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v) or a second point array (3 components).</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
-        <DoubleRangeDomain name="range" min="1e-12"/>
-        <Documentation>Relative residual |v x w| / (rms|v| rms|w|) at which subdivision stops.</Documentation>
+        <DoubleRangeDomain name="range" min="1e-07"/>
+        <Documentation>Relative residual |v x w| / (rms|v| rms|w|) at which subdivision stops; at least 1e-7, float32's
+        resolution.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinSwirl" command="SetMinSwirl" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Drop points with a smaller swirling strength (lines are cut there).</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinStrength" command="SetMinStrength" number_of_elements="1" default_values="0.1">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>The strength criterion (pvcast --min-strength): keep lines only where |J| >= S rms|v| / L, L
+        the domain's largest extent, which removes those of nearly uniform flow; no units; 0 keeps every line.</Documentation>
+      </DoubleVectorProperty>
       <Hints>
-        <ShowInMenu category="pvcast"/>
+        <ShowInMenu category="Flow"/>
       </Hints>
     </SourceProxy>
   </ProxyGroup>
@@ -53,10 +66,14 @@
         <Documentation>The .pvb file.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
-        <DoubleRangeDomain name="range" min="1e-12"/>
+        <DoubleRangeDomain name="range" min="1e-07"/>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinSwirl" command="SetMinSwirl" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinStrength" command="SetMinStrength" number_of_elements="1" default_values="-1">
+        <Documentation>The strength criterion; -1 (below 0): the one the container records (a lower one finds no more
+        lines than it: the container's mask holds none).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="SlabCells" command="SetSlabCells" number_of_elements="1" default_values="32">
         <IntRangeDomain name="range" min="1"/>

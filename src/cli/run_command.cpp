@@ -6,18 +6,18 @@
 #include "cli/command_line.h"
 #include "cli/info.h"
 #include "container/pvb_file.h"
-#include "container/sparse_source.h"
 #include "converter/convert.h"
 #include "converter/field_io.h"
 #include "converter/topology.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/extract.h"
 #include "core/generators.h"
 #include "core/json.h"
-#include "core/mask.h"
+#include "core/line_stats.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
+#include "input/convert_input.h"
+#include "input/extract_input.h"
 #include "input/input.h"
 #include "input/scene.h"
 #include "render/camera_file.h"
@@ -48,8 +48,6 @@ std::string fmt(const char* f, double x) {
     return buf;
 }
 
-bool isContainer(const Command& c) { return isContainerInput(c.in); }
-
 int runGenerate(const Command& c) {
     if (!findGenerator(c.in.input)) throw Error("unknown data set '" + c.in.input + "'");
     probeWritable(c.output);
@@ -66,11 +64,13 @@ int runGenerate(const Command& c) {
 int runConvert(const Command& c) {
     probeWritable(c.output);
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
-    ConvertOptions o = convertOptions(c.in, c.render.radius);
-    if (c.render.minStrength >= 0) o.minStrength = c.render.minStrength;
-    o.nanToZero = c.nan == "zero";
-    o.zstdLevel = c.zstdLevel;
-    o.progress = Progress::wanted(c.quiet);
+    ConvertParams p;
+    p.radius = c.render.radius;
+    p.minStrength = c.render.minStrength;
+    p.nan = c.nan;
+    p.level = c.zstdLevel;
+    p.progress = Progress::wanted(c.quiet);
+    const ConvertOptions o = convertOptions(c.in, p);
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
@@ -90,44 +90,20 @@ int runConvert(const Command& c) {
     return 0;
 }
 
-void summarizeLines(const Command& c, const ExtractResult& r) {
-    std::size_t cores = 0;
-    for (const auto& l : r.lines) {
-        std::size_t n = 0;
-        for (int k : l.cls) n += k == 1;
-        cores += 2 * n > l.cls.size();
-    }
-    say(c, "wrote " + std::to_string(r.lines.size()) + " lines (" + std::to_string(cores) + " vortex corelines, " +
-               std::to_string(r.lines.size() - cores) + " bifurcation lines) to " + c.output);
-}
-
 int runExtract(const Command& c) {
     probeWritable(c.output);
     auto t0 = Clock::now();
-    FieldSet fs;
-    FaceFlags faces;
-    DataScales scales;  // only the container's criterion matters here
-    if (isContainer(c)) {
-        PvbFile file(c.in.input);
-        SparseSource src(file);
-        fs = denseFields(src);
-        faces = computeFaceFlags(fs);
-        restrictToActive(faces, src);
-        scales.maskStrength = file.info().minStrength;
-    } else {
-        fs = loadFields(c.in, c.timeSeries);
-        faces = computeFaceFlags(fs);
-    }
-    keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
-    verbose(c, "fields and face flags: " + fmt("%.3f s", since(t0)));
-    auto t2 = Clock::now();
-    ExtractOptions eo;
-    eo.tolerance = c.tolerance;
-    ExtractResult r = extractLines(fs, faces, eo);
-    verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
+    LineOptions o;
+    o.tolerance = c.tolerance;
+    o.minStrength = c.render.minStrength;
+    o.minSwirl = c.render.minSwirl;
+    ExtractResult r = extractInput(c.in, c.timeSeries, o);
+    for (const std::string& n : r.notes)
+        if (!c.quiet) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
+    verbose(c, "extract: " + fmt("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +
                    std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
     writeVtkLines(c.output, r);
-    summarizeLines(c, r);
+    say(c, "wrote " + lineSummary(r.lines) + " to " + c.output);
     return 0;
 }
 

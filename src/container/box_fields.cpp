@@ -1,4 +1,4 @@
-// boxFields decodes the leaves over a box; extractContainer runs the part extraction of core/extract.h per z-slab.
+// boxFields decodes the leaves over a box; restrictToActive looks the box's cells up in the container's mask.
 #include "container/box_fields.h"
 
 #include <tbb/parallel_for.h>
@@ -7,7 +7,6 @@
 
 #include "container/sparse_source.h"
 #include "core/error.h"
-#include "core/line_pieces.h"
 
 namespace pv {
 
@@ -24,6 +23,7 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     fs.w = Grid(L, 3);
     fs.context = Grid(L, 1);
     fs.fScale = info.fScale;
+    fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
 
     // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
@@ -85,35 +85,6 @@ void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset)
                 }
         });
     }
-}
-
-ExtractResult extractContainer(const PvbFile& file, const ExtractOptions& options, int z0, int z1, int slabCells) {
-    const Lattice& W = file.info().lattice;
-    const Dims& d = W.dims;
-    if (z0 < 0 || z1 > d[2] - 1 || z0 > z1 || slabCells < 1)
-        throw Error("extractContainer: cells [" + std::to_string(z0) + ", " + std::to_string(z1) +
-                    ") are not a range of the container's " + std::to_string(d[2] - 1) + " cell layers");
-    ExtractResult all;
-    std::vector<PolyLine> pieces;
-    for (int c0 = z0; c0 < z1; c0 += slabCells) {
-        const int c1 = std::min(z1, c0 + slabCells);
-        // Nodes of the slab's cells and kPartMargin cells either side.
-        const int n0 = std::max(0, c0 - kPartMargin), n1 = std::min(d[2] - 1, c1 + kPartMargin);
-        const NodeBox box{{0, 0, n0}, {d[0], d[1], n1 - n0 + 1}};
-        FieldSet fs = boxFields(file, box);
-        FaceFlags faces = computeFaceFlags(fs);
-        restrictToActive(faces, file, box.lo);
-        ExtractOptions o = options;
-        o.part = ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}};
-        ExtractResult r = extractLines(fs, faces, o);
-        all.facesTested += r.facesTested;
-        all.facesKept += r.facesKept;
-        all.facePoints += r.facePoints;
-        all.facesDegenerate += r.facesDegenerate;
-        for (PolyLine& l : r.lines) pieces.push_back(std::move(l));
-    }
-    all.lines = joinPieces(std::move(pieces));
-    return all;
 }
 
 }  // namespace pv

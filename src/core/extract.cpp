@@ -4,7 +4,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <utility>
 
 #include "core/dense_source.h"
@@ -35,13 +37,24 @@ void checkPart(const ExtractPart& p, const Lattice& L) {
 
 }  // namespace
 
+void checkTolerance(double tolerance) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", tolerance);
+    if (!(tolerance > 0 && std::isfinite(tolerance)))
+        throw Error(std::string("--tolerance must be positive and finite, got ") + got);
+    if (tolerance < kMinTolerance)
+        throw Error(std::string("--tolerance ") + got + " is below 1e-07, float32's resolution (v x w is evaluated in "
+                    "float32, so smaller residuals are rounding): use 1e-07 or more");
+}
+
 ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const ExtractOptions& o) {
     const Lattice& L = fs.v.lattice;
     const Dims& dims = L.dims;
     if (fs.v.components != 3 || fs.w.components != 3 || !fs.w.lattice.sameAs(L))
         throw Error("extract needs 3-component v and w on one lattice");
     if (faces.dims != dims) throw Error("extract: the face flags were computed for another lattice");
-    if (!(o.tolerance > 0) || o.maxDepth < 0) throw Error("extract: tolerance must be positive and maxDepth >= 0");
+    checkTolerance(o.tolerance);
+    if (o.maxDepth < 0) throw Error("extract: maxDepth must be >= 0");
     const Dims off = o.part ? o.part->offset : Dims{0, 0, 0};
     const Lattice& W = o.part ? o.part->whole : L;  // where the points are placed
     if (o.part) checkPart(*o.part, L);

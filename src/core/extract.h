@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/fields.h"
@@ -28,6 +29,12 @@ struct ExtractPart {
 // links of the cells around that edge, whose points need their own neighbours (a second cell).
 constexpr int kPartMargin = 2;
 
+// The smallest tolerance the extraction honours: float32's resolution (its epsilon, 1.19e-7). f = v x w is evaluated
+// in float32 (the kernel's own sampling), whose rounding (kFloatNoise in extract_face_roots.cpp) puts a floor near
+// there under every root's relative residual: below it sub-patch centres reach the tolerance by chance, and roots
+// are lost or split at random (Stuart and ABC at 32^3 gain spurious lines at 5e-8) instead of refined.
+constexpr double kMinTolerance = 1e-7;
+
 struct ExtractOptions {
     double tolerance = 1e-5;  // |f| / fScale at a sub-patch centre below which the face point is accepted
     int maxDepth = 30;        // subdivision levels per face before a sub-patch is given up
@@ -51,7 +58,11 @@ struct ExtractResult {
     std::size_t facePoints = 0;   // distinct face points after merging duplicates
     std::size_t facesDegenerate = 0;  // kept faces where f vanishes along a curve or an area (a PV surface, e.g.
                                       // v3 = w3 = 0, or v = 0): they contribute no points
+    std::vector<std::string> notes;   // what the user should hear (a criterion below the container's), one line each
 };
+
+// Throws pv::Error unless `tolerance` is a tolerance the extraction honours: positive, finite, >= kMinTolerance.
+void checkTolerance(double tolerance);
 
 // Finds the roots of f = v x w on every face the filter kept, classifies them by J, and connects them
 // through the cells into polylines. Lines that end on the domain boundary (or at a lost root) are open.

@@ -7,13 +7,44 @@
 
 namespace pv {
 
-namespace {
-
 bool isCoreline(const PolyLine& l) {
     std::size_t cores = 0;
     for (int c : l.cls) cores += c == 1;
     return 2 * cores > l.cls.size();
 }
+
+LineMeasure measureLine(const PolyLine& l) {
+    LineMeasure m;
+    const std::size_t n = l.points.size();
+    if (n == 1) m.coreShare = l.cls[0] == 1 ? 1 : 0;
+    double core = 0;
+    for (std::size_t i = 0; n > 1 && i + 1 < n + (l.closed ? 1 : 0); ++i) {
+        const std::size_t j = (i + 1) % n;
+        const double d = std::hypot(l.points[j][0] - l.points[i][0], l.points[j][1] - l.points[i][1],
+                                    l.points[j][2] - l.points[i][2]);
+        m.length += d;
+        core += 0.5 * d * ((l.cls[i] == 1) + (l.cls[j] == 1));
+    }
+    if (m.length > 0) m.coreShare = core / m.length;
+    else if (n > 1) m.coreShare = isCoreline(l) ? 1 : 0;  // all points coincide
+    return m;
+}
+
+std::string lineSummary(const std::vector<PolyLine>& lines) {
+    std::size_t polylines = 0, cores = 0, points = 0;
+    for (const PolyLine& l : lines) {
+        if (l.points.size() == 1) {
+            ++points;
+            continue;
+        }
+        ++polylines;
+        cores += isCoreline(l);
+    }
+    return std::to_string(polylines) + " lines (" + std::to_string(cores) + " vortex corelines, " +
+           std::to_string(polylines - cores) + " bifurcation lines) and " + std::to_string(points) + " isolated points";
+}
+
+namespace {
 
 // Least-squares x(s) ~ a + b s + c s^2 over the samples (s, x); returns a and b, false when singular.
 bool quadraticFit(const std::vector<double>& s, const std::vector<Vec3d>& x, std::size_t lo, std::size_t hi, double s0,

@@ -9,36 +9,21 @@
 #include "container/pvb_file.h"
 #include "core/error.h"
 #include "core/generators.h"
+#include "input/convert_input.h"
 
 namespace pv {
 
 bool isContainerInput(const InputOptions& in) { return !findGenerator(in.input) && isPvbFile(in.input); }
 
-ConvertOptions convertOptions(const InputOptions& in, double radius) {
-    ConvertOptions o;
-    o.w = WChoice::parse(in.w);
-    if (o.w.kind == WChoice::File) {
-        InputOptions win = in;
-        win.input = o.w.path;
-        o.openW = inputFactory(win, false);
-    }
-    o.radius = radius;
-    o.provenance = "input: " + in.input + "\n";
-    return o;
-}
-
 namespace {
 
 // The device renders bricks, so a dense input becomes a container in the temp folder. It is unlinked as soon as it
 // is open: the descriptor keeps its bytes readable, and nothing is left behind however the process ends later.
-std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o, bool progress) {
+std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o) {
     static std::atomic<int> serial{0};
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("pvcast-render-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".pvb"))
                                  .string();
-    o.progress = progress;
-    // Every cell, whatever the strength criterion: a frame may ask for any, and the kernel applies it per cell.
-    o.minStrength = 0;
     convertToPvb(open, path, o);
     std::shared_ptr<const PvbFile> file;
     try {
@@ -49,6 +34,15 @@ std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, Con
     }
     std::filesystem::remove(path);
     return file;
+}
+
+// Every cell, whatever the strength criterion: a frame may ask for any, and the kernel applies it per cell.
+ConvertParams deviceParams(double radius, bool progress) {
+    ConvertParams p;
+    p.radius = radius;
+    p.minStrength = 0;
+    p.progress = progress;
+    return p;
 }
 
 }  // namespace
@@ -63,7 +57,7 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
     s.convert = [open, in, progress](double radius) {
-        return temporaryContainer(open, convertOptions(in, radius), progress);
+        return temporaryContainer(open, convertOptions(in, deviceParams(radius, progress)));
     };
     return s;
 }
@@ -78,12 +72,7 @@ Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w,
         return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get()));
     };
     s.convert = [open, name, w, openW, progress](double radius) {
-        ConvertOptions o;
-        o.w = w;
-        o.openW = openW;
-        o.radius = radius;
-        o.provenance = "input: " + name + "\n";
-        return temporaryContainer(open, o, progress);
+        return temporaryContainer(open, convertOptions(w, openW, name, deviceParams(radius, progress)));
     };
     return s;
 }

@@ -10,9 +10,6 @@ namespace pv {
 // Whether the input names a .pvb container (and not a data set).
 bool isContainerInput(const InputOptions& in);
 
-// What the converter gets for this input at mask dilation `radius` (0: one voxel): w and its reader, provenance.
-ConvertOptions convertOptions(const InputOptions& in, double radius);
-
 // Opens the input now, so bad input fails with its own line before any backend starts; loads nothing large.
 // `progress`: show the conversion's progress on a terminal.
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress);

@@ -10,6 +10,7 @@
 
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
+#include "container/strength.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/fields.h"
@@ -250,9 +251,8 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
     // criterion applies; a user's container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
     if (!scene.container) scales.maskStrength = -1;
-    else if (oo.minStrength >= 0 && oo.minStrength < info.minStrength && opt.note)
-        opt.note("--min-strength " + fmt("%g", oo.minStrength) + " is below the container's " + fmt("%g", info.minStrength) +
-                 "; its mask holds no weaker lines");
+    else if (opt.note && !strengthNote(oo.minStrength, info.minStrength).empty())
+        opt.note(strengthNote(oo.minStrength, info.minStrength));
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.
     p.newton.max_wander = std::min(p.newton.max_wander, float(info.wander));

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "container/halo.h"
+#include "container/strength.h"
 #include "core/error.h"
 
 namespace pv {
@@ -59,9 +60,7 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
 
 DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
 
-double minStrengthOf(const RenderOptions& o, const DataScales& s) {
-    return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
-}
+double minStrengthOf(const RenderOptions& o, const DataScales& s) { return resolveMinStrength(o.minStrength, s.maskStrength); }
 
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
@@ -70,7 +69,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     if (o.iterations < 1 || o.iterations > 100) throw Error("--iterations must be between 1 and 100");
     if (!(o.stepVoxels >= 0.05 && o.stepVoxels <= 8)) throw Error("--step must be between 0.05 and 8 voxels");
     if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
-    if (!std::isfinite(o.minStrength)) throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
+    checkMinStrength(o.minStrength);
     for (double c : o.background)
         if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
     pvk::pv_render_params p;

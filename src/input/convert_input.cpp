@@ -1,0 +1,40 @@
+// convertOptions: parameters checked and turned into ConvertOptions once, for the CLI, Python and the scenes.
+#include "input/convert_input.h"
+
+#include <cmath>
+
+#include "container/strength.h"
+#include "core/error.h"
+
+namespace pv {
+
+ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::string& name, const ConvertParams& p) {
+    if (p.nan != "refuse" && p.nan != "zero") throw Error("--nan must be refuse or zero, got '" + p.nan + "'");
+    if (p.level < 1 || p.level > 22) throw Error("--level must be a zstd level from 1 to 22");
+    if (!(p.radius >= 0 && std::isfinite(p.radius))) throw Error("--radius must be a positive number of world units");
+    checkMinStrength(p.minStrength);
+    if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
+    ConvertOptions o;
+    o.w = w;
+    o.openW = std::move(openW);
+    o.radius = p.radius;
+    o.minStrength = resolveMinStrength(p.minStrength, -1);
+    o.nanToZero = p.nan == "zero";
+    o.zstdLevel = p.level;
+    o.progress = p.progress;
+    o.provenance = "input: " + name + "\n";
+    return o;
+}
+
+ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
+    const WChoice w = WChoice::parse(in.w);
+    ReaderFactory openW;
+    if (w.kind == WChoice::File) {
+        InputOptions win = in;
+        win.input = w.path;
+        openW = inputFactory(win, false);
+    }
+    return convertOptions(w, std::move(openW), in.input, p);
+}
+
+}  // namespace pv

@@ -1,0 +1,26 @@
+// The one builder of the converter's options, from the parameters a front end takes and the input it names.
+#pragma once
+#include <string>
+
+#include "converter/convert.h"
+#include "input/input.h"
+
+namespace pv {
+
+// What a user asks of a conversion besides the input (the CLI's convert flags, Python's convert keywords).
+struct ConvertParams {
+    double radius = 0;           // mask dilation, world units; 0: one voxel
+    double minStrength = -1;     // the strength criterion recorded in the container; < 0: kDefaultMinStrength
+    std::string nan = "refuse";  // "refuse" NaN/Inf, or "zero" them
+    int level = 3;               // zstd level, 1..22
+    bool progress = false;       // a progress line on a terminal
+};
+
+// The options for a named input (a data set, a file or a time series): w and its reader from in.w, provenance
+// from its name. Throws pv::Error (the CLI's words) on bad parameters.
+ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p);
+
+// The same for readers of any source (arrays in memory): `w`, its reader for w = file, and `name` for provenance.
+ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::string& name, const ConvertParams& p);
+
+}  // namespace pv
