@@ -204,8 +204,8 @@ foreach(group lines images gil convert errors agree vtk)
   set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")
 endforeach()
-# The ParaView tests (label paraview): pvbatch on 1, 2 and 3 MPI ranks; skipped without pvbatch or the plugin.
-foreach(ranks 1 2 3)
+# The ParaView tests (label paraview): pvbatch on 1 to 4 MPI ranks; skipped without pvbatch or the plugin.
+foreach(ranks 1 2 3 4)
   add_test(NAME paraview.ranks${ranks} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paraview_run.py
            --ranks ${ranks})
   set_tests_properties(paraview.ranks${ranks} PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 PROCESSORS ${ranks}

@@ -17,8 +17,9 @@ from pvcast_vtk import load_plugin, write_vtp as save  # noqa: E402
 
 plugin, work = sys.argv[1], sys.argv[2]
 ranks = load_plugin(plugin, globals())
-errors = vtkStringOutputWindow()  # what vtkErrorMacro prints, per case
-vtkOutputWindow.SetInstance(errors)
+# What vtkErrorMacro prints in a refused case goes to a string window; pvbatch's own window, which also carries
+# Python's tracebacks, is back in place for everything else.
+terminal = vtkOutputWindow.GetInstance()
 
 
 def lines_filter(c):
@@ -39,8 +40,10 @@ refused, ui = {}, {}
 for c in cases:
     if c["kind"] == "refuse":
         _, src = lines_filter(c)
-        errors.Initialize()
+        errors = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(errors)
         src.UpdatePipeline()
+        vtkOutputWindow.SetInstance(terminal)
         refused[c["name"]] = errors.GetOutput()
         continue
     if c["kind"] == "filter":
@@ -51,8 +54,8 @@ for c in cases:
             domain = fresh.GetProperty("W").SMProperty.FindDomain("vtkSMStringListDomain")
             domain.Update(None)
             ui["w_choices"] = [domain.GetString(i) for i in range(domain.GetNumberOfStrings())]
-            ui["defaults"] = {"W": fresh.W, "MinStrength": fresh.MinStrength, "MinSwirl": fresh.MinSwirl,
-                              "Tolerance": fresh.Tolerance}
+            ui["defaults"] = {p: fresh.GetProperty(p).SMProperty.GetElement(0)
+                              for p in ("W", "MinStrength", "MinSwirl", "Tolerance")}
             hints = fresh.SMProxy.GetHints()
             ui["menus"] = [hints.GetNestedElement(i).GetAttribute("category") for i in range(hints.GetNumberOfNestedElements())
                            if hints.GetNestedElement(i).GetName() == "ShowInMenu"]

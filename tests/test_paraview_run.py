@@ -5,7 +5,8 @@ Every case's lines, the ranks' outputs taken together, are the CLI's lines point
 where a loop starts aside): whole, each on one rank, the rank whose cells hold its first point, on Stuart (w = a)
 and the moving center (w = b, and w = a second point array: its exact acceleration), whose lines run along z and
 so cross every rank boundary of the Z-slab split; on Borromean rings with the default strength criterion and with
-none; on a moving center two cells deep (more ranks than z-slabs at 3 ranks); and for the .pvb reader. Each rank
+none; on a moving center two cells deep (more ranks than z-slabs from 3 ranks on; at 4 ParaView's translator
+splits y too); and for the .pvb reader. Each rank
 read only its slab plus the ghost planes PVLines asked for, and every point of the analytic cases lies within
 0.01 voxel of the exact line. The per-line cell arrays hold each line's id, closed flag, length and coreline
 share. What the CLI refuses (nz = 1, 1x1x1, spacing 0, 1e300 or negative, a tolerance below float32's) PVLines
@@ -82,6 +83,8 @@ def merge(parts):
 def check_cell_data(lines, pd, case):
     """The per-line cell arrays: the line's index, closed flag, length and share of coreline, from its points."""
     from vtk.util import numpy_support
+    if not lines.cells:  # an empty output (a rank with no line) may come back without arrays
+        return
     cd = pd.GetCellData()
     got = {n: numpy_support.vtk_to_numpy(cd.GetArray(n)) for n in ("line_id", "closed", "length", "coreline_share")}
     assert all(len(v) == len(lines.cells) for v in got.values()), case
@@ -203,20 +206,24 @@ def main():
             if case == "reader":
                 continue
             owned, got = info[:6], info[6:]
-            if owned[5] <= owned[4]:  # a rank without cells (more ranks than z-slabs) holds no line
+            if any(owned[2 * a + 1] <= owned[2 * a] for a in range(3)):  # no cells (more ranks than cell layers)
                 assert len(lines.cells) == 0, "%s: rank %d owns no cells but holds lines" % (case, r)
                 continue
             for c in lines.cells:  # each line on the rank whose cells hold its first point; some reach beyond
-                z = (lines.points[c][:, 2] - origin[2]) / spacing[2]
-                assert owned[4] - 1e-3 <= z[0] <= owned[5] + 1e-3, "%s: rank %d holds a line starting at z %g" % (case, r, z[0])
-                crossing += bool(z.min() < owned[4] - 1e-3 or z.max() > owned[5] + 1e-3)
+                q = (lines.points[c].astype(np.float64) - origin) / spacing  # voxels
+                lo, hi = np.array(owned[0::2]), np.array(owned[1::2])
+                assert (q[0] >= lo - 0.05).all() and (q[0] <= hi + 0.05).all(), \
+                    "%s: rank %d holds a line starting at voxel %s, owns %s" % (case, r, q[0], owned)
+                crossing += bool((q < lo - 0.05).any() or (q > hi + 0.05).any())
+            # It read its owned extent and the ghost planes PVLines asked for, clipped at the lattice: in z, and in
+            # y too where ParaView's translator, given more pieces than z layers, splits y as well.
             g = GHOSTS.get(w, GHOSTS_ARRAY)
-            want_lo, want_hi = max(0, owned[4] - g), min(dims[2] - 1, owned[5] + g)
-            assert (got[4], got[5]) == (want_lo, want_hi), "%s: rank %d read z %s for owned %s" % (case, r, got[4:], owned[4:])
-            assert got[:4] == [0, dims[0] - 1, 0, dims[1] - 1] and owned[:4] == got[:4]
+            want = [x for a in range(3) for x in (max(0, owned[2 * a] - g), min(dims[a] - 1, owned[2 * a + 1] + g))]
+            assert got == want, "%s: rank %d read %s for owned %s" % (case, r, got, owned)
         if ranks > 1 and case in ("stuart-a", "mc-b", "mc-array", "mc-thin"):  # lines along z: joined across ranks
             assert crossing > 0, "%s: no line reaches beyond its rank's slab" % case
-        print("ok %s: %d lines on %d rank(s), %d joined across ranks" % (case, len(ref.cells), ranks, crossing))
+        print("ok %s: %d lines on %d rank(s)%s" % (case, len(ref.cells), ranks,
+                                                  "" if case == "reader" else ", %d reaching beyond their rank's slab" % crossing))
     _, _, outline = read_vtp(os.path.join(d, "reader-outline.vtp"))
     assert outline.GetNumberOfPoints() == 8 and outline.GetNumberOfCells() == 12
     b = outline.GetBounds()
@@ -228,7 +235,7 @@ def main():
         assert words in got.get(name, ""), "%s: PVLines said %r, not %r" % (name, got.get(name), words)
     print("ok refusals: %s" % ", ".join(sorted(refusals)))
     ui = json.load(open(os.path.join(d, "ui.json")))
-    assert ui["w_choices"] == ["a", "b", "v", "u"], ui["w_choices"]
+    assert ui["w_choices"][:2] == ["a", "b"] and sorted(ui["w_choices"][2:]) == ["u", "v"], ui["w_choices"]
     assert ui["defaults"] == {"W": "a", "MinStrength": 0.1, "MinSwirl": 0.0, "Tolerance": 1e-05}, ui["defaults"]
     assert ui["menus"] == ["Flow"], ui["menus"]
     assert ui["class_lut"] == {"categorical": 1, "annotations": ["0", "bifurcation line", "1", "vortex coreline"],

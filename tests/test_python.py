@@ -36,7 +36,7 @@ def check_lines_equal_cli(lines, cli_args, d, name):
     lines.write_vtk(mine)
     assert same_file(ref, mine), "%s: the module's lines differ from `pvcast extract %s`" % (name, " ".join(cli_args))
     r, m = read_vtk_lines(ref), Lines.from_module(lines)
-    assert np.array_equal(r.points, m.points) and r.cells == m.cells and r.closed == m.closed
+    assert np.array_equal(r.points, m.points) and r.canonical() == m.canonical()  # the file lists vertices first
     assert np.array_equal(r.cls, m.cls) and np.array_equal(r.swirl, m.swirl) and np.array_equal(r.residual, m.residual)
     return r
 
@@ -287,7 +287,7 @@ def test_agree():
             warnings.simplefilter("always")
             for lines in (pvcast.extract(pvb, **kw), pvcast.extract(pvcast.open(pvb), **kw)):
                 check_lines_equal_cli(lines, [pvb, *flag], d, "container-%s" % strength)
-        notes = [str(w.message) for w in caught]
+        notes = [str(w.message) for w in caught if issubclass(w.category, UserWarning)]
         if strength == 0.0:  # below the container's 0.1, by both doors
             assert notes == ["--min-strength 0 is below the container's 0.1; its mask holds no weaker lines"] * 2, notes
         else:

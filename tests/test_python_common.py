@@ -142,7 +142,8 @@ class Lines:
 
 def read_vtk_lines(path):
     """The CLI's legacy VTK polydata (pvcast extract -o): POINTS, VERTICES, LINES and the three point arrays."""
-    tok = open(path).read().split()
+    with open(path) as f:
+        tok = f.read().split()
     i, points, cells, closed, data = 0, [], [], [], {}
     while i < len(tok):
         t = tok[i]

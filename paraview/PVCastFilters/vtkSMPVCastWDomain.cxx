@@ -46,16 +46,18 @@ int vtkSMPVCastWDomain::SetDefaultValues(vtkSMProperty* prop, bool useUnchecked)
 
 namespace {
 
-// ParaView looks up an array's colour map under .array_lookup_tables.<array name> of its settings when it first
-// colours by that array. The class of PVLines and the .pvb reader is categorical: 0 a bifurcation line, 1 a vortex
+// ParaView looks up an array's colour map under .array_lookup_tables.<array name>.PVLookupTable of its settings
+// when it first colours by that array. The class of PVLines and the .pvb reader is categorical: 0 a bifurcation line, 1 a vortex
 // coreline, in the colours pvcast's renderer gives them (shaders/pv_raycast.h). Priority 0: below every settings
 // file of the user's.
 const char* kClassColourMap = R"({
   "array_lookup_tables": {
     "class": {
-      "IndexedLookup": 1,
-      "Annotations": ["0", "bifurcation line", "1", "vortex coreline"],
-      "IndexedColors": [0.95, 0.8, 0.1, 0.15, 0.75, 0.2]
+      "PVLookupTable": {
+        "IndexedLookup": 1,
+        "Annotations": ["0", "bifurcation line", "1", "vortex coreline"],
+        "IndexedColors": [0.95, 0.8, 0.1, 0.15, 0.75, 0.2]
+      }
     }
   }
 })";
