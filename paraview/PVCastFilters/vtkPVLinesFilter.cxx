@@ -106,7 +106,8 @@ int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector*
     inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), GhostLevels());
-    // Whole xy planes per piece: each rank then sums the residual scale's planes exactly as one process does.
+    // Whole xy planes per piece while there are cell layers enough (beyond, the translator splits y as well): each
+    // rank then sums the residual scale's planes exactly as one process does.
     inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
     return 1;
 }
@@ -130,7 +131,7 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
 
     // Every step below that may fail on one rank only is followed by a collective that tells the others, so all
     // ranks stop together instead of waiting for one that gave up.
-    auto agree = [&](std::string& failure) {
+    auto agree = [&](const std::string& failure) {
         double bad = failure.empty() ? 0 : 1, any = bad;
         if (distributed) controller->AllReduce(&bad, &any, 1, vtkCommunicator::MAX_OP);
         if (any == 0) return true;
