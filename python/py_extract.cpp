@@ -8,6 +8,7 @@
 #include "core/vtk_write.h"
 #include "input/extract_input.h"
 #include "py_input.h"
+#include "py_params.h"
 
 namespace pvpy {
 
@@ -161,14 +162,12 @@ void defineExtract(py::module_& m) {
 
     m.def(
         "extract",
-        [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& minStrength, const py::object& dims, double time,
-           const std::string& array) {
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
-            pv::LineOptions o;
-            o.tolerance = tolerance;
-            o.minSwirl = minSwirl;
-            o.minStrength = minStrength.is_none() ? -1.0 : minStrength.cast<double>();
+        [](const py::object& v, py::kwargs kw) {
+            pv::Settings s;
+            const py::object wArray = takeArrayW(kw);
+            applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract");
+            FieldInput f = fieldInput(v, s, wArray);
+            const pv::LineOptions o = pv::lineOptions(s);
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
@@ -178,21 +177,18 @@ void defineExtract(py::module_& m) {
                 if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
             return Lines(std::move(r));
         },
-        py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
-        py::arg("w") = py::none(), py::arg("tolerance") = pv::LineOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("min_strength") = py::none(), py::arg("dims") = py::none(), py::arg("time") = 0.0,
-        py::arg("array") = "",
-        R"(Explicit PV lines, as `pvcast extract` writes them.
+        py::arg("v"),
+        (R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
-   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input; dims, time and
-   array as its --dims, --time, --array), or a Container from pvcast.open (extracted slab by slab).
-spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
-w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
-tolerance: the relative residual at which subdivision stops (--tolerance; at least 1e-7, float32's resolution).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).
-min_strength: the strength criterion (--min-strength): keep lines only where |J| >= S rms|v| / L; None: 0.1, or
-   the criterion a container records (a lower one warns: its mask holds no weaker lines).)");
+   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input), or a Container
+   from pvcast.open (extracted slab by slab).
+w: also a second array shaped like v.
+min_strength: unset, 0.1 or the criterion a container records; below a container's, the CLI's note comes as a
+   UserWarning (its mask holds no weaker lines).
+Keywords, as `pvcast extract` takes them (the flags with '_' for '-'):
+)" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
+            .c_str());
 }
 
 }  // namespace pvpy

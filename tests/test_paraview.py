@@ -29,8 +29,8 @@ def lines_filter(c):
         reader.CellArrayStatus = c["cell_arrays"]
     src = PVLines(Input=reader)
     src.Vectors = c.get("vectors", ["POINTS", "v"])
-    for name, value in c.get("properties", {}).items():
-        setattr(src, name, value)
+    if "w" in c:
+        src.W = c["w"]
     return reader, src
 
 
@@ -40,6 +40,8 @@ refused, ui = {}, {}
 for c in cases:
     if c["kind"] == "refuse":
         _, src = lines_filter(c)
+        for prop, value in c.get("props", {}).items():
+            setattr(src, prop, value)
         errors = vtkStringOutputWindow()
         vtkOutputWindow.SetInstance(errors)
         src.UpdatePipeline()
@@ -67,6 +69,8 @@ for c in cases:
         src = OpenDataFile(c["pvb"])  # the reader factory picks PVBReader by the .pvb extension
         assert src.GetXMLName() == "PVBReader", src.GetXMLName()
         save(servermanager.Fetch(src, 0, None, 1), os.path.join(work, c["name"] + "-outline.vtp"))
+    for prop, value in c.get("props", {}).items():  # the settings a case spells as ParaView properties
+        setattr(src, prop, value)
     src.UpdatePipeline()
     for r in range(ranks):
         save(servermanager.Fetch(src, r) if ranks > 1 else servermanager.Fetch(src),

@@ -146,8 +146,7 @@ def main():
         ref = os.path.join(d, case + "-cli.vtk")
         cli("extract", vti, "--array", "v", "--w", os.path.join(d, "u.raw") if w == "u" else w, *flags, "-o", ref)
         refs[case] = (read_vtk_lines(ref), field, w, exact)
-        props = dict(props, W=w)
-        cases.append({"kind": "filter", "name": case, "vti": vti, "arrays": arrays, "properties": props})
+        cases.append({"kind": "filter", "name": case, "vti": vti, "arrays": arrays, "w": w, "props": props})
     pvb = os.path.join(d, "stuart.pvb")
     cli("convert", os.path.join(d, "stuart.vti"), "--array", "v", "-o", pvb)
     ref = os.path.join(d, "reader-cli.vtk")
@@ -169,7 +168,7 @@ def main():
         msg = cli_error("extract", vti, "--array", "v", *flags, "-o", os.path.join(d, "x.vtk"))
         refusals[name] = msg[len("'%s': " % vti):] if msg.startswith("'%s': " % vti) else msg
         props = {"Tolerance": 1e-9} if flags else {}
-        cases.append({"kind": "refuse", "name": name, "vti": vti, "arrays": ["v"], "properties": props})
+        cases.append({"kind": "refuse", "name": name, "vti": vti, "arrays": ["v"], "props": props})
     vti = os.path.join(d, "cells.vti")
     write_vti(vti, (32, 32, 4), (1, 1, 1), (0, 0, 0), {"v": v8.reshape(-1, 3)[:1].repeat(32 * 32 * 4, 0)},
               {"vc": np.ones((31 * 31 * 3, 3), np.float32)})

@@ -64,11 +64,7 @@ int runGenerate(const Command& c) {
 int runConvert(const Command& c) {
     probeWritable(c.output);
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
-    ConvertParams p;
-    p.radius = c.render.radius;
-    p.minStrength = c.render.minStrength;
-    p.nan = c.nan;
-    p.level = c.zstdLevel;
+    ConvertParams p = convertParams(c);
     p.progress = Progress::wanted(c.quiet);
     const ConvertOptions o = convertOptions(c.in, p);
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
@@ -93,11 +89,7 @@ int runConvert(const Command& c) {
 int runExtract(const Command& c) {
     probeWritable(c.output);
     auto t0 = Clock::now();
-    LineOptions o;
-    o.tolerance = c.tolerance;
-    o.minStrength = c.render.minStrength;
-    o.minSwirl = c.render.minSwirl;
-    ExtractResult r = extractInput(c.in, c.timeSeries, o);
+    ExtractResult r = extractInput(c.in, c.timeSeries, lineOptions(c));
     for (const std::string& n : r.notes)
         if (!c.quiet) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
     verbose(c, "extract: " + fmt("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +
@@ -143,18 +135,8 @@ void writeStatsJson(const Command& c, const Image& img, const FrameStats& st) {
 
 }  // namespace
 
-RenderOptions frameOptions(const Command& c) {
-    RenderOptions o = c.render;
-    if (!c.cameraFile.empty()) o.camera = readPvcc(c.cameraFile);
-    return o;
-}
-
-RendererOptions rendererOptions(const Command& c) {
-    RendererOptions o;
-    o.backend = c.backend;
-    o.device = c.device;
-    o.vramBudgetMiB = c.vramBudgetMiB;
-    o.hostCacheMiB = c.hostCacheMiB;
+RendererOptions terminalRendererOptions(const Command& c) {
+    RendererOptions o = rendererOptions(c);
     o.progress = Progress::wanted(c.quiet);
     if (c.verbose && !c.quiet) o.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
     if (!c.quiet) o.note = [](const std::string& line) { std::fprintf(stderr, "pvcast: note: %s\n", line.c_str()); };
@@ -171,7 +153,7 @@ int runRender(const Command& c) {
     probeWritable(c.output);
     if (!c.statsJson.empty()) probeWritable(c.statsJson);
     const RenderOptions frame = frameOptions(c);
-    FrameRenderer renderer(openScene(c.in, c.timeSeries, false), rendererOptions(c));
+    FrameRenderer renderer(openScene(c.in, c.timeSeries, false), terminalRendererOptions(c));
     Frame f = renderer.render(frame);
     reportFrame(c, f.stats);
     writeStatsJson(c, f.image, f.stats);

@@ -8,6 +8,16 @@
 
 namespace pv {
 
+ConvertParams convertParams(const Settings& s) {
+    ConvertParams p;
+    p.radius = s.render.radius;
+    p.minStrength = s.render.minStrength;
+    p.nan = s.nan;
+    p.level = s.zstdLevel;
+    p.progress = s.progress;
+    return p;
+}
+
 ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::string& name, const ConvertParams& p) {
     if (p.nan != "refuse" && p.nan != "zero") throw Error("--nan must be refuse or zero, got '" + p.nan + "'");
     if (p.level < 1 || p.level > 22) throw Error("--level must be a zstd level from 1 to 22");

@@ -4,6 +4,7 @@
 
 #include "converter/convert.h"
 #include "input/input.h"
+#include "input/settings.h"
 
 namespace pv {
 
@@ -15,6 +16,9 @@ struct ConvertParams {
     int level = 3;               // zstd level, 1..22
     bool progress = false;       // a progress line on a terminal
 };
+
+// The conversion parameters of a front end's settings (radius, min strength, nan, level, progress).
+ConvertParams convertParams(const Settings& s);
 
 // The options for a named input (a data set, a file or a time series): w and its reader from in.w, provenance
 // from its name. Throws pv::Error (the CLI's words) on bad parameters.

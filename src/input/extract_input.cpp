@@ -7,6 +7,14 @@
 
 namespace pv {
 
+LineOptions lineOptions(const Settings& s) {
+    LineOptions o;
+    o.tolerance = s.tolerance;
+    o.minStrength = s.render.minStrength;
+    o.minSwirl = s.render.minSwirl;
+    return o;
+}
+
 ExtractResult extractInput(const InputOptions& in, bool timeSeries, const LineOptions& o) {
     checkLineOptions(o);  // before any data is read
     if (!timeSeries && isContainerInput(in)) return extractContainerLines(PvbFile(in.input), o);

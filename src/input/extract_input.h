@@ -3,8 +3,12 @@
 #include "container/extract_lines.h"
 #include "converter/convert.h"
 #include "input/input.h"
+#include "input/settings.h"
 
 namespace pv {
+
+// The line options of a front end's settings (tolerance, min strength, min swirl).
+LineOptions lineOptions(const Settings& s);
 
 // The lines of a named input: a .pvb container slab by slab from its bricks (extractContainerLines), a data set,
 // file or time series through its dense fields (extractFieldLines). Throws pv::Error on bad input or options.
