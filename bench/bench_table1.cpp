@@ -1,7 +1,6 @@
 // The paper's Table 1 on this machine: baseline extraction, filter precompute and far/close-up fps per skip mode and backend.
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -14,6 +13,7 @@
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
 #include "container/extract_lines.h"
+#include "core/clock.h"
 #include "core/line_stats.h"
 
 namespace {
@@ -21,9 +21,7 @@ namespace {
 using pvbench::Json;
 using pvbench::num;
 
-double since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+using pv::since;
 
 // Table 1 of Witschi & Günther (VIS 2020), for the data sets this project generates or simulates too.
 Json paperJson() {

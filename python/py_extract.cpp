@@ -5,6 +5,7 @@
 
 #include "container/extract_lines.h"
 #include "core/line_stats.h"
+#include "core/output_formats.h"
 #include "core/vtk_write.h"
 #include "input/extract_input.h"
 #include "py_input.h"
@@ -147,10 +148,13 @@ void defineExtract(py::module_& m) {
         .def(
             "write_vtk",
             [](const Lines& l, const std::string& path) {
+                pv::outputFormat("extract", path, "path");  // names the argument, not the CLI's -o
                 py::gil_scoped_release release;
-                pv::writeVtkLines(path, l.result);
+                pv::writeLines(path, l.result);
             },
-            py::arg("path"), "Writes the lines as `pvcast extract -o` does: legacy VTK polydata, atomically.")
+            py::arg("path"),
+            "Writes the lines as `pvcast extract -o` does, atomically: legacy VTK polydata for a .vtk path, VTK XML "
+            "PolyData for .vtp.")
         .def(
             "to_vtk", [toVtk](const py::object& self) { return toVtk(self); },
             "The lines as a vtkPolyData (ParaView's VTK, `import vtk`), with the arrays PVLines outputs: per point "
