@@ -230,6 +230,21 @@ endforeach()
 add_test(NAME paraview.vtk_xml COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_vtk_xml.py)
 set_tests_properties(paraview.vtk_xml PROPERTIES LABELS paraview SKIP_RETURN_CODE 77
   ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>")
+# Every front end gives the CLI's lines (tests/test_consistency.py): the CLI on containers and Python (label python),
+# PVLines on 1 to 3 ranks and the .pvb reader (label paraview).
+if(PV_SANITIZE_SKIP)
+  add_test(NAME consistency.python COMMAND sh -c "echo 'SKIP: ${PV_SANITIZE_SKIP}'; exit 77")
+  add_test(NAME consistency.paraview COMMAND sh -c "echo 'SKIP: ${PV_SANITIZE_SKIP}'; exit 77")
+else()
+  add_test(NAME consistency.python COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_consistency.py --part python)
+  add_test(NAME consistency.paraview COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_consistency.py --part paraview)
+endif()
+set_tests_properties(consistency.python PROPERTIES LABELS python SKIP_RETURN_CODE 77
+  ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>;${PV_SANITIZE_PYTHON_ENV}"
+  ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PYTHON_ENV_MOD}")
+set_tests_properties(consistency.paraview PROPERTIES LABELS paraview SKIP_RETURN_CODE 77 PROCESSORS 2
+  ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>;PVCAST_PLUGIN=${PVCAST_PARAVIEW_PLUGIN}"
+  ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PARAVIEW_ENV}")
 # The viewer's tests run `pvcast view` on lavapipe, each under an X server of its own (tests/own_xvfb.sh: Xvfb picks
 # a free display, so tests side by side never race for one); without Xvfb or a presentable surface they exit 77
 # (skipped).
