@@ -154,7 +154,7 @@ TEST_CASE("skip none, mask and hdda give the same image: abc", "[skip]") { check
 TEST_CASE("skip none, mask and hdda give the same image: borromean", "[skip]") {
     checkImages(field("borromean", 48), "borromean", 150);
 }
-TEST_CASE("skip none, mask and hdda give the same image: burgers", "[skip]") { checkImages(field("burgers", 40), "burgers", 150); }
+TEST_CASE("skip none, mask and hdda give the same image: burgers", "[skip]") { checkImages(field("burgers", 40), "burgers", 100); }
 TEST_CASE("skip none, mask and hdda give the same trilinear image", "[skip]") {
     checkImages(field("tornado", 48), "tornado linear", 100, false);
 }

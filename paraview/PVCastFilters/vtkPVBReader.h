@@ -10,10 +10,11 @@ namespace pv {
 class PvbFile;
 }
 
-// Output 0: the lines `pvcast extract` finds in the container (class, swirling_strength, residual per point),
-// extracted in z-slabs from the bricks of each slab only (extractContainer), so memory stays at one slab of the
-// container's lattice. Output 1: the outline of the domain. Piece p of n extracts its share of the cell layers;
-// lines crossing into another piece end on the face between them (the same point in both pieces).
+// Output 0: the lines `pvcast extract` finds in the container (the arrays of pvcastLinesToPolyData), extracted in
+// z-slabs from the bricks of each slab only (extractContainerLines, with the container's recorded strength
+// criterion unless MinStrength >= 0), so memory stays at one slab of the container's lattice. Output 1: the outline
+// of the domain. Under MPI piece p of n extracts its share of the cell layers, and lines crossing into another
+// piece are joined across the ranks (pvcastJoinAcrossRanks): each line whole, on the rank holding its first cell.
 class PVCASTFILTERS_EXPORT vtkPVBReader : public vtkPolyDataAlgorithm {
 public:
     static vtkPVBReader* New();
@@ -26,9 +27,12 @@ public:
     vtkGetMacro(Tolerance, double);
     vtkSetMacro(MinSwirl, double);
     vtkGetMacro(MinSwirl, double);
-    // 1: points placed and classified on the tricubic reconstruction (pvcast extract --reconstruction cubic).
-    vtkSetMacro(Cubic, int);
-    vtkGetMacro(Cubic, int);
+    // The strength criterion; < 0: the one the container records.
+    vtkSetMacro(MinStrength, double);
+    vtkGetMacro(MinStrength, double);
+    // "cubic" or "linear": what the points are placed and classified on (pvcast extract --reconstruction).
+    vtkSetStdStringFromCharMacro(Reconstruction);
+    vtkGetCharFromStdStringMacro(Reconstruction);
     // Cell layers per slab (memory: about 28 bytes per node of a slab's planes).
     vtkSetClampMacro(SlabCells, int, 1, 1 << 20);
     vtkGetMacro(SlabCells, int);
@@ -50,7 +54,8 @@ private:
     std::string FileName;
     double Tolerance = 1e-5;
     double MinSwirl = 0;
-    int Cubic = 1;
+    double MinStrength = -1;
+    std::string Reconstruction = "cubic";
     int SlabCells = 32;
     std::shared_ptr<const pv::PvbFile> Opened;
     std::string OpenedName;

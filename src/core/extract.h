@@ -2,6 +2,7 @@
 #pragma once
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "core/fields.h"
@@ -27,6 +28,18 @@ struct ExtractPart {
 // faces sharing its edges found (one cell out), and where it sits on a cell edge, its links are pruned against the
 // links of the cells around that edge, whose points need their own neighbours (a second cell).
 constexpr int kPartMargin = 2;
+
+// The smallest tolerance the extraction honours: float32's resolution (its epsilon, 1.19e-7). f = v x w is evaluated
+// in float32 (the kernel's own sampling), whose rounding (kFloatNoise in extract_face_roots.cpp) puts a floor near
+// there under every root's relative residual: below it sub-patch centres reach the tolerance by chance, and roots
+// are lost or split at random (Stuart and ABC at 32^3 gain spurious lines at 5e-8) instead of refined.
+constexpr double kMinTolerance = 1e-7;
+
+// The reconstructions, as every front end spells them (--reconstruction, the viewer's combo, ParaView's
+// Reconstruction): index 1, cubic, is ExtractOptions::cubic and RenderOptions::cubic.
+inline constexpr const char* kReconstructions[] = {"linear", "cubic"};
+// Whether `name` is the cubic one; throws pv::Error unless it is one of kReconstructions.
+bool isCubicReconstruction(const std::string& name);
 
 struct ExtractOptions {
     double tolerance = 1e-5;  // |f| / fScale at a sub-patch centre below which the face point is accepted
@@ -55,7 +68,11 @@ struct ExtractResult {
     std::size_t facePoints = 0;   // distinct face points after merging duplicates
     std::size_t facesDegenerate = 0;  // kept faces where f vanishes along a curve or an area (a PV surface, e.g.
                                       // v3 = w3 = 0, or v = 0): they contribute no points
+    std::vector<std::string> notes;   // what the user should hear (a criterion below the container's), one line each
 };
+
+// Throws pv::Error unless `tolerance` is a tolerance the extraction honours: positive, finite, >= kMinTolerance.
+void checkTolerance(double tolerance);
 
 // Finds the roots of f = v x w on every face the filter kept, classifies them by J, and connects them
 // through the cells into polylines. Lines that end on the domain boundary (or at a lost root) are open.

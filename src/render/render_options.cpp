@@ -2,11 +2,14 @@
 #include "render/render_options.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <sstream>
 
 #include "container/halo.h"
+#include "container/strength.h"
 #include "core/error.h"
+#include "render/exact_decimal.h"
 
 namespace pv {
 
@@ -59,9 +62,7 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
 
 DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
 
-double minStrengthOf(const RenderOptions& o, const DataScales& s) {
-    return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
-}
+double minStrengthOf(const RenderOptions& o, const DataScales& s) { return resolveMinStrength(o.minStrength, s.maskStrength); }
 
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
@@ -70,7 +71,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     if (o.iterations < 1 || o.iterations > 100) throw Error("--iterations must be between 1 and 100");
     if (!(o.stepVoxels >= 0.05 && o.stepVoxels <= 8)) throw Error("--step must be between 0.05 and 8 voxels");
     if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
-    if (!std::isfinite(o.minStrength)) throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
+    checkMinStrength(o.minStrength);
     for (double c : o.background)
         if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
     pvk::pv_render_params p;
@@ -92,6 +93,9 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
     const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
     p.context_max = float(contextMax);
+    // The kernel works in float32: a positive maximum that rounds to 0 there would divide by zero.
+    if (o.contextMax > 0 && !(p.context_max >= FLT_MIN && std::isfinite(p.context_max)))
+        throw Error("--context-max must lie within float32's range (1.2e-38 to 3.4e+38), got " + exactDecimal(o.contextMax));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(o.dvrOpacity);
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
@@ -100,7 +104,9 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     const std::array<double, 2> range = colorRange(o, contextMax);
     // Compared as the kernel gets them: a range that rounds to one float would divide by zero there.
     if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
-        throw Error("--color-range needs two finite numbers LO < HI");
+        throw Error(o.colorRange ? "--color-range needs two finite numbers LO < HI that differ in float32"
+                                 : "the default colour range (0 to half the context maximum, " +
+                                       exactDecimal(contextMax) + ") is empty in float32: give --color-range");
     p.color_by = o.colorBy;
     p.colormap = o.colormap;
     p.color_lo = float(range[0]);

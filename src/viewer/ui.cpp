@@ -7,13 +7,14 @@
 #include <cfloat>
 #include <cmath>
 
+#include "core/extract.h"
+
 namespace pv {
 
 namespace {
 
 const char* const kSkips[] = {"none", "mask", "hdda"};
 const char* const kTubes[] = {"cylinder", "sphere"};
-const char* const kReconstructions[] = {"linear", "cubic"};
 const char* const kColorBy[] = {"class", "swirl"};
 
 // A combo over the colormaps; `withRamp` offers the context volume's blue-to-red ramp too.
