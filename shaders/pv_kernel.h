@@ -372,8 +372,10 @@ struct pv_root {
     vec3 x_lin;        // the trilinear root that the face test and the strength criterion admitted: what the mask saw
     vec3 to_critical;  // -J^-1 v at x: the Newton step onto the nearest zero of v (a critical point); 1e30 when J is singular
     float w_to_zero;   // |(grad w)^-1 w| at x: how far the nearest zero of w is, to first order (1e30: none)
+    float rank;        // grad f's relative second singular value at x (pv_line_rank), 0 until computed
     int unreached;     // 1 when the descent could not be evaluated where it had to be (beyond the wander bound, outside
                        // the lattice, or where the source holds no data): no verdict on whether a line is there
+    int converged;     // 1 when |f| <= accept and the Newton step left is under PV_ROOT_SETTLED voxel (pv_newton_from)
 };
 
 // Evaluates v, w and grad f at x, reusing `cell_data` when x stays in the cell already loaded.
@@ -432,6 +434,11 @@ PV_INLINE vec3 pv_to_critical(vec3 v, vec3 c0, vec3 c1, vec3 c2) {
 // saw blade or a ball of shards. The rank is read relative to what the product rule lets grad f be,
 // |grad v| |w| + |v| |grad w|, so the test has no units and does not change when v or w is scaled.
 const float PV_LINE_RANK = 1e-4f;
+// Above that but below this, grad f is so near rank 1 that its null direction, the tangent, is noise: where lines
+// cross or branch, and on lines through nearly planar flow (the tornado's bifurcation ring, where v_z is a
+// thousandth of |v|), whose tubes were drawn as cylinders pointing every way, the saw blade. The tube is then the
+// sphere of the radius about the root (pv_try_seed), which needs no tangent and lies within the radius of the line.
+const float PV_TANGENT_RANK = 3e-2f;
 
 // sigma2 / (|grad v|_F |w| + |v| |grad w|_F) up to a factor of at most sqrt 3: |grad f_k x grad f_l| of the best pair
 // over the largest |grad f_k| estimates grad f's second singular value.
@@ -444,6 +451,23 @@ PV_INLINE float pv_line_rank(pv_sample s, pv_fgrad d) {
     float scale = dv * length(s.w) + length(s.v) * dw;
     if (!(g1 > 0.0f && scale > 0.0f)) return 0.0f;
     return sqrt(det) / (g1 * scale);
+}
+
+// A small |f| alone does not put a root on a line: where v and w are tiny (the Borromean far field) or v x w nearly
+// vanishes over a sheet (the planar flow about the tornado's bifurcation ring, where v_z and a_z are tiny, so only
+// f3 = 0 is a surface), points voxels away from any line pass the residual test, and tubes were drawn about them.
+// So a root must also be converged in position: the Newton step still left there, the linearised distance to the
+// line, under this many voxels. On a line Newton converges quadratically and that step is at the float noise (1e-5
+// voxel and less on the analytic sets); it is a distance, so the test has no units.
+const float PV_ROOT_SETTLED = 1e-2f;
+
+// f + grad f . step: f a step away, to first order.
+PV_INLINE vec3 pv_linear_f(pv_fgrad d, vec3 step) {
+    return d.f + vec3(dot(d.g[0], step), dot(d.g[1], step), dot(d.g[2], step));
+}
+
+PV_INLINE bool pv_settled(pv_fgrad d, pv_grid g) {
+    return length(pv_newton_step(d) * g.inv_spacing) <= PV_ROOT_SETTLED;
 }
 
 // Descends from x0 onto a nearby PV line, all evaluations within the wander bound of `anchor` (the ray sample
@@ -465,7 +489,7 @@ PV_INLINE float pv_line_rank(pv_sample s, pv_fgrad d) {
 PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0, vec3 anchor) {
     pv_root r;
     r.x = x0; r.tangent = vec3(0.0f); r.residual = 1e30f; r.ok = 0; r.cls = PV_CLASS_NONE; r.swirl = 0.0f;
-    r.x_lin = x0; r.to_critical = vec3(1e30f); r.w_to_zero = 1e30f; r.unreached = 0;
+    r.x_lin = x0; r.to_critical = vec3(1e30f); r.w_to_zero = 1e30f; r.rank = 0.0f; r.unreached = 0; r.converged = 0;
     ivec3 cell = ivec3(-1);
     pv_cell cd;
     pv_sample s;
@@ -497,7 +521,11 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
             // must lie in a cell the conservative face test admits: then every root the unfiltered march accepts is
             // one the filter can reach. A rejected trial step may have left another cell loaded, so the root's
             // cell is evaluated once more (it reloads only when it differs).
-            if (!ok || !pv_cell_may_hold_line(cd) || !pv_cell_strong(cd, g.inv_spacing, np.min_rate)) return r;
+            // A converged root that fails them is a line's end (not drawn there), not a lost descent.
+            if (!ok || !pv_cell_may_hold_line(cd) || !pv_cell_strong(cd, g.inv_spacing, np.min_rate)) {
+                r.converged = ok && pv_settled(d, g) ? 1 : 0;
+                return r;
+            }
             r.x_lin = x;
             if (np.cubic == 0) break;
             phase = 3;
@@ -534,8 +562,11 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
         if (phase >= 3) {
             if (it < PV_CUBIC_STEPS && res > 0.0f) {
                 step = pv_newton_step(d);
-                // A step of a ten-thousandth of a cell changes neither the tube nor the class: take it unevaluated.
+                // A step of a ten-thousandth of a cell changes neither the tube nor the class: take it unevaluated,
+                // with the residual f + grad f . step that the linearisation predicts there (keeping the one from
+                // before the step rejected converged roots of strong lines, whose |f| there is still above accept).
                 if (length(step * g.inv_spacing) <= 1e-4f) {
+                    res = length(pv_linear_f(d, step)) * inv_scale;
                     x += step;
                     break;
                 }
@@ -545,12 +576,16 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
             }
             break;
         }
-        if (it < np.iterations && res > np.tol) {
+        // Stop once |f| reaches tol and the step left is a tenth of PV_ROOT_SETTLED: a weak line (grad f small
+        // against the data's scale) is still voxels away where |f| first reaches tol.
+        if (it < np.iterations && res > 0.0f) {
             step = pv_newton_step(d);
-            tries = 0;
-            xn = x + step;
-            phase = 1;
-            continue;
+            if (res > np.tol || !(length(step * g.inv_spacing) <= 0.1f * PV_ROOT_SETTLED)) {
+                tries = 0;
+                xn = x + step;
+                phase = 1;
+                continue;
+            }
         }
         r.x = x;
         r.residual = res;
@@ -560,9 +595,11 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
     }
     r.x = x;
     r.residual = res;
-    if (res > np.accept) return r;
+    if (res > np.accept || !pv_settled(d, g)) return r;
+    r.converged = 1;
     r.tangent = pv_tangent(d);
-    if (dot(r.tangent, r.tangent) <= 0.0f || !(pv_line_rank(s, d) >= PV_LINE_RANK)) return r;
+    r.rank = pv_line_rank(s, d);
+    if (dot(r.tangent, r.tangent) <= 0.0f || !(r.rank >= PV_LINE_RANK)) return r;
     r.cls = pv_classify(s.dv[0], s.dv[1], s.dv[2], r.swirl);
     r.to_critical = pv_to_critical(s.v, s.dv[0], s.dv[1], s.dv[2]);
     r.w_to_zero = length(pv_to_critical(s.w, s.dw[0], s.dw[1], s.dw[2]));

@@ -253,7 +253,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
         bool shown = pv_root_shown(p, rt);
         // A descent that did not converge says nothing about the line (a poor start where the line kinks): no cap,
         // no hit from this seed.
-        bool lost = rt.unreached != 0 || !(rt.residual <= p.newton.accept);
+        bool lost = rt.unreached != 0 || rt.converged == 0;
         if (mode == 2) {
             if (shown) { good = rt.x; good_cls = rt.cls; good_swirl = rt.swirl; }
             else if (!lost) bad = rt.x;
@@ -318,7 +318,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
             }
             break;
         }
-        if (p.tubes == PV_TUBE_SPHERE) {
+        if (p.tubes == PV_TUBE_SPHERE || mode == 3 || rt.rank < PV_TANGENT_RANK) {
             if (mode == 0 && p.newton.cubic != 0) {
                 start = rt.x;
                 mode = 3;

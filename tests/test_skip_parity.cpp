@@ -140,7 +140,7 @@ TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: 
 TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: tornado", "[skip]") { checkAcceptance("tornado", 200); }
 TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: abc", "[skip]") { checkAcceptance("abc", 200); }
 TEST_CASE("accepted roots lie in admitted cells and captured seeds in the mask: borromean", "[skip]") {
-    checkAcceptance("borromean", 200);
+    checkAcceptance("borromean", 120);  // at 40^3 most seeds stall in its far field, where v and w are tiny
 }
 
 // Exact per-pixel agreement needs both halves: accepted roots lie in admitted cells (pv_newton), and pv_try_seed
@@ -152,7 +152,7 @@ TEST_CASE("skip none, mask and hdda give the same image: moving-center", "[skip]
 TEST_CASE("skip none, mask and hdda give the same image: tornado", "[skip]") { checkImages(field("tornado", 48), "tornado", 100); }
 TEST_CASE("skip none, mask and hdda give the same image: abc", "[skip]") { checkImages(field("abc", 40), "abc", 250); }
 TEST_CASE("skip none, mask and hdda give the same image: borromean", "[skip]") {
-    checkImages(field("borromean", 48), "borromean", 150);
+    checkImages(field("borromean", 48), "borromean", 120);
 }
 TEST_CASE("skip none, mask and hdda give the same image: burgers", "[skip]") { checkImages(field("burgers", 40), "burgers", 100); }
 TEST_CASE("skip none, mask and hdda give the same trilinear image", "[skip]") {
