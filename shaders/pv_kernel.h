@@ -527,7 +527,9 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
                 return r;
             }
             r.x_lin = x;
-            if (np.cubic == 0) break;
+            // Where grad f is near rank 1 the cubic root may lie far from the trilinear one, wherever rounding puts
+            // it; the tube is a sphere there (pv_try_seed) and the root stays the trilinear one.
+            if (np.cubic == 0 || !(pv_line_rank(s, d) >= PV_TANGENT_RANK)) break;
             phase = 3;
             it = 0;
             continue;

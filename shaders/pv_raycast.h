@@ -319,7 +319,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
             break;
         }
         if (p.tubes == PV_TUBE_SPHERE || mode == 3 || rt.rank < PV_TANGENT_RANK) {
-            if (mode == 0 && p.newton.cubic != 0) {
+            if (mode == 0 && p.newton.cubic != 0 && rt.rank >= PV_TANGENT_RANK) {
                 start = rt.x;
                 mode = 3;
                 continue;

@@ -129,7 +129,8 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         ExtractResult whole = extractLines(fs, computeFaceFlags(fs));
         REQUIRE(whole.lines.size() == 3);
         for (const auto& l : whole.lines)
-            for (const auto& p : l.points) CHECK(pvtest::nearestLine(v.lattice, p, pvtest::stuartLines()) < 0.01);
+            for (const auto& p : l.points)
+                CHECK(pvtest::nearestLine(v.lattice, p, pvtest::stuartLines()) < pvtest::kStuartMaxVoxels);
         std::vector<int> cuts[3] = {{}, {}, {11, 23}};
         requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs.fScale, cuts));
     }

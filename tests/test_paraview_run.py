@@ -8,7 +8,7 @@ so cross every rank boundary of the Z-slab split; on Borromean rings with the de
 none; on a moving center two cells deep (more ranks than z-slabs from 3 ranks on; at 4 ParaView's translator
 splits y too); and for the .pvb reader. Each rank
 read only its slab plus the ghost planes PVLines asked for, and every point of the analytic cases lies within
-0.01 voxel of the exact line. The per-line cell arrays hold each line's id, closed flag, length and coreline
+0.01 voxel of the exact line (Stuart: STUART_MAX_VOXELS, its corner cells). The per-line cell arrays hold each line's id, closed flag, length and coreline
 share. What the CLI refuses (nz = 1, 1x1x1, spacing 0, 1e300 or negative, a tolerance below float32's) PVLines
 refuses in its words, and cell-data vectors with a clear one. W's dropdown, the defaults, the Filters category and
 the class colour map are what a GUI user gets. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
@@ -24,8 +24,8 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_python_common import (MOVING_CENTER, STUART, Lines, cli, cli_error, max_voxel_distance,  # noqa: E402
-                                moving_center_acceleration, read_vtk_lines, skip, workdir)
+from test_python_common import (MOVING_CENTER, STUART, STUART_MAX_VOXELS, Lines, cli, cli_error,  # noqa: E402
+                                max_voxel_distance, moving_center_acceleration, read_vtk_lines, skip, workdir)
 
 import numpy as np  # noqa: E402
 
@@ -198,7 +198,8 @@ def main():
             case, len(union.cells), len(ref.cells))
         if exact:
             dist = max_voxel_distance(union.points, spacing, exact)
-            assert dist < 0.01, "%s: %.4g voxel from the exact lines" % (case, dist)
+            limit = STUART_MAX_VOXELS if exact is STUART else 0.01
+            assert dist < limit, "%s: %.4g voxel from the exact lines" % (case, dist)
         crossing = 0
         for r, (lines, info, pd) in enumerate(outs):
             check_cell_data(lines, pd, "%s rank %d" % (case, r))

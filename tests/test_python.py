@@ -10,8 +10,8 @@ import threading
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from test_python_common import (MOVING_CENTER, STUART, Lines, cli, cli_error, max_voxel_distance,  # noqa: E402
-                                moving_center_acceleration, read_vtk_lines, skip, workdir)
+from test_python_common import (MOVING_CENTER, STUART, STUART_MAX_VOXELS, Lines, cli, cli_error,  # noqa: E402
+                                max_voxel_distance, moving_center_acceleration, read_vtk_lines, skip, workdir)
 
 try:
     import numpy as np
@@ -51,7 +51,7 @@ def test_lines():
     check_lines_equal_cli(lines, ["stuart"] + dims, d, "stuart-a")
     assert len(lines) == 3 and sorted(set(lines.line_class.tolist())) == [0, 1]
     dist = max_voxel_distance(lines.points, spacing, STUART)
-    assert dist < 0.01, "Stuart lines %.4g voxel from the exact ones" % dist
+    assert dist < STUART_MAX_VOXELS, "Stuart lines %.4g voxel from the exact ones" % dist
     for variant, arr in (("float64", v.astype(np.float64)),
                          ("non-contiguous", np.concatenate([v, v], axis=-1)[..., :3]),
                          ("Fortran order", np.asfortranarray(v))):

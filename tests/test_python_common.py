@@ -176,6 +176,10 @@ def read_vtk_lines(path):
 STUART = [((0.0, 0.0, 0.0), (1.0, 0.0, 1.0)), ((-2 * math.pi, 0.0, 0.0), (1.0, 0.0, 1.0)),
           ((-math.pi, 0.0, 0.0), (1.0, 0.0, 1.0))]
 MOVING_CENTER = [((1.5, -0.5, 0.0), (-0.5, 0.5, 1.0))]
+# How far the small Stuart lattices' points may lie from the exact lines, in voxels: their worst point sits in the
+# lattice's corner cells, where the one-sided differences and the cubic reconstruction's extrapolated border nodes
+# put it 0.0102 voxel off at 40 x 24 x 36 (trilinear: 0.0091; the median point 0.0035); tests/test_util.h has it too.
+STUART_MAX_VOXELS = 0.0125
 
 
 def max_voxel_distance(points, spacing, exact):

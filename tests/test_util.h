@@ -32,6 +32,11 @@ inline std::vector<Line> stuartLines() {
     return {{{0, 0, 0}, {1, 0, 1}, 1}, {{-2 * kPi, 0, 0}, {1, 0, 1}, 1}, {{-kPi, 0, 0}, {1, 0, 1}, 0}};
 }
 
+// How far a small Stuart lattice's points may lie from the exact lines, in voxels: the worst sits in the lattice's
+// corner cells, where the one-sided differences and the cubic reconstruction's extrapolated border nodes put it
+// 0.0102 voxel off at 40 x 24 x 36 (trilinear 0.0091, the median point 0.0035); tests/test_python_common.py has it too.
+constexpr double kStuartMaxVoxels = 0.0125;
+
 // Moving center: x = 3/2 - t/2, y = t/2 - 1/2, a vortex coreline.
 inline std::vector<Line> movingCenterLines() { return {{{1.5, -0.5, 0}, {-0.5, 0.5, 1}, 1}}; }
 

@@ -136,12 +136,20 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         fp.p = cd.p;
         fp.at = cd.p;
         fp.residual = cd.residual;
-        fp.tangent = pvk::pv_tangent(pvk::pv_cross_jacobian(fe.sampleVoxel(u, v)));
+        const pvk::pv_sample lin = fe.sampleVoxel(u, v);
+        const pvk::pv_fgrad linGrad = pvk::pv_cross_jacobian(lin);
+        fp.tangent = pvk::pv_tangent(linGrad);
         pvk::pv_sample s = fe.sampleWorld(u, v, invSpacing);
-        if (o.cubic) {
-            // A written point's cubic stencil reaches two nodes past its face, which a part's margin holds.
-            double pu = u, pv = v, fn = 0;
-            extract::polishCubic(fe, pu, pv, fn);
+        // A written point's cubic stencil reaches two nodes past its face, which a part's margin holds. A polish that
+        // leaves the face has found where the cubic line crosses a neighbouring face, which this root does not
+        // stand for (and a distributed extraction's owner of the point is its face's cell): the point stays. So it
+        // does where grad f is near rank 1 (pv_line_rank below PV_TANGENT_RANK, as the renderer draws a sphere
+        // there): the two reconstructions' roots then lie far apart, and the polish lands wherever rounding puts it
+        // (v -> c v moved 2% of the tornado's points by more than 0.01 voxel).
+        double pu = u, pv = v, fn = 0;
+        const bool polish = o.cubic && pvk::pv_line_rank(lin, linGrad) >= pvk::PV_TANGENT_RANK;
+        if (polish) extract::polishCubic(fe, pu, pv, fn);
+        if (polish && pu >= 0 && pu <= 1 && pv >= 0 && pv <= 1) {
             fp.at[fe.ua()] += pu - u;
             fp.at[fe.va()] += pv - v;
             fp.residual = float(fn / scale.fUnit);
