@@ -149,13 +149,14 @@ template <>
 void define(CLI::App& app, TubesOptions& o) {
     app.description("Tube fidelity benchmark: the issue's tornado view and close-ups, the sphere wake, and the analytic "
                     "fields against their exact lines, rendered with the cubic and the trilinear reconstruction (and "
-                    "by --before, an older pvcast); pixels outside the tubes, holes, frame times; JSON on stdout, "
-                    "images and side-by-side PNGs in --out.");
+                    "by --before, an older pvcast); pixels outside the tubes, holes, frame times; then the explicit "
+                    "lines of Stuart and the moving center (w = a, b) against their exact lines with either "
+                    "reconstruction; JSON on stdout, images and side-by-side PNGs in --out.");
     app.add_option("--before", o.before, "an older pvcast binary rendering the same views (its -v frame time and PNG)");
     app.add_option("--sphere", o.sphere, "the sphere wake: a Gerris points file or .pvb of ./run dataset sphere");
     app.add_option("--out", o.out, "directory for the PNGs")->capture_default_str();
     app.add_option("--repeat", o.repeat, "frames per configuration; the fastest counts")->check(atLeast(1));
-    app.add_flag("--quick", o.quick, "the tornado 128^3 views only");
+    app.add_flag("--quick", o.quick, "the tornado 128^3 views only, the line accuracy at 64^3 and 32^3");
 }
 
 template <>

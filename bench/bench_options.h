@@ -131,7 +131,7 @@ struct TubesOptions {
     std::string sphere;            // the sphere data set's wake step (a Gerris points file or a .pvb), optional
     std::string out = ".";         // where the images go
     int repeat = 3;                // frames per configuration, fastest counts
-    bool quick = false;            // tornado 128^3 views only
+    bool quick = false;            // tornado 128^3 views only; the line accuracy at 64^3 (Stuart) and 32^3
 };
 
 // Parses a benchmark's command line (argv[0] is the program) into its options. Throws CLI11's errors, all

@@ -1,15 +1,17 @@
 // Tube fidelity benchmark: pixels drawn outside the tubes and holes, against exact lines or extracted ones, and frame
 // times, for the cubic and trilinear reconstructions and an older pvcast, side by side in one run.
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "bench_common.h"
+#include "container/extract_lines.h"
 #include "converter/field_io.h"
 #include "core/extract.h"
 #include "core/generators.h"
@@ -120,20 +122,85 @@ Json fidelityJson(const pvbench::TubeFidelity& f) {
     return j;
 }
 
-// Runs the older binary on the view: its PNG and the ray casting's seconds from its -v line.
-double runBefore(const std::string& bin, const View& v, const std::string& png) {
+// A point's distance to the nearest of the lines in voxels (each axis in its own spacing, as the tests measure it).
+double voxelDistance(const pv::Vec3d& x, const std::vector<ExactLine>& lines, const pv::Lattice& L) {
+    double best = 1e300;
+    for (const ExactLine& l : lines) {
+        pv::Vec3d q, d;
+        for (int a = 0; a < 3; ++a) {
+            q[a] = (x[a] - l.p[a]) / L.spacing[a];
+            d[a] = l.d[a] / L.spacing[a];
+        }
+        const double dd = pvbench::fidelity::dot3(d, d), t = pvbench::fidelity::dot3(q, d) / dd;
+        const pv::Vec3d r = pvbench::fidelity::axpy(q, d, -t);
+        best = std::min(best, std::sqrt(pvbench::fidelity::dot3(r, r)));
+    }
+    return best;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) return NAN;
+    std::sort(v.begin(), v.end());
+    return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
+}
+
+// The explicit lines of an analytic field against its exact lines, with either reconstruction: the distances of the
+// points within half a voxel of an exact line (w = b has more PV lines than the listed ones; those are counted
+// apart), in voxels.
+Json lineAccuracy(const std::string& name, int n, const std::string& w, const std::vector<ExactLine>& exact) {
+    pv::InputOptions in;
+    in.input = name;
+    in.dims = {n, n, n};
+    in.w = w;
+    const pv::FieldSet fs = pv::loadFields(in, false);
+    Json row;
+    row["data_set"] = name;
+    row["dims"] = n;
+    row["w"] = w;
+    for (bool cubic : {true, false}) {
+        pv::LineOptions o;
+        o.cubic = cubic;
+        const auto t0 = std::chrono::steady_clock::now();
+        const pv::ExtractResult r = pv::extractFieldLines(fs, o);
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::vector<double> d;
+        std::size_t other = 0;
+        for (const pv::PolyLine& l : r.lines)
+            for (const pv::Vec3d& p : l.points) {
+                const double x = voxelDistance(p, exact, fs.v.lattice);
+                if (x < 0.5) d.push_back(x);
+                else ++other;
+            }
+        Json j;
+        j["points_on_exact_lines"] = d.size();
+        j["points_elsewhere"] = other;
+        j["p50_voxels"] = num(quantile(d, 0.5), "%.5f");
+        j["p95_voxels"] = num(quantile(d, 0.95), "%.5f");
+        j["max_voxels"] = num(quantile(d, 1.0), "%.5f");
+        j["extract_seconds"] = num(seconds, "%.3f");
+        row[cubic ? "cubic" : "linear"] = j;
+    }
+    return row;
+}
+
+// Runs the older binary on the view: its PNG and the ray casting's seconds from its -v line; false with its last
+// line in `error` where it fails (an older pvcast may not know a data set).
+bool runBefore(const std::string& bin, const View& v, const std::string& png, double& seconds, std::string& error) {
     const std::string log = png + ".log";
     const std::string cmd = bin + " render " + flags(v) + " -v -o " + png + " > " + log + " 2>&1";
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("the --before binary failed: " + cmd);
+    const bool ok = std::system(cmd.c_str()) == 0;
     std::ifstream in(log);
     std::string line;
+    seconds = NAN;
     while (std::getline(in, line)) {
+        error = line;
         const auto at = line.find("render (cpu");
         if (at == std::string::npos) continue;
         const auto colon = line.find("): ", at);
-        if (colon != std::string::npos) return std::stod(line.substr(colon + 3));
+        if (colon != std::string::npos) seconds = std::stod(line.substr(colon + 3));
     }
-    return NAN;
+    std::filesystem::remove(log);
+    return ok;
 }
 
 // Left the older binary's image, then the cubic and the trilinear ones.
@@ -172,17 +239,23 @@ int main(int argc, char** argv) {
             std::vector<std::vector<std::uint8_t>> pngs;
             if (!a.before.empty()) {
                 const std::string png = a.out + "/" + v.name + "-before.png";
-                const double s = runBefore(a.before, v, png);
-                int w = 0, h = 0;
-                std::vector<std::uint8_t> rgba = pv::readPng(png, w, h);
-                std::vector<bool> drawn(std::size_t(w) * h);
-                for (std::size_t i = 0; i < drawn.size(); ++i)
-                    drawn[i] = rgba[4 * i] != 0 || rgba[4 * i + 1] != 0 || rgba[4 * i + 2] != 0;
-                const pvk::pv_render_params p = pv::makeRenderParams(frameOf(v, true), *fs);
-                Json b = fidelityJson(pvbench::measureTubes(p, drawn, ref, 0.15 * p.voxel));
-                b["frame_seconds"] = num(s, "%.3f");
-                row["before"] = b;
-                pngs.push_back(std::move(rgba));
+                double s = NAN;
+                std::string error;
+                if (!runBefore(a.before, v, png, s, error)) {
+                    row["before"] = "failed: " + error;
+                    std::filesystem::remove(png);
+                } else {
+                    int w = 0, h = 0;
+                    std::vector<std::uint8_t> rgba = pv::readPng(png, w, h);
+                    std::vector<bool> drawn(std::size_t(w) * h);
+                    for (std::size_t i = 0; i < drawn.size(); ++i)
+                        drawn[i] = rgba[4 * i] != 0 || rgba[4 * i + 1] != 0 || rgba[4 * i + 2] != 0;
+                    const pvk::pv_render_params p = pv::makeRenderParams(frameOf(v, true), *fs);
+                    Json b = fidelityJson(pvbench::measureTubes(p, drawn, ref, 0.15 * p.voxel));
+                    b["frame_seconds"] = num(s, "%.3f");
+                    row["before"] = b;
+                    pngs.push_back(std::move(rgba));
+                }
             }
             // Both reconstructions on one renderer (the mask is made once), frames interleaved.
             pvbench::Backend be = pvbench::denseBackend("cpu", fs, frameOf(v, true));
@@ -207,6 +280,14 @@ int main(int argc, char** argv) {
             }
             sideBySide(a.out + "/" + v.name + "-side-by-side.png", pngs, v.width, v.height);
             out.element(row);
+        }
+        out.endArray();
+        // `pvcast extract NAME --dims N N N --w W --reconstruction cubic|linear`, against DESIGN.md's exact lines.
+        out.beginArray("line_accuracy");
+        const std::vector<int> stuartDims = a.quick ? std::vector<int>{64} : std::vector<int>{32, 64, 128};
+        for (const char* w : {"a", "b"}) {
+            for (int n : stuartDims) out.element(lineAccuracy("stuart", n, w, kStuart));
+            out.element(lineAccuracy("moving-center", a.quick ? 32 : 64, w, kMovingCenter));
         }
         out.endArray();
         out.finish();
