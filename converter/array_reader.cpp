@@ -55,14 +55,23 @@ void ArrayReader::readSlices(int k0, int k1, float* out) {
         unsigned char* p = scratch_.data();
         if (swap_)
             for (std::size_t i = 0; i < n; ++i) std::reverse(p + i * elem, p + (i + 1) * elem);
-        if (type_ == SampleType::Float32) {
-            std::memcpy(out + done, p, n * sizeof(float));
-        } else {
+        auto convert = [&](auto sample) {
+            using T = decltype(sample);
             for (std::size_t i = 0; i < n; ++i) {
-                double d;
-                std::memcpy(&d, p + i * sizeof(double), sizeof(double));
-                out[done + i] = narrowToFloat(d);
+                T x;
+                std::memcpy(&x, p + i * sizeof(T), sizeof(T));
+                out[done + i] = narrowToFloat(double(x));
             }
+        };
+        switch (type_) {
+            case SampleType::Float32: std::memcpy(out + done, p, n * sizeof(float)); break;
+            case SampleType::Float64: convert(double()); break;
+            case SampleType::Int8: convert(std::int8_t()); break;
+            case SampleType::UInt8: convert(std::uint8_t()); break;
+            case SampleType::Int16: convert(std::int16_t()); break;
+            case SampleType::UInt16: convert(std::uint16_t()); break;
+            case SampleType::Int32: convert(std::int32_t()); break;
+            case SampleType::UInt32: convert(std::uint32_t()); break;
         }
         done += n;
     }

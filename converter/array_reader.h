@@ -8,8 +8,19 @@
 
 namespace pv {
 
-enum class SampleType { Float32, Float64 };
-inline std::size_t sampleBytes(SampleType t) { return t == SampleType::Float32 ? 4 : 8; }
+// Velocity arrays are floats; the integer types serve masks (--mask-array, VTK's vtkGhostType and
+// vtkValidPointMask), whose values every float holds exactly.
+enum class SampleType { Float32, Float64, Int8, UInt8, Int16, UInt16, Int32, UInt32 };
+inline std::size_t sampleBytes(SampleType t) {
+    switch (t) {
+        case SampleType::Int8:
+        case SampleType::UInt8: return 1;
+        case SampleType::Int16:
+        case SampleType::UInt16: return 2;
+        case SampleType::Float64: return 8;
+        default: return 4;
+    }
+}
 bool hostIsBigEndian();
 // A double as float, beyond float range as +-Inf explicitly (a plain cast would be undefined behaviour); readers
 // downstream refuse non-finite values with a clear message.

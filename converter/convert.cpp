@@ -50,19 +50,26 @@ double rmsOfV(const ReaderFactory& openV, const ConvertOptions& opts, const Plan
     SlabReader reader(openV, opts, read, plan.capacity);
     const int n = plan.L.dims[2];
     std::vector<double> sums(std::size_t(n), 0.0);
+    std::vector<std::uint64_t> nodes(std::size_t(n), 0);
+    const std::size_t planeNodes = std::size_t(plan.L.dims[0]) * plan.L.dims[1];
     for (int z0 = 0; z0 < n; z0 += plan.capacity) {
         const int z1 = std::min(n, z0 + plan.capacity);
         reader.slide(z0, z1);
         if (z1 < n) reader.prefetch(z1, std::min(n, z1 + plan.capacity));
         tbb::parallel_for(z0, z1, [&](int k) {
             sums[std::size_t(k)] = sumSquares(reader.v().plane(k), reader.v().planeFloats());
+            nodes[std::size_t(k)] = fluidNodes(reader.v().plane(k), planeNodes, 3);
         });
     }
     st.readSeconds += read.readSeconds;
     st.inputBytes += read.inputBytes;
     double s = 0;
-    for (double x : sums) s += x;
-    return std::sqrt(s / double(plan.L.nodeCount()));
+    std::uint64_t count = 0;
+    for (int k = 0; k < n; ++k) {
+        s += sums[std::size_t(k)];
+        count += nodes[std::size_t(k)];
+    }
+    return count > 0 ? std::sqrt(s / double(count)) : 0.0;
 }
 
 // The header's record of the conversion: lattice, w, radius and halo bound, the residual scale, provenance.
@@ -70,12 +77,15 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
                    const ConvertOptions& opts) {
     const Lattice& L = plan.L;
     double sv = 0, sw = 0;
+    std::uint64_t nv = 0, nw = 0;
     for (int k = 0; k < L.dims[2]; ++k) {
         sv += sums.sumV[std::size_t(k)];
         sw += sums.sumW[std::size_t(k)];
+        nv += sums.nodesV[std::size_t(k)];
+        nw += sums.nodesW[std::size_t(k)];
     }
-    sv = std::sqrt(sv / double(L.nodeCount()));
-    sw = std::sqrt(sw / double(L.nodeCount()));
+    sv = nv > 0 ? std::sqrt(sv / double(nv)) : 0.0;
+    sw = nw > 0 ? std::sqrt(sw / double(nw)) : 0.0;
     PvbInfo info;
     info.lattice = L;
     info.wKind = plan.kind == WChoice::Acceleration ? 0 : (plan.kind == WChoice::Jerk ? 1 : 2);
@@ -85,8 +95,12 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     info.vScale = sv;
     info.minStrength = plan.minRate > 0 ? opts.minStrength : 0.0;
     info.contextMax = sums.contextMax > 0 ? sums.contextMax : 1.0;
+    const double high = sums.context.quantile(kContextQuantile);
+    info.contextHigh = high > 0 ? std::min(high, info.contextMax) : info.contextMax;
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(plan.radius) +
-                      "\nmin-strength: " + std::to_string(info.minStrength) + "\npvcast: " + PV_VERSION + "\n";
+                      "\nmin-strength: " + std::to_string(info.minStrength) + "\nsolid-cells: " +
+                      std::to_string(sums.solidCells) + "\ndropped-cells: " + std::to_string(sums.droppedCells) +
+                      "\npvcast: " + PV_VERSION + "\n";
     return info;
 }
 
@@ -113,7 +127,12 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     const convert::MaskSums sums = convert::runMaskPass(plan, *reader1, maskStream, st, bar);
     reader1.reset();  // its windows go before pass 2's reader allocates its own
     if (st.nonFinite > 0 && !opts.nanToZero)
-        throw Error("the input contains " + std::to_string(st.nonFinite) + " NaN/Inf values; refusing (--nan zero replaces them by 0)");
+        throw Error("the input contains " + std::to_string(st.nonFinite) + " NaN/Inf values; refusing (--nan zero "
+                    "replaces them by 0, --nan-as-solid leaves their nodes out as no fluid)");
+    if (opts.nanToZero && opts.nanAsSolid) throw Error("--nan zero and --nan-as-solid contradict each other");
+    st.solidCells = sums.solidCells;
+    st.droppedCells = sums.droppedCells;
+    const ConvertStats pass1 = st;  // pass 2 reads the same values again
 
     auto tm = convert::Clock::now();
     const convert::BrickLayout layout = convert::layoutBricks(plan, leafOn, topo);
@@ -129,6 +148,8 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         writer.finish(headerInfo(plan, sums, layout, opts), layout.maskBuffer, activeCells);
     }
 
+    st.nonFinite = pass1.nonFinite;
+    st.solidNodes = pass1.solidNodes;
     st.leaves = layout.leafCount;
     st.activeLeaves = layout.activeLeaves;
     st.totalLeaves = plan.leaves.count();

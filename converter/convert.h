@@ -18,6 +18,7 @@ struct ConvertOptions {
     double radius = 0;            // mask dilation, world units; 0 picks one voxel (the largest spacing)
     double minStrength = kDefaultMinStrength;  // the strength criterion cells must pass to be active (0: none)
     bool nanToZero = false;       // otherwise NaN/Inf refuse the input
+    bool nanAsSolid = false;      // NaN/Inf mark nodes that are no fluid (README, "Solids")
     int zstdLevel = 3;
     bool progress = false;
     std::string provenance;       // extra "key: value" lines (input name, ...)
@@ -27,6 +28,9 @@ struct ConvertStats {
     double readSeconds = 0, deriveSeconds = 0, maskSeconds = 0, compressSeconds = 0, totalSeconds = 0;
     std::uint64_t inputBytes = 0;       // float32 payload of v (and w) read
     std::uint64_t nonFinite = 0;        // values replaced under nanToZero
+    std::uint64_t solidNodes = 0;       // nodes that are no fluid (a solid, a --mask-array, NaN under nanAsSolid)
+    std::uint64_t solidCells = 0;       // cells touching one: never active
+    std::uint64_t droppedCells = 0;     // candidate cells of weak lines the strength hysteresis dropped
     std::uint64_t leaves = 0, activeLeaves = 0, totalLeaves = 0, activeCells = 0;
     std::uint64_t compressedBytes = 0, rawBytes = 0;
     double activeFraction = 0;

@@ -2,12 +2,14 @@
 #include <tbb/combinable.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 #include "converter/convert_passes.h"
 #include "converter/mask_stream.h"
 #include "converter/slab_reader.h"
 #include "core/cell_bits.h"
+#include "core/cell_components.h"
 #include "container/brick_codec.h"
 #include "core/mask.h"
 
@@ -40,7 +42,10 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
     MaskSums sums;
     sums.sumV.assign(std::size_t(n[2]), 0.0);
     sums.sumW.assign(std::size_t(n[2]), 0.0);
+    sums.nodesV.assign(std::size_t(n[2]), 0);
+    sums.nodesW.assign(std::size_t(n[2]), 0);
     tbb::combinable<float> contextMax([] { return 0.f; });
+    tbb::combinable<ValueHistogram> contextHist;
 
     PlaneWindow wWin(n, kLeafDim + 1);
     std::optional<PlaneWindow> aWin;  // a = Jv for w = b, with the margin b's stencils read
@@ -50,6 +55,10 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
     // Sign codes of f = v x w on the node planes [own0, nodeEnd), beside wWin.
     const std::size_t planeNodes = std::size_t(n[0]) * n[1];
     std::vector<std::uint8_t> codeWin(planeNodes * (kLeafDim + 1));
+    // The strength hysteresis needs every plane's candidates before any is final: they wait as runs.
+    std::optional<CellComponents> groups;
+    if (plan.minRate > 0) groups.emplace(cells);
+    std::vector<RunPlane> solidRuns;
     for (int r = 0; r < plan.rows; ++r) {
         const int own0 = r * kLeafDim, cellEnd = std::min(cells[2], own0 + kLeafDim), nodeEnd = cellEnd + 1;
         const int wFrom = r == 0 ? 0 : own0 + 1;
@@ -83,10 +92,16 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
             signCodeRow(vbox.at(0, j, k), wWin.at(0, j, k), n[0], &codeWin[planeNodes * std::size_t(k - own0) + std::size_t(j) * n[0]]);
             float& m = contextMax.local();
             for (float c : ctx) m = std::max(m, c);
+            ValueHistogram& h = contextHist.local();
+            const float* v = vbox.at(0, j, k);
+            for (int i = 0; i < n[0]; ++i)
+                if (std::isfinite(v[3 * i])) h.add(ctx[std::size_t(i)]);
         });
         tbb::parallel_for(wFrom, nodeEnd, [&](int k) {
             sums.sumV[std::size_t(k)] = sumSquares(reader.v().plane(k), wWin.planeFloats());
             sums.sumW[std::size_t(k)] = sumSquares(wWin.plane(k), wWin.planeFloats());
+            sums.nodesV[std::size_t(k)] = fluidNodes(reader.v().plane(k), planeNodes, 3);
+            sums.nodesW[std::size_t(k)] = fluidNodes(wWin.plane(k), planeNodes, 3);
         });
         st.deriveSeconds += since(t);
 
@@ -110,7 +125,16 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
                 packBits(flags.data(), cells[0], fz[std::size_t(k - own0)].row(j));
             }
         });
-        // A cell is active when any of its six faces may vanish and it passes the strength criterion.
+        // A cell is a candidate when any of its six faces may vanish, it is fluid and it passes the strength
+        // criterion; with the criterion on, the candidates wait for the groups to resolve (core/cell_components.h).
+        auto flaggedNodes = [&](int k) {
+            BitPlane p(n[0], n[1]);
+            const std::uint8_t* codes = &codeWin[planeNodes * std::size_t(k - own0)];
+            for (int j = 0; j < n[1]; ++j)
+                for (int i = 0; i < n[0]; ++i)
+                    if (codes[std::size_t(j) * n[0] + i] == kNoFluidCode) p.set(i, j);
+            return p;
+        };
         for (int k = own0; k < cellEnd; ++k) {
             BitPlane c(cells[0], cells[1]);
             const BitPlane &X = fx[std::size_t(k - own0)], &Y = fy[std::size_t(k - own0)];
@@ -126,12 +150,36 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
                 o[c.words - 1] &= tail;
             });
             clearWeakCells(c, vbox, k, L, plan.minRate);
-            mask.push(std::move(c));
+            BitPlane solid = cellsWithFlaggedCorner(flaggedNodes(k), flaggedNodes(k + 1));
+            for (std::size_t w = 0; w < c.bits.size(); ++w) c.bits[w] &= ~solid.bits[w];
+            sums.solidCells += solid.count();
+            if (groups) {
+                BitPlane strong = c;
+                clearWeakCells(strong, vbox, k, L, kStrongFactor * plan.minRate);
+                groups->addPlane(c, strong, X, Y, Z0);
+                solidRuns.push_back(RunPlane::of(solid));
+            } else {
+                mask.push(std::move(c), std::move(solid));
+            }
         }
         st.maskSeconds += since(t);
         bar.add(1);
     }
+    if (groups) {
+        auto t = Clock::now();
+        groups->resolve();
+        for (int k = 0; k < cells[2]; ++k) {
+            BitPlane kept, dropped;
+            groups->plane(k, kept, dropped);
+            BitPlane exclude = solidRuns[std::size_t(k)].bits();
+            for (std::size_t w = 0; w < exclude.bits.size(); ++w) exclude.bits[w] |= dropped.bits[w];
+            mask.push(std::move(kept), std::move(exclude));
+        }
+        sums.droppedCells = groups->droppedCells();
+        st.maskSeconds += since(t);
+    }
     sums.contextMax = contextMax.combine([](float x, float y) { return std::max(x, y); });
+    contextHist.combine_each([&](const ValueHistogram& h) { sums.context.add(h); });
     return sums;
 }
 

@@ -9,6 +9,7 @@
 
 #include "converter/convert.h"
 #include "core/progress.h"
+#include "core/value_histogram.h"
 
 namespace pv {
 
@@ -58,11 +59,14 @@ void forRows(int j0, int j1, int k0, int k1, F&& f) {
     });
 }
 
-// Pass 1's by-products besides the mask itself: per-plane sums of squares of v and w (for the residual scale)
-// and the largest vorticity magnitude.
+// Pass 1's by-products besides the mask itself: per-plane sums of squares of v and w and their fluid nodes (for
+// the residual scale) and the largest vorticity magnitude.
 struct MaskSums {
     std::vector<double> sumV, sumW;
+    std::vector<std::uint64_t> nodesV, nodesW;
+    std::uint64_t solidCells = 0, droppedCells = 0;  // never active: no fluid, or a weak line's (core/mask.h)
     float contextMax = 0;
+    ValueHistogram context;  // of the fluid nodes' vorticity magnitude, for the context's default top
 };
 
 // Pass 1: w plane by plane, face flags, the raw cell mask streamed through the dilation into `mask`.

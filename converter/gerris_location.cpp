@@ -305,6 +305,7 @@ void Parser::finishStep() {
         present0_ = seen_;
         count0_ = step_.size();
         out_.filled = nodes - count0_;
+        out_.fluid.assign(seen_.begin(), seen_.end());
     }
     out_.times.push_back(t_);
     step_.clear();

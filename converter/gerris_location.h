@@ -1,6 +1,7 @@
 // Parses Gerris OutputLocation files: the velocity at the points of a regular 2D or 3D grid, a line per point per step.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ struct GerrisLocation {
     std::vector<double> times;  // one per frame, strictly increasing
     std::vector<float> values;  // frames x NZ x NY x NX x components, x fastest
     std::size_t filled = 0;     // grid points per frame that the file lacks because they lie inside a solid
+    std::vector<std::uint8_t> fluid;  // per node: 0 where the file lacks the point (inside the solid), else 1
     std::string header;         // the column names, for descriptions
 };
 
@@ -26,7 +28,7 @@ bool looksLikeGerrisLocation(const std::string& firstBytes);
 // given (NX NY 1 for 2D points), otherwise the regular lattice the points of the first step span. Lines map to grid nodes by rounding,
 // since Gerris prints coordinates with a few significant digits, and in any order (MPI ranks write in
 // groups). Points the file lacks in every step, away from the grid's border, lie inside a solid: Gerris
-// skips them, and they get zero velocity, the no-slip value. Throws pv::Error with one line for a wrong
+// skips them; their velocity reads as zero, and `fluid` marks them, so that they are left out as no fluid. Throws pv::Error with one line for a wrong
 // header, missing U/V columns, non-numeric or NaN fields, off-grid, duplicated or missing points, ragged
 // steps and time out of order.
 GerrisLocation readGerrisLocation(const std::string& path, const ReaderOptions& opts);

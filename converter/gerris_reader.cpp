@@ -24,13 +24,19 @@ public:
         time_ = data_->times[step];
         description_ = "Gerris OutputLocation (" + data_->header + "), " + std::to_string(data_->times.size()) +
                        (data_->times.size() == 1 ? " step" : " steps") + ", " + std::to_string(data_->filled) +
-                       " points inside the solid filled with zero velocity";
+                       " points inside the solid, left out as no fluid";
     }
     void readSlices(int k0, int k1, float* out) override {
         checkSliceRange(k0, k1);
         const std::size_t plane = std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * std::size_t(components_);
         const std::size_t first = step_ * lattice_.nodeCount() * std::size_t(components_) + std::size_t(k0) * plane;
         std::copy_n(data_->values.begin() + std::ptrdiff_t(first), std::size_t(k1 - k0) * plane, out);
+    }
+    bool hasSolids() const override { return data_->filled > 0; }
+    void readFluid(int k0, int k1, std::uint8_t* out) override {
+        checkSliceRange(k0, k1);
+        const std::size_t plane = std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]);
+        std::copy_n(data_->fluid.begin() + std::ptrdiff_t(std::size_t(k0) * plane), std::size_t(k1 - k0) * plane, out);
     }
 
 private:

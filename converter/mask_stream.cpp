@@ -10,9 +10,10 @@ namespace pv {
 MaskStream::MaskStream(const Dims& cells, const Dims& dilation, TopologyBuilder& topo, std::vector<std::uint8_t>& leafOn)
     : cells_(cells), dil_(dilation), topo_(topo), leafOn_(leafOn) {}
 
-void MaskStream::push(BitPlane raw) {
+void MaskStream::push(BitPlane raw, BitPlane exclude) {
     dilatePlane(raw, dil_[0], dil_[1]);
     raw_.push_back(std::move(raw));
+    exclude_.push_back(std::move(exclude));
     ++pushed_;
     // Plane k needs raw planes up to k + dz (or the last one).
     while (emitted_ < cells_[2] && (pushed_ == cells_[2] || emitted_ + dil_[2] < pushed_)) emit(emitted_++);
@@ -29,6 +30,9 @@ void MaskStream::emit(int k) {
         const BitPlane& p = raw_[std::size_t(q - rawZ0_)];
         for (std::size_t w = 0; w < out.bits.size(); ++w) out.bits[w] |= p.bits[w];
     }
+    const BitPlane& ex = exclude_.front();
+    for (std::size_t w = 0; w < out.bits.size(); ++w) out.bits[w] &= ~ex.bits[w];
+    exclude_.pop_front();
     activeCells_ += out.count();
     leafRow_.push_back(std::move(out));
     if (int(leafRow_.size()) == 8 || k == cells_[2] - 1) flushLeafRow(k / 8);

@@ -10,24 +10,10 @@
 
 namespace pv {
 
-namespace {
-
-// Counts non-finite values by their exponent bits first, a loop the compiler vectorises; replaces them by 0
-// only when there is any.
-std::uint64_t sanitize(float* p, std::size_t n) {
-    std::uint64_t bad = 0;
-    const auto* bits = reinterpret_cast<const std::uint32_t*>(p);
-    for (std::size_t i = 0; i < n; ++i) bad += (bits[i] & 0x7f800000u) == 0x7f800000u;
-    if (bad > 0)
-        for (std::size_t i = 0; i < n; ++i)
-            if (!std::isfinite(p[i])) p[i] = 0.f;
-    return bad;
-}
-
-}  // namespace
 
 SlabReader::SlabReader(const ReaderFactory& openV, const ConvertOptions& o, ConvertStats& st, int capacity)
-    : vr_(openV()), stats_(st) {
+    : vr_(openV()), stats_(st),
+      nan_(o.nanAsSolid ? NanPolicy::Solid : o.nanToZero ? NanPolicy::Zero : NanPolicy::Refuse) {
     if (vr_->components() != 3)
         throw Error("the input holds " + std::to_string(vr_->components()) + " components per node; a velocity field needs 3");
     if (o.w.kind == WChoice::File) {
@@ -44,14 +30,11 @@ SlabReader::~SlabReader() {
 }
 
 SlabReader::Staged SlabReader::readInto(int from, int to, float* v, float* w) {
-    Staged s{from, to, 0};
-    const std::size_t floats = std::size_t(to - from) * v_->planeFloats();
-    vr_->readSlices(from, to, v);
-    s.nonFinite += sanitize(v, floats);
-    if (wr_) {
-        wr_->readSlices(from, to, w);
-        s.nonFinite += sanitize(w, floats);
-    }
+    Staged s{from, to, 0, 0};
+    const MarkCounts mv = readMarked(*vr_, from, to, v, nan_);
+    s.nonFinite += mv.nonFinite;
+    s.solidNodes += mv.solidNodes;
+    if (wr_) s.nonFinite += readMarked(*wr_, from, to, w, nan_).nonFinite;
     return s;
 }
 
@@ -78,6 +61,7 @@ void SlabReader::slide(int z0, int z1) {
             std::memcpy(v_->plane(from), stageV_.data(), floats * sizeof(float));
             if (w_) std::memcpy(w_->plane(from), stageW_.data(), floats * sizeof(float));
             stats_.nonFinite += s.nonFinite;
+            stats_.solidNodes += s.solidNodes;
             stats_.inputBytes += floats * sizeof(float) * (wr_ ? 2 : 1);
             done = s.to;
         }
@@ -85,6 +69,7 @@ void SlabReader::slide(int z0, int z1) {
     if (done < z1) {
         Staged s = readInto(done, z1, v_->plane(done), w_ ? w_->plane(done) : nullptr);
         stats_.nonFinite += s.nonFinite;
+        stats_.solidNodes += s.solidNodes;
         stats_.inputBytes += std::size_t(z1 - done) * v_->planeFloats() * sizeof(float) * (wr_ ? 2 : 1);
     }
     // What the pipeline waited for: the read ahead's remainder, the copy and any direct read.

@@ -20,7 +20,7 @@ public:
     const PlaneWindow* w() const { return w_ ? &*w_ : nullptr; }
 
     // Holds node planes [z0, z1), reading only the planes the previous range did not hold (slabs overlap).
-    // Non-finite values are counted into the stats and replaced by 0.
+    // Nodes that are no fluid are marked (readMarked); non-finite values are counted into the stats.
     void slide(int z0, int z1);
     // Starts reading, on another thread, the planes that slide(z0, z1) will need after the current one, so
     // the read overlaps the work on the current slab. The readers are used by that thread alone until then.
@@ -29,13 +29,14 @@ public:
 private:
     struct Staged {
         int from = 0, to = 0;
-        std::uint64_t nonFinite = 0;
+        std::uint64_t nonFinite = 0, solidNodes = 0;
     };
     Staged readInto(int from, int to, float* v, float* w);
 
     std::unique_ptr<VolumeReader> vr_, wr_;
     std::optional<PlaneWindow> v_, w_;
     ConvertStats& stats_;
+    NanPolicy nan_;
     std::vector<float> stageV_, stageW_;
     std::future<Staged> pending_;
 };

@@ -1,4 +1,5 @@
 // 2D time series: frames (u, v) stacked into the 3D space-time field (u, v, 1), frame k as z-slice k.
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <utility>
@@ -24,6 +25,8 @@ class TimeSeriesReader : public VolumeReader {
 public:
     TimeSeriesReader(const std::vector<std::string>& frames, FrameOpener open, const ReaderOptions& opts);
     void readSlices(int k0, int k1, float* out) override;
+    bool hasSolids() const override { return solids_; }
+    void readFluid(int k0, int k1, std::uint8_t* out) override;
 
 private:
     // Opens frame k and checks it still matches frame 0 (files can change between open and read).
@@ -34,7 +37,12 @@ private:
     ReaderOptions opts_;
     Lattice frameLattice_;
     int frameComponents_ = 0;
+    bool solids_ = false;  // frame 0 knows nodes that are no fluid (a Gerris solid): the frames' marks are stacked
     std::vector<float> scratch_;
+    // The fluid marks of the slices readSlices read last, taken from the frames it opened anyway (a Gerris frame
+    // is parsed whole on every open).
+    std::vector<std::uint8_t> fluid_;
+    int fluidK0_ = -1, fluidK1_ = -1;
 };
 
 TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, FrameOpener open, const ReaderOptions& opts)
@@ -53,6 +61,7 @@ TimeSeriesReader::TimeSeriesReader(const std::vector<std::string>& frames, Frame
                     " components per node; a 2D frame needs 2 (u, v) or 3 (u, v, ignored)");
     const std::string kind = first->description();
     const double t0 = first->time();
+    solids_ = first->hasSolids();
     first.reset();
     double tPrev = t0;
     for (std::size_t k = 1; k < frames.size(); ++k) {  // validates every frame up front
@@ -92,8 +101,13 @@ void TimeSeriesReader::readSlices(int k0, int k1, float* out) {
     const std::size_t nodes = std::size_t(frameLattice_.dims[0]) * std::size_t(frameLattice_.dims[1]);
     const std::size_t c = std::size_t(frameComponents_);
     scratch_.resize(nodes * c);
+    if (solids_) fluid_.resize(nodes * std::size_t(k1 - k0));
+    fluidK0_ = solids_ ? k0 : -1;
+    fluidK1_ = solids_ ? k1 : -1;
     for (int k = k0; k < k1; ++k) {
-        openFrame(std::size_t(k))->readSlices(0, 1, scratch_.data());
+        auto frame = openFrame(std::size_t(k));
+        frame->readSlices(0, 1, scratch_.data());
+        if (solids_) frame->readFluid(0, 1, fluid_.data() + std::size_t(k - k0) * nodes);
         float* dst = out + std::size_t(k - k0) * nodes * 3;
         for (std::size_t i = 0; i < nodes; ++i) {
             dst[3 * i] = scratch_[c * i];
@@ -101,6 +115,16 @@ void TimeSeriesReader::readSlices(int k0, int k1, float* out) {
             dst[3 * i + 2] = 1.f;  // time advances at unit speed: v = (u, v, 1)
         }
     }
+}
+
+void TimeSeriesReader::readFluid(int k0, int k1, std::uint8_t* out) {
+    checkSliceRange(k0, k1);
+    const std::size_t nodes = std::size_t(frameLattice_.dims[0]) * std::size_t(frameLattice_.dims[1]);
+    if (k0 == fluidK0_ && k1 == fluidK1_) {
+        std::copy(fluid_.begin(), fluid_.end(), out);
+        return;
+    }
+    for (int k = k0; k < k1; ++k) openFrame(std::size_t(k))->readFluid(0, 1, out + std::size_t(k - k0) * nodes);
 }
 
 }  // namespace

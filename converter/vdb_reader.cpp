@@ -10,6 +10,7 @@
 #include <cstring>
 #include <istream>
 #include <streambuf>
+#include <type_traits>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -34,12 +35,17 @@ class VdbReader : public VolumeReader {
 public:
     VdbReader(const std::string& path, const ReaderOptions& opts, Shape shape);
     void readSlices(int k0, int k1, float* out) override;
+    // --mask-array names a scalar, bool or mask grid of the file: a node is fluid where its value is nonzero (on).
+    bool hasSolids() const override { return bool(mask_); }
+    void readFluid(int k0, int k1, std::uint8_t* out) override;
 
 private:
     template <class GridT>
     void fill(const GridT& grid, const openvdb::CoordBBox& slab, float* out);
+    template <class GridT>
+    bool fillFluid(const openvdb::CoordBBox& slab, std::uint8_t* out) const;
 
-    openvdb::GridBase::Ptr grid_;
+    openvdb::GridBase::Ptr grid_, mask_;
     openvdb::CoordBBox bbox_;
 };
 
@@ -113,6 +119,19 @@ VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape s
     }
     for (const auto& g : *grids)
         if (g->getName() == name && !grid_) grid_ = g;
+    if (!opts.maskArray.empty()) {
+        for (const auto& g : *grids)
+            if (g->getName() == opts.maskArray && !mask_ &&
+                (g->isType<openvdb::FloatGrid>() || g->isType<openvdb::DoubleGrid>() || g->isType<openvdb::Int32Grid>() ||
+                 g->isType<openvdb::BoolGrid>() || g->isType<openvdb::MaskGrid>()))
+                mask_ = g;
+        if (!mask_)
+            throw Error("'" + path + "' has no float, double, int32, bool or mask grid '" + shown(opts.maskArray) +
+                        "' for --mask-array (grids: " + text::quotedList(names) + ")");
+        if (mask_->transform() != grid_->transform())
+            throw Error("'" + path + "': mask grid '" + shown(opts.maskArray) + "' does not share grid '" + name +
+                        "''s transform");
+    }
 
     const openvdb::math::Transform& xf = grid_->transform();
     if (!xf.isLinear()) throw Error("'" + path + "': grid '" + name + "' has a non-linear (frustum) transform; unsupported");
@@ -158,6 +177,33 @@ void VdbReader::readSlices(int k0, int k1, float* out) {
     } catch (const std::exception& e) {
         throw Error("cannot read '" + path_ + "': " + e.what());
     }
+}
+
+template <class GridT>
+bool VdbReader::fillFluid(const openvdb::CoordBBox& slab, std::uint8_t* out) const {
+    auto g = openvdb::gridConstPtrCast<GridT>(mask_);
+    if (!g) return false;
+    auto acc = g->getConstAccessor();
+    std::size_t q = 0;
+    for (int z = slab.min().z(); z <= slab.max().z(); ++z)
+        for (int y = slab.min().y(); y <= slab.max().y(); ++y)
+            for (int x = slab.min().x(); x <= slab.max().x(); ++x, ++q) {
+                const openvdb::Coord c(x, y, z);
+                if constexpr (std::is_same_v<GridT, openvdb::MaskGrid>) out[q] = acc.isValueOn(c) ? 1 : 0;
+                else out[q] = acc.getValue(c) != typename GridT::ValueType(0) ? 1 : 0;
+            }
+    return true;
+}
+
+void VdbReader::readFluid(int k0, int k1, std::uint8_t* out) {
+    checkSliceRange(k0, k1);
+    if (!mask_) return VolumeReader::readFluid(k0, k1, out);
+    if (k0 == k1) return;
+    const openvdb::CoordBBox slab(bbox_.min().offsetBy(0, 0, k0),
+                                  openvdb::Coord(bbox_.max().x(), bbox_.max().y(), bbox_.min().z() + k1 - 1));
+    fillFluid<openvdb::FloatGrid>(slab, out) || fillFluid<openvdb::DoubleGrid>(slab, out) ||
+        fillFluid<openvdb::Int32Grid>(slab, out) || fillFluid<openvdb::BoolGrid>(slab, out) ||
+        fillFluid<openvdb::MaskGrid>(slab, out);
 }
 
 }  // namespace

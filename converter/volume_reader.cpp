@@ -4,7 +4,10 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <vector>
 
+#include "converter/fluid_mask.h"
 #include "converter/gerris_location.h"
 #include "converter/input_file.h"
 #include "converter/reader_formats.h"
@@ -85,13 +88,17 @@ std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const Reade
         if (c == Format::Gerris || c == Format::Pvb) f = c;
     }
     if (f == Format::Unknown && opts.haveDims) f = Format::Raw;
+    // A .vti or .vdb names its mask's array or grid itself; other formats name a scalar file beside them.
+    auto masked = [&](std::unique_ptr<VolumeReader> r) {
+        return opts.maskArray.empty() ? std::move(r) : withMaskFile(std::move(r), opts.maskArray, opts);
+    };
     switch (f) {
-        case Format::Raw: return openRawVolume(path, opts, shape);
-        case Format::Nrrd: return openNrrdVolume(path, shape);
-        case Format::VtkLegacy: return openVtkLegacyVolume(path, opts, shape);
+        case Format::Raw: return masked(openRawVolume(path, opts, shape));
+        case Format::Nrrd: return masked(openNrrdVolume(path, shape));
+        case Format::VtkLegacy: return masked(openVtkLegacyVolume(path, opts, shape));
         case Format::Vti: return openVtiVolume(path, opts, shape);
         case Format::Vdb: return openVdbVolume(path, opts, shape);
-        case Format::Gerris: return openGerrisVolume(path, opts, shape);
+        case Format::Gerris: return masked(openGerrisVolume(path, opts, shape));
         case Format::Pvb:
             { InputFile probe(path); }  // a FIFO or directory named .pvb is refused as what it is
             throw Error("'" + path + "' is a .pvb container, which is converter output, not input: render, extract or "
@@ -104,6 +111,51 @@ std::unique_ptr<VolumeReader> openAnyVolume(const std::string& path, const Reade
 
 std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOptions& opts) {
     return openAnyVolume(path, opts, Shape::Volume);
+}
+
+void VolumeReader::readFluid(int k0, int k1, std::uint8_t* out) {
+    checkSliceRange(k0, k1);
+    std::fill_n(out, std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * std::size_t(k1 - k0), std::uint8_t(1));
+}
+
+MarkCounts readMarked(VolumeReader& reader, int k0, int k1, float* out, NanPolicy nan) {
+    reader.readSlices(k0, k1, out);
+    const int c = reader.components();
+    const std::size_t nodes = std::size_t(reader.lattice().dims[0]) * std::size_t(reader.lattice().dims[1]) * std::size_t(k1 - k0);
+    const std::size_t n = nodes * std::size_t(c);
+    MarkCounts m;
+    // Counted by their exponent bits first, a loop the compiler vectorises; most inputs have none.
+    const auto* bits = reinterpret_cast<const std::uint32_t*>(out);
+    std::uint64_t bad = 0;
+    for (std::size_t i = 0; i < n; ++i) bad += (bits[i] & 0x7f800000u) == 0x7f800000u;
+    constexpr float kNoFluid = std::numeric_limits<float>::quiet_NaN();
+    auto markNode = [&](std::size_t q) {
+        for (int k = 0; k < c; ++k) out[q * std::size_t(c) + std::size_t(k)] = kNoFluid;
+    };
+    if (bad > 0) {
+        if (nan == NanPolicy::Solid) {
+            for (std::size_t q = 0; q < nodes; ++q) {
+                bool finite = true;
+                for (int k = 0; k < c; ++k) finite = finite && std::isfinite(out[q * std::size_t(c) + std::size_t(k)]);
+                if (!finite) markNode(q);
+            }
+        } else {
+            m.nonFinite = bad;
+            if (nan == NanPolicy::Zero)
+                for (std::size_t i = 0; i < n; ++i)
+                    if (!std::isfinite(out[i])) out[i] = 0.f;
+        }
+    }
+    if (reader.hasSolids()) {
+        thread_local std::vector<std::uint8_t> fluid;
+        fluid.resize(nodes);
+        reader.readFluid(k0, k1, fluid.data());
+        for (std::size_t q = 0; q < nodes; ++q)
+            if (!fluid[q]) markNode(q);
+    }
+    if (bad > 0 || reader.hasSolids())
+        for (std::size_t q = 0; q < nodes; ++q) m.solidNodes += !std::isfinite(out[q * std::size_t(c)]);
+    return m;
 }
 
 Grid readVolume(VolumeReader& reader) {

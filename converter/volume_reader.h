@@ -1,5 +1,6 @@
 // Streaming field readers for the converter: open any supported input, then read it a few z-slices at a time.
 #pragma once
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -21,6 +22,9 @@ struct ReaderOptions {
     int components = 3;                                            // raw only: values per node
     std::string array;  // .vti / .vtk: which point array (default: the only 3-component one)
     std::string grid;   // .vdb: which Vec3 grid (default: the only one)
+    // Which nodes hold flow (--mask-array): a point or cell array of a .vti or a grid of a .vdb by name, else a
+    // scalar file on the lattice (NRRD, raw); nonzero is fluid. Empty: VTK's own blanking arrays where a .vti has them.
+    std::string maskArray;
     double dt = 1;      // 2D time series: spacing of the stacked time axis
 };
 
@@ -39,6 +43,11 @@ public:
     // Calls should come with non-decreasing k0: sequential decoders (gzip, ASCII) serve a backward
     // call by starting over, which is correct but slow.
     virtual void readSlices(int k0, int k1, float* out) = 0;
+
+    // Which nodes of slices [k0, k1) hold flow (1) and which do not (0): a Gerris solid's, a --mask-array's, VTK's
+    // blanking. A reader that knows of no such nodes (hasSolids() false) calls every node fluid.
+    virtual bool hasSolids() const { return false; }
+    virtual void readFluid(int k0, int k1, std::uint8_t* out);
 
 protected:
     // Throws pv::Error unless 0 <= k0 <= k1 <= dims[2].
@@ -79,5 +88,17 @@ std::vector<std::string> expandFrameList(const std::string& globOrList);
 
 // The whole grid in memory, for small inputs and tests.
 Grid readVolume(VolumeReader& reader);
+
+// What NaN and Inf in the data mean: refused (counted, for the caller to refuse), replaced by 0 (convert --nan
+// zero), or the marks of nodes that are no fluid (--nan-as-solid).
+enum class NanPolicy { Refuse, Zero, Solid };
+struct MarkCounts {
+    std::uint64_t nonFinite = 0;   // values refused or replaced
+    std::uint64_t solidNodes = 0;  // nodes marked as no fluid
+};
+// Reads slices [k0, k1) of a 3-component field and marks its nodes that are no fluid, the ones the reader knows and,
+// under NanPolicy::Solid, those holding NaN or Inf, by NaN in all three components: that one mark is what the
+// derivation, the mask, the extraction and the kernel leave out (README, "Solids").
+MarkCounts readMarked(VolumeReader& reader, int k0, int k1, float* out, NanPolicy nan);
 
 }  // namespace pv

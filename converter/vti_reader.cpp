@@ -13,6 +13,7 @@
 #include "converter/array_reader.h"
 #include "converter/ascii_source.h"
 #include "converter/base64_stream.h"
+#include "converter/fluid_mask.h"
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
 #include "converter/zlib_sources.h"
@@ -31,13 +32,14 @@ struct XmlArray {
     long long offset = -1;                     // appended only; -2 when unparseable
     std::uint64_t textStart = 0, textEnd = 0;  // inline ascii/binary text between the tags
     bool point = false;
+    bool cell = false;
 };
 
 // Everything the parse collects; expat's callbacks write here and never throw through C code.
 struct VtiDocument {
     XML_Parser parser = nullptr;
     std::string error;
-    bool sawRoot = false, sawImageData = false, inPointData = false, inPiece = false;
+    bool sawRoot = false, sawImageData = false, inPointData = false, inCellData = false, inPiece = false;
     std::string fileType, byteOrder, headerType, compressor;
     std::string wholeExtent, origin, spacing, direction, pieceExtent;
     int pieces = 0;
@@ -98,12 +100,15 @@ void XMLCALL onStart(void* user, const XML_Char* el, const XML_Char** atts) {
             d.pieceExtent = attr(atts, "Extent");
         } else if (name == "PointData") {
             d.inPointData = d.inPiece;
+        } else if (name == "CellData") {
+            d.inCellData = d.inPiece;
         } else if (name == "DataArray") {
             XmlArray a;
             a.name = attr(atts, "Name");
             a.type = attr(atts, "type");
             a.format = attr(atts, "format");
             a.point = d.inPointData;
+            a.cell = d.inCellData;
             if (hasAttr(atts, "NumberOfComponents")) {
                 auto c = parseInt(attr(atts, "NumberOfComponents"));
                 a.comps = c ? *c : -1;
@@ -129,6 +134,7 @@ void XMLCALL onStart(void* user, const XML_Char* el, const XML_Char** atts) {
 void XMLCALL onEnd(void* user, const XML_Char* el) {
     auto& d = *static_cast<VtiDocument*>(user);
     if (std::strcmp(el, "PointData") == 0) d.inPointData = false;
+    if (std::strcmp(el, "CellData") == 0) d.inCellData = false;
     if (std::strcmp(el, "Piece") == 0) d.inPiece = false;
     if (std::strcmp(el, "DataArray") == 0 && d.current >= 0) {
         d.arrays[std::size_t(d.current)].textEnd = std::uint64_t(XML_GetCurrentByteIndex(d.parser));
@@ -362,18 +368,26 @@ const XmlArray& chooseArray(const std::string& path, const VtiDocument& d, const
     return *found;
 }
 
-}  // namespace
+// The sample type of a VTK array type name, for the types a velocity (floats) or a mask (integers) comes in.
+bool sampleTypeOf(const std::string& vtkType, SampleType& t) {
+    static const std::pair<const char*, SampleType> types[] = {
+        {"Float32", SampleType::Float32}, {"Float64", SampleType::Float64}, {"Int8", SampleType::Int8},
+        {"UInt8", SampleType::UInt8},     {"Int16", SampleType::Int16},     {"UInt16", SampleType::UInt16},
+        {"Int32", SampleType::Int32},     {"UInt32", SampleType::UInt32}};
+    for (const auto& [name, type] : types)
+        if (vtkType == name) {
+            t = type;
+            return true;
+        }
+    return false;
+}
 
-std::unique_ptr<VolumeReader> openVtiVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
-    auto file = openShared(path);
-    VtiDocument d;
-    parseXml(file, d);
-    if (!d.sawRoot) throw Error("'" + path + "' is not a VTK XML file (no <VTKFile> element)");
-    const Lattice l = latticeOf(path, d);
-    checkLattice(path, l, 3, shape);
-    const XmlArray& a = chooseArray(path, d, opts, shape);
+// A reader of array `a` on lattice l (the point lattice, or the cell lattice for cell data).
+std::unique_ptr<VolumeReader> arrayReader(const std::string& path, const SharedFile& file, const VtiDocument& d,
+                                          const XmlArray& a, const Lattice& l) {
     const int comps = int(a.comps);
-    const SampleType type = a.type == "Float64" ? SampleType::Float64 : SampleType::Float32;
+    SampleType type = SampleType::Float32;
+    if (!sampleTypeOf(a.type, type)) throw Error("'" + path + "' array '" + a.name + "' has the unsupported type " + a.type);
     const std::uint64_t count = std::uint64_t(l.nodeCount()) * std::uint64_t(comps);
     const std::uint64_t need = count * sampleBytes(type);
     const std::string what = "'" + path + "' array '" + a.name + "'";
@@ -414,6 +428,59 @@ std::unique_ptr<VolumeReader> openVtiVolume(const std::string& path, const Reade
         throw Error(what + ": unknown format '" + shown(a.format) + "' (need ascii, binary or appended)");
     }
     return std::make_unique<ArrayReader>(path, l, comps, type, e.bigEndian, std::move(src), description);
+}
+
+// The fluid marks of a .vti: the --mask-array by name (a point or cell array; nonzero is fluid), else VTK's own
+// blanking where the file has it: vtkGhostType (hidden points, or hidden cells, whose nodes then are no fluid)
+// or vtkValidPointMask (vtkProbeFilter's: 0 where the probe found no data). Null when there is none.
+std::unique_ptr<VolumeReader> vtiFluid(const std::string& path, const SharedFile& file, const VtiDocument& d,
+                                       const Lattice& l, const ReaderOptions& opts, std::unique_ptr<VolumeReader> v) {
+    auto find = [&](const std::string& name, bool cells) -> const XmlArray* {
+        for (const auto& a : d.arrays)
+            if (a.name == name && (cells ? a.cell : a.point)) return &a;
+        return nullptr;
+    };
+    const XmlArray* a = nullptr;
+    FluidRule rule = FluidRule::NonZero;
+    if (!opts.maskArray.empty()) {
+        a = find(opts.maskArray, false);
+        if (!a) a = find(opts.maskArray, true);
+        if (!a) {
+            std::vector<std::string> names;
+            for (const auto& x : d.arrays) names.push_back(x.name + (x.cell ? " (cell)" : " (point)"));
+            throw Error("'" + path + "' has no point or cell array '" + opts.maskArray + "' for --mask-array (arrays: " +
+                        quotedList(names) + ")");
+        }
+        if (a->name == "vtkGhostType") rule = a->cell ? FluidRule::GhostCell : FluidRule::GhostPoint;
+    } else if ((a = find("vtkGhostType", false))) {
+        rule = FluidRule::GhostPoint;
+    } else if ((a = find("vtkGhostType", true))) {
+        rule = FluidRule::GhostCell;
+    } else if ((a = find("vtkValidPointMask", false))) {
+        rule = FluidRule::NonZero;
+    } else {
+        return v;
+    }
+    if (a->comps != 1)
+        throw Error("'" + path + "' array '" + a->name + "' has " + std::to_string(a->comps) +
+                    " components; a mask of fluid nodes needs 1");
+    Lattice cl = l;
+    if (a->cell)
+        for (int k = 0; k < 3; ++k) cl.dims[k] = std::max(1, l.dims[k] - 1);
+    return withFluidMask(std::move(v), arrayReader(path, file, d, *a, cl), a->cell, rule, a->name);
+}
+
+}  // namespace
+
+std::unique_ptr<VolumeReader> openVtiVolume(const std::string& path, const ReaderOptions& opts, Shape shape) {
+    auto file = openShared(path);
+    VtiDocument d;
+    parseXml(file, d);
+    if (!d.sawRoot) throw Error("'" + path + "' is not a VTK XML file (no <VTKFile> element)");
+    const Lattice l = latticeOf(path, d);
+    checkLattice(path, l, 3, shape);
+    const XmlArray& a = chooseArray(path, d, opts, shape);
+    return vtiFluid(path, file, d, l, opts, arrayReader(path, file, d, a, l));
 }
 
 }  // namespace pv

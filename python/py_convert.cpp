@@ -16,9 +16,10 @@ void defineConvert(py::module_& m) {
         "convert",
         [](const py::object& v, const std::string& output, const py::object& spacing, const py::object& origin,
            const py::object& w, double radius, const std::string& nan, int level, const py::object& dims, double time,
-           const std::string& array, bool progress) {
+           const std::string& array, bool progress, double minStrength, const py::object& mask, bool nanAsSolid) {
             if (nan != "refuse" && nan != "zero") throw pv::Error("nan must be refuse or zero, got '" + nan + "'");
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
+            if (nan == "zero" && nanAsSolid) throw pv::Error("nan='zero' contradicts nan_as_solid");
+            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array, mask, nanAsSolid});
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
             pv::ConvertOptions o;
             if (f.kind == FieldInput::Name) {
@@ -30,6 +31,8 @@ void defineConvert(py::module_& m) {
                 o.provenance = "input: NumPy array\n";
             }
             o.nanToZero = nan == "zero";
+            o.nanAsSolid = nanAsSolid;
+            if (minStrength >= 0) o.minStrength = minStrength;
             o.zstdLevel = level;
             o.progress = progress;
             pv::ConvertStats st;
@@ -43,6 +46,9 @@ void defineConvert(py::module_& m) {
             d["active_leaves"] = st.activeLeaves;
             d["active_fraction"] = st.activeFraction;
             d["non_finite"] = st.nonFinite;
+            d["solid_nodes"] = st.solidNodes;
+            d["solid_cells"] = st.solidCells;
+            d["dropped_cells"] = st.droppedCells;
             d["input_bytes"] = st.inputBytes;
             d["seconds"] = st.totalSeconds;
             return d;
@@ -50,8 +56,10 @@ void defineConvert(py::module_& m) {
         py::arg("v"), py::arg("output"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("radius") = 0.0, py::arg("nan") = "refuse", py::arg("level") = 3,
         py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "", py::arg("progress") = false,
-        R"(Converts v into a .pvb container, as `pvcast convert` does (radius, nan and level as its --radius, --nan,
---level). An array is streamed slab by slab out of its own memory: no copy of it is made. Returns statistics.)");
+        py::arg("min_strength") = -1.0, py::arg("mask_array") = py::none(), py::arg("nan_as_solid") = false,
+        R"(Converts v into a .pvb container, as `pvcast convert` does (radius, nan, level, min_strength, mask_array and
+nan_as_solid as its --radius, --nan, --level, --min-strength, --mask-array and --nan-as-solid; min_strength < 0 is
+the default). An array is streamed slab by slab out of its own memory: no copy of it is made. Returns statistics.)");
 
     m.def(
         "generate",

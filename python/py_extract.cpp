@@ -2,9 +2,12 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+
 #include "container/box_fields.h"
 #include "core/extract.h"
 #include "core/line_pieces.h"
+#include "core/error.h"
 #include "core/mask.h"
 #include "core/vtk_write.h"
 #include "input/scene.h"
@@ -57,7 +60,7 @@ struct Lines {
 };
 
 // What `pvcast extract` does for each kind of input, with the per-point swirl threshold after it.
-pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo) {
+pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo, double minStrength) {
     std::shared_ptr<const pv::PvbFile> file = f.file;
     if (f.kind == FieldInput::Name && pv::isContainerInput(f.in)) file = std::make_shared<const pv::PvbFile>(f.in.input);
     if (file) return pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
@@ -68,9 +71,12 @@ pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo
         auto v = f.openV()();
         pv::ReaderFactory openW = f.openW();
         auto w = openW ? openW() : nullptr;
-        fs = pv::loadFields(*v, "v", f.wChoice, w.get());
+        fs = pv::loadFields(*v, "v", f.wChoice, w.get(), f.nanAsSolid);
     }
-    return pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
+    pv::FaceFlags faces = pv::computeFaceFlags(fs);
+    if (!(minStrength >= 0)) minStrength = pv::kDefaultMinStrength;
+    pv::keepStrongFaces(faces, fs, pv::strengthRate(minStrength, fs.vScale, fs.v.lattice));
+    return pv::extractLines(fs, faces, eo);
 }
 
 }  // namespace
@@ -104,21 +110,24 @@ void defineExtract(py::module_& m) {
     m.def(
         "extract",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array) {
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
+           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array,
+           double minStrength, const py::object& mask, bool nanAsSolid) {
+            if (!std::isfinite(minStrength)) throw pv::Error("min_strength must be a number >= 0 (0 keeps every line)");
+            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array, mask, nanAsSolid});
             pv::ExtractOptions eo;
             eo.tolerance = tolerance;
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
-                r = extractInput(f, eo);
+                r = extractInput(f, eo, minStrength);
                 pv::keepSwirling(r.lines, minSwirl);
             }
             return Lines(std::move(r));
         },
         py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",
+        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "", py::arg("min_strength") = -1.0,
+        py::arg("mask_array") = py::none(), py::arg("nan_as_solid") = false,
         R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
@@ -127,7 +136,10 @@ v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied on
 spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
 w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
 tolerance: the relative residual at which subdivision stops (--tolerance).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).)");
+min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).
+min_strength: the strength criterion (--min-strength; < 0: the default, or a Container's own).
+mask_array: which nodes hold flow, nonzero = fluid: an array (nz, ny, nx) for an array v, else --mask-array's name.
+nan_as_solid: NaN and Inf mark nodes that are no fluid instead of refusing v (--nan-as-solid).)");
 }
 
 }  // namespace pvpy

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/generators.h"
+#include "converter/fluid_mask.h"
 
 namespace pvpy {
 
@@ -71,7 +72,12 @@ pv::Lattice arrayLattice(const py::array& a, const py::object& spacing, const py
 pv::ReaderFactory FieldInput::openV() const {
     if (kind == Name) return pv::inputFactory(in, false);
     pv::MemoryVolume m = v;
-    return [m] { return pv::openMemoryVolume(m); };
+    if (keepMask.is_none()) return [m] { return pv::openMemoryVolume(m); };
+    pv::MemoryVolume k = mask;
+    return [m, k] {
+        return pv::withFluidMask(pv::openMemoryVolume(m), pv::openMemoryVolume(k), false, pv::FluidRule::NonZero,
+                                 "mask_array");
+    };
 }
 
 pv::ReaderFactory FieldInput::openW() const {
@@ -82,6 +88,8 @@ pv::ReaderFactory FieldInput::openW() const {
 
 FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
     FieldInput f;
+    f.nanAsSolid = args.nanAsSolid;
+    f.in.nanAsSolid = args.nanAsSolid;
     if (py::isinstance<Container>(v)) {
         f.kind = FieldInput::Opened;
         f.file = v.cast<const Container&>().file;
@@ -105,6 +113,11 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
         if (!args.origin.is_none()) f.in.origin = vec3(args.origin, "origin");
         f.in.time = args.time;
         f.in.array = args.array;
+        if (!args.mask.is_none()) {
+            if (!py::isinstance<py::str>(args.mask))
+                throw pv::Error("mask_array must name an array, grid or file (as --mask-array) when v names a data set or file");
+            f.in.maskArray = args.mask.cast<std::string>();
+        }
         f.wChoice = pv::WChoice::parse(f.in.w);
         return f;
     }
@@ -112,6 +125,21 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
     const pv::Lattice L = arrayLattice(a, args.spacing, args.origin);
     f.keepV = a;
     f.v = volumeOf(a, L, "v");
+    if (!args.mask.is_none()) {
+        if (!py::isinstance<py::array>(args.mask))
+            throw pv::Error("mask_array must be a NumPy array shaped (nz, ny, nx) when v is an array; got " + typeName(args.mask));
+        // A float32 copy, a float per node: the mask may come as bool, integers or floats.
+        py::array_t<float, py::array::c_style | py::array::forcecast> mk(py::reinterpret_borrow<py::array>(args.mask));
+        if (mk.ndim() != 3 || mk.shape(0) != a.shape(0) || mk.shape(1) != a.shape(1) || mk.shape(2) != a.shape(2))
+            throw pv::Error("mask_array must be shaped (nz, ny, nx) like v " + shapeText(a) + "; got " + shapeText(mk));
+        f.keepMask = mk;
+        f.mask.data = mk.data();
+        f.mask.type = pv::SampleType::Float32;
+        f.mask.lattice = L;
+        f.mask.components = 1;
+        f.mask.strides = {std::int64_t(mk.strides(0)), std::int64_t(mk.strides(1)), std::int64_t(mk.strides(2)), 4};
+        f.mask.name = "mask_array";
+    }
     if (args.w.is_none() || py::isinstance<py::str>(args.w)) {
         const std::string w = args.w.is_none() ? "a" : args.w.cast<std::string>();
         if (w != "a" && w != "b") throw pv::Error("w must be 'a', 'b' or an array shaped like v; got '" + w + "'");

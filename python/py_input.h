@@ -25,12 +25,14 @@ struct Container {
 struct FieldInput {
     enum Kind { Array, Name, Opened } kind = Array;
     py::object keepV, keepW;      // the arrays read in place (Array)
-    pv::MemoryVolume v, w;        // where their samples lie
+    py::object keepMask;          // an array's fluid mask, as float32 (mask_array)
+    pv::MemoryVolume v, w, mask;  // where their samples lie
     pv::WChoice wChoice;
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
+    bool nanAsSolid = false;      // nan_as_solid, as --nan-as-solid
     std::shared_ptr<const pv::PvbFile> file;  // Opened
 
-    pv::ReaderFactory openV() const;
+    pv::ReaderFactory openV() const;  // with the fluid marks of mask_array
     pv::ReaderFactory openW() const;  // null unless w is an array
 };
 
@@ -39,6 +41,10 @@ struct FieldArgs {
     py::object spacing, origin, w, dims;
     double time = 0;
     std::string array;
+    // Which nodes hold flow: for an array, an array (nz, ny, nx) whose nonzero nodes are fluid; for a name, the
+    // CLI's --mask-array. nanAsSolid: NaN and Inf mark nodes that are no fluid (--nan-as-solid).
+    py::object mask = py::none();
+    bool nanAsSolid = false;
 };
 
 // Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with its

@@ -33,7 +33,7 @@ pv::Scene sceneOf(const FieldInput& f, bool progress) {
         return s;
     }
     if (f.kind == FieldInput::Name) return pv::openScene(f.in, false, progress);
-    return pv::readerScene(f.openV(), "v", f.wChoice, f.openW(), progress);
+    return pv::readerScene(f.openV(), "v", f.wChoice, f.openW(), progress, f.nanAsSolid);
 }
 
 // A renderer session: what the first frame made resident stays for the next (FrameRenderer), so a notebook that
@@ -104,6 +104,8 @@ struct FrameArgs {
     py::object colorRange;
     std::string show;
     py::object camera;
+    double minStrength, contextMax;
+    bool outline, legend, axes;
 };
 
 pv::RenderOptions renderOptions(const FrameArgs& a) {
@@ -147,6 +149,13 @@ pv::RenderOptions renderOptions(const FrameArgs& a) {
     } catch (const pv::Error& e) {
         throw pv::Error(std::string("show ") + e.what());
     }
+    if (!std::isfinite(a.minStrength)) throw pv::Error("min_strength must be a number >= 0 (0 keeps every line)");
+    o.minStrength = a.minStrength;
+    if (!(a.contextMax >= 0)) throw pv::Error("context_max must not be negative");
+    o.contextMax = a.contextMax;
+    o.outline = a.outline;
+    o.legend = a.legend;
+    o.axes = a.axes;
     o.quiet = true;
     return o;
 }
@@ -176,22 +185,27 @@ const pv::RendererOptions kRenderer;
         py::arg("dvr") = kFrame.dvr, py::arg("dvr_opacity") = kFrame.dvrOpacity,                                    \
         py::arg("dvr_colormap") = pv::colormapName(kFrame.dvrColormap), py::arg("color_by") = "class",             \
         py::arg("colormap") = pv::colormapName(kFrame.colormap), py::arg("color_range") = py::none(),              \
-        py::arg("show") = "cores,bifurcations", py::arg("camera") = py::none()
+        py::arg("show") = "cores,bifurcations", py::arg("camera") = py::none(),                                     \
+        py::arg("min_strength") = kFrame.minStrength, py::arg("context_max") = kFrame.contextMax,                  \
+        py::arg("outline") = false, py::arg("legend") = false, py::arg("axes") = false
 // The frame keywords as lambda parameters, and as the FrameArgs they fill.
 #define PV_FRAME_PARAMS                                                                                              \
     int width, int height, const py::object &position, const py::object &target, const py::object &up,             \
         const py::object &fov, double radius, const py::object &background, double minSwirl, int iterations,       \
         double step, const std::string &skip, const std::string &tubes, bool dvr, double dvrOpacity,                \
         const std::string &dvrColormap, const std::string &colorBy, const std::string &colormap,                    \
-        const py::object &colorRange, const std::string &show, const py::object &camera
+        const py::object &colorRange, const std::string &show, const py::object &camera, double minStrength,       \
+        double contextMax, bool outline, bool legend, bool axes
 #define PV_FRAME_VALUES                                                                                              \
     FrameArgs {                                                                                                      \
         width, height, position, target, up, fov, radius, background, minSwirl, iterations, step, skip, tubes, dvr, \
-            dvrOpacity, dvrColormap, colorBy, colormap, colorRange, show, camera                                     \
+            dvrOpacity, dvrColormap, colorBy, colormap, colorRange, show, camera, minStrength, contextMax, outline,  \
+            legend, axes                                                                                             \
     }
 #define PV_RENDERER_ARGS                                                                                              \
     py::arg("spacing") = py::none(), py::arg("origin") = py::none(), py::arg("w") = py::none(),                      \
         py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",                                  \
+        py::arg("mask_array") = py::none(), py::arg("nan_as_solid") = false,                                         \
         py::arg("backend") = kRenderer.backend, py::arg("device") = kRenderer.device,                                \
         py::arg("vram_budget") = kRenderer.vramBudgetMiB, py::arg("host_cache") = kRenderer.hostCacheMiB,            \
         py::arg("progress") = false
@@ -230,9 +244,10 @@ void defineRender(py::module_& m) {
     py::class_<Renderer>(m, "Renderer", R"(A rendering session over one field (as pvcast.render takes it): frames
 after the first reuse what is resident (fields, mask, decoded bricks, the pager's pool).)")
         .def(py::init([](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-                         const py::object& dims, double time, const std::string& array, const std::string& backend,
-                         const std::string& device, double vram, double cache, bool progress) {
-                 return std::make_unique<Renderer>(v, FieldArgs{spacing, origin, w, dims, time, array},
+                         const py::object& dims, double time, const std::string& array, const py::object& mask,
+                         bool nanAsSolid, const std::string& backend, const std::string& device, double vram,
+                         double cache, bool progress) {
+                 return std::make_unique<Renderer>(v, FieldArgs{spacing, origin, w, dims, time, array, mask, nanAsSolid},
                                                    rendererOptions(backend, device, vram, cache, progress));
              }),
              py::arg("v"), py::kw_only(), PV_RENDERER_ARGS)
@@ -247,10 +262,11 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
     m.def(
         "render",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           const py::object& dims, double time, const std::string& array, const std::string& backend,
-           const std::string& device, double vram, double cache, bool progress, PV_FRAME_PARAMS) {
+           const py::object& dims, double time, const std::string& array, const py::object& mask, bool nanAsSolid,
+           const std::string& backend, const std::string& device, double vram, double cache, bool progress,
+           PV_FRAME_PARAMS) {
             pv::RenderOptions ro = renderOptions(PV_FRAME_VALUES);
-            Renderer r(v, FieldArgs{spacing, origin, w, dims, time, array},
+            Renderer r(v, FieldArgs{spacing, origin, w, dims, time, array, mask, nanAsSolid},
                        rendererOptions(backend, device, vram, cache, progress));
             return r.render(ro);
         },
@@ -259,7 +275,8 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
 equal to the PNG `pvcast render` writes with the same options. A Container is paged out of core within
 vram_budget MiB (0: the backend's default), as the CLI's --vram-budget. The frame keywords are render's flags
 with underscores (camera_position, dvr_opacity, color_by, color_range, ...; camera: a .pvcc file, as --camera;
-show: "cores", "bifurcations", "cores,bifurcations" or "none", as --show).)");
+show: "cores", "bifurcations", "cores,bifurcations" or "none", as --show; outline, legend, axes: as --outline,
+--legend, --axes). mask_array and nan_as_solid leave nodes that are no fluid out, as pvcast.extract takes them.)");
 
     m.def(
         "read_png",

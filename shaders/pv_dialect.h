@@ -14,6 +14,7 @@
 #else
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #define PV_INOUT(T) T&
 #define PV_OUT(T) T&
 #define PV_INLINE inline
@@ -102,6 +103,11 @@ inline float pow(float x, float y) { return std::pow(x, y); }
 inline float exp(float x) { return std::exp(x); }
 inline float mix(float a, float b, float t) { return a + (b - a) * t; }
 inline vec3 mix(vec3 a, vec3 b, float t) { return a + (b - a) * t; }
+inline int floatBitsToInt(float x) {
+    int i;
+    std::memcpy(&i, &x, sizeof i);
+    return i;
+}
 
 }  // namespace pvk
 #endif

@@ -314,6 +314,20 @@ PV_INLINE bool pv_cell_strong(pv_cell c, vec3 inv_spacing, float min_rate) {
     return j2 >= min_rate * min_rate;
 }
 
+// ---------------------------------------------------------------- solids
+
+// False for NaN and Inf, by the exponent bits: a compiler may assume x == x under relaxed float rules, not this.
+PV_INLINE bool pv_finite(float x) { return (floatBitsToInt(x) & 0x7f800000) != 0x7f800000; }
+
+// Whether every corner of the cell holds flow. The readers mark the nodes they know are no fluid (solids, blanked
+// nodes, NaN under --nan-as-solid) by NaN in v and w (README, "Solids"), so a cell touching one has nothing to
+// interpolate: the descent treats it like the outside, and no root, seed or tube lies in it.
+PV_INLINE bool pv_cell_fluid(pv_cell c) {
+    bool fluid = true;
+    for (int n = 0; n < 8; ++n) fluid = fluid && pv_finite(c.v[n].x) && pv_finite(c.w[n].x);
+    return fluid;
+}
+
 // ---------------------------------------------------------------- sectional Newton descent
 
 // Every tolerance is relative to the data's own scale, so v and c v give the same roots for any c the float range
@@ -351,6 +365,7 @@ PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_INO
         cell = c;
         cell_data = pv_load_cell(field, c);
         for (int n = 0; n < 8; ++n) cell_data.w[n] *= w_unit;
+        if (cell_data.ok != 0 && !pv_cell_fluid(cell_data)) cell_data.ok = 0;
     }
     if (cell_data.ok == 0) return false;
     s = pv_trilinear(cell_data, t, g.inv_spacing);

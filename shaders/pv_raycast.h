@@ -63,6 +63,8 @@ struct pv_render_params {
     int colormap;       // PV_CMAP_* of the tubes when color_by is PV_COLOR_SWIRL
     float color_lo;     // the swirling strengths at the colormap's ends
     float color_hi;
+    float cmap_lo;      // the part of the colormap they map to: the colours that stand out from the background
+    float cmap_hi;
     int show;           // PV_SHOW_* bits: the line classes drawn
     int dvr_colormap;   // PV_CMAP_* of the context volume (PV_CMAP_RAMP: blue to red)
     pv_newton_params newton;
@@ -128,7 +130,10 @@ PV_INLINE vec3 pv_class_color(int cls) {
 
 // A tube's unshaded colour: by class, or its root's swirling strength through the colormap.
 PV_INLINE vec3 pv_tube_color(pv_render_params p, int cls, float swirl) {
-    if (p.color_by == PV_COLOR_SWIRL) return pv_colormap(p.colormap, (swirl - p.color_lo) / (p.color_hi - p.color_lo));
+    if (p.color_by == PV_COLOR_SWIRL) {
+        float u = clamp((swirl - p.color_lo) / (p.color_hi - p.color_lo), 0.0f, 1.0f);
+        return pv_colormap(p.colormap, mix(p.cmap_lo, p.cmap_hi, u));
+    }
     return pv_class_color(cls);
 }
 
@@ -179,6 +184,16 @@ PV_INLINE bool pv_same_block(ivec3 a, ivec3 b, int ext) {
     return (a.x ^ b.x) < ext && (a.y ^ b.y) < ext && (a.z ^ b.z) < ext;
 }
 
+// Whether the mask holds the cell at world point x.
+PV_INLINE bool pv_active_at(pv_field_t field, pv_grid g, vec3 x) {
+    ivec3 cell;
+    vec3 t;
+    pv_locate(g, x, cell, t);
+    int on, node;
+    pv_probe(field, cell, on, node);
+    return on != 0;
+}
+
 // Tries one seed: Newton onto the line, filters, and intersects the tube. Returns the hit's t or -1, and through
 // n, cls and swirl the hit's normal, line class and swirling strength.
 // Hits are clipped to the ray's span [t0, t1] inside the grid: the lines exist only where the data does.
@@ -190,6 +205,12 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
     // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
     // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
     if (r.ok == 0 || !pv_seed_captures(g, x, r.x, p.radius)) return -1.0f;
+    // A root counts only in an active cell, and under `none` only from an active seed. The active cells are the
+    // dilated cells of kept lines less the cells of the weak lines the strength hysteresis dropped (core/mask.h):
+    // pv_newton's local tests cannot tell a dropped cell from a kept one, the mask can. A seed that captures a kept
+    // root lies in that dilation, so the second test fails only for a seed in a dropped cell, which `mask` and
+    // `hdda` never try: the three modes still draw the same lines.
+    if (!pv_active_at(field, g, r.x) || (p.skip == PV_SKIP_NONE && !pv_active_at(field, g, x))) return -1.0f;
     // Roots stay within newton.max_wander of the seed, which keeps early termination exact (see pv_trace).
     if (pv_dist_to_ray(r.x, o, d) > p.radius + p.voxel) return -1.0f;
     if (r.swirl < p.min_swirl) return -1.0f;

@@ -31,7 +31,7 @@ std::vector<std::uint8_t> streamed(const std::vector<std::uint8_t>& raw, const p
         for (int k = 0; k < c[2]; ++k) {
             pv::BitPlane p(c[0], c[1]);
             for (int j = 0; j < c[1]; ++j) pv::packBits(&raw[(std::size_t(k) * c[1] + j) * c[0]], c[0], p.row(j));
-            ms.push(std::move(p));
+            ms.push(std::move(p), pv::BitPlane(c[0], c[1]));
         }
         count = ms.activeCells();
     }

@@ -37,9 +37,9 @@ TEST_CASE("vulkan: a dense input is converted for the device once, again only fo
     pv::Scene s = pv::openScene(in, false, false);
     int conversions = 0;
     auto convert = s.convert;
-    s.convert = [&](double radius) {
+    s.convert = [&](double radius, double minStrength) {
         ++conversions;
-        return convert(radius);
+        return convert(radius, minStrength);
     };
     pv::FrameRenderer r(s, pvtest::on("vulkan"));
     const double r0 = r.defaultRadius();

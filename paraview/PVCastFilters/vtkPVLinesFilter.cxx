@@ -39,16 +39,18 @@ pv::WChoice::Kind kindOf(const std::string& w) {
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
-// (no copy), else a narrowed copy (as the CLI's readers narrow float64). Throws pv::Error on bad arrays.
+// (no copy), else a narrowed copy (as the CLI's readers narrow float64). NaN and Inf are refused, or with nanAsSolid
+// mark their nodes as no fluid (all three components NaN, README "Solids"). Throws pv::Error on bad arrays.
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what) {
+    vtkIdType n = 0;
+    FloatSamples(vtkDataArray* a, const std::string& what, bool nanAsSolid = false) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
         if (a->GetNumberOfComponents() != 3)
             throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
-        const vtkIdType n = a->GetNumberOfTuples();
+        n = a->GetNumberOfTuples();
         if (auto* f = vtkFloatArray::FastDownCast(a)) {
             data = f->GetPointer(0);
         } else {
@@ -62,11 +64,46 @@ struct FloatSamples {
         }
         std::size_t bad = 0;
         for (std::size_t i = 0; i < std::size_t(n) * 3; ++i) bad += !std::isfinite(data[i]);
-        if (bad)
+        if (bad && !nanAsSolid)
             throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") +
-                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing (NanAsSolid takes them for "
+                            "nodes that are no fluid)");
+        for (vtkIdType i = 0; bad && i < n; ++i)
+            if (!std::isfinite(data[3 * i]) || !std::isfinite(data[3 * i + 1]) || !std::isfinite(data[3 * i + 2])) mark(i);
+    }
+    // Node i is no fluid.
+    void mark(vtkIdType i) {
+        if (copy.empty()) {
+            copy.assign(data, data + std::size_t(n) * 3);
+            data = copy.data();
+        }
+        for (int c = 0; c < 3; ++c) copy[std::size_t(i) * 3 + c] = NAN;
     }
 };
+
+// Marks the nodes a blanking array leaves out: MaskArray by name (nonzero is fluid), else VTK's vtkGhostType
+// (HIDDENPOINT) or vtkValidPointMask (0 where vtkProbeFilter found no data) where the input has them.
+void markBlanked(vtkImageData* img, const std::string& maskArray, FloatSamples& v) {
+    vtkPointData* pd = img->GetPointData();
+    vtkDataArray* m = nullptr;
+    bool ghost = false;
+    if (!maskArray.empty()) {
+        m = pd->GetArray(maskArray.c_str());
+        if (!m) throw pv::Error("PVLines: the input has no point array '" + maskArray + "' for MaskArray");
+        ghost = maskArray == "vtkGhostType";
+    } else if ((m = pd->GetArray("vtkGhostType"))) {
+        ghost = true;
+    } else {
+        m = pd->GetArray("vtkValidPointMask");
+    }
+    if (!m) return;
+    if (m->GetNumberOfComponents() != 1 || m->GetNumberOfTuples() != v.n)
+        throw pv::Error("PVLines: the mask array '" + std::string(m->GetName()) + "' needs one value per point");
+    for (vtkIdType i = 0; i < v.n; ++i) {
+        const double x = m->GetComponent(i, 0);
+        if (ghost ? (int(x) & 2) != 0 : !(x != 0)) v.mark(i);
+    }
+}
 
 // Nodes a piece owns along one axis: its cells [lo, hi), and the last node where it holds the last cell.
 void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
@@ -83,7 +120,8 @@ vtkPVLinesFilter::vtkPVLinesFilter() {
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
-       << indent << "MinSwirl: " << MinSwirl << "\n";
+       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MaskArray: " << MaskArray << "\n"
+       << indent << "NanAsSolid: " << NanAsSolid << "\n";
 }
 
 int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kPartMargin; }
@@ -130,7 +168,8 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(L.dims[2]) + 1, 0.0);
+    // Per plane: the sums of |v|^2 and |w|^2 over the nodes this piece owns, then their fluid nodes; last, a failure.
+    std::vector<double> sums(4 * std::size_t(L.dims[2]) + 1, 0.0);
     try {
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
@@ -160,7 +199,8 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
         const bool empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
                            part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
+            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors", NanAsSolid != 0);
+            markBlanked(img, MaskArray, v);
             std::unique_ptr<FloatSamples> w;
             if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
             try {
@@ -180,7 +220,12 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
                                      box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
             for (int z = z0; z < z1; ++z) {
                 const int k = z - box.lo[2];
-                double sv = 0, sw = 0;
+                double sv = 0, sw = 0, nv = 0, nw = 0;
+                for (int y = y0; y < y1; ++y) {
+                    const int j = y - box.lo[1], i = x0 - box.lo[0];
+                    nv += double(pv::fluidNodes(fs.v.at(i, j, k), std::size_t(x1 - x0), 3));
+                    nw += double(pv::fluidNodes(fs.w.at(i, j, k), std::size_t(x1 - x0), 3));
+                }
                 if (wholePlanes) {
                     sv = pv::sliceSumSquares(fs.v, k);
                     sw = pv::sliceSumSquares(fs.w, k);
@@ -193,6 +238,8 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
                 }
                 sums[std::size_t(z)] = sv;
                 sums[std::size_t(L.dims[2] + z)] = sw;
+                sums[std::size_t(2 * L.dims[2] + z)] = nv;
+                sums[std::size_t(3 * L.dims[2] + z)] = nw;
             }
         }
     } catch (const std::exception& e) {
@@ -207,13 +254,15 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     }
     if (part.whole.dims[0] == 0) return 1;  // no cells in this piece: an empty output
     // The residual scale as deriveFields computes it: plane sums added in plane order.
-    double sv = 0, sw = 0;
+    double sv = 0, sw = 0, nv = 0, nw = 0;
     for (int z = 0; z < L.dims[2]; ++z) {
         sv += total[std::size_t(z)];
         sw += total[std::size_t(L.dims[2] + z)];
+        nv += total[std::size_t(2 * L.dims[2] + z)];
+        nw += total[std::size_t(3 * L.dims[2] + z)];
     }
-    sv = std::sqrt(sv / double(L.nodeCount()));
-    sw = std::sqrt(sw / double(L.nodeCount()));
+    sv = nv > 0 ? std::sqrt(sv / nv) : 0.0;
+    sw = nw > 0 ? std::sqrt(sw / nw) : 0.0;
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
     try {
         pv::ExtractOptions eo;

@@ -30,6 +30,14 @@ public:
     vtkSetMacro(MinSwirl, double);
     vtkGetMacro(MinSwirl, double);
 
+    // Which points hold flow (--mask-array): a point array, nonzero = fluid; empty: the input's vtkGhostType
+    // (hidden points) or vtkValidPointMask where it has one. Points that are no fluid are left out (README "Solids").
+    vtkSetStdStringFromCharMacro(MaskArray);
+    vtkGetCharFromStdStringMacro(MaskArray);
+    // 1: NaN and Inf mark points that are no fluid (--nan-as-solid); 0: they refuse the input.
+    vtkSetMacro(NanAsSolid, int);
+    vtkGetMacro(NanAsSolid, int);
+
     // Ghost node planes asked of the input for this W.
     int GhostLevels() const;
 
@@ -47,4 +55,6 @@ private:
     std::string W = "a";
     double Tolerance = 1e-5;
     double MinSwirl = 0;
+    std::string MaskArray;
+    int NanAsSolid = 0;
 };

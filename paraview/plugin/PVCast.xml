@@ -37,6 +37,14 @@
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Drop points with a smaller swirling strength (lines are cut there).</Documentation>
       </DoubleVectorProperty>
+      <StringVectorProperty name="MaskArray" command="SetMaskArray" number_of_elements="1" default_values="">
+        <Documentation>A point array whose zero points are no fluid (--mask-array); empty: the input's vtkGhostType
+        (hidden points) or vtkValidPointMask where it has one. Points that are no fluid are left out.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="NanAsSolid" command="SetNanAsSolid" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Take points holding NaN or Inf as no fluid (--nan-as-solid) instead of refusing the input.</Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="pvcast"/>
       </Hints>

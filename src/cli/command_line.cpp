@@ -29,6 +29,12 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
         ->capture_default_str();
     sub->add_option("--array", c.in.array, ".vti/.vtk input: the point array to read");
     sub->add_option("--grid", c.in.grid, ".vdb input: the Vec3 grid to read");
+    sub->add_option("--mask-array", c.in.maskArray, "which nodes hold flow, nonzero = fluid: a point or cell array of a "
+                                                    ".vti, a grid of a .vdb, else a scalar file on the lattice; the "
+                                                    "others are left out of the mask, the lines and the image (a .vti's "
+                                                    "vtkGhostType or vtkValidPointMask is used without it)");
+    sub->add_flag("--nan-as-solid", c.in.nanAsSolid, "take nodes holding NaN or Inf as no fluid and leave them out "
+                                                     "(otherwise NaN and Inf refuse the input)");
     sub->add_option("--dt", c.in.dt, "2D time series: time between frames (the stacked axis spacing)")->capture_default_str();
     sub->add_flag("--time-series", c.timeSeries, "input is a list of 2D frames: a glob, a comma list or @listfile");
 }
@@ -171,7 +177,8 @@ void CommandLine::addRenderOptions(CLI::App* sub) {
     sub->add_option("--tubes", tubes_, "cylinder or sphere")->capture_default_str();
     sub->add_option("--dvr", dvr_, "on: context volume rendering of vorticity magnitude")->capture_default_str();
     sub->add_option("--context-max", r.contextMax, "the vorticity magnitude at the top of the context's transfer "
-                                                   "function (default: the data's largest)")
+                                                   "function (default: the 99.5% quantile of the data's, which info "
+                                                   "and -v print)")
         ->check(CLI::NonNegativeNumber);
     sub->add_option("--camera", cmd_.cameraFile, "a ParaView camera file (.pvcc): position, focal point, view up, view angle")
         ->excludes(sub->get_option("--camera-position"))
@@ -191,6 +198,10 @@ void CommandLine::addRenderOptions(CLI::App* sub) {
         ->capture_default_str();
     sub->add_option("--dvr-colormap", dvrColormap_, "context volume colours: ramp (blue to red) or a --colormap name")
         ->capture_default_str();
+    sub->add_flag("--outline", r.outline, "draw the domain's bounding box");
+    sub->add_flag("--legend", r.legend, "draw a legend: the line classes' colours, or the colormap's bar with its range "
+                                        "(and the context volume's, with --dvr on)");
+    sub->add_flag("--axes", r.axes, "draw an axes triad (x red, y green, z blue)");
     sub->add_option("--backend", cmd_.backend, "vulkan, cpu or auto (Vulkan when a device exists, else the CPU)")
         ->capture_default_str();
     sub->add_option("--device", cmd_.device, "Vulkan device: index or name substring (see --list-devices)");
@@ -308,6 +319,7 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     if (c.backend != "auto" && c.backend != "cpu" && c.backend != "vulkan")
         throw CLI::ValidationError("--backend", "must be vulkan, cpu or auto, got '" + c.backend + "'");
     if (c.nan != "refuse" && c.nan != "zero") throw CLI::ValidationError("--nan", "must be refuse or zero, got '" + c.nan + "'");
+    if (c.nan == "zero" && c.in.nanAsSolid) throw CLI::ValidationError("--nan", "zero contradicts --nan-as-solid");
     if (c.in.type != "f32" && c.in.type != "f64") throw CLI::ValidationError("--type", "must be f32 or f64");
     if (c.in.endian != "little" && c.in.endian != "big") throw CLI::ValidationError("--endian", "must be little or big");
     if (!(c.in.dt > 0 && std::isfinite(c.in.dt))) throw CLI::ValidationError("--dt", "must be positive and finite");

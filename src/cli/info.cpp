@@ -1,6 +1,7 @@
 // Gathers the facts `pvcast info` prints as key/value pairs, then formats them as text or JSON.
 #include "cli/info.h"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "input/input.h"
+#include "core/error.h"
 #include "core/generators.h"
 #include "core/json.h"
 #include "container/pvb_file.h"
@@ -57,6 +59,8 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"f_scale", num(h.fScale)});
     f.push_back({"v_scale", num(h.vScale)});
     f.push_back({"min_strength", num(h.minStrength)});
+    f.push_back({"vorticity_max", num(h.contextMax)});
+    f.push_back({"context_range", Json::array({num(0), num(h.contextHigh)})});
     std::istringstream prov(file.info().provenance);
     std::string line;
     while (std::getline(prov, line)) {
@@ -73,6 +77,20 @@ std::vector<Fact> inputFacts(const Command& c) {
     latticeFacts(f, reader->lattice());
     f.push_back({"components", reader->components()});
     f.push_back({"float32_bytes", std::uint64_t(reader->lattice().nodeCount()) * std::uint64_t(reader->components()) * 4});
+    reader.reset();
+    // The derived fields' scales: what render's defaults follow (the context range, the strength criterion's unit).
+    try {
+        const FieldSet fs = loadFields(c.in, c.timeSeries);
+        std::uint64_t solid = 0;
+        for (std::size_t q = 0; q < fs.v.lattice.nodeCount(); ++q) solid += !std::isfinite(fs.v.data[3 * q]);
+        f.push_back({"solid_nodes", solid});
+        f.push_back({"v_scale", num(fs.vScale)});
+        f.push_back({"f_scale", num(fs.fScale)});
+        f.push_back({"vorticity_max", num(fs.contextMax)});
+        f.push_back({"context_range", Json::array({num(0), num(fs.contextHigh)})});
+    } catch (const Error& e) {
+        f.push_back({"derived", std::string("not computed: ") + e.what()});
+    }
     return f;
 }
 

@@ -42,6 +42,8 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (!in.array.empty()) s << " --array " << quote(in.array);
     if (!in.grid.empty()) s << " --grid " << quote(in.grid);
     if (in.dt != din.dt) s << " --dt " << num(in.dt);
+    if (!in.maskArray.empty()) s << " --mask-array " << quote(in.maskArray);
+    if (in.nanAsSolid) s << " --nan-as-solid";
     if (c.timeSeries) s << " --time-series";
     if (in.w != din.w) s << " --w " << quote(in.w);
     if (c.backend != "auto") s << " --backend " << c.backend;
@@ -56,6 +58,8 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (o.radius > 0) s << " --radius " << num(o.radius);
     if (o.background != d.background) s << " --background " << vec(o.background);
     if (o.minSwirl != d.minSwirl) s << " --min-swirl " << num(o.minSwirl);
+    if (o.minStrength >= 0) s << " --min-strength " << num(o.minStrength);
+    if (o.contextMax > 0) s << " --context-max " << num(o.contextMax);
     if (o.iterations != d.iterations) s << " --iterations " << o.iterations;
     if (o.stepVoxels != d.stepVoxels) s << " --step " << num(o.stepVoxels);
     if (o.skip != d.skip) s << " --skip " << skipName(o.skip);
@@ -66,6 +70,9 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (o.colorBy != d.colorBy) s << " --color-by swirl";
     if (o.colormap != d.colormap) s << " --colormap " << colormapName(o.colormap);
     if (o.colorRange) s << " --color-range " << num((*o.colorRange)[0]) << " " << num((*o.colorRange)[1]);
+    if (o.outline) s << " --outline";
+    if (o.legend) s << " --legend";
+    if (o.axes) s << " --axes";
     if (!o.showCores || !o.showBifurcations)
         s << " --show " << (o.showCores ? "cores" : o.showBifurcations ? "bifurcations" : "none");
     s << " -o " << quote(output);

@@ -114,11 +114,14 @@ int runExtract(const Command& c) {
         faces = computeFaceFlags(fs);
         restrictToActive(faces, src);
         scales.maskStrength = file.info().minStrength;
+        // The container's mask holds the strength groups the converter resolved over the whole field.
+        keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice),
+                        [&](int i, int j, int k) { return src.mask(pvk::ivec3(i, j, k)) != 0; });
     } else {
         fs = loadFields(c.in, c.timeSeries);
         faces = computeFaceFlags(fs);
+        keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
     }
-    keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
     verbose(c, "fields and face flags: " + fmt("%.3f s", since(t0)));
     auto t2 = Clock::now();
     ExtractOptions eo;

@@ -25,6 +25,7 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     fs.context = Grid(L, 1);
     fs.fScale = info.fScale;
     fs.contextMax = info.contextMax;
+    fs.contextHigh = info.contextHigh;
 
     // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
     // share border nodes, and one writer keeps that free of races.

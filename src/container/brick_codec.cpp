@@ -63,10 +63,23 @@ void decodeBrick(const void* frame, std::size_t size, Brick& out) {
         for (int byte = 0; byte < 4; ++byte)
             for (int i = 0; i < kBrickNodes; ++i) d[i * 4 + byte] = static_cast<unsigned char>(plane[byte * kBrickNodes + i]);
     }
-    // The converter never stores NaN or Inf (it refuses them or zeroes them), and the kernel would carry them into
-    // the image: a brick holding any is damaged or forged, whatever its checksum says.
-    for (float x : out.data)
-        if (!std::isfinite(x)) throw Error("corrupt brick: it holds NaN or Inf values");
+    // The converter stores NaN only as the mark of a node that is no fluid (README, "Solids"): in all three
+    // components of w, and of v too unless only w's derivatives failed there; never Inf, never in the scalars, which
+    // it sets to 0 there. Anything else would reach the image: such a brick is damaged or forged, whatever its
+    // checksum says.
+    const float* ch[8];
+    for (int c = 0; c < kBrickChannels; ++c) ch[c] = out.channel(c);
+    for (int i = 0; i < kBrickNodes; ++i) {
+        int nan[2] = {0, 0};
+        for (int c = 0; c < 6; ++c) {
+            const float x = ch[c][i];
+            if (std::isnan(x)) ++nan[c / 3];
+            else if (!std::isfinite(x)) throw Error("corrupt brick: it holds NaN or Inf values");
+        }
+        const bool marked = (nan[0] == 0 || nan[0] == 3) && (nan[1] == 0 || nan[1] == 3) && (nan[0] == 0 || nan[1] == 3);
+        if (!marked || !std::isfinite(ch[6][i]) || !std::isfinite(ch[7][i]))
+            throw Error("corrupt brick: it holds NaN or Inf values");
+    }
 }
 
 std::uint32_t checksum(const void* data, std::size_t size) {

@@ -76,6 +76,7 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
     h.contextMax = info.contextMax;
     h.vScale = info.vScale;
     h.minStrength = info.minStrength;
+    h.contextHigh = info.contextHigh;
     h.activeVoxels = activeVoxels;
     h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
     h.maskOffset = offset_;
@@ -143,6 +144,8 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     if (!(std::isfinite(h.fScale) && h.fScale > 0 && h.fScale < 1e30)) return "its residual scale " + number(h.fScale) + " is not positive";
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
         return "its context maximum " + number(h.contextMax) + " is not positive";
+    if (!(std::isfinite(h.contextHigh) && h.contextHigh > 0 && h.contextHigh <= h.contextMax))
+        return "its context range " + number(h.contextHigh) + " is not positive or exceeds its maximum";
     if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
     return "";
 }
@@ -184,6 +187,7 @@ PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
     info_.contextMax = h.contextMax;
     info_.vScale = h.vScale;
     info_.minStrength = h.minStrength;
+    info_.contextHigh = h.contextHigh;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
     preadAll(fd_.get(), buf.data(), h.maskSize, h.maskOffset, path, "mask grid");

@@ -64,4 +64,47 @@ void dilatePlane(BitPlane& p, int dx, int dy) {
     }
 }
 
+BitPlane cellsWithFlaggedCorner(const BitPlane& n0, const BitPlane& n1) {
+    BitPlane c(n0.nx - 1, n0.ny - 1);
+    if (c.nx <= 0 || c.ny <= 0) return c;
+    std::vector<std::uint64_t> any(static_cast<std::size_t>(n0.words)), next(any);
+    const std::uint64_t tail = tailMask(c.nx);
+    for (int j = 0; j < c.ny; ++j) {
+        for (int w = 0; w < n0.words; ++w)
+            any[std::size_t(w)] = n0.row(j)[w] | n0.row(j + 1)[w] | n1.row(j)[w] | n1.row(j + 1)[w];
+        shiftDown1(any.data(), n0.words, next.data());
+        std::uint64_t* o = c.row(j);
+        for (int w = 0; w < c.words; ++w) o[w] = any[std::size_t(w)] | next[std::size_t(w)];
+        o[c.words - 1] &= tail;
+    }
+    return c;
+}
+
+RunPlane RunPlane::of(const BitPlane& p) {
+    RunPlane r;
+    r.nx = p.nx;
+    r.ny = p.ny;
+    for (int j = 0; j < p.ny; ++j)
+        for (int i = 0; i < p.nx;) {
+            if (!p.get(i, j)) {
+                // Whole empty words at once: most of a solid plane is fluid.
+                if ((i & 63) == 0 && p.row(j)[i >> 6] == 0) i += 64;
+                else ++i;
+                continue;
+            }
+            int e = i;
+            while (e + 1 < p.nx && p.get(e + 1, j)) ++e;
+            r.runs.insert(r.runs.end(), {j, i, e});
+            i = e + 1;
+        }
+    return r;
+}
+
+BitPlane RunPlane::bits() const {
+    BitPlane p(nx, ny);
+    for (std::size_t q = 0; q + 2 < runs.size(); q += 3)
+        for (int i = runs[q + 1]; i <= runs[q + 2]; ++i) p.set(i, runs[q]);
+    return p;
+}
+
 }  // namespace pv

@@ -30,4 +30,16 @@ void shiftDown1(const std::uint64_t* in, int words, std::uint64_t* out);
 // same OR across dz planes it is exactly dilateBox on the byte mask.
 void dilatePlane(BitPlane& p, int dx, int dy);
 
+// The cells of a cell plane (nx - 1 by ny - 1) with a flagged corner, from the node flags of its two node planes.
+BitPlane cellsWithFlaggedCorner(const BitPlane& nodes0, const BitPlane& nodes1);
+
+// A plane kept as its runs of set bits, for planes that are mostly empty and must wait (the converter's solid cells
+// while the strength hysteresis resolves): a few words per run instead of a bit per cell.
+struct RunPlane {
+    int nx = 0, ny = 0;
+    std::vector<int> runs;  // (row, first, last) triples
+    static RunPlane of(const BitPlane& p);
+    BitPlane bits() const;
+};
+
 }  // namespace pv

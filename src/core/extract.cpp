@@ -129,7 +129,9 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
 
     // Each face point lies in the cells on both sides of every face that found it (a cluster on a cell edge
     // was found by the faces meeting there, so it joins all their cells).
+    // No line runs through a cell with a corner that is no fluid (README, "Solids"): it ends on the fluid's face.
     const std::size_t cx = std::size_t(dims[0] - 1), cy = std::size_t(dims[1] - 1);
+    const FieldBox vb = FieldBox::of(fs.v), wb = FieldBox::of(fs.w);
     std::vector<std::pair<std::size_t, int>> cellOf;
     for (std::size_t i = 0; i < cands.size(); ++i) {
         const FaceId& id = kept[cands[i].face];
@@ -137,6 +139,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             int c[3] = {id.n[0], id.n[1], id.n[2]};
             c[id.axis] += side;
             if (c[id.axis] < 0 || c[id.axis] > dims[id.axis] - 2) continue;
+            if (!cellFluid(vb, wb, c[0], c[1], c[2])) continue;
             cellOf.push_back({(std::size_t(c[2]) * cy + std::size_t(c[1])) * cx + std::size_t(c[0]), cluster[i]});
         }
     }

@@ -48,6 +48,16 @@ public:
         if (c[axis_] >= dims[axis_] - 1) { c[axis_] -= 1; tn_ = 1.f; }  // the top face of the last cell
         cell_ = pvk::ivec3(c[0], c[1], c[2]);
         data_ = src.cell(cell_);
+        // Beside a cell that is no fluid (README, "Solids"), the cell on the face's other side, whose J is defined.
+        if (!pvk::pv_cell_fluid(data_) && tn_ == 0.f && c[axis_] > 0) {
+            c[axis_] -= 1;
+            const pvk::pv_cell below = src.cell(pvk::ivec3(c[0], c[1], c[2]));
+            if (pvk::pv_cell_fluid(below)) {
+                cell_ = pvk::ivec3(c[0], c[1], c[2]);
+                data_ = below;
+                tn_ = 1.f;
+            }
+        }
         for (int n = 0; n < 8; ++n) data_.w[n] *= wUnit;
     }
 

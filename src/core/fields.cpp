@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/jacobian_rows.h"
+#include "core/value_histogram.h"
 
 namespace pv {
 
@@ -23,11 +25,21 @@ void forEachSlab(int nz, F&& f) {
 
 double rmsNorm(const Grid& g) {
     // Per-slice sums added in slice order: the same bits whether the grid is whole or streamed in slabs.
-    std::vector<double> slices(std::size_t(g.dims()[2]));
-    forEachSlab(g.dims()[2], [&](int k) { slices[std::size_t(k)] = sliceSumSquares(g, k); });
+    const int nz = g.dims()[2];
+    std::vector<double> slices(std::size_t(nz), 0.0);
+    std::vector<std::uint64_t> nodes(std::size_t(nz), 0);
+    const std::size_t plane = std::size_t(g.dims()[0]) * g.dims()[1];
+    forEachSlab(nz, [&](int k) {
+        slices[std::size_t(k)] = sliceSumSquares(g, k);
+        nodes[std::size_t(k)] = fluidNodes(g.data.data() + std::size_t(k) * plane * g.components, plane, g.components);
+    });
     double sum = 0;
-    for (double x : slices) sum += x;
-    return std::sqrt(sum / double(g.lattice.nodeCount()));
+    std::uint64_t count = 0;
+    for (int k = 0; k < nz; ++k) {
+        sum += slices[std::size_t(k)];
+        count += nodes[std::size_t(k)];
+    }
+    return count > 0 ? std::sqrt(sum / double(count)) : 0.0;
 }
 
 }  // namespace
@@ -35,12 +47,20 @@ double rmsNorm(const Grid& g) {
 double sumSquares(const float* p, std::size_t n) {
     // Four running sums: one add chain was latency-bound (seconds at 1024^3). The order is fixed, so the dense
     // path and the converter, which share this function, still agree to the bit.
+    // Nodes that are no fluid (NaN, README "Solids") add nothing; finite values add what they always did.
+    auto sq = [](float x) { return std::isfinite(x) ? double(x) * x : 0.0; };
     double acc[4] = {0, 0, 0, 0};
     std::size_t i = 0;
     for (; i + 4 <= n; i += 4)
-        for (int q = 0; q < 4; ++q) acc[q] += double(p[i + q]) * p[i + q];
-    for (; i < n; ++i) acc[0] += double(p[i]) * p[i];
+        for (int q = 0; q < 4; ++q) acc[q] += sq(p[i + q]);
+    for (; i < n; ++i) acc[0] += sq(p[i]);
     return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+std::uint64_t fluidNodes(const float* p, std::size_t nodes, int components) {
+    std::uint64_t n = 0;
+    for (std::size_t i = 0; i < nodes; ++i) n += std::isfinite(p[i * std::size_t(components)]);
+    return n;
 }
 
 double sliceSumSquares(const Grid& g, int k) {
@@ -132,6 +152,18 @@ void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
         for (int q = 0; q < count; ++q) context[q] = vorticityOf(&Jv[std::size_t(9) * q]);
     if (swirl)
         for (int q = 0; q < count; ++q) swirl[q] = swirlOf(&Jv[std::size_t(9) * q]);
+    // Nodes that are no fluid (NaN in v, README "Solids") keep NaN in w and no context: the volume is clear there.
+    auto finite3 = [](const float* x) { return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]); };
+    for (int q = 0; q < count; ++q) {
+        if (finite3(p + 3 * q) && finite3(w + 3 * q)) {
+            if (context && !std::isfinite(context[q])) context[q] = 0.f;  // a user's w beside a node without J
+            if (swirl && !std::isfinite(swirl[q])) swirl[q] = 0.f;
+            continue;
+        }
+        for (int c = 0; c < 3; ++c) w[3 * q + c] = std::numeric_limits<float>::quiet_NaN();
+        if (context) context[q] = 0.f;
+        if (swirl) swirl[q] = 0.f;
+    }
 }
 
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl) {
@@ -179,8 +211,15 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
     fs.vScale = sv;
     float cmax = 0;
-    for (float x : fs.context.data) cmax = std::max(cmax, x);
+    ValueHistogram h;
+    for (std::size_t q = 0; q < fs.context.data.size(); ++q) {
+        const float x = fs.context.data[q];
+        cmax = std::max(cmax, x);
+        if (std::isfinite(fs.v.data[3 * q])) h.add(x);
+    }
     fs.contextMax = cmax > 0 ? cmax : 1.0;
+    const double high = h.quantile(kContextQuantile);
+    fs.contextHigh = high > 0 ? std::min(high, fs.contextMax) : fs.contextMax;
     return fs;
 }
 

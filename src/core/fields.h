@@ -1,5 +1,6 @@
 // Derived fields by finite differences: J, a = Jv, b = (grad a) v, vorticity and swirling strength.
 #pragma once
+#include <cstdint>
 #include <string>
 
 #include "core/grid.h"
@@ -21,8 +22,12 @@ Grid swirlingStrength(const Grid& J);
 
 // Sum of squares of every component in z-slice k: the building block of the residual scale fScale.
 double sliceSumSquares(const Grid& g, int k);
-// The same sum over n floats, in order: what the converter adds up per streamed plane.
+// The same sum over n floats, in order: what the converter adds up per streamed plane. Non-finite values (the
+// marks of nodes that are no fluid) add nothing.
 double sumSquares(const float* p, std::size_t n);
+// The nodes of `nodes` (components floats each) that hold flow: those whose first value is finite. The rms norms
+// divide by these, so a solid does not dilute them.
+std::uint64_t fluidNodes(const float* p, std::size_t nodes, int components);
 
 // Which second field w the PV problem v || w uses.
 struct WChoice {
@@ -39,7 +44,8 @@ struct FieldSet {
     Grid context;
     double fScale = 1;  // rms|v| * rms|w|: the unit of the relative residuals
     double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
-    double contextMax = 1;
+    double contextMax = 1;   // the context scalar's peak
+    double contextHigh = 1;  // its kContextQuantile quantile over the fluid nodes: the transfer function's default top
 };
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
@@ -48,6 +54,10 @@ struct FieldSet {
 // flow, where a = Jv almost vanishes and v || a holds by rounding.
 constexpr double kDefaultMinStrength = 0.1;
 float strengthRate(double minStrength, double vScale, const Lattice& L);
+// The criterion's hysteresis (core/cell_components.h): a line's cells are kept down to the rate, but only when some
+// of them reach kStrongFactor times it. A weak line, one that only hovers about the threshold, is dropped whole
+// instead of breaking into the pieces where it passes.
+constexpr float kStrongFactor = 2.0f;
 
 // w, vorticity magnitude and (optionally) swirling strength of v, without the whole-grid statistics.
 struct Derived {

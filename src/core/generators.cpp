@@ -105,6 +105,29 @@ Vec3d borromean(const Vec3d& p) {
     return out;
 }
 
+// A compact vortex in a uniform stream, with weak smooth modes beside it: the strength criterion's test (README,
+// "Lines are features"). The vortex, v_theta = A r exp(-r^2 / rc^2) about the x axis, carries no circulation
+// beyond its core, so it stays compact; its line runs along the axis with |J| ~ 2A. The modes are three plane
+// waves (divergence-free, oblique wave vectors of length k, amplitudes 1% of the stream), so their PV lines are
+// generic curves, none crossing another, with |J| ~ 0.01 k between 0 and sqrt 3 times that: on [-1, 1]^3 around
+// the rate of --min-strength 0.1 (0.1 rms|v| / 2), above it along some stretches of a line and below it along
+// others. Such lines are what a threshold must drop whole instead of cutting up.
+Vec3d weakModes(const Vec3d& p) {
+    const double A = 2.0, rc = 0.12, k = 5.0, eps = 0.01;
+    // Unit wave directions n and amplitudes e perpendicular to them, with phases.
+    static const double n[3][3] = {{0.48, 0.6, 0.64}, {0.6, -0.64, 0.48}, {-0.64, 0.48, 0.6}};
+    static const double e[3][3] = {{-0.740, 0.669, -0.072}, {-0.669, -0.072, 0.740}, {0.654, 0.751, 0.097}};
+    static const double phase[3] = {0.3, 1.7, 2.9};
+    const double y = p[1], z = p[2];
+    const double g = A * std::exp(-(y * y + z * z) / (rc * rc));
+    Vec3d v{1.0, -g * z, g * y};
+    for (int q = 0; q < 3; ++q) {
+        const double s = std::sin(k * (n[q][0] * p[0] + n[q][1] * p[1] + n[q][2] * p[2]) + phase[q]);
+        for (int a = 0; a < 3; ++a) v[a] += eps * e[q][a] * s;
+    }
+    return v;
+}
+
 }  // namespace
 
 const std::vector<GeneratorInfo>& generators() {
@@ -114,6 +137,7 @@ const std::vector<GeneratorInfo>& generators() {
         {"tornado", "Crawfis' tornado on the unit cube", {128, 128, 128}, {0, 0, 0}, {1, 1, 1}},
         {"abc", "ABC flow, A=sqrt3 B=sqrt2 C=1: dense PV lines", {128, 128, 128}, {0, 0, 0}, {2 * kPi, 2 * kPi, 2 * kPi}},
         {"borromean", "Borromean rings of three elliptic flux tubes", {128, 128, 128}, {-kPi, -kPi, -kPi}, {kPi, kPi, kPi}},
+        {"weak-modes", "a compact vortex in a uniform stream beside weak (1%) smooth modes", {64, 64, 64}, {-1, -1, -1}, {1, 1, 1}},
     };
     return list;
 }
@@ -130,6 +154,7 @@ Vec3d evaluate(const std::string& name, const Vec3d& x, double time) {
     if (name == "tornado") return tornado(x, time);
     if (name == "abc") return abc(x);
     if (name == "borromean") return borromean(x);
+    if (name == "weak-modes") return weakModes(x);
     throw Error("unknown data set '" + name + "'");
 }
 

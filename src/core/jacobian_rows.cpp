@@ -62,6 +62,35 @@ void applyRun(Stencil st, const float* p, std::ptrdiff_t s, int count, double h,
     }
 }
 
+inline bool finite3(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+
+// d/dx_axis at node n (whole-lattice indices) from the flow nodes within two of it only: where the stencil of
+// stencilFor reads a node that is no fluid (NaN, README "Solids"), the widest difference that stays in the fluid,
+// second order at most, as a wall-resolving solver's own. No such pair or neighbour leaves the derivative NaN.
+// The reach stays within the two nodes the converter's windows hold beyond the derived range.
+void fluidDerivative(const FieldBox& v, int axis, const int n[3], double h, float* out) {
+    const float* p = v.at(n[0], n[1], n[2]);
+    if (!finite3(p)) return;
+    const std::ptrdiff_t s = axis == 0 ? 3 : axis == 1 ? std::ptrdiff_t(3) * v.size[0]
+                                                      : std::ptrdiff_t(3) * v.size[0] * v.size[1];
+    auto ok = [&](int off) {
+        const int m = n[axis] + off;
+        return m >= 0 && m < v.whole[axis] && finite3(p + off * s);
+    };
+    const bool m2 = ok(-2), m1 = ok(-1), p1 = ok(1), p2 = ok(2);
+    auto f = [&](int off, int c) { return double(p[off * s + c]); };
+    for (int c = 0; c < 3; ++c) {
+        double d;
+        if (m1 && p1) d = (f(1, c) - f(-1, c)) / (2 * h);
+        else if (p1 && p2) d = (-3 * f(0, c) + 4 * f(1, c) - f(2, c)) / (2 * h);
+        else if (m1 && m2) d = (3 * f(0, c) - 4 * f(-1, c) + f(-2, c)) / (2 * h);
+        else if (p1) d = (f(1, c) - f(0, c)) / h;
+        else if (m1) d = (f(0, c) - f(-1, c)) / h;
+        else return;
+        out[c] = float(d);
+    }
+}
+
 }  // namespace
 
 void jacobianRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, float* M) {
@@ -87,6 +116,13 @@ void jacobianRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, 
     }
     applyRun(stencilFor(j, n[1]), p, sy, floats, spacing[1], d[1]);
     applyRun(stencilFor(k, n[2]), p, sz, floats, spacing[2], d[2]);
+    // A stencil that read a node of a solid gave NaN: only there, differences within the fluid instead.
+    for (int a = 0; a < 3; ++a)
+        for (int q = 0; q < count; ++q)
+            if (!finite3(d[a] + 3 * q)) {
+                const int node[3] = {i0 + q, j, k};
+                fluidDerivative(v, a, node, spacing[a], d[a] + 3 * q);
+            }
     for (int q = 0; q < count; ++q)
         for (int c = 0; c < 3; ++c)
             for (int a = 0; a < 3; ++a) M[9 * q + 3 * c + a] = d[a][3 * q + c];

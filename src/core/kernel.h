@@ -106,8 +106,8 @@ namespace pvk {
 static_assert(sizeof(vec3) == 12 && sizeof(ivec3) == 12 && sizeof(vec4) == 16, "dialect vectors are tightly packed");
 static_assert(sizeof(pv_grid) == 48, "pv_grid layout changed");
 static_assert(sizeof(pv_newton_params) == 28, "pv_newton_params layout changed");
-static_assert(sizeof(pv_render_params) == 184, "pv_render_params layout changed");
-static_assert(sizeof(pv_frame) == 272, "pv_frame layout changed");
+static_assert(sizeof(pv_render_params) == 192, "pv_render_params layout changed");
+static_assert(sizeof(pv_frame) == 280, "pv_frame layout changed");
 static_assert(sizeof(pv_ray_state) == 48, "pv_ray_state layout changed");
 static_assert(sizeof(pv_out_pixel) == 24, "pv_out_pixel layout changed");
 static_assert(PV_BRICK_FLOATS == 8 * PV_BRICK_NODES && PV_BRICK_NODES == PV_BRICK_DIM * PV_BRICK_DIM * PV_BRICK_DIM,

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/cell_components.h"
 #include "core/error.h"
 
 namespace pv {
@@ -58,7 +59,9 @@ std::size_t FaceFlags::faceIndex(int axis, int i, int j, int k) const {
 
 void signCodeRow(const float* v, const float* w, int count, std::uint8_t* out) {
     for (int q = 0; q < count; ++q, v += 3, w += 3)
-        out[q] = std::uint8_t(pvk::pv_sign_code(pvk::vec3(v[0], v[1], v[2]), pvk::vec3(w[0], w[1], w[2])));
+        out[q] = std::isfinite(v[0]) && std::isfinite(w[0])
+                     ? std::uint8_t(pvk::pv_sign_code(pvk::vec3(v[0], v[1], v[2]), pvk::vec3(w[0], w[1], w[2])))
+                     : kNoFluidCode;
 }
 
 void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axis, int i0, int j, int k, int count,
@@ -75,13 +78,21 @@ void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axi
     // one component's hull test.
     thread_local std::vector<std::uint8_t> faceCode;
     faceCode.resize(std::size_t(count));
-    for (int q = 0; q < count; ++q) faceCode[std::size_t(q)] = C[q] & C[q + c1] & C[q + c2] & C[q + c3];
+    // A corner that is no fluid culls the face (no normal code has kNoFluidCode's bit, so none ANDs to it).
+    for (int q = 0; q < count; ++q) {
+        const std::uint8_t a = C[q], b = C[q + c1], c = C[q + c2], d = C[q + c3];
+        faceCode[std::size_t(q)] = ((a | b | c | d) & kNoFluidCode) ? kNoFluidCode : std::uint8_t(a & b & c & d);
+    }
     const std::ptrdiff_t voff[4] = {0, vs[ua], vs[va], vs[ua] + vs[va]};
     const std::ptrdiff_t woff[4] = {0, ws[ua], ws[va], ws[ua] + ws[va]};
     const float* V = v.at(i0, j, k);
     const float* W = w.at(i0, j, k);
     for (int q = 0; q < count; ++q) {
         int code = faceCode[std::size_t(q)];
+        if (code == kNoFluidCode) {
+            out[q] = 0;
+            continue;
+        }
         if (code == 0) {
             out[q] = 1;
             continue;
@@ -192,18 +203,104 @@ void clearWeakCells(BitPlane& cells, const FieldBox& v, int k, const Lattice& L,
     });
 }
 
-void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate) {
-    if (!(minRate > 0)) return;
+bool cellFluid(const FieldBox& v, const FieldBox& w, int i, int j, int k) {
+    for (int n = 0; n < 8; ++n) {
+        const int a = i + (n & 1), b = j + ((n >> 1) & 1), c = k + ((n >> 2) & 1);
+        if (!std::isfinite(v.at(a, b, c)[0]) || !std::isfinite(w.at(a, b, c)[0])) return false;
+    }
+    return true;
+}
+
+namespace {
+
+// The cells lines are drawn in (1: a candidate of a kept group) and the cells the mask must never hold (1: no
+// fluid, or a candidate of a dropped group), per cell x fastest; counts into m.
+void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m, std::vector<std::uint8_t>& raw,
+               std::vector<std::uint8_t>& exclude, const std::function<bool(int, int, int)>& active = {}) {
     const Dims& n = ff.dims;
-    const Dims c{n[0] - 1, n[1] - 1, n[2] - 1};
-    const FieldBox v = FieldBox::of(fs.v);
+    m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
+    const Dims& c = m.cells;
+    std::size_t total = std::size_t(c[0]) * c[1] * c[2];
+    // Per cell: 1 a candidate, 2 also strong (hysteresis), 4 no fluid.
+    raw.assign(total, 0);
+    const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
-    std::vector<std::uint8_t> strong(std::size_t(c[0]) * c[1] * c[2]);
-    auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
-    tbb::parallel_for(0, c[2], [&](int k) {
-        for (int j = 0; j < c[1]; ++j)
-            for (int i = 0; i < c[0]; ++i) strong[cell(i, j, k)] = cellStrong(v, i, j, k, inv, minRate) ? 1 : 0;
+    tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
+        for (int k = r.begin(); k != r.end(); ++k)
+            for (int j = 0; j < c[1]; ++j)
+                for (int i = 0; i < c[0]; ++i) {
+                    if (!cellFluid(v, w, i, j, k)) {
+                        raw[m.cellIndex(i, j, k)] = 4;
+                        continue;
+                    }
+                    bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
+                               ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
+                    if (!any || !cellStrong(v, i, j, k, inv, minRate)) continue;
+                    raw[m.cellIndex(i, j, k)] = minRate > 0 && cellStrong(v, i, j, k, inv, kStrongFactor * minRate) ? 3 : 1;
+                }
     });
+    exclude.assign(total, 0);
+    for (std::size_t q = 0; q < total; ++q) {
+        exclude[q] = raw[q] == 4;
+        m.solidCells += raw[q] == 4;
+        raw[q] = raw[q] == 4 ? 0 : raw[q];
+    }
+    if (active) {
+        for (int k = 0; k < c[2]; ++k)
+            for (int j = 0; j < c[1]; ++j)
+                for (int i = 0; i < c[0]; ++i) {
+                    std::uint8_t& x = raw[m.cellIndex(i, j, k)];
+                    if (x && !active(i, j, k)) x = 0;
+                }
+    } else if (minRate > 0) {
+        // The same groups the converter finds, plane by plane through the same class.
+        CellComponents groups(c);
+        const std::size_t plane = std::size_t(c[0]) * c[1];
+        std::vector<std::uint8_t> bytes(static_cast<std::size_t>(c[0]));
+        for (int k = 0; k < c[2]; ++k) {
+            BitPlane cand(c[0], c[1]), strong(c[0], c[1]), fx(c[0] + 1, c[1]), fy(c[0], c[1] + 1), fz(c[0], c[1]);
+            for (int j = 0; j < c[1]; ++j) {
+                const std::uint8_t* row = &raw[std::size_t(k) * plane + std::size_t(j) * c[0]];
+                for (int i = 0; i < c[0]; ++i) bytes[std::size_t(i)] = row[i] & 1;
+                packBits(bytes.data(), c[0], cand.row(j));
+                for (int i = 0; i < c[0]; ++i) bytes[std::size_t(i)] = (row[i] >> 1) & 1;
+                packBits(bytes.data(), c[0], strong.row(j));
+                for (int i = 0; i <= c[0]; ++i)
+                    if (ff.mayVanish(0, i, j, k)) fx.set(i, j);
+                for (int i = 0; i < c[0]; ++i) {
+                    if (ff.mayVanish(2, i, j, k)) fz.set(i, j);
+                    if (ff.mayVanish(1, i, j, k)) fy.set(i, j);
+                }
+            }
+            for (int i = 0; i < c[0]; ++i)
+                if (ff.mayVanish(1, i, c[1], k)) fy.set(i, c[1]);
+            groups.addPlane(cand, strong, fx, fy, fz);
+        }
+        groups.resolve();
+        for (int k = 0; k < c[2]; ++k) {
+            BitPlane kept, dropped;
+            groups.plane(k, kept, dropped);
+            for (int j = 0; j < c[1]; ++j)
+                for (int i = 0; i < c[0]; ++i) {
+                    const std::size_t q = std::size_t(k) * plane + std::size_t(j) * c[0] + std::size_t(i);
+                    raw[q] = kept.get(i, j) ? 1 : 0;
+                    exclude[q] |= dropped.get(i, j) ? 1 : 0;
+                }
+        }
+        m.droppedCells = groups.droppedCells();
+    }
+    for (auto& x : raw) x = x != 0;
+}
+
+}  // namespace
+
+void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate, const std::function<bool(int, int, int)>& active) {
+    const Dims& n = ff.dims;
+    PvMask m;
+    std::vector<std::uint8_t> strong, exclude;
+    lineCells(fs, ff, minRate, m, strong, exclude, active);
+    const Dims& c = m.cells;
+    auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
     for (int a = 0; a < 3; ++a)
         tbb::parallel_for(0, a == 2 ? n[2] : c[2], [&](int k) {
             const int hj = a == 1 ? n[1] : c[1], hi = a == 0 ? n[0] : c[0];
@@ -229,28 +326,18 @@ PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
 
 PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
     PvMask m;
-    const Dims& n = ff.dims;
-    m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
+    std::vector<std::uint8_t> raw, exclude;
+    lineCells(fs, ff, minRate, m, raw, exclude);
     const Dims& c = m.cells;
-    std::size_t total = std::size_t(c[0]) * c[1] * c[2];
-    std::vector<std::uint8_t> raw(total, 0);
-    const FieldBox v = FieldBox::of(fs.v);
-    const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
-    tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k != r.end(); ++k)
-            for (int j = 0; j < c[1]; ++j)
-                for (int i = 0; i < c[0]; ++i) {
-                    bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
-                               ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
-                    raw[m.cellIndex(i, j, k)] = any && cellStrong(v, i, j, k, inv, minRate) ? 1 : 0;
-                }
-    });
+    const std::size_t total = raw.size();
     std::size_t rawCount = 0;
     for (auto x : raw) rawCount += x;
     m.rawFraction = double(rawCount) / double(total);
 
     if (radius > 0 || !(radius >= 0)) m.dilation = maskDilation(radius, fs.v.lattice);
     dilateBox(raw, c, m.dilation);
+    for (std::size_t q = 0; q < total; ++q)
+        if (exclude[q]) raw[q] = 0;
     m.active = std::move(raw);
     std::size_t activeCount = 0;
     for (auto x : m.active) activeCount += x;

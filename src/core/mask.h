@@ -1,6 +1,7 @@
 // The PV mask: Bernstein face culling, one test per face, and the per-cell flag dilated by the tube radius.
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "core/cell_bits.h"
@@ -37,7 +38,9 @@ struct CodeBox {
     }
 };
 
-// The sign codes of `count` consecutive nodes, from their v and w (3 floats each).
+// The sign codes of `count` consecutive nodes, from their v and w (3 floats each); kNoFluidCode for a node whose v
+// or w is not finite (a solid or blanked node, README "Solids"): a face touching one is culled.
+constexpr std::uint8_t kNoFluidCode = 0x40;
 void signCodeRow(const float* v, const float* w, int count, std::uint8_t* out);
 
 // The flags of `count` faces with normal `axis` along x from node (i0, j, k): out[q] for the face at (i0 + q, j, k).
@@ -51,6 +54,8 @@ struct PvMask {
     Dims dilation{0, 0, 0};             // cells added in each axis
     double rawFraction = 0;             // active cells before dilation
     double activeFraction = 0;          // after dilation
+    std::uint64_t solidCells = 0;       // cells with a corner that is no fluid: never active
+    std::uint64_t droppedCells = 0;     // candidates of weak lines the strength hysteresis dropped: never active
     std::size_t cellIndex(int i, int j, int k) const { return (std::size_t(k) * cells[1] + j) * cells[0] + i; }
     bool at(int i, int j, int k) const { return active[cellIndex(i, j, k)] != 0; }
 };
@@ -62,9 +67,11 @@ bool cellStrong(const FieldBox& v, int i, int j, int k, const pvk::vec3& invSpac
 // Clears the bits of cell plane k whose cells fail the strength criterion; v must hold node planes k and k + 1.
 void clearWeakCells(BitPlane& cells, const FieldBox& v, int k, const Lattice& L, float minRate);
 
-// Keeps only the faces next to a cell that passes the strength criterion: the explicit extraction then finds
-// the lines the renderer draws.
-void keepStrongFaces(FaceFlags& faces, const FieldSet& fs, float minRate);
+// Keeps only the faces next to a cell lines are drawn in (a candidate of a kept group, see computeMask): the
+// explicit extraction then finds the lines the renderer draws. With `active` (a container's mask, whose groups the
+// converter resolved over the whole field), the candidates that the mask holds instead.
+void keepStrongFaces(FaceFlags& faces, const FieldSet& fs, float minRate,
+                     const std::function<bool(int, int, int)>& active = {});
 
 // Dilates a dense per-cell flag array (x fastest, dims c) by d[a] cells along each axis.
 void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
@@ -75,8 +82,14 @@ void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d);
 // size can be meant.
 Dims maskDilation(double radius, const Lattice& L);
 
-// A cell is active when any of its six faces may vanish and it passes the strength criterion at minRate (0: every
-// cell passes); then the mask is dilated by `radius` (world units).
+// Whether all 8 corners of cell (i, j, k) hold flow (finite v and w).
+bool cellFluid(const FieldBox& v, const FieldBox& w, int i, int j, int k);
+
+// A cell is a candidate when any of its six faces may vanish, its corners are fluid and it passes the strength
+// criterion at minRate (0: every cell passes); with minRate > 0 only the candidates of groups that reach
+// kStrongFactor * minRate stay (CellComponents). These are dilated by `radius` (world units), and then the cells
+// that are no fluid and the dropped candidates are cleared again: the kernel accepts a root only in a candidate cell
+// that is active, so a dropped line is never drawn, whatever the skip mode (shaders/pv_raycast.h, pv_try_seed).
 PvMask computeMask(const FieldSet& fs, double radius, float minRate = 0);
 PvMask computeMask(const FieldSet& fs, const FaceFlags& faces, double radius, float minRate = 0);
 

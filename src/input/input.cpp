@@ -21,6 +21,7 @@ ReaderOptions readerOptions(const InputOptions& in) {
     ro.array = in.array;
     ro.grid = in.grid;
     ro.dt = in.dt;
+    ro.maskArray = in.maskArray;
     return ro;
 }
 
@@ -37,34 +38,40 @@ ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
     return [path = in.input, ro] { return openVolume(path, ro); };
 }
 
-FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW) {
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW, bool nanAsSolid) {
     if (v.components() != 3)
         throw Error("'" + name + "' holds " + std::to_string(v.components()) +
                     " components per node; a velocity field needs 3");
     checkDims(v.lattice().dims, 3);  // the dense path holds the whole field: refuse before allocating
-    Grid g = readVolume(v);
-    std::size_t bad = countNonFinite(g);
-    if (bad) throw Error("'" + name + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+    const NanPolicy nan = nanAsSolid ? NanPolicy::Solid : NanPolicy::Refuse;
+    auto read = [&](VolumeReader& r, const std::string& what) {
+        Grid g(r.lattice(), r.components());
+        const MarkCounts m = readMarked(r, 0, r.lattice().dims[2], g.data.data(), nan);
+        if (m.nonFinite)
+            throw Error("'" + what + "' contains " + std::to_string(m.nonFinite) +
+                        " NaN/Inf values; refusing (--nan-as-solid leaves their nodes out as no fluid)");
+        return g;
+    };
+    Grid g = read(v, name);
     if (w.kind != WChoice::File) return deriveFields(std::move(g), w);
     if (!userW) throw Error("w file '" + w.path + "' was not loaded");
-    Grid user = readVolume(*userW);
-    bad = countNonFinite(user);
-    if (bad) throw Error("'" + w.path + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+    Grid user = read(*userW, w.path);
     return deriveFields(std::move(g), w, &user);
 }
 
 FieldSet loadFields(const InputOptions& in, bool timeSeries) {
     auto reader = inputFactory(in, timeSeries)();
     WChoice w = WChoice::parse(in.w);
-    if (w.kind != WChoice::File) return loadFields(*reader, in.input, w, nullptr);
+    if (w.kind != WChoice::File) return loadFields(*reader, in.input, w, nullptr, in.nanAsSolid);
     // A raw w shares v's geometry unless the command line says otherwise.
     ReaderOptions ro = readerOptions(in);
     ro.dims = reader->lattice().dims;
     ro.haveDims = true;
     ro.origin = reader->lattice().origin;
     ro.spacing = reader->lattice().spacing;
+    ro.maskArray.clear();  // the mask belongs to v
     auto wr = openVolume(w.path, ro);
-    return loadFields(*reader, in.input, w, wr.get());
+    return loadFields(*reader, in.input, w, wr.get(), in.nanAsSolid);
 }
 
 }  // namespace pv

@@ -20,6 +20,8 @@ struct InputOptions {
     std::string array;       // .vti/.vtk: point array name
     std::string grid;        // .vdb: grid name
     double dt = 1;           // 2D time series: time step between frames
+    std::string maskArray;   // --mask-array: which nodes hold flow (ReaderOptions::maskArray)
+    bool nanAsSolid = false; // --nan-as-solid: NaN/Inf mark nodes that are no fluid instead of refusing the input
 };
 
 
@@ -32,7 +34,9 @@ ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);
 FieldSet loadFields(const InputOptions& in, bool timeSeries);
 
 // The same from open readers (any source, e.g. arrays in memory): v from `v`, named `name` in messages, and for
-// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its words.
-FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW);
+// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its
+// words; NaN and Inf are refused unless nanAsSolid makes them the marks of nodes that are no fluid.
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW,
+                    bool nanAsSolid = false);
 
 }  // namespace pv

@@ -20,9 +20,11 @@ ConvertOptions convertOptions(const InputOptions& in, double radius) {
     if (o.w.kind == WChoice::File) {
         InputOptions win = in;
         win.input = o.w.path;
+        win.maskArray.clear();  // the mask belongs to v
         o.openW = inputFactory(win, false);
     }
     o.radius = radius;
+    o.nanAsSolid = in.nanAsSolid;
     o.provenance = "input: " + in.input + "\n";
     return o;
 }
@@ -31,14 +33,15 @@ namespace {
 
 // The device renders bricks, so a dense input becomes a container in the temp folder. It is unlinked as soon as it
 // is open: the descriptor keeps its bytes readable, and nothing is left behind however the process ends later.
-std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o, bool progress) {
+std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o, double minStrength,
+                                                  bool progress) {
     static std::atomic<int> serial{0};
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("pvcast-render-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".pvb"))
                                  .string();
     o.progress = progress;
-    // Every cell, whatever the strength criterion: a frame may ask for any, and the kernel applies it per cell.
-    o.minStrength = 0;
+    // The frame's criterion: its hysteresis groups the whole field's cells, which the kernel cannot do per cell.
+    o.minStrength = minStrength;
     convertToPvb(open, path, o);
     std::shared_ptr<const PvbFile> file;
     try {
@@ -62,28 +65,30 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     ReaderFactory open = inputFactory(in, timeSeries);
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
-    s.convert = [open, in, progress](double radius) {
-        return temporaryContainer(open, convertOptions(in, radius), progress);
+    s.convert = [open, in, progress](double radius, double minStrength) {
+        return temporaryContainer(open, convertOptions(in, radius), minStrength, progress);
     };
     return s;
 }
 
-Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress) {
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress,
+                  bool nanAsSolid) {
     if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
     Scene s;
     s.lattice = open()->lattice();
-    s.fields = [open, name, w, openW] {
+    s.fields = [open, name, w, openW, nanAsSolid] {
         auto v = open();
         auto user = w.kind == WChoice::File ? openW() : nullptr;
-        return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get()));
+        return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get(), nanAsSolid));
     };
-    s.convert = [open, name, w, openW, progress](double radius) {
+    s.convert = [open, name, w, openW, progress, nanAsSolid](double radius, double minStrength) {
         ConvertOptions o;
         o.w = w;
+        o.nanAsSolid = nanAsSolid;
         o.openW = openW;
         o.radius = radius;
         o.provenance = "input: " + name + "\n";
-        return temporaryContainer(open, o, progress);
+        return temporaryContainer(open, o, minStrength, progress);
     };
     return s;
 }

@@ -19,6 +19,8 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress);
 
 // The scene of fields from any readers (arrays in memory): `open` gives v's reader, named `name` in messages; w as
 // the converter takes it, `openW` giving the second field for w = file. Loads nothing until the renderer asks.
-Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress);
+// nanAsSolid: NaN and Inf mark nodes that are no fluid (--nan-as-solid) instead of refusing the input.
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress,
+                  bool nanAsSolid = false);
 
 }  // namespace pv

@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "core/fields.h"
 #include "core/mask.h"
+#include "core/value_histogram.h"
+#include "render/annotate.h"
 #include "render/cpu_renderer.h"
 #include "render/paged_cpu_renderer.h"
 
@@ -61,7 +63,15 @@ struct FrameRenderer::Impl {
     // A container (the scene's, or the dense input converted for the device at fileRadius) and what of it is
     // resident under `plan`: decoded bricks (CPU in-core), an uploaded pool (Vulkan), or a pager and its pool.
     std::shared_ptr<const PvbFile> file;
-    double fileRadius = 0;
+    double fileRadius = 0, fileStrength = -1;
+    bool contextLogged = false;
+    pvk::pv_render_params lastParams{};  // the last frame's kernel block: what its annotations draw
+    // What the context volume's default transfer function spans, once per renderer (-v).
+    void logContext(double high, double peak) {
+        log("context: vorticity magnitude 0 .. " + fmt("%.4g", high) + " (" + fmt("%g", 100 * kContextQuantile) +
+            "% of the fluid nodes lie below; peak " + fmt("%.4g", peak) + "), --context-max sets the top");
+        contextLogged = true;
+    }
     bool planned = false;
     PoolPlan plan;
     std::unique_ptr<SparseSource> sparse;
@@ -148,7 +158,18 @@ std::vector<std::string> FrameRenderer::validationMessages() const {
     return impl_->vk ? impl_->vk->validationMessages() : std::vector<std::string>{};
 }
 
-Frame FrameRenderer::render(const RenderOptions& o) { return impl_->renderPixels(o, PixelSubset{}); }
+Frame FrameRenderer::render(const RenderOptions& o) {
+    Frame f = impl_->renderPixels(o, PixelSubset{});
+    annotate(o, f.image.rgba, f.image.depth);
+    return f;
+}
+
+void FrameRenderer::annotate(const RenderOptions& o, std::vector<std::uint8_t>& rgba, const std::vector<float>& depth) const {
+    if (!wantsAnnotations(o)) return;
+    const pvk::pv_render_params& p = impl_->lastParams;
+    if (p.width != o.width || p.height != o.height || rgba.size() != std::size_t(o.width) * o.height * 4) return;
+    pv::annotate(rgba, depth, p, o);
+}
 
 FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& subset, Image& into) {
     checkSubset(subset);
@@ -180,8 +201,10 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
     if (!fields) {
         fields = scene.fields();
         log("fields: " + fmt("%.3f s", since(t0)));
+        logContext(fields->contextHigh, fields->contextMax);
     }
     const pvk::pv_render_params p = makeRenderParams(o, *fields);
+    lastParams = p;
     // A mask dilated further than the tubes need gives the same image (Newton accepts only roots within the
     // radius of their seed), so it is recomputed only for a wider radius.
     const double r = tubeRadius(o, fields->v.lattice);
@@ -194,7 +217,8 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
         maskRadius = r;
         maskRate = p.newton.min_rate;
         log("mask: " + fmt("%.3f s", since(t)) + ", active fraction " + fmt("%.4f", mask->activeFraction) +
-            " (before dilation " + fmt("%.4f", mask->rawFraction) + ")");
+            " (before dilation " + fmt("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
+            " cells with no fluid, " + std::to_string(mask->droppedCells) + " of weak lines dropped");
     }
     st.activeFraction = mask->activeFraction;
     st.rawFraction = mask->rawFraction;
@@ -207,12 +231,14 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
 const PvbFile& FrameRenderer::Impl::containerFor(const RenderOptions& o) {
     if (scene.container) return *scene.container;
     const double r = tubeRadius(o, scene.lattice);
-    if (!file || r > fileRadius) {
+    const double strength = minStrengthOf(o, DataScales{});
+    if (!file || r > fileRadius || strength != fileStrength) {
         const auto t = Clock::now();
         dropResident();
         file.reset();
-        file = scene.convert(r);
+        file = scene.convert(r, strength);
         fileRadius = r;
+        fileStrength = strength;
         log("converted for the device in " + fmt("%.3f s", since(t)));
     }
     return *file;
@@ -240,20 +266,22 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
                                            const PixelSubset& sub) {
     const PvbFile& c = containerFor(o);
     const PvbInfo& info = c.info();
+    if (!contextLogged) logContext(info.contextHigh, info.contextMax);
     RenderOptions oo = o;
     if (oo.radius <= 0) oo.radius = info.radius;
     if (oo.radius > info.radius * (1 + 1e-9))
         throw Error("a tube radius of " + fmt("%g", oo.radius) + " exceeds the " + fmt("%g", info.radius) +
                     " the container's mask was dilated by, so tubes would be cut where the mask ends; convert again with "
                     "--radius " + fmt("%g", oo.radius));
-    // A container converted here for the device keeps every cell (see src/input/scene.cpp), so the frame's own
-    // criterion applies; a user's container holds only the lines its recorded criterion kept.
+    // A container converted here for the device holds the frame's own criterion (see containerFor); a user's
+    // container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
     if (!scene.container) scales.maskStrength = -1;
     else if (oo.minStrength >= 0 && oo.minStrength < info.minStrength && opt.note)
         opt.note("--min-strength " + fmt("%g", oo.minStrength) + " is below the container's " + fmt("%g", info.minStrength) +
                  "; its mask holds no weaker lines");
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
+    lastParams = p;
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.
     p.newton.max_wander = std::min(p.newton.max_wander, float(info.wander));
     replan(p);

@@ -26,9 +26,10 @@ struct Scene {
     // Dense inputs: the CPU backend renders the fields themselves, loaded once on demand.
     std::function<std::shared_ptr<const FieldSet>()> fields;
     // Dense inputs on Vulkan: the device renders bricks, so the input becomes a container whose mask is dilated by
-    // `radius`. Conversion is the converter's job, a layer this library does not link; the front end that opened
-    // the input hands it in (src/input does). Null keeps dense inputs on the CPU backend.
-    std::function<std::shared_ptr<const PvbFile>(double radius)> convert;
+    // `radius` and holds the lines of strength criterion `minStrength` (its hysteresis needs the whole field, so
+    // another criterion converts again). Conversion is the converter's job, a layer this library does not link; the
+    // front end that opened the input hands it in (src/input does). Null keeps dense inputs on the CPU backend.
+    std::function<std::shared_ptr<const PvbFile>(double radius, double minStrength)> convert;
 };
 
 struct RendererOptions {
@@ -70,8 +71,12 @@ public:
 
     // Renders one frame. What the previous frame made resident (fields, mask, decoded or uploaded bricks, the
     // pager's pool) stays so unless this frame needs more: a wider radius on dense input recomputes the mask
-    // (and the device's container), a new image size that changes the memory plan re-plans the pool.
+    // (and the device's container), a new image size that changes the memory plan re-plans the pool. The frame's
+    // annotations (--outline, --legend, --axes) are drawn over the finished image (render/annotate.h).
     Frame render(const RenderOptions& frame);
+    // Draws frame's annotations over pixels of the last frame rendered or rendered into (rgba and the tubes' depths,
+    // as Image holds them): what render() adds, for images assembled from renderInto's passes.
+    void annotate(const RenderOptions& frame, std::vector<std::uint8_t>& rgba, const std::vector<float>& depth) const;
 
     // Progressive refinement (render/progressive.h): renders only the pixels of `subset` into `into`, a frame-sized
     // image (made so, and cleared, when it is not), and leaves its other pixels as they are. Each rendered pixel

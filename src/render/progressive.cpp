@@ -36,6 +36,8 @@ FrameStats ProgressiveFrame::step(FrameRenderer& r, const RenderOptions& o) {
     for (int y = sub.y; y < o.height; y += sub.stride)
         for (int x = sub.x; x < o.width; x += sub.stride) done_[std::size_t(y) * std::size_t(o.width) + std::size_t(x)] = 1;
     ++next_;
+    renderer_ = &r;
+    if (converged()) r.annotate(frame_, image_.rgba, image_.depth);
     work_.samples += st.work.samples;
     work_.seeds += st.work.seeds;
     work_.hits += st.work.hits;
@@ -48,6 +50,7 @@ const std::vector<std::uint8_t>& ProgressiveFrame::preview() {
     // Before this frame's first pass (it failed, say) there is nothing of it to fill from.
     if (converged() || next_ == 0) return image_.rgba;
     preview_.resize(image_.rgba.size());
+    previewDepth_.resize(image_.depth.size());
     const int coarsest = passes_.front().stride;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
@@ -58,7 +61,10 @@ const std::vector<std::uint8_t>& ProgressiveFrame::preview() {
                 if (done_[from]) break;
             }
             std::memcpy(&preview_[(std::size_t(y) * std::size_t(w) + std::size_t(x)) * 4], &image_.rgba[from * 4], 4);
+            previewDepth_[std::size_t(y) * std::size_t(w) + std::size_t(x)] = image_.depth[from];
         }
+    // The annotations go over the coarse frame as they will over the converged one.
+    if (renderer_) renderer_->annotate(frame_, preview_, previewDepth_);
     return preview_;
 }
 

@@ -34,7 +34,8 @@ public:
     // Work counters and ray-casting seconds summed over this frame's passes so far.
     const RenderStats& work() const { return work_; }
 
-    // The accumulating image: exact at the pixels rendered so far; once converged, the frame itself.
+    // The accumulating image: exact at the pixels rendered so far; once converged, the frame itself, annotations
+    // included (FrameRenderer::render's image).
     const Image& image() const { return image_; }
     // What to show now (RGBA, row 0 on top): every pixel not rendered yet takes the colour of the top-left pixel
     // of the finest lattice block around it that is (the coarsest pass rendered every block's corner).
@@ -45,7 +46,9 @@ private:
     std::size_t next_ = 0;
     bool started_ = false;
     RenderOptions frame_;
+    const FrameRenderer* renderer_ = nullptr;  // the last step's: it draws the annotations
     Image image_;
+    std::vector<float> previewDepth_;
     std::vector<std::uint8_t> done_;  // per pixel: rendered in this frame
     std::vector<std::uint8_t> preview_;
     RenderStats work_;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "container/halo.h"
+#include "render/annotate.h"
 #include "core/error.h"
 
 namespace pv {
@@ -24,7 +25,7 @@ bool RenderOptions::operator==(const RenderOptions& o) const {
            skip == o.skip && spheres == o.spheres && dvr == o.dvr && dvrOpacity == o.dvrOpacity &&
            dvrColormap == o.dvrColormap && colorBy == o.colorBy && colormap == o.colormap && colorRange == o.colorRange &&
            showCores == o.showCores && showBifurcations == o.showBifurcations && minStrength == o.minStrength &&
-           contextMax == o.contextMax;
+           contextMax == o.contextMax && outline == o.outline && legend == o.legend && axes == o.axes;
 }
 
 const char* colormapName(int id) { return id >= 0 && id < pvk::PV_CMAP_COUNT ? kColormaps[id] : "unknown"; }
@@ -57,7 +58,13 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
-DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
+DataScales dataScales(const PvbInfo& info) {
+    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.contextHigh};
+}
+
+double contextTop(const RenderOptions& o, const DataScales& s) {
+    return o.contextMax > 0 ? o.contextMax : s.contextHigh > 0 ? s.contextHigh : s.contextMax;
+}
 
 double minStrengthOf(const RenderOptions& o, const DataScales& s) {
     return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
@@ -91,7 +98,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.dvr = o.dvr ? 1 : 0;
     if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
     const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
-    p.context_max = float(contextMax);
+    p.context_max = float(contextTop(o, s));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(o.dvrOpacity);
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
@@ -105,6 +112,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.colormap = o.colormap;
     p.color_lo = float(range[0]);
     p.color_hi = float(range[1]);
+    contrastingRange(o.colormap, p.background, p.cmap_lo, p.cmap_hi);
     p.show = (o.showCores ? pvk::PV_SHOW_CORES : 0) | (o.showBifurcations ? pvk::PV_SHOW_BIFURCATIONS : 0);
     p.dvr_colormap = o.dvrColormap;
     p.newton.iterations = o.iterations;

@@ -26,7 +26,8 @@ struct RenderOptions {
     bool spheres = false;
     bool dvr = false;
     double dvrOpacity = 0.05;
-    double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's largest
+    double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's own range
+                             // (a high quantile of the vorticity magnitude, value_histogram.h)
     int dvrColormap = pvk::PV_CMAP_RAMP;
     int colorBy = pvk::PV_COLOR_CLASS;  // tubes by line class, or by swirling strength through `colormap`
     int colormap = pvk::PV_CMAP_VIRIDIS;
@@ -34,6 +35,8 @@ struct RenderOptions {
     // rotation's swirling strength), so the range follows the data's own scale.
     std::optional<std::array<double, 2>> colorRange;
     bool showCores = true, showBifurcations = true;
+    // Annotations drawn over the finished frame (render/annotate.h): the domain box, the colour legend, the axes.
+    bool outline = false, legend = false, axes = false;
     bool quiet = true;       // no progress line
 
     // Whether two frames are the same (a viewer restarts refinement on any change); `quiet` does not count.
@@ -53,6 +56,7 @@ inline const char* skipName(int skip) {
 // criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none).
 struct DataScales {
     double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1;
+    double contextHigh = 0;  // the context's default top (FieldSet::contextHigh); 0: contextMax
 };
 DataScales dataScales(const PvbInfo& info);
 
@@ -67,13 +71,17 @@ int colormapId(const std::string& name);
 // "none"); throws pv::Error whose text follows the option's name ("lists cores and/or ...").
 void applyShowList(RenderOptions& o, const std::string& list);
 
-// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2.
+// The context value at the top of the transfer function: o.contextMax, else the data's default range.
+double contextTop(const RenderOptions& o, const DataScales& s);
+
+// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2 (o.contextMax
+// when given, else the data's peak).
 std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 
 // Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
 inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
-    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1});
+    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1, fs.contextHigh});
 }
 
 }  // namespace pv

@@ -76,6 +76,12 @@ void colourWidgets(RenderOptions& f) {
     }
     float bg[3] = {float(f.background[0]), float(f.background[1]), float(f.background[2])};
     if (ImGui::ColorEdit3("background", bg)) f.background = {bg[0], bg[1], bg[2]};
+    // Drawn over the frame by the render library (render/annotate.h), as `render --outline --legend --axes` does.
+    ImGui::Checkbox("outline", &f.outline);
+    ImGui::SameLine();
+    ImGui::Checkbox("legend", &f.legend);
+    ImGui::SameLine();
+    ImGui::Checkbox("axes", &f.axes);
 }
 
 void overlay(const ViewStatus& s) {
