@@ -97,6 +97,7 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     info.contextMax = sums.contextMax > 0 ? sums.contextMax : 1.0;
     const double high = sums.context.quantile(kContextQuantile);
     info.contextHigh = high > 0 ? std::min(high, info.contextMax) : info.contextMax;
+    info.contextFill = sums.context.meanSquareFill(info.contextHigh);
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(plan.radius) +
                       "\nmin-strength: " + std::to_string(info.minStrength) + "\nsolid-cells: " +
                       std::to_string(sums.solidCells) + "\ndropped-cells: " + std::to_string(sums.droppedCells) +

@@ -54,7 +54,7 @@ TEST_CASE("a colormap's part for the lines stands out from the background and is
         const pvk::vec3 c = pvk::pv_colormap(pvk::PV_CMAP_MAGMA, lo + (hi - lo) * float(i) / 100.f) - dark;
         CHECK(pvk::length(c) >= pv::kLineContrast * 0.99f);
     }
-    pv::contrastingRange(pvk::PV_CMAP_VIRIDIS, dark, lo, hi);
+    pv::contrastingRange(pvk::PV_CMAP_VIRIDIS, white, lo, hi);
     CHECK(lo == 0.f);
     CHECK(hi == 1.f);
     pv::contrastingRange(pvk::PV_CMAP_MAGMA, white, lo, hi);

@@ -194,7 +194,9 @@ void CommandLine::addRenderOptions(CLI::App* sub) {
         ->expected(2);
     sub->add_option("--show", show_, "line classes drawn: cores, bifurcations, cores,bifurcations or none")
         ->capture_default_str();
-    sub->add_option("--dvr-opacity", r.dvrOpacity, "context volume: extinction per voxel at the peak vorticity")
+    sub->add_option("--dvr-opacity", r.dvrOpacity, "context volume: extinction per voxel at the transfer function's top "
+                                                   "(default 0: from the data, so that a ray across the domain keeps "
+                                                   "about a third of the light behind it)")
         ->capture_default_str();
     sub->add_option("--dvr-colormap", dvrColormap_, "context volume colours: ramp (blue to red) or a --colormap name")
         ->capture_default_str();

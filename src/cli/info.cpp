@@ -13,6 +13,7 @@
 #include "core/generators.h"
 #include "core/json.h"
 #include "container/pvb_file.h"
+#include "render/render_options.h"
 
 namespace pv {
 
@@ -61,6 +62,7 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"min_strength", num(h.minStrength)});
     f.push_back({"vorticity_max", num(h.contextMax)});
     f.push_back({"context_range", Json::array({num(0), num(h.contextHigh)})});
+    f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, file.info().lattice, dataScales(file.info())))});
     std::istringstream prov(file.info().provenance);
     std::string line;
     while (std::getline(prov, line)) {
@@ -88,6 +90,8 @@ std::vector<Fact> inputFacts(const Command& c) {
         f.push_back({"f_scale", num(fs.fScale)});
         f.push_back({"vorticity_max", num(fs.contextMax)});
         f.push_back({"context_range", Json::array({num(0), num(fs.contextHigh)})});
+        f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, fs.v.lattice,
+                                                       {fs.fScale, fs.vScale, fs.contextMax, -1, fs.contextHigh, fs.contextFill}))});
     } catch (const Error& e) {
         f.push_back({"derived", std::string("not computed: ") + e.what()});
     }

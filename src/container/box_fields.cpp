@@ -26,6 +26,7 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     fs.fScale = info.fScale;
     fs.contextMax = info.contextMax;
     fs.contextHigh = info.contextHigh;
+    fs.contextFill = info.contextFill;
 
     // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
     // share border nodes, and one writer keeps that free of races.

@@ -77,6 +77,7 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
     h.vScale = info.vScale;
     h.minStrength = info.minStrength;
     h.contextHigh = info.contextHigh;
+    h.contextFill = info.contextFill;
     h.activeVoxels = activeVoxels;
     h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
     h.maskOffset = offset_;
@@ -146,6 +147,7 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
         return "its context maximum " + number(h.contextMax) + " is not positive";
     if (!(std::isfinite(h.contextHigh) && h.contextHigh > 0 && h.contextHigh <= h.contextMax))
         return "its context range " + number(h.contextHigh) + " is not positive or exceeds its maximum";
+    if (!(h.contextFill >= 0 && h.contextFill <= 1)) return "its context fill " + number(h.contextFill) + " is not in [0, 1]";
     if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
     return "";
 }
@@ -188,6 +190,7 @@ PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
     info_.vScale = h.vScale;
     info_.minStrength = h.minStrength;
     info_.contextHigh = h.contextHigh;
+    info_.contextFill = h.contextFill;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
     preadAll(fd_.get(), buf.data(), h.maskSize, h.maskOffset, path, "mask grid");

@@ -25,6 +25,7 @@ struct PvbInfo {
     double radius = 0, wander = 0, fScale = 1, contextMax = 1;
     double vScale = 1, minStrength = 0;  // rms|v| and the strength criterion the mask was built with
     double contextHigh = 1;              // the context scalar's default top (FieldSet::contextHigh)
+    double contextFill = 0;              // FieldSet::contextFill
     std::string provenance;  // "key: value" lines: input, w, radius, pvcast version, ...
 };
 

@@ -11,7 +11,7 @@
 namespace pv {
 
 constexpr char kPvbMagic[8] = {'P', 'V', 'B', 'R', 'I', 'C', 'K', '\0'};
-constexpr std::uint32_t kPvbVersion = 3;  // 2: vScale and minStrength; 3: contextHigh, NaN marks of solids
+constexpr std::uint32_t kPvbVersion = 3;  // 2: vScale and minStrength; 3: contextHigh and contextFill, NaN marks of solids
 
 struct PvbHeader {
     char magic[8];
@@ -28,6 +28,7 @@ struct PvbHeader {
     double vScale;                 // rms|v|: with the extent, the unit of the strength criterion
     double minStrength;            // the strength criterion the mask was built with (0: none)
     double contextHigh;            // the vorticity magnitude's kContextQuantile quantile: the context's default top
+    double contextFill;            // mean of min(vorticity / contextHigh, 1)^2: the default opacity's scale
     std::uint64_t activeVoxels;    // mask-active cells
     std::uint64_t maskOffset, maskSize;
     std::uint64_t tableOffset, leafCount;
@@ -45,6 +46,6 @@ struct BrickEntry {
 
 static_assert(sizeof(BrickEntry) == 16, "brick table entries are 16 bytes on disk");
 static_assert(offsetof(PvbHeader, origin) == 32, "PvbHeader layout changed: bump kPvbVersion");
-static_assert(sizeof(PvbHeader) == 216, "PvbHeader layout changed: bump kPvbVersion");
+static_assert(sizeof(PvbHeader) == 224, "PvbHeader layout changed: bump kPvbVersion");
 
 }  // namespace pv

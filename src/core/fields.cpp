@@ -220,6 +220,7 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.contextMax = cmax > 0 ? cmax : 1.0;
     const double high = h.quantile(kContextQuantile);
     fs.contextHigh = high > 0 ? std::min(high, fs.contextMax) : fs.contextMax;
+    fs.contextFill = h.meanSquareFill(fs.contextHigh);
     return fs;
 }
 

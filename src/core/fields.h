@@ -46,6 +46,7 @@ struct FieldSet {
     double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
     double contextMax = 1;   // the context scalar's peak
     double contextHigh = 1;  // its kContextQuantile quantile over the fluid nodes: the transfer function's default top
+    double contextFill = 0;  // the mean of min(context / contextHigh, 1)^2 over them: sets the default opacity
 };
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the

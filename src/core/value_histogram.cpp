@@ -1,6 +1,7 @@
 // Quantiles of the binned values: the first bin at which the running count reaches the quantile's rank.
 #include "core/value_histogram.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -27,6 +28,21 @@ double ValueHistogram::quantile(double q) const {
         }
     }
     return 0;
+}
+
+double ValueHistogram::meanSquareFill(double top) const {
+    if (count_ == 0 || !(top > 0)) return 0;
+    double sum = 0;
+    for (std::size_t i = 0; i < bins_.size(); ++i) {
+        if (bins_[i] == 0) continue;
+        const std::uint32_t lo = std::uint32_t(i) << 16, hi = lo | 0xFFFFu;
+        float a, b;
+        std::memcpy(&a, &lo, sizeof a);
+        std::memcpy(&b, &hi, sizeof b);
+        const double s = std::min(0.5 * (double(a) + double(b)) / top, 1.0);
+        sum += double(bins_[i]) * s * s;
+    }
+    return sum / double(count_);
 }
 
 }  // namespace pv

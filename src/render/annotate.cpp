@@ -173,9 +173,15 @@ void drawLegend(Canvas& cv, const Text& tx, const pvk::pv_render_params& p, Rgb 
     const float margin = tx.scale * 8;
     float y = margin;
     const float barW = std::min(0.3f * float(cv.width()), tx.scale * 110), barH = tx.scale * 6;
-    const float x = float(cv.width()) - margin - barW;
+    const char* swirlTitle = "swirling strength (1/time)";
+    const char* contextTitle = "vorticity magnitude (1/time)";
+    // The bars and their titles share one right-aligned column.
+    float colW = barW;
+    if (p.color_by == pvk::PV_COLOR_SWIRL) colW = std::max(colW, tx.width(swirlTitle));
+    if (p.dvr != 0) colW = std::max(colW, tx.width(contextTitle));
+    const float x = float(cv.width()) - margin - colW;
     if (p.color_by == pvk::PV_COLOR_SWIRL) {
-        drawBar(cv, tx, x, y, barW, barH, "swirling strength (1/time)", p.color_lo, p.color_hi, inkc, [&](float u) {
+        drawBar(cv, tx, x, y, barW, barH, swirlTitle, p.color_lo, p.color_hi, inkc, [&](float u) {
             return pvk::pv_tube_color(p, pvk::PV_CLASS_CORE, p.color_lo + u * (p.color_hi - p.color_lo));
         });
         y += barBlock(tx, barH) + tx.scale * 4;
@@ -194,7 +200,7 @@ void drawLegend(Canvas& cv, const Text& tx, const pvk::pv_render_params& p, Rgb 
         y += tx.scale * 4;
     }
     if (p.dvr != 0)
-        drawBar(cv, tx, x, y, barW, barH, "vorticity magnitude (1/time)", 0.0, p.context_max, inkc, [&](float u) {
+        drawBar(cv, tx, x, y, barW, barH, contextTitle, 0.0, p.context_max, inkc, [&](float u) {
             return p.dvr_colormap == pvk::PV_CMAP_RAMP ? pvk::pv_ramp(u) : pvk::pv_colormap(p.dvr_colormap, u);
         });
 }

@@ -22,7 +22,7 @@ void annotate(std::vector<std::uint8_t>& rgba, const std::vector<float>& depth, 
 // The part [lo, hi] of colormap `id` whose colours stand out from `background` (at least kLineContrast apart in
 // RGB): swirl-coloured lines use only it, so no line is drawn in the background's colour (magma's black on a dark
 // background, say). The whole map when no part does.
-constexpr float kLineContrast = 0.3f;
+constexpr float kLineContrast = 0.4f;
 void contrastingRange(int id, pvk::vec3 background, float& lo, float& hi);
 
 }  // namespace pv

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "container/halo.h"
+#include "core/value_histogram.h"
 #include "render/annotate.h"
 #include "core/error.h"
 
@@ -59,7 +60,19 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
 }
 
 DataScales dataScales(const PvbInfo& info) {
-    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.contextHigh};
+    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.contextHigh, info.contextFill};
+}
+
+double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales& s) {
+    if (o.dvrOpacity > 0) return o.dvrOpacity;
+    if (!(s.contextFill > 0)) return kFallbackOpacity;
+    // The longest axis in voxels of the largest spacing, the unit pv_context_tf's extinction is per.
+    double extent = 0, voxel = 0;
+    for (int a = 0; a < 3; ++a) {
+        extent = std::max(extent, (L.dims[a] - 1) * L.spacing[a]);
+        voxel = std::max(voxel, L.spacing[a]);
+    }
+    return std::clamp(kContextDepth / (s.contextFill * std::max(extent / voxel, 1.0)), 1e-4, 1.0 / kCoreVoxels);
 }
 
 double contextTop(const RenderOptions& o, const DataScales& s) {
@@ -100,7 +113,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
     p.context_max = float(contextTop(o, s));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
-    p.dvr_opacity = float(o.dvrOpacity);
+    p.dvr_opacity = float(contextOpacity(o, L, s));
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
     if (o.colormap < 0 || o.colormap >= pvk::PV_CMAP_COUNT) throw Error("--colormap names no known colormap");
     if (o.dvrColormap < 0 || o.dvrColormap >= pvk::PV_CMAP_COUNT) throw Error("--dvr-colormap names no known colormap");

@@ -25,7 +25,7 @@ struct RenderOptions {
     int skip = pvk::PV_SKIP_HDDA;  // none: Newton everywhere; mask: per-cell filter; hdda: also skip empty nodes
     bool spheres = false;
     bool dvr = false;
-    double dvrOpacity = 0.05;
+    double dvrOpacity = 0;   // extinction per voxel at the transfer function's top; 0: from the data (kContextDepth)
     double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's own range
                              // (a high quantile of the vorticity magnitude, value_histogram.h)
     int dvrColormap = pvk::PV_CMAP_RAMP;
@@ -57,7 +57,13 @@ inline const char* skipName(int skip) {
 struct DataScales {
     double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1;
     double contextHigh = 0;  // the context's default top (FieldSet::contextHigh); 0: contextMax
+    double contextFill = 0;  // FieldSet::contextFill; 0: unknown, the default opacity is then kFallbackOpacity
 };
+
+// The context's extinction per voxel at the transfer function's top: o.dvrOpacity, else the one that makes a ray
+// along the lattice's longest axis kContextDepth deep on average (contextFill), at most 1 / kCoreVoxels, else this.
+constexpr double kFallbackOpacity = 0.05;
+double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales& s);
 DataScales dataScales(const PvbInfo& info);
 
 // The strength criterion a frame uses: the one asked for, else the container's, else the default.
@@ -81,7 +87,7 @@ std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 // Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
 inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
-    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1, fs.contextHigh});
+    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1, fs.contextHigh, fs.contextFill});
 }
 
 }  // namespace pv

@@ -70,8 +70,15 @@ void colourWidgets(RenderOptions& f) {
     }
     ImGui::Checkbox("context volume (DVR)", &f.dvr);
     if (f.dvr) {
-        float op = float(f.dvrOpacity);
-        if (ImGui::SliderFloat("opacity", &op, 0.001f, 10.0f, "%.4f", ImGuiSliderFlags_Logarithmic)) f.dvrOpacity = op;
+        // 0 is the data's own opacity (render_options.h contextOpacity), which the box below stands for.
+        bool own = f.dvrOpacity > 0;
+        if (ImGui::Checkbox("own opacity", &own)) f.dvrOpacity = own ? kFallbackOpacity : 0.0;
+        if (own) {
+            float op = float(f.dvrOpacity);
+            if (ImGui::SliderFloat("opacity", &op, 0.001f, 10.0f, "%.4f", ImGuiSliderFlags_Logarithmic)) f.dvrOpacity = op;
+        } else {
+            ImGui::TextDisabled("opacity: from the data");
+        }
         colormapCombo("DVR colormap", f.dvrColormap, true);
     }
     float bg[3] = {float(f.background[0]), float(f.background[1]), float(f.background[2])};
