@@ -2,16 +2,14 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
-#include <cmath>
-
 #include "container/box_fields.h"
 #include "core/extract.h"
 #include "core/line_pieces.h"
-#include "core/error.h"
 #include "core/mask.h"
 #include "core/vtk_write.h"
 #include "input/scene.h"
 #include "py_input.h"
+#include "py_params.h"
 
 namespace pvpy {
 
@@ -60,7 +58,7 @@ struct Lines {
 };
 
 // What `pvcast extract` does for each kind of input, with the per-point swirl threshold after it.
-pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo, double minStrength) {
+pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo) {
     std::shared_ptr<const pv::PvbFile> file = f.file;
     if (f.kind == FieldInput::Name && pv::isContainerInput(f.in)) file = std::make_shared<const pv::PvbFile>(f.in.input);
     if (file) return pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
@@ -73,10 +71,7 @@ pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo
         auto w = openW ? openW() : nullptr;
         fs = pv::loadFields(*v, "v", f.wChoice, w.get(), f.nanAsSolid);
     }
-    pv::FaceFlags faces = pv::computeFaceFlags(fs);
-    if (!(minStrength >= 0)) minStrength = pv::kDefaultMinStrength;
-    pv::keepStrongFaces(faces, fs, pv::strengthRate(minStrength, fs.vScale, fs.v.lattice));
-    return pv::extractLines(fs, faces, eo);
+    return pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
 }
 
 }  // namespace
@@ -109,37 +104,31 @@ void defineExtract(py::module_& m) {
 
     m.def(
         "extract",
-        [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array,
-           double minStrength, const py::object& mask, bool nanAsSolid) {
-            if (!std::isfinite(minStrength)) throw pv::Error("min_strength must be a number >= 0 (0 keeps every line)");
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array, mask, nanAsSolid});
+        [](const py::object& v, py::kwargs kw) {
+            pv::Settings s;
+            const py::object wArray = takeArrayW(kw), maskArray = takeArrayMask(kw);
+            applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract");
+            FieldInput f = fieldInput(v, s, wArray, maskArray);
             pv::ExtractOptions eo;
-            eo.tolerance = tolerance;
+            eo.tolerance = s.tolerance;
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
-                r = extractInput(f, eo, minStrength);
-                pv::keepSwirling(r.lines, minSwirl);
+                r = extractInput(f, eo);
+                pv::keepSwirling(r.lines, s.render.minSwirl);
             }
             return Lines(std::move(r));
         },
-        py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
-        py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "", py::arg("min_strength") = -1.0,
-        py::arg("mask_array") = py::none(), py::arg("nan_as_solid") = false,
-        R"(Explicit PV lines, as `pvcast extract` writes them.
+        py::arg("v"),
+        (R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
-   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input; dims, time and
-   array as its --dims, --time, --array), or a Container from pvcast.open (extracted slab by slab).
-spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
-w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
-tolerance: the relative residual at which subdivision stops (--tolerance).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).
-min_strength: the strength criterion (--min-strength; < 0: the default, or a Container's own).
-mask_array: which nodes hold flow, nonzero = fluid: an array (nz, ny, nx) for an array v, else --mask-array's name.
-nan_as_solid: NaN and Inf mark nodes that are no fluid instead of refusing v (--nan-as-solid).)");
+   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input), or a Container
+   from pvcast.open (extracted slab by slab).
+w: also a second array shaped like v.
+Keywords, as `pvcast extract` takes them (the flags with '_' for '-'):
+)" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
+            .c_str());
 }
 
 }  // namespace pvpy

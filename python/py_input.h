@@ -10,6 +10,7 @@
 #include "container/pvb_file.h"
 #include "converter/memory_reader.h"
 #include "input/input.h"
+#include "input/settings.h"
 
 namespace pvpy {
 
@@ -25,36 +26,30 @@ struct Container {
 struct FieldInput {
     enum Kind { Array, Name, Opened } kind = Array;
     py::object keepV, keepW;      // the arrays read in place (Array)
-    py::object keepMask;          // an array's fluid mask, as float32 (mask_array)
+    py::object keepMask;          // an array's fluid mask as float32 (mask_array given as an array)
     pv::MemoryVolume v, w, mask;  // where their samples lie
+    bool nanAsSolid = false;      // NaN and Inf mark nodes that are no fluid (nan_as_solid)
     pv::WChoice wChoice;
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
-    bool nanAsSolid = false;      // nan_as_solid, as --nan-as-solid
+    bool timeSeries = false;      // Name: a list of 2D frames
     std::shared_ptr<const pv::PvbFile> file;  // Opened
 
-    pv::ReaderFactory openV() const;  // with the fluid marks of mask_array
+    pv::ReaderFactory openV() const;  // with the fluid marks of an array mask_array
     pv::ReaderFactory openW() const;  // null unless w is an array
 };
 
-// Geometry and w keywords shared by extract, render and convert.
-struct FieldArgs {
-    py::object spacing, origin, w, dims;
-    double time = 0;
-    std::string array;
-    // Which nodes hold flow: for an array, an array (nz, ny, nx) whose nonzero nodes are fluid; for a name, the
-    // CLI's --mask-array. nanAsSolid: NaN and Inf mark nodes that are no fluid (--nan-as-solid).
-    py::object mask = py::none();
-    bool nanAsSolid = false;
-};
+// Removes and returns keyword w when it holds an array (a second field), which the parameter table cannot spell;
+// None otherwise (w = "a", "b" or a file name stays a keyword like any other).
+py::object takeArrayW(py::kwargs& kw);
 
-// Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with its
-// keywords; throws pv::Error with the message Python shows.
-FieldInput fieldInput(const py::object& v, const FieldArgs& args);
+// Removes and returns keyword mask_array when it holds an array (nz, ny, nx) of the nodes that hold flow (nonzero):
+// the table spells mask_array as the CLI's --mask-array name only. None otherwise.
+py::object takeArrayMask(py::kwargs& kw);
 
-// The lattice a (nz, ny, nx, ...) array spans with these spacing and origin keywords.
-pv::Lattice arrayLattice(const py::array& a, const py::object& spacing, const py::object& origin);
-
-// A 3-vector keyword ((x, y, z) order); throws pv::Error naming `what`.
-pv::Vec3d vec3(const py::object& o, const char* what);
+// Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with the
+// input settings (dims, time, array; spacing and origin of an array; w; nan_as_solid), `wArray` (from takeArrayW)
+// and `maskArray` (from takeArrayMask); throws pv::Error with the message Python shows.
+FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray,
+                      const py::object& maskArray = py::none());
 
 }  // namespace pvpy

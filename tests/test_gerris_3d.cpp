@@ -1,9 +1,11 @@
 // The Gerris reader on 3D points, and the SPHERE set-up shrunk: tiny real gerris3D runs around a sphere.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "converter/gerris_location.h"
 #include "converter/volume_reader.h"
@@ -113,8 +115,16 @@ double axisCorelineLength(const pv::ExtractResult& r, double radius) {
     return length;
 }
 
+// v with the solid's points marked as no fluid, as every front end reads it.
+pv::Grid markedField(const std::string& loc) {
+    auto r = pv::openVolume(loc, {});
+    pv::Grid v(r->lattice(), 3);
+    pv::readMarked(*r, 0, r->lattice().dims[2], v.data.data(), pv::NanPolicy::Refuse);
+    return v;
+}
+
 pv::ExtractResult linesOf(const std::string& loc) {
-    const pv::FieldSet fs = pv::deriveFields(pv::readVolume(*pv::openVolume(loc, {})), pv::WChoice::parse("a"));
+    const pv::FieldSet fs = pv::deriveFields(markedField(loc), pv::WChoice::parse("a"));
     pv::FaceFlags faces = pv::computeFaceFlags(fs);
     pv::keepStrongFaces(faces, fs, pv::strengthRate(pv::kDefaultMinStrength, fs.vScale, fs.v.lattice));
     return pv::extractLines(fs, faces);
@@ -175,4 +185,48 @@ TEST_CASE("a tiny real gerris3D run reads back as a 3D volume with the sphere fi
     pv::ReaderOptions ro;
     ro.dt = 0.05;
     REQUIRE_THROWS_WITH(pv::openTimeSeries({loc, loc}, ro), Contains("holds 3D points (gerris3D)"));
+}
+
+TEST_CASE("no line of the turning gerris3D sphere's wake has a point inside the solid", "[gerris][solids]") {
+    requireGerris3D();
+    TempDir dir;
+    const std::string loc = runTurningSphere(dir, 8.0);
+    const pv::Grid v = markedField(loc);
+    std::size_t solid = 0;
+    for (std::size_t q = 0; q < v.lattice.nodeCount(); ++q) solid += !std::isfinite(v.data[3 * q]);
+    REQUIRE(solid > 0);
+    const pv::ExtractResult r = linesOf(loc);
+    // Every point lies in a cell whose 8 corners Gerris sampled: none in a cell that touches a point it skipped,
+    // and so none nearer the sphere's centre than half a cell inside its surface (where Gerris' cut cells begin).
+    std::size_t points = 0;
+    double nearest = 1e30;
+    for (const auto& l : r.lines)
+        for (const auto& p : l.points) {
+            ++points;
+            nearest = std::min(nearest, std::hypot(p[0] + 0.25, p[1], p[2]));
+            // The cells holding the point: two along an axis where it lies on a face between them.
+            std::vector<int> cells[3];
+            for (int a = 0; a < 3; ++a) {
+                const double f = (p[a] - v.lattice.origin[a]) / kWakeH, n = std::round(f);
+                if (std::abs(f - n) > 1e-6) {
+                    cells[a].push_back(std::min(kWakeN - 2, int(std::floor(f))));
+                    continue;
+                }
+                if (n <= kWakeN - 2) cells[a].push_back(int(n));
+                if (n >= 1) cells[a].push_back(int(n) - 1);
+            }
+            bool inFluidCell = false;
+            for (int i : cells[0])
+                for (int j : cells[1])
+                    for (int k : cells[2]) {
+                        bool fluid = true;
+                        for (int n = 0; n < 8; ++n)
+                            fluid = fluid && std::isfinite(v.at(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1))[0]);
+                        inFluidCell = inFluidCell || fluid;
+                    }
+            CHECK(inFluidCell);
+        }
+    INFO(r.lines.size() << " lines, " << points << " points, nearest to the centre " << nearest);
+    CHECK(points > 0);
+    CHECK(nearest > 0.125 - 0.5 * std::sqrt(3.0) * kWakeH);
 }

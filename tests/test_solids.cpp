@@ -275,7 +275,7 @@ TEST_CASE("the CLI leaves a NaN-marked region out with --nan-as-solid, as a mask
     pvtest::Run info = pvtest::pvcast(s, "info " + raw + " --nan-as-solid --json");
     CHECK_THAT(info.out, Contains("\"solid_nodes\""));
     pvtest::requireCleanFailure(pvtest::pvcast(s, "convert " + raw + " --nan zero --nan-as-solid -q -o " + (s / "c.pvb")),
-                                "contradicts");
+                                "contradict");
 }
 
 TEST_CASE("bricks keep a solid's NaN marks and refuse any other NaN", "[solids][container]") {
