@@ -199,7 +199,7 @@ add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAK
 
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.
-foreach(group keywords lines images gil convert errors)
+foreach(group keywords lines images gil convert errors solids)
   add_test(NAME python.${group} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py ${group})
   set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")

@@ -72,7 +72,7 @@ py::object takeArrayMask(py::kwargs& kw) {
 pv::ReaderFactory FieldInput::openV() const {
     if (kind == Name) return pv::inputFactory(in, timeSeries);
     pv::MemoryVolume m = v;
-    if (keepMask.is_none()) return [m] { return pv::openMemoryVolume(m); };
+    if (!keepMask || keepMask.is_none()) return [m] { return pv::openMemoryVolume(m); };
     pv::MemoryVolume k = mask;
     return [m, k] {
         return pv::withFluidMask(pv::openMemoryVolume(m), pv::openMemoryVolume(k), false, pv::FluidRule::NonZero,

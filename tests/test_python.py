@@ -250,7 +250,7 @@ def test_errors():
     bad.tofile(raw)
     geometry = ["--dims", 8, 8, 8, "--spacing"] + list(spacing) + ["--origin"] + list(origin)
     msg = cli_error("extract", raw, *geometry, "-o", os.path.join(d, "x.vtk"))
-    assert msg == "'%s' contains 2 NaN/Inf values; refusing" % raw, msg
+    assert msg == "'%s' contains 2 NaN/Inf values; refusing (--nan-as-solid leaves their nodes out as no fluid)" % raw, msg
     expect_error(lambda: pvcast.extract(bad, spacing=spacing, origin=origin), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.render(bad, spacing=spacing, origin=origin, backend="cpu"), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.extract(v, spacing=(1, 0, 1)),
@@ -343,7 +343,46 @@ def test_keywords():
             assert p["name"] in pvcast.render.__doc__, p["name"]
 
 
-TESTS = {"keywords": test_keywords, "lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors}
+def test_solids():
+    """mask_array (an array, or a file's name) and nan_as_solid leave nodes out as the CLI's flags do; outline,
+    legend and axes draw what render's flags draw."""
+    d = workdir("py-solids")
+    v, spacing, origin = pvcast.generate("moving-center", dims=(24, 24, 24))
+    nz, ny, nx = v.shape[:3]
+    z, y, x = np.meshgrid(*[origin[a] + spacing[a] * np.arange(n) for a, n in ((2, nz), (1, ny), (0, nx))], indexing="ij")
+    ball = (x - 0.5) ** 2 + (y - 0.5) ** 2 + (z - 2.0) ** 2 < 0.6 ** 2
+    masked = pvcast.extract(v, spacing=spacing, origin=origin, mask_array=~ball)
+    assert len(masked) >= 2 and np.all(np.linalg.norm(masked.points - [0.5, 0.5, 2.0], axis=1) > 0.58), masked
+    w = v.copy()
+    w[ball] = np.nan
+    try:
+        pvcast.extract(w, spacing=spacing, origin=origin)
+        raise AssertionError("NaN did not refuse the array")
+    except pvcast.Error as e:
+        assert "--nan-as-solid" in str(e), e
+    marked = pvcast.extract(w, spacing=spacing, origin=origin, nan_as_solid=True)
+    assert np.array_equal(marked.points, masked.points)
+    # The CLI on the same field, with the mask as a NRRD file beside it... as a raw file: the same lines.
+    raw, mraw = os.path.join(d, "v.raw"), os.path.join(d, "fluid.raw")
+    v.astype(np.float32).tofile(raw)
+    (~ball).astype(np.float32).tofile(mraw)
+    geometry = ["--dims", "24", "24", "24", "--spacing"] + ["%.17g" % s for s in spacing] + ["--origin"] + \
+        ["%.17g" % o for o in origin]
+    check_lines_equal_cli(pvcast.extract(raw, dims=(24, 24, 24), spacing=spacing, origin=origin, mask_array=mraw),
+                          [raw] + geometry + ["--mask-array", mraw], d, "mask")
+    plain = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72)
+    annotated = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, outline=True,
+                              legend=True, axes=True)
+    assert annotated.shape == plain.shape and np.any(annotated != plain)
+    png = os.path.join(d, "a.png")
+    cli("render", raw, *geometry, "--width", "96", "--height", "72", "--backend", "cpu", "--outline", "--legend",
+        "--axes", "-o", png)
+    assert np.array_equal(pvcast.read_png(png), pvcast.render(raw, dims=(24, 24, 24), spacing=spacing, origin=origin,
+                                                              backend="cpu", width=96, height=72, outline=True,
+                                                              legend=True, axes=True))
+
+
+TESTS = {"keywords": test_keywords, "lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors, "solids": test_solids}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)
