@@ -1,10 +1,14 @@
 // Tests of the frame API on Vulkan (lavapipe in CI): a second frame re-uploads nothing; refinement adds up to the frame.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <limits>
 
 #include "progressive_checks.h"
+#include "converter/memory_reader.h"
+#include "core/generators.h"
 #include "input/scene.h"
 
 namespace {
@@ -67,4 +71,39 @@ TEST_CASE("vulkan: a dense input is converted for the device once, again only fo
 TEST_CASE("vulkan: refinement passes add up to the frame, in-core and paged", "[vulkan][progressive]") {
     requireVulkan();
     pvtest::checkRefinement("vulkan");
+}
+
+TEST_CASE("vulkan: annotations and a solid look the same on both backends", "[vulkan][annotate][solids]") {
+    requireVulkan();
+    // The moving center with a ball of NaN (--nan-as-solid) around its line's middle, annotated.
+    pv::Grid v = pv::generate("moving-center", {24, 24, 24});
+    for (int k = 0; k < 24; ++k)
+        for (int j = 0; j < 24; ++j)
+            for (int i = 0; i < 24; ++i) {
+                const pv::Vec3d x = v.lattice.world(i, j, k);
+                if (std::hypot(x[0] - 0.5, x[1] - 0.5, x[2] - 2.0) < 0.6)
+                    for (int c = 0; c < 3; ++c) v.at(i, j, k)[c] = std::numeric_limits<float>::quiet_NaN();
+            }
+    const pv::MemoryVolume m{v.data.data(), pv::SampleType::Float32, v.lattice, 3, {24 * 24 * 12, 24 * 12, 12, 4}, "v"};
+    const pv::Scene scene = pv::readerScene([m] { return pv::openMemoryVolume(m); }, "v", pv::WChoice::parse("a"),
+                                            nullptr, false, true);
+    pv::RenderOptions o;
+    o.width = 120;
+    o.height = 90;
+    o.camera.position = pv::Vec3d{4.5, -3.5, 2.0};
+    o.camera.target = pv::Vec3d{0.5, 0.5, 2.0};
+    o.outline = o.legend = o.axes = true;
+    pv::FrameRenderer gpu(scene, pvtest::on("vulkan")), cpu(scene, pvtest::on("cpu"));
+    const pv::Frame g = gpu.render(o), c = cpu.render(o);
+    REQUIRE(pvtest::linePixels(c.image) > 50);
+    // Where the kernel's pixels agree (all but a few, floating-point contraction), so do the annotated ones.
+    std::size_t clsDiffer = 0, rgbaDiffer = 0;
+    for (std::size_t i = 0; i < c.image.cls.size(); ++i) {
+        clsDiffer += c.image.cls[i] != g.image.cls[i];
+        if (c.image.cls[i] == g.image.cls[i] && c.image.depth[i] == g.image.depth[i] && c.image.cls[i] == 0)
+            for (int q = 0; q < 3; ++q) rgbaDiffer += c.image.rgba[i * 4 + q] != g.image.rgba[i * 4 + q];
+    }
+    CHECK(clsDiffer <= c.image.cls.size() / 500);
+    CHECK(rgbaDiffer == 0);
+    CHECK(gpu.validationMessages().empty());
 }
