@@ -105,7 +105,7 @@ TEST_CASE("annotations change nothing unless asked, and draw the outline, the le
     const std::size_t axes = differing(plain.image.rgba, r.render(x).image.rgba);
     CHECK(legend > 100);
     CHECK(axes > 50);
-    // The legend sits in the upper right quarter, the axes in the lower left one.
+    // The legend sits in the lower right quarter, the axes in the lower left one.
     const pv::Frame legendFrame = r.render(l), axesFrame = r.render(x);
     std::size_t legendOutside = 0, axesOutside = 0;
     for (int y = 0; y < o.height; ++y)
@@ -113,7 +113,7 @@ TEST_CASE("annotations change nothing unless asked, and draw the outline, the le
             const std::size_t i = (std::size_t(y) * o.width + xx) * 4;
             const bool changedL = legendFrame.image.rgba[i] != plain.image.rgba[i] || legendFrame.image.rgba[i + 1] != plain.image.rgba[i + 1];
             const bool changedA = axesFrame.image.rgba[i] != plain.image.rgba[i] || axesFrame.image.rgba[i + 1] != plain.image.rgba[i + 1];
-            legendOutside += changedL && !(xx >= o.width / 2 && y < o.height / 2);
+            legendOutside += changedL && !(xx >= o.width / 2 && y >= o.height / 2);
             axesOutside += changedA && !(xx < o.width / 2 && y >= o.height / 2);
         }
     CHECK(legendOutside == 0);

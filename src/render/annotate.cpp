@@ -169,35 +169,51 @@ void drawBar(Canvas& cv, const Text& tx, float x, float y, float w, float h, con
 
 float barBlock(const Text& tx, float h) { return tx.height() * 2 + tx.scale * 9 + h; }
 
+// The legend in the lower right corner (the viewer's panels hold the upper one): the line classes or the tubes'
+// colormap, then the context's bar.
 void drawLegend(Canvas& cv, const Text& tx, const pvk::pv_render_params& p, Rgb inkc) {
-    const float margin = tx.scale * 8;
-    float y = margin;
+    const float margin = tx.scale * 8, gap = tx.scale * 4;
     const float barW = std::min(0.3f * float(cv.width()), tx.scale * 110), barH = tx.scale * 6;
     const char* swirlTitle = "swirling strength (1/time)";
     const char* contextTitle = "vorticity magnitude (1/time)";
-    // The bars and their titles share one right-aligned column.
-    float colW = barW;
-    if (p.color_by == pvk::PV_COLOR_SWIRL) colW = std::max(colW, tx.width(swirlTitle));
-    if (p.dvr != 0) colW = std::max(colW, tx.width(contextTitle));
+    const std::pair<int, const char*> classes[] = {{pvk::PV_CLASS_CORE, "vortex coreline"},
+                                                   {pvk::PV_CLASS_BIFURCATION, "bifurcation line"}};
+    const bool swirl = p.color_by == pvk::PV_COLOR_SWIRL;
+    // The block's size first, so that it can sit on the corner.
+    const float sw = tx.height();
+    float colW = 0, height = 0, classW = 0;
+    int shown = 0;
+    if (swirl) {
+        colW = std::max(barW, tx.width(swirlTitle));
+        height += barBlock(tx, barH);
+    } else {
+        for (const auto& [cls, name] : classes)
+            if (pvk::pv_class_shown(p, cls)) {
+                classW = std::max(classW, sw + gap + tx.width(name));
+                ++shown;
+            }
+        colW = classW;
+        height += float(shown) * (sw + gap) - (shown ? gap : 0.f);
+    }
+    if (p.dvr != 0) {
+        colW = std::max({colW, barW, tx.width(contextTitle)});
+        height += (height > 0 ? 2 * gap : 0.f) + barBlock(tx, barH);
+    }
     const float x = float(cv.width()) - margin - colW;
-    if (p.color_by == pvk::PV_COLOR_SWIRL) {
+    float y = float(cv.height()) - margin - height;
+    if (swirl) {
         drawBar(cv, tx, x, y, barW, barH, swirlTitle, p.color_lo, p.color_hi, inkc, [&](float u) {
             return pvk::pv_tube_color(p, pvk::PV_CLASS_CORE, p.color_lo + u * (p.color_hi - p.color_lo));
         });
-        y += barBlock(tx, barH) + tx.scale * 4;
+        y += barBlock(tx, barH) + 2 * gap;
     } else {
-        const std::pair<int, const char*> classes[] = {{pvk::PV_CLASS_CORE, "vortex coreline"},
-                                                       {pvk::PV_CLASS_BIFURCATION, "bifurcation line"}};
-        float wmax = 0;
-        for (const auto& [cls, name] : classes) wmax = std::max(wmax, tx.width(name));
-        const float sw = tx.height(), xs = float(cv.width()) - margin - wmax - sw - tx.scale * 4;
         for (const auto& [cls, name] : classes) {
             if (!pvk::pv_class_shown(p, cls)) continue;
-            cv.rect(xs, y, xs + sw, y + sw, rgb(pvk::pv_class_color(cls)));
-            tx.draw(cv, xs + sw + tx.scale * 4, y, name, inkc);
-            y += sw + tx.scale * 4;
+            cv.rect(x, y, x + sw, y + sw, rgb(pvk::pv_class_color(cls)));
+            tx.draw(cv, x + sw + gap, y, name, inkc);
+            y += sw + gap;
         }
-        y += tx.scale * 4;
+        y += gap;
     }
     if (p.dvr != 0)
         drawBar(cv, tx, x, y, barW, barH, contextTitle, 0.0, p.context_max, inkc, [&](float u) {
