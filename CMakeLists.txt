@@ -70,11 +70,6 @@ pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
          LINKS pvcontainer ZLIB::ZLIB EXPAT::EXPAT ${OPENVDB_LIB} ${IMATH_LIB})
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
-if(PV_FUZZ)
-  add_subdirectory(fuzz)
-  return()  # the fuzz build needs the reader and container layers only
-endif()
-
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
 pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG EXPAT::EXPAT)
 
@@ -199,7 +194,7 @@ add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAK
 
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.
-foreach(group lines images gil convert errors)
+foreach(group lines images gil convert errors hostile)
   add_test(NAME python.${group} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py ${group})
   set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")
@@ -227,3 +222,9 @@ endif()
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()
+
+# The libFuzzer targets: the readers, containers and the front ends' parsers (camera files, scripts, flags), so
+# they come after every layer; ./run fuzz builds only them (--target fuzzers).
+if(PV_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -43,26 +44,28 @@ Plan makePlan(const Lattice& L, const ConvertOptions& opts) {
     return p;
 }
 
-// rms|v| by a read of v alone, for the strength criterion, whose rate pass 1 needs before it has seen the data.
-// The planes' sums are added in plane order, as pass 1 and the dense path add them, so all three agree.
-double rmsOfV(const ReaderFactory& openV, const ConvertOptions& opts, const Plan& plan, ConvertStats& st) {
+// rms|v| (and rms|w| of a user's w) by a read of the input before pass 1, which needs the units to normalise what
+// it derives from and the strength criterion's rate. The planes' sums are added in plane order, as pass 1 and the
+// dense path add them, so all three agree.
+std::array<double, 2> inputRms(const ReaderFactory& openV, const ConvertOptions& opts, const Plan& plan, ConvertStats& st) {
     ConvertStats read;  // its NaN count would be counted again by pass 1
     SlabReader reader(openV, opts, read, plan.capacity);
     const int n = plan.L.dims[2];
-    std::vector<double> sums(std::size_t(n), 0.0);
+    std::vector<double> sums(std::size_t(n), 0.0), sumsW(std::size_t(n), 0.0);
     for (int z0 = 0; z0 < n; z0 += plan.capacity) {
         const int z1 = std::min(n, z0 + plan.capacity);
         reader.slide(z0, z1);
         if (z1 < n) reader.prefetch(z1, std::min(n, z1 + plan.capacity));
         tbb::parallel_for(z0, z1, [&](int k) {
             sums[std::size_t(k)] = sumSquares(reader.v().plane(k), reader.v().planeFloats());
+            if (reader.w()) sumsW[std::size_t(k)] = sumSquares(reader.w()->plane(k), reader.w()->planeFloats());
         });
     }
     st.readSeconds += read.readSeconds;
     st.inputBytes += read.inputBytes;
-    double s = 0;
-    for (double x : sums) s += x;
-    return std::sqrt(s / double(plan.L.nodeCount()));
+    double s = 0, sw = 0;
+    for (int k = 0; k < n; ++k) s += sums[std::size_t(k)], sw += sumsW[std::size_t(k)];
+    return {std::sqrt(s / double(plan.L.nodeCount())), std::sqrt(sw / double(plan.L.nodeCount()))};
 }
 
 // The header's record of the conversion: lattice, w, radius and halo bound, the residual scale, provenance.
@@ -83,6 +86,7 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     info.wander = layout.wander;
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
     info.vScale = sv;
+    info.vUnit = plan.vUnit;
     info.minStrength = plan.minRate > 0 ? opts.minStrength : 0.0;
     info.contextMax = sums.contextMax > 0 ? sums.contextMax : 1.0;
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(plan.radius) +
@@ -104,7 +108,11 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     Plan plan = makePlan(reader1->lattice(), opts);
     if (opts.minStrength < 0 || !std::isfinite(opts.minStrength))
         throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
-    if (opts.minStrength > 0) plan.minRate = strengthRate(opts.minStrength, rmsOfV(openV, opts, plan, st), plan.L);
+    const std::array<double, 2> rms = inputRms(openV, opts, plan, st);
+    plan.vUnit = unitOf(rms[0]);
+    plan.wUnit = unitOf(rms[1]);
+    reader1->setUnits(plan.vUnit, plan.wUnit);
+    if (opts.minStrength > 0) plan.minRate = strengthRate(opts.minStrength, rms[0] / plan.vUnit, plan.L);
     Progress bar("convert", std::size_t(2 * plan.rows), opts.progress);
 
     std::vector<std::uint8_t> leafOn(plan.leaves.count(), 0);
@@ -123,6 +131,7 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
     const std::uint64_t activeCells = maskStream.activeCells();
     {
         SlabReader reader2(openV, opts, st, plan.capacity);
+        reader2.setUnits(plan.vUnit, plan.wUnit);
         convert::runBrickPass(plan, layout, reader2, writer, opts.zstdLevel, st, bar);
         // Published while the reader is still open: the open-input table then still holds every file it reads (a
         // NRRD header's data file too), so an output naming one of them is refused instead of replacing it.

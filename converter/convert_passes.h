@@ -42,6 +42,7 @@ struct Plan {
     Dims dilation;       // in cells
     LeafGrid leaves;
     float minRate = 0;   // the strength criterion's rate (strengthRate), 0 when it is off
+    double vUnit = 1, wUnit = 1;  // what the readers divide v and a user's w by (core/fields.h unitOf)
     std::size_t cellCount() const { return std::size_t(cells[0]) * cells[1] * cells[2]; }
 };
 

@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/cancel.h"
 #include "core/error.h"
+#include "core/fields.h"
 
 namespace pv {
 
@@ -48,9 +50,11 @@ SlabReader::Staged SlabReader::readInto(int from, int to, float* v, float* w) {
     const std::size_t floats = std::size_t(to - from) * v_->planeFloats();
     vr_->readSlices(from, to, v);
     s.nonFinite += sanitize(v, floats);
+    divideByUnit(v, floats, vUnit_);
     if (wr_) {
         wr_->readSlices(from, to, w);
         s.nonFinite += sanitize(w, floats);
+        divideByUnit(w, floats, wUnit_);
     }
     return s;
 }
@@ -66,6 +70,7 @@ void SlabReader::prefetch(int z0, int z1) {
 }
 
 void SlabReader::slide(int z0, int z1) {
+    checkCancelled();  // every pass of the converter moves slab by slab through here
     auto t = std::chrono::steady_clock::now();
     const int from = v_->slide(z0, z1);
     if (w_) w_->slide(z0, z1);

@@ -20,8 +20,10 @@ public:
     const PlaneWindow* w() const { return w_ ? &*w_ : nullptr; }
 
     // Holds node planes [z0, z1), reading only the planes the previous range did not hold (slabs overlap).
-    // Non-finite values are counted into the stats and replaced by 0.
+    // Non-finite values are counted into the stats and replaced by 0; then v and w are divided by their units.
     void slide(int z0, int z1);
+    // The powers of two the planes read from now on are divided by (core/fields.h unitOf); 1 and 1 at first.
+    void setUnits(double v, double w) { vUnit_ = v, wUnit_ = w; }
     // Starts reading, on another thread, the planes that slide(z0, z1) will need after the current one, so
     // the read overlaps the work on the current slab. The readers are used by that thread alone until then.
     void prefetch(int z0, int z1);
@@ -38,6 +40,7 @@ private:
     ConvertStats& stats_;
     std::vector<float> stageV_, stageW_;
     std::future<Staged> pending_;
+    double vUnit_ = 1, wUnit_ = 1;
 };
 
 }  // namespace pv

@@ -1,6 +1,7 @@
 // openVolume's dispatch (extension first, then the file's first bytes), shared lattice checks, readVolume.
 #include "converter/volume_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -9,6 +10,7 @@
 #include "converter/input_file.h"
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
+#include "core/cancel.h"
 #include "core/error.h"
 
 namespace pv {
@@ -108,7 +110,14 @@ std::unique_ptr<VolumeReader> openVolume(const std::string& path, const ReaderOp
 
 Grid readVolume(VolumeReader& reader) {
     Grid g(reader.lattice(), reader.components());
-    reader.readSlices(0, reader.lattice().dims[2], g.data.data());
+    // Slab by slab, so a long read can be interrupted (core/cancel.h) between slabs.
+    const int nz = reader.lattice().dims[2];
+    const std::size_t plane = std::size_t(g.dims()[0]) * std::size_t(g.dims()[1]) * std::size_t(g.components);
+    constexpr int kSlab = 16;
+    for (int k = 0; k < nz; k += kSlab) {
+        checkCancelled();
+        reader.readSlices(k, std::min(nz, k + kSlab), g.data.data() + std::size_t(k) * plane);
+    }
     return g;
 }
 

@@ -1,4 +1,4 @@
-# libFuzzer targets, one per reader and one for .pvb containers (built only with -DPV_FUZZ=ON and clang; ./run fuzz).
+# libFuzzer targets, one per reader, one for .pvb containers and one per front-end parser (built only with -DPV_FUZZ=ON and clang; ./run fuzz).
 # The libraries are instrumented too (fuzzer-no-link, ASan, UBSan), so coverage and reports reach into them.
 set(PV_FUZZ_READERS raw nrrd vtk vti vdb gerris)
 set(id 1)
@@ -15,7 +15,22 @@ target_include_directories(fuzz-pvb PRIVATE ${CMAKE_SOURCE_DIR}/tests)  # pvb_cr
 target_link_libraries(fuzz-pvb PRIVATE pvcontainer)
 target_link_options(fuzz-pvb PRIVATE -fsanitize=fuzzer)
 list(APPEND PV_FUZZERS fuzz-pvb)
+# The parsers of the newer front ends: .pvcc camera files, viewer scripts, the render/convert flags.
+add_executable(fuzz-pvcc ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_pvcc.cpp)
+target_link_libraries(fuzz-pvcc PRIVATE pvrender)
+target_link_options(fuzz-pvcc PRIVATE -fsanitize=fuzzer)
+list(APPEND PV_FUZZERS fuzz-pvcc)
+if(TARGET pvviewer)
+  add_executable(fuzz-script ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_script.cpp)
+  target_link_libraries(fuzz-script PRIVATE pvviewer)
+  target_link_options(fuzz-script PRIVATE -fsanitize=fuzzer)
+  list(APPEND PV_FUZZERS fuzz-script)
+endif()
+add_executable(fuzz-flags ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_flags.cpp)
+target_link_libraries(fuzz-flags PRIVATE pvcli)
+target_link_options(fuzz-flags PRIVATE -fsanitize=fuzzer)
+list(APPEND PV_FUZZERS fuzz-flags)
 add_executable(pvcast-fuzz-seeds ${CMAKE_CURRENT_SOURCE_DIR}/make_seeds.cpp)
-target_link_libraries(pvcast-fuzz-seeds PRIVATE pvconverter)
+target_link_libraries(pvcast-fuzz-seeds PRIVATE pvconverter pvrender)
 target_include_directories(pvcast-fuzz-seeds SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 add_custom_target(fuzzers DEPENDS ${PV_FUZZERS} pvcast-fuzz-seeds)

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "converter/field_io.h"
 #include "converter/generator_reader.h"
 #include "core/generators.h"
+#include "render/camera_file.h"
 
 namespace fs = std::filesystem;
 
@@ -193,6 +195,52 @@ void pvbSeeds() {
     }
 }
 
+// A camera as pvcast writes it, one with every optional property, and ParaView's own file (the fixture).
+void pvccSeeds(const fs::path& fixtures) {
+    pv::CameraSpec c;
+    c.position = pv::Vec3d{1.25, -7.5, 3.0625};
+    c.target = pv::Vec3d{-2.5, 0.125, 0.5};
+    c.up = pv::Vec3d{0.25, 0, 1};
+    c.fovDeg = 35;
+    put("pvcc", "pvcast.pvcc", pv::pvccText(c));
+    if (fs::exists(fixtures / "paraview_written.pvcc")) {
+        std::ifstream in(fixtures / "paraview_written.pvcc", std::ios::binary);
+        put("pvcc", "paraview.pvcc", std::string(std::istreambuf_iterator<char>(in), {}));
+    }
+}
+
+// Every script event once, with and without frame counts and comments.
+void scriptSeeds() {
+    put("script", "all.txt",
+        "# every event\nwait\norbit 30\norbit 40 15 8\nzoom 1.3\nzoom 0.5 4\npan 0.1 -0.2\npan 1 1 3\n"
+        "set --min-swirl 0.5 --dvr on\nset --color-by swirl --colormap magma\nview far\nview close-up\nview reset\n"
+        "frames 3\nscreenshot a.png\ncapture b.png\nsave-camera c.pvcc\nload-camera c.pvcc\nprint-command d.cmd\n"
+        "panel off\nhelp on\nquit\n");
+    put("script", "short.txt", "orbit 10 5 2 # a comment\nwait\nquit");
+}
+
+// Command lines as NUL-separated words, and a `set` (first byte 0).
+void flagSeeds() {
+    auto argv = [](const std::vector<std::string>& w) {
+        std::string s;
+        for (std::size_t i = 0; i < w.size(); ++i) s += (i ? std::string(1, '\0') : "") + w[i];
+        return s;
+    };
+    put("flags", "render", argv({"render", "stuart", "--dims", "40", "40", "40", "--width", "96", "--height", "64",
+                                 "--camera-position", "1", "2", "3", "--camera-target", "0", "0", "0", "--fov", "35",
+                                 "--radius", "0.1", "--min-swirl", "0.5", "--skip", "mask", "--tubes", "sphere", "--dvr",
+                                 "on", "--color-by", "swirl", "--colormap", "magma", "--color-range", "0", "1", "--show",
+                                 "cores", "--backend", "cpu", "--vram-budget", "64", "-o", "x.png"}));
+    put("flags", "convert", argv({"convert", "v.raw", "--dims", "8", "8", "8", "--spacing", "1", "1", "1", "--origin",
+                                  "0", "0", "0", "--type", "f64", "--endian", "big", "--w", "b", "--radius", "2",
+                                  "--nan", "zero", "--level", "5", "--min-strength", "0.2", "-o", "x.pvb"}));
+    put("flags", "view", argv({"view", "x.pvb", "--script", "s.txt", "--frame-log", "f.jsonl", "--coarse-stride", "8",
+                               "--camera", "c.pvcc"}));
+    put("flags", "extract", argv({"extract", "@frames.txt", "--time-series", "--dt", "0.5", "--tolerance", "1e-6",
+                                  "-o", "x.vtk"}));
+    put("flags", "set", std::string(1, '\0') + argv({"--min-swirl", "0.5", "--dvr", "on", "--width", "64"}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,6 +257,9 @@ int main(int argc, char** argv) {
     vdbSeeds(g);
     gerrisSeeds();
     pvbSeeds();
+    pvccSeeds(fs::path(argc == 3 ? argv[2] : ".").parent_path());
+    scriptSeeds();
+    flagSeeds();
     if (argc == 3)
         for (const auto& e : fs::directory_iterator(argv[2]))
             fs::copy_file(e.path(), root / (e.path().extension() == ".vtk" ? "vtk" : "vti") / e.path().filename(),

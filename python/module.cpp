@@ -2,6 +2,7 @@
 #include <pybind11/pybind11.h>
 
 #include "core/error.h"
+#include "py_interrupt.h"
 
 namespace pvpy {
 namespace py = pybind11;
@@ -15,6 +16,7 @@ PYBIND11_MODULE(pvcast, m) {
     m.attr("__version__") = PV_VERSION;
     // What the CLI prints after "pvcast: error: " arrives as pvcast.Error, a ValueError, with the same text.
     pybind11::register_exception<pv::Error>(m, "Error", PyExc_ValueError);
+    pvpy::defineInterrupts(m);  // after pvcast.Error: an interrupted call re-raises KeyboardInterrupt instead
     pvpy::defineExtract(m);
     pvpy::defineRender(m);
     pvpy::defineConvert(m);

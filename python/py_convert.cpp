@@ -2,6 +2,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+
 #include "converter/convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -34,7 +36,8 @@ void defineConvert(py::module_& m) {
             o.progress = progress;
             pv::ConvertStats st;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
+                f.roles().output("output", output);  // never onto the input or its w file
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
             }
@@ -60,7 +63,7 @@ void defineConvert(py::module_& m) {
             if (!dims.is_none()) {
                 pv::Vec3d x = vec3(dims, "dims");
                 for (double c : x)
-                    if (c != double(int(c)) || c < 1) throw pv::Error("dims must be three positive integers");
+                    if (!(c >= 1 && c <= 2147483647.0) || c != std::floor(c)) throw pv::Error("dims must be three positive integers");
                 d = {int(x[0]), int(x[1]), int(x[2])};
             }
             if (!pv::findGenerator(name)) throw pv::Error("unknown data set '" + name + "'");

@@ -18,6 +18,7 @@ namespace {
 // points[offsets[i]:offsets[i + 1]].
 struct Lines {
     pv::ExtractResult result;
+    pv::FileRoles inputs;  // the files the lines were extracted from: write_vtk never replaces one
     py::array_t<double> points;
     py::array_t<std::int64_t> offsets;
     py::array_t<std::int32_t> cls;
@@ -92,7 +93,8 @@ void defineExtract(py::module_& m) {
         .def(
             "write_vtk",
             [](const Lines& l, const std::string& path) {
-                py::gil_scoped_release release;
+                ReleasedCall release;
+                l.inputs.checkWrite("write_vtk's path", path);
                 pv::writeVtkLines(path, l.result);
             },
             py::arg("path"), "Writes the lines as `pvcast extract -o` does: legacy VTK polydata, atomically.")
@@ -110,11 +112,13 @@ void defineExtract(py::module_& m) {
             eo.tolerance = tolerance;
             pv::ExtractResult r;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
                 r = extractInput(f, eo);
                 pv::keepSwirling(r.lines, minSwirl);
             }
-            return Lines(std::move(r));
+            Lines lines(std::move(r));
+            lines.inputs = f.roles();
+            return lines;
         },
         py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,

@@ -1,6 +1,8 @@
 // fieldInput: NumPy arrays become in-place MemoryVolume readers after shape, dtype and geometry checks.
 #include "py_input.h"
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -61,6 +63,13 @@ pv::Vec3d vec3(const py::object& o, const char* what) {
 }
 
 pv::Lattice arrayLattice(const py::array& a, const py::object& spacing, const py::object& origin) {
+    // Lattice axes are ints: a larger axis (a broadcast array can claim any size) must not wrap to a small or
+    // negative one.
+    constexpr py::ssize_t kMaxAxis = std::numeric_limits<int>::max();
+    for (int d = 0; d < 3; ++d)
+        if (a.shape(d) > kMaxAxis)
+            throw pv::Error("an array shaped " + shapeText(a) + " has " + std::to_string(a.shape(d)) + " nodes along axis " +
+                            std::to_string(d) + "; a lattice holds at most " + std::to_string(kMaxAxis) + " per axis");
     pv::Lattice L;
     L.dims = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
     L.spacing = spacing.is_none() ? pv::Vec3d{1, 1, 1} : vec3(spacing, "spacing");
@@ -74,6 +83,13 @@ pv::ReaderFactory FieldInput::openV() const {
     return [m] { return pv::openMemoryVolume(m); };
 }
 
+pv::FileRoles FieldInput::roles() const {
+    pv::FileRoles r;
+    if (kind == Name) pv::addInputRoles(r, in, false);
+    if (kind == Opened) r.input("the container", filePath);
+    return r;
+}
+
 pv::ReaderFactory FieldInput::openW() const {
     if (kind != Array || wChoice.kind != pv::WChoice::File) return nullptr;
     pv::MemoryVolume m = w;
@@ -85,6 +101,7 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
     if (py::isinstance<Container>(v)) {
         f.kind = FieldInput::Opened;
         f.file = v.cast<const Container&>().file;
+        f.filePath = v.cast<const Container&>().path;
         return f;
     }
     if (py::isinstance<py::str>(v)) {
@@ -98,7 +115,7 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
         if (!args.dims.is_none()) {
             pv::Vec3d d = vec3(args.dims, "dims");
             for (double x : d)
-                if (x != double(int(x)) || x < 1) throw pv::Error("dims must be three positive integers");
+                if (!(x >= 1 && x <= 2147483647.0) || x != std::floor(x)) throw pv::Error("dims must be three positive integers");
             f.in.dims = {int(d[0]), int(d[1]), int(d[2])};
         }
         if (!args.spacing.is_none()) f.in.spacing = vec3(args.spacing, "spacing");

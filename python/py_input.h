@@ -10,6 +10,7 @@
 #include "container/pvb_file.h"
 #include "converter/memory_reader.h"
 #include "input/input.h"
+#include "py_interrupt.h"
 
 namespace pvpy {
 
@@ -29,9 +30,13 @@ struct FieldInput {
     pv::WChoice wChoice;
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
     std::shared_ptr<const pv::PvbFile> file;  // Opened
+    std::string filePath;                     // Opened: the container's path
 
     pv::ReaderFactory openV() const;
     pv::ReaderFactory openW() const;  // null unless w is an array
+    // The files this input reads, as the file-role table holds them (core/file_roles.h): what a call's output is
+    // checked against.
+    pv::FileRoles roles() const;
 };
 
 // Geometry and w keywords shared by extract, render and convert.

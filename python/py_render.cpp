@@ -4,6 +4,7 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <utility>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,37 @@
 namespace pvpy {
 
 namespace {
+
+// An (H, W, 4) image's bytes for write_png: uint8 as is, other integers when every value is 0..255; floats and
+// values outside 0..255 are refused (NumPy's cast would wrap 300.7 to 44). Returns (W, H).
+std::pair<int, int> rgbaBytes(const py::object& image, std::vector<std::uint8_t>& rgba) {
+    if (!py::isinstance<py::array>(image)) throw pv::Error("write_png needs an (H, W, 4) uint8 NumPy array; got " +
+                                                           std::string(py::str(py::type::handle_of(image).attr("__name__"))));
+    const py::array a = py::reinterpret_borrow<py::array>(image);
+    if (a.ndim() != 3 || a.shape(2) != 4) throw pv::Error("write_png needs an (H, W, 4) uint8 image");
+    constexpr py::ssize_t kMaxSide = 1000000;  // libpng's own default limit on a side
+    if (a.shape(0) < 1 || a.shape(1) < 1 || a.shape(0) > kMaxSide || a.shape(1) > kMaxSide)
+        throw pv::Error("write_png needs an image of 1 to 1000000 pixels per side");
+    const char kind = a.dtype().kind();
+    if (kind != 'u' && kind != 'i' && kind != 'b')
+        throw pv::Error("write_png needs uint8 values (0..255); got " + std::string(py::str(a.dtype())) +
+                        " (for floats in [0, 1]: (image * 255).round().clip(0, 255).astype(numpy.uint8))");
+    if (a.dtype().is(py::dtype::of<std::uint8_t>())) {
+        const auto bytes = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(a);
+        rgba.assign(bytes.data(), bytes.data() + bytes.size());
+        return {int(a.shape(1)), int(a.shape(0))};
+    }
+    const auto wide = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(a);
+    if (!wide) throw pv::Error("write_png could not read the image's values");
+    rgba.resize(std::size_t(wide.size()));
+    const std::int64_t* p = wide.data();
+    for (std::size_t i = 0; i < rgba.size(); ++i) {
+        if (p[i] < 0 || p[i] > 255)
+            throw pv::Error("write_png needs values from 0 to 255; the image holds " + std::to_string(p[i]));
+        rgba[i] = std::uint8_t(p[i]);
+    }
+    return {int(a.shape(1)), int(a.shape(0))};
+}
 
 // The frame's image as a NumPy array that owns the frame's bytes (moved, not copied).
 py::array_t<std::uint8_t> imageArray(pv::Image&& img) {
@@ -42,14 +74,14 @@ class Renderer {
 public:
     Renderer(const py::object& v, const FieldArgs& args, const pv::RendererOptions& o) : input_(fieldInput(v, args)) {
         pv::Scene scene = sceneOf(input_, o.progress);
-        py::gil_scoped_release release;
+        ReleasedCall release;
         renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), o);
     }
 
     py::array_t<std::uint8_t> render(const pv::RenderOptions& ro) {
         pv::Frame f;
         {
-            py::gil_scoped_release release;
+            ReleasedCall release;
             f = renderer_->render(ro);
         }
         stats_ = f.stats;
@@ -222,7 +254,7 @@ void defineRender(py::module_& m) {
     m.def(
         "open",
         [](const std::string& path) {
-            py::gil_scoped_release release;
+            ReleasedCall release;
             return Container{std::make_shared<const pv::PvbFile>(path), path};
         },
         py::arg("path"), "Opens a .pvb container: its mask is read now, its bricks when a frame or extract needs them.");
@@ -267,7 +299,7 @@ show: "cores", "bifurcations", "cores,bifurcations" or "none", as --show).)");
             int w = 0, h = 0;
             std::vector<std::uint8_t> rgba;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
                 rgba = pv::readPng(path, w, h);
             }
             pv::Image img;
@@ -279,13 +311,15 @@ show: "cores", "bifurcations", "cores,bifurcations" or "none", as --show).)");
         py::arg("path"), "Reads a PNG as an (H, W, 4) uint8 array.");
     m.def(
         "write_png",
-        [](const std::string& path, const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& img) {
-            if (img.ndim() != 3 || img.shape(2) != 4) throw pv::Error("write_png needs an (H, W, 4) uint8 image");
-            std::vector<std::uint8_t> rgba(img.data(), img.data() + img.size());
-            py::gil_scoped_release release;
-            pv::writePng(path, int(img.shape(1)), int(img.shape(0)), rgba);
+        [](const std::string& path, const py::object& image) {
+            std::vector<std::uint8_t> rgba;
+            const auto [w, h] = rgbaBytes(image, rgba);
+            ReleasedCall release;
+            pv::writePng(path, w, h, rgba);
         },
-        py::arg("path"), py::arg("image"), "Writes an (H, W, 4) uint8 image as the CLI writes its PNG (atomically).");
+        py::arg("path"), py::arg("image"),
+        R"(Writes an (H, W, 4) image as the CLI writes its PNG (atomically). The image holds uint8 values, or integers
+from 0 to 255; floats are refused (is 1.0 white, or 255?), as is any value outside 0..255, instead of wrapping.)");
 }
 
 }  // namespace pvpy

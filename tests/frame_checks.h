@@ -4,9 +4,12 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "container/pvb_file.h"
 #include "converter/convert.h"
@@ -149,6 +152,53 @@ inline void checkPagedSecondFrame(const std::string& backend) {
     requireSameFrame(f3.image, inCore.render(far).image);
     REQUIRE(linePixels(f3.image) > 100);
     CHECK(r.validationMessages().empty());
+}
+
+// One renderer shared by 4 threads asking for frames at once (a pvcast.Renderer in a thread pool gave 135 of 160
+// wrong images on Vulkan, and "rays wait without requesting a brick" when paged): every frame must equal what a
+// renderer of its own draws for it. `paged`: a pool of a third of the container's bricks.
+inline void checkSharedAcrossThreads(const std::string& backend, bool paged) {
+    FrameContainer c("stuart", {40, 40, 40});
+    const std::size_t leaves = c.file->leafCount();
+    std::vector<pv::RenderOptions> frames;
+    for (int i = 0; i < 6; ++i) {
+        pv::RenderOptions o = i % 2 ? secondFrame(c.file->info().lattice, c.file->info().radius) : firstFrame();
+        o.width += 8 * i;
+        o.minSwirl = 0.02 * (i % 3);
+        frames.push_back(o);
+    }
+    double budget = 0;
+    if (paged)
+        budget = double(pv::frameOverheadBytes(leaves, c.file->header().maskSize, 128, 72) +
+                        (leaves / 3) * (pv::kBrickFloats * sizeof(float) + 4)) / double(1 << 20);
+    std::vector<pv::Image> alone;
+    {
+        pv::FrameRenderer solo(c.scene(), on(backend, budget));
+        for (const auto& f : frames) alone.push_back(solo.render(f).image);
+    }
+    pv::FrameRenderer shared(c.scene(), on(backend, budget));
+    std::vector<pv::Frame> got(frames.size() * 4);
+    std::vector<std::string> errors(4);
+    std::atomic<int> next{0};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            try {
+                for (int q; (q = next++) < int(got.size());) got[std::size_t(q)] = shared.render(frames[std::size_t(q) % frames.size()]);
+            } catch (const std::exception& e) {
+                errors[std::size_t(t)] = e.what();
+            }
+        });
+    for (auto& t : threads) t.join();
+    for (const std::string& e : errors) CHECK(e == "");
+    std::size_t wrong = 0, pagedFrames = 0;
+    for (std::size_t q = 0; q < got.size(); ++q) {
+        wrong += got[q].image.rgba != alone[q % frames.size()].rgba || got[q].image.cls != alone[q % frames.size()].cls;
+        pagedFrames += got[q].stats.paging.paged;
+    }
+    CHECK(wrong == 0);
+    CHECK(pagedFrames == (paged ? got.size() : 0));
+    CHECK(shared.validationMessages().empty());
 }
 
 }  // namespace pvtest

@@ -124,7 +124,9 @@ inline void checkNearlyIdentical(const pv::Lattice& L, const pv::ExtractResult& 
     checkImagesNearlyIdentical(L, ia, ib, allowed);
 }
 
-// v scaled by powers of two (bit-identical results) and by decimal factors 1e-6 .. 1e6 (nearly identical).
+// v scaled by powers of two (bit-identical results) and by decimal factors 1e-30 .. 1e30 (nearly identical): far
+// beyond float32's comfortable range, where v x w overflowed (|v| >= 1e15) or vanished (<= 1e-15) before the
+// derivation normalised v by its own scale (core/fields.h unitOf).
 // measureRounding: bound the decimal scalings' image differences by those of v -> (1 + 1e-7) v as well, a
 // perturbation by one rounding with no change of units (for real data; the analytic sets need no such allowance).
 inline void checkScaling(const pv::Grid& v, const std::string& w, const std::string& name, bool measureRounding = false) {
@@ -136,12 +138,13 @@ inline void checkScaling(const pv::Grid& v, const std::string& w, const std::str
     ImageDiff rounding;
     if (measureRounding)
         rounding = imageDiff(v.lattice, refImage, renderOf(pv::deriveFields(scaled(v, 1 + 1e-7), pv::WChoice::parse(w)), true));
-    for (double c : {std::ldexp(1.0, -20), std::ldexp(1.0, -10), std::ldexp(1.0, 10), std::ldexp(1.0, 20)}) {
+    for (double c : {std::ldexp(1.0, -100), std::ldexp(1.0, -50), std::ldexp(1.0, -10), std::ldexp(1.0, 10),
+                     std::ldexp(1.0, 50), std::ldexp(1.0, 100)}) {
         INFO(name << " with w = " << w << ", v scaled by " << c);
         const pv::FieldSet fs = pv::deriveFields(scaled(v, c), pv::WChoice::parse(w));
         checkIdentical(refLines, linesOf(fs), refImage, renderOf(fs, true), c);
     }
-    for (double c : {1e-6, 1e-3, 1e3, 1e6}) {
+    for (double c : {1e-30, 1e-15, 1e-6, 1e6, 1e15, 1e30}) {
         INFO(name << " with w = " << w << ", v scaled by " << c);
         const pv::FieldSet fs = pv::deriveFields(scaled(v, c), pv::WChoice::parse(w));
         checkNearlyIdentical(v.lattice, refLines, linesOf(fs), refImage, renderOf(fs, true), rounding);

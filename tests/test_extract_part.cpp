@@ -62,8 +62,8 @@ std::multiset<std::pair<Point, Point>> segments(const std::vector<PolyLine>& ls)
 }
 
 // Splits the cells along each axis at the given cuts and extracts every part from a field set derived on the part's
-// box plus exactly the derivatives' reach (less would throw), with the whole lattice's fScale.
-std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, double fScale, const std::vector<int> cuts[3]) {
+// box plus exactly the derivatives' reach (less would throw), with the whole lattice's fScale and velocity unit.
+std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, const FieldSet& whole, const std::vector<int> cuts[3]) {
     const Lattice& L = v.lattice;
     std::vector<int> edges[3];
     for (int a = 0; a < 3; ++a) {
@@ -97,8 +97,8 @@ std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, double 
                 const NodeBox less = grow(box, derivativeReach(w.kind) - 1, L.dims);
                 if (derivativeReach(w.kind) > 0 && !less.contains(in))
                     CHECK_THROWS_AS(derivePart(L, vin.data(), less, box, w.kind, nullptr, false), Error);
-                FieldSet fs = derivePart(L, vin.data(), in, box, w.kind, nullptr, false);
-                fs.fScale = fScale;
+                FieldSet fs = derivePart(L, vin.data(), in, box, w.kind, nullptr, false, whole.vUnit);
+                fs.fScale = whole.fScale;
                 ExtractOptions o;
                 o.part = part;
                 parts.push_back(extractLines(fs, computeFaceFlags(fs), o));
@@ -137,7 +137,7 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         for (const auto& l : whole.lines)
             for (const auto& p : l.points) CHECK(pvtest::nearestLine(v.lattice, p, pvtest::stuartLines()) < 0.01);
         std::vector<int> cuts[3] = {{}, {}, {11, 23}};
-        requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs.fScale, cuts));
+        requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs, cuts));
     }
     SECTION("tornado and ABC (3D flows, whose J has no zero row), w = a and b, blocks") {
         for (const char* name : {"tornado", "abc"})
@@ -147,7 +147,7 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
                 ExtractResult whole = extractLines(fs, computeFaceFlags(fs));
                 REQUIRE(!whole.lines.empty());
                 std::vector<int> cuts[3] = {{13}, {}, {9, 20}};
-                requireSameAsWhole(whole, extractParts(v, WChoice::parse(w), fs.fScale, cuts));
+                requireSameAsWhole(whole, extractParts(v, WChoice::parse(w), fs, cuts));
             }
     }
     SECTION("moving center, w = b, blocks split along every axis") {
@@ -158,7 +158,7 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         for (const auto& p : whole.lines[0].points)
             CHECK(pvtest::nearestLine(v.lattice, p, pvtest::movingCenterLines()) < 0.01);
         std::vector<int> cuts[3] = {{12}, {9}, {10, 19}};
-        requireSameAsWhole(whole, extractParts(v, WChoice::parse("b"), fs.fScale, cuts));
+        requireSameAsWhole(whole, extractParts(v, WChoice::parse("b"), fs, cuts));
     }
 }
 

@@ -4,6 +4,7 @@
 ctest runs one group per test (python.lines, python.images, python.convert, python.errors) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
+import math
 import os
 import sys
 import threading
@@ -265,8 +266,122 @@ def test_errors():
     expect_error(lambda: pvcast.open(pvb), msg)
     expect_error(lambda: pvcast.generate("nope"), cli_error("generate", "nope", "-o", os.path.join(d, "x.raw")))
 
+def expect_error_containing(fn, part, kind=None):
+    try:
+        fn()
+    except (kind or pvcast.Error) as e:
+        assert part in str(e), "message %r lacks %r" % (str(e), part)
+        return str(e)
+    raise AssertionError("no %s for %r" % ((kind or pvcast.Error).__name__, part))
 
-TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors}
+
+def test_hostile():
+    """Issue 25: axis sizes that wrapped, write_png's wrapped floats, camera FIFOs, outputs onto inputs, one
+    Renderer in four threads, Ctrl-C inside a long call, and v scaled far beyond float32's comfortable range."""
+    d = workdir("py-hostile")
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    # Axis sizes beyond an int: (2, 2, 2**32 + 2, 3) was extracted as 2 x 2 x 2; 2**31 + 4 was reported negative.
+    for n in (2 ** 32 + 2, 2 ** 31 + 4):
+        huge = np.broadcast_to(np.zeros(3, np.float32), (2, 2, n, 3))
+        expect_error(lambda: pvcast.extract(huge),
+                     "an array shaped (2, 2, %d, 3) has %d nodes along axis 2; a lattice holds at most 2147483647 per axis"
+                     % (n, n))
+        expect_error_containing(lambda: pvcast.convert(huge, os.path.join(d, "h.pvb")), "%d nodes along axis 2" % n)
+    assert not os.path.exists(os.path.join(d, "h.pvb"))
+    # write_png: floats are refused (300.7 became 44), integers outside 0..255 too; integers within are written.
+    png = os.path.join(d, "x.png")
+    img = np.full((4, 5, 4), 200, np.uint8)
+    expect_error_containing(lambda: pvcast.write_png(png, img.astype(np.float64) + 100.7), "write_png needs uint8 values")
+    expect_error(lambda: pvcast.write_png(png, img.astype(np.int32) + 100), "write_png needs values from 0 to 255; the image holds 300")
+    expect_error(lambda: pvcast.write_png(png, img.astype(np.int16) - 201), "write_png needs values from 0 to 255; the image holds -1")
+    assert not os.path.exists(png)
+    pvcast.write_png(png, img.astype(np.int64))
+    assert np.array_equal(pvcast.read_png(png), img)
+    # A camera FIFO hung the render in open().
+    fifo = os.path.join(d, "cam.pvcc")
+    os.mkfifo(fifo)
+    expect_error(lambda: pvcast.render(v, spacing=spacing, origin=origin, camera=fifo),
+                 "cannot read camera file '%s': it is a FIFO, not a regular file" % fifo)
+    # Outputs onto inputs: convert's output, write_vtk's path.
+    nhdr = os.path.join(d, "g.nhdr")
+    cli("generate", "moving-center", "--dims", 12, 12, 12, "-o", nhdr)
+    header = open(nhdr, "rb").read()
+    expect_error(lambda: pvcast.convert(nhdr, nhdr), "output '%s' is the input '%s'; refusing to overwrite an input" % (nhdr, nhdr))
+    expect_error(lambda: pvcast.extract(nhdr).write_vtk(nhdr),
+                 "write_vtk's path '%s' is the input '%s'; refusing to overwrite an input" % (nhdr, nhdr))
+    pvb = os.path.join(d, "c.pvb")
+    pvcast.convert(nhdr, pvb)
+    container = open(pvb, "rb").read()
+    expect_error_containing(lambda: pvcast.extract(pvcast.open(pvb)).write_vtk(pvb), "is the container")
+    assert open(nhdr, "rb").read() == header and open(pvb, "rb").read() == container
+    check_shared_renderer(v, spacing, origin)
+    check_interrupt()
+    check_scaling(v, spacing, origin)
+
+
+def check_shared_renderer(v, spacing, origin):
+    """One Renderer, frames asked from 4 threads at once: each equals the frame of a Renderer of its own."""
+    from concurrent.futures import ThreadPoolExecutor
+    frames = [dict(width=48 + 8 * i, height=40, min_swirl=0.05 * (i % 3), dvr=bool(i % 2)) for i in range(6)]
+    alone = [pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", **f) for f in frames]
+    shared = pvcast.Renderer(v, spacing=spacing, origin=origin, backend="cpu")
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda i: shared.render(**frames[i % len(frames)]), range(24)))
+    wrong = sum(not np.array_equal(g, alone[i % len(frames)]) for i, g in enumerate(got))
+    assert wrong == 0, "%d of %d frames from a shared Renderer differ" % (wrong, len(got))
+
+
+def check_interrupt():
+    """Ctrl-C inside a long render or extraction raises KeyboardInterrupt within a second or two, not at the end."""
+    import signal
+    for name, call in (("render", lambda: pvcast.render("tornado", dims=(96, 96, 96), backend="cpu", width=2048,
+                                                        height=2048, skip="none", iterations=100)),
+                       ("extract", lambda: pvcast.extract("abc", dims=(320, 320, 320)))):
+        sent = [0.0]
+
+        def interrupt():
+            sent[0] = time.perf_counter()
+            os.kill(os.getpid(), signal.SIGINT)
+
+        timer = threading.Timer(1.0, interrupt)
+        timer.start()
+        t0 = time.perf_counter()
+        try:
+            call()
+            raise AssertionError("%s ran to its end (%.1f s) through the interrupt" % (name, time.perf_counter() - t0))
+        except KeyboardInterrupt:
+            late = time.perf_counter() - sent[0]
+        timer.join()
+        assert sent[0] > 0 and late < 2.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
+        # The module works on after an interrupt.
+        assert len(pvcast.extract("moving-center", dims=(12, 12, 12))) == 1
+
+
+def check_scaling(v, spacing, origin):
+    """v -> c v for c from 1e-30 to 1e30: the same lines (exactly for powers of two), the same images."""
+    ref = pvcast.extract(v, spacing=spacing, origin=origin)
+    ref_img = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
+    assert len(ref) == 3
+    for c in (2.0 ** -100, 2.0 ** -50, 2.0 ** 50, 2.0 ** 100, 1e-30, 1e-15, 1e15, 1e30):
+        cv = (v.astype(np.float64) * c).astype(np.float32)
+        assert np.all(np.isfinite(cv))
+        lines = pvcast.extract(cv, spacing=spacing, origin=origin)
+        img = pvcast.render(cv, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
+        exact = math.frexp(c)[0] == 0.5
+        if exact:
+            assert np.array_equal(lines.points, ref.points) and np.array_equal(lines.offsets, ref.offsets), c
+            assert np.array_equal(lines.swirl.astype(np.float64), ref.swirl.astype(np.float64) * c), c
+            assert np.array_equal(img, ref_img), c
+        else:
+            assert len(lines) == len(ref) and abs(len(lines.points) - len(ref.points)) <= len(ref.points) // 100, c
+            gap = max_voxel_distance(lines.points, spacing, STUART)
+            assert gap < 0.01, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
+            differ = np.count_nonzero(np.any(img != ref_img, axis=-1))
+            assert differ <= img.shape[0] * img.shape[1] // 100, "c = %g: %d pixels differ" % (c, differ)
+
+
+TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors,
+         "hostile": test_hostile}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -1,11 +1,17 @@
-// Property tests: v -> c v leaves the PV lines and the rendered image unchanged, for c from 1e-6 to 1e6.
+// Property tests: v -> c v leaves the PV lines and the rendered image unchanged, for c from 1e-30 to 1e30, in the
+// library and through the CLI.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
+#include <sstream>
 #include <string>
 
+#include "cli_run.h"
 #include "core/generators.h"
+#include "render/png_write.h"
 #include "scale_check.h"
+#include "test_util.h"
 
 namespace {
 
@@ -41,6 +47,18 @@ pv::Grid input(const Case& c) {
 
 void checkScaling(const Case& cs) { pvtest::checkScaling(input(cs), cs.w, cs.name); }
 
+// The POINTS of a legacy VTK polydata file as `pvcast extract` writes them.
+std::vector<pv::Vec3d> vtkPoints(const std::string& path) {
+    std::istringstream in(pvtest::slurp(path));
+    std::string word;
+    while (in >> word && word != "POINTS") {}
+    std::size_t n = 0;
+    in >> n >> word;
+    std::vector<pv::Vec3d> p(n);
+    for (auto& x : p) in >> x[0] >> x[1] >> x[2];
+    return p;
+}
+
 }  // namespace
 
 TEST_CASE("v -> c v gives the same lines and images: stuart", "[scale]") { checkScaling({"stuart", "a", 40}); }
@@ -64,4 +82,47 @@ TEST_CASE("the helix's v || b solution is its axis, one line", "[scale]") {
     for (const pv::Vec3d& p : r.lines[0].points) worst = std::max(worst, std::hypot(p[0], p[1]) / v.lattice.spacing[0]);
     CHECK(worst < 1e-3);
     CHECK(r.lines[0].points.size() >= 31);  // it crosses every z plane of cells
+}
+
+TEST_CASE("the CLI extracts and renders c v as v, for c from 1e-30 to 1e37", "[scale][cli]") {
+    pvtest::Scratch s;
+    const pv::Grid v = pv::generate("stuart", {32, 32, 32});
+    const pv::Lattice& L = v.lattice;
+    std::ostringstream geometry;
+    geometry.precision(17);
+    geometry << " --dims 32 32 32 --spacing " << L.spacing[0] << " " << L.spacing[1] << " " << L.spacing[2] << " --origin "
+             << L.origin[0] << " " << L.origin[1] << " " << L.origin[2];
+    auto run = [&](double c, const std::string& name) {
+        pvtest::writeFloats(s / (name + ".raw"), pvtest::scaled(v, c).data);
+        const std::string in = (s / (name + ".raw")) + geometry.str();
+        REQUIRE(pvtest::pvcast(s, "extract " + in + " -q -o " + (s / (name + ".vtk"))).status == 0);
+        REQUIRE(pvtest::pvcast(s, "render " + in + " --backend cpu --width 96 --height 72 --dvr on -q -o " + (s / (name + ".png"))).status == 0);
+    };
+    run(1, "ref");
+    const std::vector<pv::Vec3d> ref = vtkPoints(s / "ref.vtk");
+    int w = 0, h = 0;
+    const std::vector<std::uint8_t> refImage = pv::readPng(s / "ref.png", w, h);
+    REQUIRE(ref.size() > 30);
+    for (double c : {std::ldexp(1.0, -100), std::ldexp(1.0, 100)}) {
+        INFO("v scaled by " << c);
+        run(c, "pow2");
+        CHECK(vtkPoints(s / "pow2.vtk") == ref);
+        CHECK(pvtest::slurp(s / "pow2.png") == pvtest::slurp(s / "ref.png"));
+    }
+    // At 1e15 and beyond (and 1e-15 and below) v x w overflowed or vanished: 0 lines; at 1e38 the render failed on
+    // a --color-range nobody gave.
+    for (double c : {1e-30, 1e-15, 1e15, 1e30, 1e37}) {
+        INFO("v scaled by " << c);
+        run(c, "dec");
+        const std::vector<pv::Vec3d> p = vtkPoints(s / "dec.vtk");
+        CHECK(std::abs(double(p.size()) - double(ref.size())) <= double(ref.size()) / 100);
+        double worst = 0;
+        for (const pv::Vec3d& x : p) worst = std::max(worst, pvtest::nearestLine(L, x, pvtest::stuartLines()));
+        CHECK(worst < 0.01);
+        const std::vector<std::uint8_t> img = pv::readPng(s / "dec.png", w, h);
+        REQUIRE(img.size() == refImage.size());
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < img.size(); i += 4) differ += std::memcmp(&img[i], &refImage[i], 4) != 0;
+        CHECK(differ <= img.size() / 4 / 100);
+    }
 }

@@ -3,9 +3,12 @@
 // or a presentable Vulkan surface the process exits 77, which CTest reports as skipped.
 #include <catch2/catch.hpp>
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -91,6 +94,104 @@ TEST_CASE("a bad script fails on its line before any window opens", "[viewer]") 
     const Run r = pvtest::runShell(s, "env -u DISPLAY " + std::string(PV_CLI_PATH) + " view " + kInput + " --script " + file);
     CHECK(r.status == 1);
     CHECK(r.err == "pvcast: error: " + file + ":2: unknown event 'orbitt'\n");
+}
+
+// Without a display: the script is read, and its outputs checked, before any window opens.
+Run noDisplay(const Scratch& s, const std::string& args) {
+    return pvtest::runShell(s, "env -u DISPLAY -u WAYLAND_DISPLAY timeout 30 " + std::string(PV_CLI_PATH) + " view " + args);
+}
+
+void requireOneLine(const Run& r, const std::string& line) {
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK(r.err == "pvcast: error: " + line + "\n");
+}
+
+TEST_CASE("scripts that are FIFOs, devices or directories, or too long, fail at once, naming the file", "[viewer][hostile]") {
+    Scratch s;
+    REQUIRE(::mkfifo((s / "fifo").c_str(), 0600) == 0);
+    requireOneLine(noDisplay(s, kInput + " --script " + (s / "fifo")),
+                   "cannot read script '" + (s / "fifo") + "': it is a FIFO, not a regular file");
+    // A directory read as an empty script, and the window never quit.
+    requireOneLine(noDisplay(s, kInput + " --script " + s.dir.string()),
+                   "cannot read script '" + s.dir.string() + "': it is a directory, not a regular file");
+    requireOneLine(noDisplay(s, kInput + " --script /dev/zero"),
+                   "cannot read script '/dev/zero': it is a character device, not a regular file");
+    { std::ofstream(s / "big.txt"); }
+    std::filesystem::resize_file(s / "big.txt", std::uintmax_t(1) << 30);
+    requireOneLine(noDisplay(s, kInput + " --script " + (s / "big.txt")),
+                   "script '" + (s / "big.txt") + "' is larger than 16 MiB, more than a script can need; refusing");
+    // A 10 MB line is refused with its first bytes, not echoed whole.
+    const std::string file = script(s, "wait\norbit " + std::string(10'000'000, '1') + "\n");
+    const Run r = noDisplay(s, kInput + " --script " + file);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains(file + ":2: the line is longer than 4096 bytes (it starts 'orbit 1111"));
+    CHECK(r.err.size() < 400);
+}
+
+TEST_CASE("script motions that would leave float range are refused on their line", "[viewer][hostile]") {
+    Scratch s;
+    // orbit 0 1e308 made the camera NaN, and `wait` then spun at 100% CPU forever.
+    std::string file = script(s, "orbit 0 1e308\nwait\n");
+    requireOneLine(noDisplay(s, kInput + " --script " + file), file + ":1: the elevation must lie between -1e6 and 1e6, not 1e308");
+    file = script(s, "pan 1e308 1e308\nwait\n");
+    requireOneLine(noDisplay(s, kInput + " --script " + file), file + ":1: the pan to the right must lie between -1e6 and 1e6, not 1e308");
+    file = script(s, "zoom 1e-300\n");
+    requireOneLine(noDisplay(s, kInput + " --script " + file), file + ":1: the zoom factor must lie between 1e-6 and 1e6");
+    file = script(s, "orbit 1e999\n");
+    requireOneLine(noDisplay(s, kInput + " --script " + file), file + ":1: the azimuth must be a number, not '1e999'");
+}
+
+TEST_CASE("a script never writes onto the script, the camera file, the data or the frame log", "[viewer][hostile]") {
+    Scratch s;
+    pv::CameraSpec c;
+    c.position = pv::Vec3d{3, -9, 4};
+    c.target = pv::Vec3d{0, 0, 2};
+    pv::writePvcc(s / "cam.pvcc", c);
+    const std::string cam = pvtest::slurp(s / "cam.pvcc");
+    REQUIRE(pvtest::pvcast(s, "convert moving-center --dims 12 12 12 -q -o " + (s / "in.pvb")).status == 0);
+    const std::string pvb = pvtest::slurp(s / "in.pvb");
+    const std::string self = s / "script.txt";
+    struct Case {
+        std::string step, victim, role;
+    } cases[] = {{"screenshot", self, "the script"},          {"capture", self, "the script"},
+                 {"save-camera", s / "cam.pvcc", "the camera file"}, {"print-command", s / "cam.pvcc", "the camera file"},
+                 {"screenshot", s / "in.pvb", "the input"},   {"save-camera", s / "log.jsonl", ""}};
+    for (const Case& k : cases) {
+        INFO(k.step << " " << k.victim);
+        const std::string file = script(s, "wait\n" + k.step + " " + k.victim + "\nquit\n");
+        const std::string in = k.victim == s / "in.pvb" ? s / "in.pvb" : "stuart --dims 12 12 12";
+        const Run r = noDisplay(s, in + " --camera " + (s / "cam.pvcc") + " --frame-log " + (s / "log.jsonl") + " --script " + file);
+        if (k.role.empty())
+            requireOneLine(r, file + ":2: --frame-log '" + (s / "log.jsonl") + "' and `save-camera` '" + k.victim +
+                                  "' name the same file; each output needs its own");
+        else
+            requireOneLine(r, file + ":2: `" + k.step + "` '" + k.victim + "' is " + k.role + " '" + k.victim +
+                                  "'; refusing to overwrite an input");
+    }
+    CHECK(pvtest::slurp(s / "cam.pvcc") == cam);
+    CHECK(pvtest::slurp(s / "in.pvb") == pvb);
+    CHECK_FALSE(std::filesystem::exists(s / "log.jsonl"));
+}
+
+TEST_CASE("a frame log that cannot be written fails the run, and a bad motion fails its line, never hangs", "[viewer][hostile]") {
+    requireDisplay();
+    Scratch s;
+    // `--frame-log /dev/full` exited 0.
+    Run r = view(s, kInput + " --backend cpu --frame-log /dev/full --script " + script(s, "wait\nframes 200\nquit\n"));
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains("pvcast: error: cannot write '/dev/full': No space left on device"));
+    // Zooming in by a million, three times, would put the eye on the focal point: refused on that line.
+    const std::string file = script(s, "wait\nzoom 1e6\nzoom 1e6\nzoom 1e6\nzoom 1e6\nwait\nquit\n");
+    r = view(s, kInput + " --backend cpu --script " + file);
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains(file + ":") && Contains("the zoom would bring the camera onto its focal point"));
+    // The log is published whole when the viewer ends, never before: a run that fails leaves none.
+    r = view(s, kInput + " --backend cpu --frame-log " + (s / "log.jsonl") + " --script " + script(s, "wait\nload-camera " +
+                                                                                                     (s / "none.pvcc") + "\n"));
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains("cannot read camera file '" + (s / "none.pvcc") + "'"));
+    CHECK_FALSE(std::filesystem::exists(s / "log.jsonl"));
 }
 
 TEST_CASE("view --camera FILE --screenshot equals render --camera FILE byte for byte", "[viewer]") {

@@ -29,6 +29,12 @@ TEST_CASE("vulkan: a paged second frame loads only the bricks the first did not 
     pvtest::checkPagedSecondFrame("vulkan");
 }
 
+TEST_CASE("vulkan: one renderer shared by 4 threads gives each frame the image it renders alone", "[vulkan][frame][hostile]") {
+    requireVulkan();
+    SECTION("in core") { pvtest::checkSharedAcrossThreads("vulkan", false); }
+    SECTION("paged") { pvtest::checkSharedAcrossThreads("vulkan", true); }
+}
+
 TEST_CASE("vulkan: a dense input is converted for the device once, again only for a wider radius", "[vulkan][frame]") {
     requireVulkan();
     pv::InputOptions in;

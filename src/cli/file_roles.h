@@ -1,13 +1,14 @@
-// Refuses a command whose outputs would overwrite its inputs or each other, before any work is done.
+// The role table of a command: the files it reads and writes, checked before any work (core/file_roles.h).
 #pragma once
 #include "cli/command_line.h"
+#include "core/file_roles.h"
 
 namespace pv {
 
-// Throws pv::Error naming both roles when -o, --export-nanovdb or --stats-json is the same file as an input (the
-// field, its w file or a time-series frame; by device and inode, so symlinks and hard links count) or as another
-// output. Outputs that do not exist yet are compared by their resolved paths. Inputs a reader finds only inside a
-// file (a NRRD header's data file) are guarded later: AtomicFile never publishes over a file open for reading.
-void checkFileRoles(const Command& c);
+// The table of c's files: its inputs (the field, its w file or a time series' frames and list, --camera,
+// --script) and its outputs (-o, --export-nanovdb, --stats-json, --frame-log, --screenshot). Throws pv::Error
+// naming both roles when an output is one of the inputs or another output.
+FileRoles fileRoles(const Command& c);
+inline void checkFileRoles(const Command& c) { (void)fileRoles(c); }
 
 }  // namespace pv

@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "cli/command_line.h"
+#include "cli/file_roles.h"
 #include "core/error.h"
 #include "input/scene.h"
 
@@ -26,6 +27,7 @@ int runView(const Command& c) {
     o.script = c.script;
     o.screenshot = c.screenshot;
     o.frameLog = c.frameLog;
+    o.roles = fileRoles(c);
     o.validation = c.validation;
     o.coarseStride = c.coarseStride;
     o.verbose = c.verbose;

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "container/sparse_source.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/line_pieces.h"
 
@@ -24,7 +25,9 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     fs.w = Grid(L, 3);
     fs.context = Grid(L, 1);
     fs.fScale = info.fScale;
+    fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
+    fs.vUnit = info.vUnit;
 
     // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
     // share border nodes, and one writer keeps that free of races.
@@ -96,6 +99,7 @@ ExtractResult extractContainer(const PvbFile& file, const ExtractOptions& option
     ExtractResult all;
     std::vector<PolyLine> pieces;
     for (int c0 = z0; c0 < z1; c0 += slabCells) {
+        checkCancelled();
         const int c1 = std::min(z1, c0 + slabCells);
         // Nodes of the slab's cells and kPartMargin cells either side.
         const int n0 = std::max(0, c0 - kPartMargin), n1 = std::min(d[2] - 1, c1 + kPartMargin);

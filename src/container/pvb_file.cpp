@@ -76,6 +76,7 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
     h.contextMax = info.contextMax;
     h.vScale = info.vScale;
     h.minStrength = info.minStrength;
+    h.vUnit = info.vUnit;
     h.activeVoxels = activeVoxels;
     h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
     h.maskOffset = offset_;
@@ -144,6 +145,9 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
         return "its context maximum " + number(h.contextMax) + " is not positive";
     if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
+    int e = 0;
+    if (!(std::isfinite(h.vUnit) && std::frexp(h.vUnit, &e) == 0.5 && e >= -1100 && e <= 1100))
+        return "its velocity unit " + number(h.vUnit) + " is not a power of two";
     return "";
 }
 
@@ -184,6 +188,7 @@ PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
     info_.contextMax = h.contextMax;
     info_.vScale = h.vScale;
     info_.minStrength = h.minStrength;
+    info_.vUnit = h.vUnit;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
     preadAll(fd_.get(), buf.data(), h.maskSize, h.maskOffset, path, "mask grid");

@@ -11,7 +11,7 @@
 namespace pv {
 
 constexpr char kPvbMagic[8] = {'P', 'V', 'B', 'R', 'I', 'C', 'K', '\0'};
-constexpr std::uint32_t kPvbVersion = 2;  // 2: vScale and minStrength
+constexpr std::uint32_t kPvbVersion = 3;  // 2: vScale and minStrength; 3: normalised fields and vUnit
 
 struct PvbHeader {
     char magic[8];
@@ -27,6 +27,9 @@ struct PvbHeader {
     double contextMax;             // largest vorticity magnitude
     double vScale;                 // rms|v|: with the extent, the unit of the strength criterion
     double minStrength;            // the strength criterion the mask was built with (0: none)
+    double vUnit;                  // the bricks hold v / vUnit, a power of two (core/fields.h unitOf); so are the
+                                   // scales above and the context: swirl and vorticity in the input's units are
+                                   // the stored ones times vUnit
     std::uint64_t activeVoxels;    // mask-active cells
     std::uint64_t maskOffset, maskSize;
     std::uint64_t tableOffset, leafCount;
@@ -44,6 +47,6 @@ struct BrickEntry {
 
 static_assert(sizeof(BrickEntry) == 16, "brick table entries are 16 bytes on disk");
 static_assert(offsetof(PvbHeader, origin) == 32, "PvbHeader layout changed: bump kPvbVersion");
-static_assert(sizeof(PvbHeader) == 208, "PvbHeader layout changed: bump kPvbVersion");
+static_assert(sizeof(PvbHeader) == 216, "PvbHeader layout changed: bump kPvbVersion");
 
 }  // namespace pv

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <utility>
 
+#include "core/cancel.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/extract_chain.h"
@@ -81,6 +82,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<std::vector<Candidate>> perFace(kept.size());
     std::vector<std::uint8_t> degenerate(kept.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 16), [&](const tbb::blocked_range<std::size_t>& rg) {
+        checkCancelled();
         for (std::size_t f = rg.begin(); f != rg.end(); ++f) {
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
@@ -119,7 +121,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         pvk::pv_sample s = fe.sampleWorld(u, v, invSpacing);
         float swirl = 0;
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
-        fp.swirl = swirl;
+        fp.swirl = float(double(swirl) * fs.vUnit);  // in the input's units (the fields are normalised)
     });
     std::vector<char> ownsPoint(pts.size());
     for (int c = 0; c < clusters; ++c) {

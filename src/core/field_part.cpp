@@ -57,7 +57,7 @@ void deriveBox(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
 }  // namespace
 
 FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, const NodeBox& out, WChoice::Kind kind,
-                    const float* userW, bool context) {
+                    const float* userW, bool context, double vUnit, double wUnit) {
     const Dims& n = whole.dims;
     const NodeBox wholeBox{{0, 0, 0}, n};
     if (!wholeBox.contains(in) || !in.contains(out) || out.nodeCount() == 0)
@@ -71,12 +71,25 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
     if (!in.contains(need))
         throw Error("derivePart: the input box lacks the " + std::to_string(derivativeReach(kind)) +
                     " nodes of stencil reach the derivatives read");
+    // Normalised copies of the input box (fields.h): the whole lattice's units, exact powers of two.
+    std::vector<float> vn, wn;
+    if (vUnit != 1) {
+        vn.assign(v, v + 3 * in.nodeCount());
+        divideByUnit(vn.data(), vn.size(), vUnit);
+        v = vn.data();
+    }
+    if (userW && wUnit != 1) {
+        wn.assign(userW, userW + 3 * in.nodeCount());
+        divideByUnit(wn.data(), wn.size(), wUnit);
+        userW = wn.data();
+    }
     const FieldBox vb{v, in.lo, in.size, n};
 
     Lattice L = whole;
     L.dims = out.size;
     L.origin = whole.world(out.lo[0], out.lo[1], out.lo[2]);
     FieldSet fs;
+    fs.vUnit = vUnit;
     fs.v = Grid(L, 3);
     fs.w = Grid(L, 3);
     if (context) fs.context = Grid(L, 1);

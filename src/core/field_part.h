@@ -24,8 +24,10 @@ NodeBox grow(const NodeBox& box, int n, const Dims& whole);
 // contextMax are left at 1, being statistics of the whole lattice) from v given on box `in`, 3 floats per node,
 // x fastest; `userW` (w = file) on `in` too. The stencils take their one-sided forms from whole-lattice indices
 // only, so every value equals a derivation over the whole lattice. Throws pv::Error unless `in` holds every node
-// the stencils read (the vorticity needs J, 2 nodes, even for w = file).
+// the stencils read (the vorticity needs J, 2 nodes, even for w = file). v and userW are normalised by the whole
+// lattice's units (fields.h unitOf of their rms), which a part cannot know itself: with those, every value equals
+// deriveFields' over the whole lattice; with 1 and 1 the part is derived as given.
 FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, const NodeBox& out, WChoice::Kind kind,
-                    const float* userW, bool context);
+                    const float* userW, bool context, double vUnit = 1, double wUnit = 1);
 
 }  // namespace pv

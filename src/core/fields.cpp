@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/cancel.h"
 #include "core/jacobian_rows.h"
 
 namespace pv {
@@ -17,7 +18,10 @@ namespace {
 template <class F>
 void forEachSlab(int nz, F&& f) {
     tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k != r.end(); ++k) f(k);
+        for (int k = r.begin(); k != r.end(); ++k) {
+            checkCancelled();
+            f(k);
+        }
     });
 }
 
@@ -31,6 +35,23 @@ double rmsNorm(const Grid& g) {
 }
 
 }  // namespace
+
+double unitOf(double rms) {
+    if (!(rms > 0) || !std::isfinite(rms)) return 1;
+    int e = 0;
+    std::frexp(rms, &e);
+    return std::ldexp(1.0, e);
+}
+
+void divideByUnit(float* p, std::size_t n, double unit) {
+    if (unit == 1) return;
+    const float f = float(1 / unit);  // a power of two: 1 / unit is exact, and so is its float while in range
+    if (std::isnormal(f)) {
+        for (std::size_t i = 0; i < n; ++i) p[i] *= f;
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) p[i] = float(double(p[i]) / unit);  // a unit beyond 2^+-126
+}
 
 double sumSquares(const float* p, std::size_t n) {
     // Four running sums: one add chain was latency-bound (seconds at 1024^3). The order is fixed, so the dense
@@ -171,6 +192,14 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     FieldSet fs;
+    fs.vUnit = unitOf(rmsNorm(v));
+    divideByUnit(v.data.data(), v.data.size(), fs.vUnit);
+    Grid userWn;
+    if (userW && userW->components == 3) {
+        userWn = *userW;
+        divideByUnit(userWn.data.data(), userWn.data.size(), unitOf(rmsNorm(userWn)));
+        userW = &userWn;
+    }
     Derived d = deriveLocal(v, w, userW, false);
     fs.w = std::move(d.w);
     fs.context = std::move(d.context);

@@ -32,7 +32,20 @@ struct WChoice {
     std::string name() const;
 };
 
-// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales.
+// Normalisation: before anything multiplies them, v (and a user's w) are divided by unitOf(their rms), a power of two
+// near their own scale, so the stored fields have an rms in [0.5, 1) and v x w, a = Jv and b = (grad a) v stay
+// within float32's range for every c v that float32 holds (at |v| ~ 1e15 v x a overflowed, at 1e-15 it vanished).
+// Lines depend on the directions of v and w only, so they do not change; a power of two scales every float
+// exactly, so v and 2^k v store the same bits. What has units of J (swirling strength, vorticity) is reported in the
+// input's units by multiplying with the velocity unit (FieldSet::vUnit, the container's vUnit).
+//
+// 2^e for rms = m 2^e with m in [0.5, 1); 1 for 0, NaN or Inf (a zero field, or one the callers refuse anyway).
+double unitOf(double rms);
+// Divides n floats by `unit`, a power of two (exact, unless a value falls below float's normal range).
+void divideByUnit(float* p, std::size_t n, double unit);
+
+// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales, all of the
+// normalised fields (see unitOf).
 struct FieldSet {
     Grid v;
     Grid w;
@@ -40,6 +53,7 @@ struct FieldSet {
     double fScale = 1;  // rms|v| * rms|w|: the unit of the relative residuals
     double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
     double contextMax = 1;
+    double vUnit = 1;   // the input's v is the stored v times vUnit (a power of two): swirl and vorticity times vUnit
 };
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
@@ -62,7 +76,7 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);
 
-// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice).
+// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice), normalised (unitOf).
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
 
 }  // namespace pv

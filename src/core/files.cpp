@@ -5,7 +5,9 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -28,8 +30,14 @@ std::map<int, std::pair<dev_t, ino_t>>& inputFds() {
     return m;
 }
 
-[[noreturn]] void cannotOpen(const std::string& path, const std::string& why) {
-    throw Error("cannot open '" + path + "': " + why);
+[[noreturn]] void cannotOpen(const std::string& path, const std::string& what, const std::string& why) {
+    throw Error((what.empty() ? "cannot open '" : "cannot read " + what + " '") + path + "': " + why);
+}
+
+std::string sizeText(std::uint64_t bytes) {
+    if (bytes >= (std::uint64_t(1) << 20) && bytes % (std::uint64_t(1) << 20) == 0)
+        return std::to_string(bytes >> 20) + " MiB";
+    return std::to_string(bytes) + " bytes";
 }
 
 std::string notRegular(mode_t mode) { return "it is " + fileKindText(mode) + ", not a regular file"; }
@@ -46,17 +54,17 @@ std::string fileKindText(mode_t mode) {
     return "not a file";
 }
 
-int openInputFile(const std::string& path) {
+int openInputFile(const std::string& path, const std::string& what) {
     struct stat st {};
     // stat first: opening a device can have side effects (a tape rewinds), so non-regular files are never opened.
-    if (::stat(path.c_str(), &st) != 0) cannotOpen(path, std::strerror(errno));
-    if (!S_ISREG(st.st_mode)) cannotOpen(path, notRegular(st.st_mode));
+    if (::stat(path.c_str(), &st) != 0) cannotOpen(path, what, std::strerror(errno));
+    if (!S_ISREG(st.st_mode)) cannotOpen(path, what, notRegular(st.st_mode));
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK | O_NOCTTY);
-    if (fd < 0) cannotOpen(path, std::strerror(errno));
+    if (fd < 0) cannotOpen(path, what, std::strerror(errno));
     if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
         const int err = errno;
         ::close(fd);
-        cannotOpen(path, S_ISREG(st.st_mode) ? std::strerror(err) : notRegular(st.st_mode));
+        cannotOpen(path, what, S_ISREG(st.st_mode) ? std::strerror(err) : notRegular(st.st_mode));
     }
     // Regular files ignore O_NONBLOCK, but clear it anyway so the descriptor behaves like any other.
     const int flags = ::fcntl(fd, F_GETFL);
@@ -79,6 +87,31 @@ void closeInputFile(int fd) {
         }
     }
     ::close(fd);
+}
+
+std::string readInputFile(const std::string& path, std::size_t maxBytes, const std::string& what) {
+    InputFd fd(path, what);
+    struct stat st {};
+    const std::string tooLarge =
+        what + " '" + path + "' is larger than " + sizeText(maxBytes) + ", more than a " + what + " can need; refusing";
+    if (::fstat(fd.get(), &st) == 0 && std::uint64_t(st.st_size) > maxBytes) throw Error(tooLarge);
+    std::string text(std::size_t(st.st_size), '\0');
+    std::size_t got = 0;
+    // One byte past the size read so far tells a file that grew since the fstat.
+    for (;;) {
+        if (got == text.size()) {
+            if (text.size() > maxBytes) throw Error(tooLarge);
+            text.resize(std::min(maxBytes + 1, std::max<std::size_t>(text.size() * 2, 4096)));
+        }
+        const ssize_t n = ::read(fd.get(), &text[got], text.size() - got);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) throw Error("cannot read " + what + " '" + path + "': " + std::strerror(errno));
+        if (n == 0) break;
+        got += std::size_t(n);
+    }
+    if (got > maxBytes) throw Error(tooLarge);
+    text.resize(got);
+    return text;
 }
 
 std::optional<FileId> fileIdOf(const std::string& path) {

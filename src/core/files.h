@@ -17,8 +17,9 @@ std::string fileKindText(mode_t mode);
 
 // Opens `path` read-only without ever blocking (stat first, then O_NONBLOCK, then fstat again, since the path may
 // change in between) and registers it as an open input. Throws pv::Error("cannot open '<path>': ...") for a missing
-// file, one that is not regular ("it is a FIFO, not a regular file") or any other failure.
-int openInputFile(const std::string& path);
+// file, one that is not regular ("it is a FIFO, not a regular file") or any other failure; with `what` ("camera
+// file"), "cannot read camera file '<path>': ...".
+int openInputFile(const std::string& path, const std::string& what = "");
 // Unregisters and closes a descriptor from openInputFile.
 void closeInputFile(int fd);
 
@@ -26,7 +27,7 @@ void closeInputFile(int fd);
 // leaks neither the descriptor nor its entry in the open-input table.
 class InputFd {
 public:
-    explicit InputFd(const std::string& path) : fd_(openInputFile(path)) {}
+    explicit InputFd(const std::string& path, const std::string& what = "") : fd_(openInputFile(path, what)) {}
     ~InputFd() { closeInputFile(fd_); }
     InputFd(const InputFd&) = delete;
     InputFd& operator=(const InputFd&) = delete;
@@ -35,6 +36,12 @@ public:
 private:
     int fd_;
 };
+
+// The whole text of a small input file (a camera file, a viewer script) under the input policy: opened by
+// openInputFile, so FIFOs, directories and devices are refused at once, and refused when it holds more than
+// `maxBytes`, a cap from what the format can need, before anything that size is allocated (a file that grows
+// while it is read is caught too). Throws pv::Error naming `what` and the path.
+std::string readInputFile(const std::string& path, std::size_t maxBytes, const std::string& what);
 
 // Identity of a file (device and inode), following symlinks; nullopt when the path does not exist.
 struct FileId {

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/cancel.h"
 #include "core/error.h"
 
 namespace pv {
@@ -109,12 +110,14 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     std::vector<std::uint8_t> codeData(fs.v.lattice.nodeCount());
     tbb::parallel_for(0, n[2], [&](int k) {
+        checkCancelled();
         for (int j = 0; j < n[1]; ++j) signCodeRow(v.at(0, j, k), w.at(0, j, k), n[0], &codeData[fs.v.lattice.index(0, j, k)]);
     });
     const CodeBox codes{codeData.data(), {0, 0, 0}, n};
     tbb::parallel_for(tbb::blocked_range<int>(0, n[2]), [&](const tbb::blocked_range<int>& r) {
         for (int k = r.begin(); k != r.end(); ++k)
             for (int a = 0; a < 3; ++a) {
+                checkCancelled();
                 if (a != 2 && k >= n[2] - 1) continue;
                 int hi[2] = {a == 0 ? n[0] : n[0] - 1, a == 1 ? n[1] : n[1] - 1};
                 for (int j = 0; j < hi[1]; ++j) faceRow(v, w, codes, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
@@ -201,6 +204,7 @@ void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate) {
     std::vector<std::uint8_t> strong(std::size_t(c[0]) * c[1] * c[2]);
     auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
     tbb::parallel_for(0, c[2], [&](int k) {
+        checkCancelled();
         for (int j = 0; j < c[1]; ++j)
             for (int i = 0; i < c[0]; ++i) strong[cell(i, j, k)] = cellStrong(v, i, j, k, inv, minRate) ? 1 : 0;
     });
@@ -237,6 +241,7 @@ PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float
     const FieldBox v = FieldBox::of(fs.v);
     const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
     tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
+        checkCancelled();
         for (int k = r.begin(); k != r.end(); ++k)
             for (int j = 0; j < c[1]; ++j)
                 for (int i = 0; i < c[0]; ++i) {

@@ -24,6 +24,20 @@ ReaderOptions readerOptions(const InputOptions& in) {
     return ro;
 }
 
+void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries) {
+    if (in.input.empty() || findGenerator(in.input)) return;
+    if (timeSeries) {
+        try {
+            for (const std::string& f : expandFrameList(in.input)) roles.input("the input frame", f);
+        } catch (const Error&) {
+        }
+        if (in.input[0] == '@') roles.input("the frame list", in.input.substr(1));
+    } else {
+        roles.input("the input", in.input);
+    }
+    if (in.w != "a" && in.w != "b" && !in.w.empty()) roles.input("the w file", in.w);
+}
+
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
     if (findGenerator(in.input)) return [in] { return openGenerator(in.input, in.dims, in.time); };
     ReaderOptions ro = readerOptions(in);

@@ -2,6 +2,7 @@
 #pragma once
 #include "converter/convert.h"
 #include "core/fields.h"
+#include "core/file_roles.h"
 #include "core/grid.h"
 
 namespace pv {
@@ -24,6 +25,10 @@ struct InputOptions {
 
 
 ReaderOptions readerOptions(const InputOptions& in);
+
+// The files this input reads, into a command's role table: the data file (or a time series' frames and its @list),
+// and the w file. A data set name reads no file; a frame list that does not expand is left to the reader's message.
+void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries);
 
 // Opens a fresh reader on each call (the converter reads its input twice).
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);

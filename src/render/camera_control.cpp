@@ -1,6 +1,7 @@
 // Rotations by Rodrigues' formula in double precision, so a scripted orbit is reproducible to the last bit.
 #include "render/camera_control.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -29,6 +30,23 @@ void requireExplicit(const CameraSpec& c) {
     if (!c.position || !c.target) throw Error("internal: camera control needs an explicit position and target");
 }
 
+// The kernel sees the camera in float: a motion whose result a float cannot hold, or whose eye comes so close to
+// the focal point that their difference is lost in float rounding, has no view direction left. Such a motion is
+// refused and the camera stays as it was (an orbit of 1e308 degrees made it NaN and a script's `wait` spin forever).
+CameraSpec checked(const CameraSpec& r, const char* motion) {
+    constexpr double kFloatMax = 3.4e38;
+    double scale = 0;
+    for (const Vec3d* v : {&*r.position, &*r.target, &r.up})
+        for (double x : *v) {
+            if (!(std::abs(x) < kFloatMax)) throw Error(std::string(motion) + " would move the camera beyond finite numbers");
+            if (v != &r.up) scale = std::max(scale, std::abs(x));
+        }
+    const double dist = norm(sub(*r.target, *r.position));
+    if (!(dist > 1e-30 && dist > 1e-6 * scale))
+        throw Error(std::string(motion) + " would bring the camera onto its focal point (no view direction left)");
+    return r;
+}
+
 }  // namespace
 
 CameraSpec orthogonalised(const CameraSpec& c) {
@@ -36,7 +54,7 @@ CameraSpec orthogonalised(const CameraSpec& c) {
     CameraSpec r = c;
     const Vec3d fwd = unit(sub(*c.target, *c.position));
     const Vec3d right = cross(fwd, c.up);
-    if (norm(right) < 1e-9) throw Error("the camera's up vector is parallel to its viewing direction");
+    if (!(norm(right) >= 1e-9)) throw Error("the camera's up vector is parallel to its viewing direction");
     r.up = unit(cross(unit(right), fwd));
     return r;
 }
@@ -51,7 +69,7 @@ CameraSpec orbit(const CameraSpec& c, double azimuthDeg, double elevationDeg) {
     eye = rotate(eye, axis, elevationDeg);
     r.up = unit(rotate(r.up, axis, elevationDeg));
     r.position = add(target, eye);
-    return r;
+    return checked(r, "the orbit");
 }
 
 CameraSpec pan(const CameraSpec& c, double right, double up) {
@@ -62,7 +80,7 @@ CameraSpec pan(const CameraSpec& c, double right, double up) {
     const Vec3d shift = add(scale(x, -right * height), scale(r.up, -up * height));
     r.position = add(*r.position, shift);
     r.target = add(*r.target, shift);
-    return r;
+    return checked(r, "the pan");
 }
 
 CameraSpec dolly(const CameraSpec& c, double factor) {
@@ -70,7 +88,7 @@ CameraSpec dolly(const CameraSpec& c, double factor) {
     requireExplicit(c);
     CameraSpec r = c;
     r.position = add(*c.target, scale(sub(*c.position, *c.target), 1 / factor));
-    return r;
+    return checked(r, "the zoom");
 }
 
 }  // namespace pv

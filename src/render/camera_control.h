@@ -6,7 +6,8 @@ namespace pv {
 
 // All of these act on a camera with an explicit position and target (render/camera.h resolveCamera) and keep
 // `up` a unit vector orthogonal to the view, as VTK's Azimuth/Elevation with OrthogonalizeViewUp do, so a
-// .pvcc written from the result reads back to the same camera in ParaView.
+// .pvcc written from the result reads back to the same camera in ParaView. A motion whose result a float cannot
+// hold (a position beyond 3.4e38, an eye on its focal point) throws pv::Error and leaves the camera unchanged.
 
 // Rotates the eye about the focal point: `azimuthDeg` about the view-up axis, then `elevationDeg` (> 0 raises the
 // eye) about the camera's horizontal axis, tilting up with it.

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <sstream>
@@ -16,11 +15,18 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/files.h"
+#include "core/printable.h"
 #include "render/exact_decimal.h"
 
 namespace pv {
 
 namespace {
+
+// A camera file ParaView writes is about 2 kB; a megabyte leaves room for comments and any formatting.
+constexpr std::size_t kMaxCameraFileBytes = std::size_t(1) << 20;
+// The most elements a property may declare or index: ParaView's camera properties have at most 3.
+constexpr int kMaxElements = 64;
 
 // One <Property>: its declared element count and the values by index (NaN until an <Element> sets one).
 struct Property {
@@ -36,7 +42,18 @@ struct PvccParse {
     std::string current;  // the property being read
     std::map<std::string, Property> props;
     std::string error;
+    XML_Parser parser = nullptr;
 };
+
+void fail(PvccParse& st, const std::string& error) {
+    if (st.error.empty()) st.error = error;
+    XML_StopParser(st.parser, XML_FALSE);
+}
+
+// ParaView's camera files have no DTD; refusing one leaves expat no entities to expand (no "billion laughs").
+void onDoctype(void* user, const XML_Char*, const XML_Char*, const XML_Char*, int) {
+    fail(*static_cast<PvccParse*>(user), "declares a DOCTYPE, which ParaView camera files never have");
+}
 
 const char* attr(const XML_Char** atts, const char* name) {
     for (int i = 0; atts[i]; i += 2)
@@ -44,12 +61,13 @@ const char* attr(const XML_Char** atts, const char* name) {
     return nullptr;
 }
 
+// A number that underflows (5e-324) is still a number: only an overflow (ERANGE with HUGE_VAL) is refused.
 bool parseNumber(const char* s, double& out) {
     if (!s || !*s) return false;
     char* end = nullptr;
     errno = 0;
     out = std::strtod(s, &end);
-    return errno == 0 && *end == '\0' && std::isfinite(out);
+    return *end == '\0' && std::isfinite(out) && (errno == 0 || (errno == ERANGE && std::abs(out) < 1));
 }
 
 void onStart(void* user, const XML_Char* name, const XML_Char** atts) {
@@ -58,7 +76,7 @@ void onStart(void* user, const XML_Char* name, const XML_Char** atts) {
     if (!st.error.empty()) return;
     if (st.depth == 1) {
         if (std::strcmp(name, "PVCameraConfiguration") != 0)
-            st.error = std::string("not a ParaView camera configuration (root element <") + name + ">)";
+            fail(st, "is not a ParaView camera configuration (root element <" + shown(name) + ">)");
         st.rootSeen = true;
         return;
     }
@@ -74,8 +92,8 @@ void onStart(void* user, const XML_Char* name, const XML_Char** atts) {
         st.current = pname ? pname : "";
         double n = -1;
         if (const char* count = attr(atts, "number_of_elements"))
-            if (!parseNumber(count, n) || n < 0 || n > 64 || n != std::floor(n))
-                st.error = "property " + st.current + " has a bad number_of_elements '" + count + "'";
+            if (!parseNumber(count, n) || n < 0 || n > kMaxElements || n != std::floor(n))
+                return fail(st, "property " + shown(st.current) + " has a bad number_of_elements '" + shown(count) + "'");
         Property& p = st.props[st.current];
         p.declared = int(n);
         if (n > 0) p.values.assign(std::size_t(n), std::nan(""));
@@ -85,11 +103,12 @@ void onStart(void* user, const XML_Char* name, const XML_Char** atts) {
         Property& p = st.props[st.current];
         double index = -1, value = 0;
         const char* vs = attr(atts, "value");
+        // Without number_of_elements the index alone would size the vector: bounded like a declared count.
         if (!parseNumber(attr(atts, "index"), index) || index < 0 || index != std::floor(index) ||
-            (p.declared >= 0 && index >= p.declared))
-            st.error = "property " + st.current + " has an element with a bad index";
+            index >= (p.declared >= 0 ? p.declared : kMaxElements))
+            fail(st, "property " + shown(st.current) + " has an element with a bad index");
         else if (!parseNumber(vs, value))
-            st.error = "property " + st.current + " has a value that is not a finite number: '" + (vs ? vs : "") + "'";
+            fail(st, "property " + shown(st.current) + " has a value that is not a finite number: '" + shown(vs ? vs : "") + "'");
         else {
             if (p.values.size() <= std::size_t(index)) p.values.resize(std::size_t(index) + 1, std::nan(""));
             p.values[std::size_t(index)] = value;
@@ -126,18 +145,17 @@ void property(std::ostringstream& out, const char* name, const std::vector<doubl
 
 }  // namespace
 
-CameraSpec readPvcc(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw Error("cannot read camera file '" + path + "': " + std::strerror(errno));
-    std::ostringstream text;
-    text << in.rdbuf();
-    const std::string xml = text.str();
+CameraSpec readPvcc(const std::string& path) { return parsePvcc(readInputFile(path, kMaxCameraFileBytes, "camera file"), path); }
+
+CameraSpec parsePvcc(const std::string& xml, const std::string& path) {
     PvccParse st;
     std::unique_ptr<XML_ParserStruct, void (*)(XML_Parser)> parser(XML_ParserCreate(nullptr), XML_ParserFree);
-    if (!parser) throw Error("out of memory reading '" + path + "'");
+    if (!parser) throw Error("out of memory reading camera file '" + path + "'");
+    st.parser = parser.get();
     XML_SetUserData(parser.get(), &st);
     XML_SetElementHandler(parser.get(), onStart, onEnd);
-    if (XML_Parse(parser.get(), xml.data(), int(xml.size()), XML_TRUE) == XML_STATUS_ERROR)
+    XML_SetStartDoctypeDeclHandler(parser.get(), onDoctype);
+    if (XML_Parse(parser.get(), xml.data(), int(xml.size()), XML_TRUE) == XML_STATUS_ERROR && st.error.empty())
         throw Error("camera file '" + path + "' is not XML: " + XML_ErrorString(XML_GetErrorCode(parser.get())) +
                     " at line " + std::to_string(XML_GetCurrentLineNumber(parser.get())));
     try {

@@ -7,6 +7,7 @@
 
 #include <chrono>
 
+#include "core/cancel.h"
 #include "core/progress.h"
 
 namespace pv {
@@ -21,6 +22,7 @@ Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk
     tbb::combinable<RenderStats> partial;
     Progress bar("render", std::size_t(h), progress);
     tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 8, 0, w, 32), [&](const tbb::blocked_range2d<int>& r) {
+        checkCancelled();
         pvk::pv_ray_stats rs;
         rs.samples = rs.seeds = rs.hits = 0;
         for (int y = r.rows().begin(); y != r.rows().end(); ++y)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
@@ -46,6 +47,9 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
+    // One frame at a time: what a frame makes resident (fields, mask, pager, device pool) is shared state, so
+    // frames asked from several threads (one pvcast.Renderer in a thread pool) are rendered in turn.
+    mutable std::mutex frameMutex;
     Scene scene;
     RendererOptions opt;
     std::string backend;
@@ -143,8 +147,12 @@ double FrameRenderer::defaultRadius() const {
 const std::string& FrameRenderer::backend() const { return impl_->backend; }
 std::string FrameRenderer::deviceName() const { return impl_->vk ? impl_->vk->deviceName() : "CPU (TBB)"; }
 std::string FrameRenderer::driverName() const { return impl_->vk ? impl_->vk->driverName() : "none"; }
-std::uint64_t FrameRenderer::deviceBytesUploaded() const { return impl_->vk ? impl_->vk->bytesUploaded() : 0; }
+std::uint64_t FrameRenderer::deviceBytesUploaded() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->vk ? impl_->vk->bytesUploaded() : 0;
+}
 std::vector<std::string> FrameRenderer::validationMessages() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
     return impl_->vk ? impl_->vk->validationMessages() : std::vector<std::string>{};
 }
 
@@ -159,6 +167,7 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    std::lock_guard<std::mutex> lock(frameMutex);
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;

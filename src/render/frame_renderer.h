@@ -68,7 +68,8 @@ public:
     FrameRenderer(const FrameRenderer&) = delete;
     FrameRenderer& operator=(const FrameRenderer&) = delete;
 
-    // Renders one frame. What the previous frame made resident (fields, mask, decoded or uploaded bricks, the
+    // Renders one frame. Safe to call from several threads at once: frames are rendered one at a time (a lock
+    // around each frame), each exactly as if it were the only one. What the previous frame made resident (fields, mask, decoded or uploaded bricks, the
     // pager's pool) stays so unless this frame needs more: a wider radius on dense input recomputes the mask
     // (and the device's container), a new image size that changes the memory plan re-plans the pool.
     Frame render(const RenderOptions& frame);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "core/cancel.h"
 #include "core/progress.h"
 
 namespace pv {
@@ -25,6 +26,7 @@ Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int he
     for (int y0 = 0; y0 < height; y0 += rowsPerBand) {
         const int rows = std::min(rowsPerBand, height - y0);
         for (bool resume = false;; resume = true) {
+            checkCancelled();
             const std::uint32_t pass = pager.nextPass();
             const auto t = Clock::now();
             const PassResult r = passes.runPass(y0, rows, pass, resume, img);

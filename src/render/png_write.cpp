@@ -3,6 +3,7 @@
 #include "render/png_write.h"
 
 #include <png.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -11,6 +12,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/files.h"
 
 namespace pv {
 
@@ -107,7 +109,9 @@ std::vector<std::uint8_t> readPng(const std::string& path, int& width, int& heig
     struct Closer {
         void operator()(std::FILE* f) const { std::fclose(f); }
     };
-    std::unique_ptr<std::FILE, Closer> file(std::fopen(path.c_str(), "rb"));
+    // Under the input policy (core/files.h): a FIFO or a device is refused before it could block or run forever.
+    const InputFd fd(path);
+    std::unique_ptr<std::FILE, Closer> file(::fdopen(::dup(fd.get()), "rb"));
     if (!file) throw Error("cannot open '" + path + "': " + std::strerror(errno));
     png_byte sig[8] = {};
     if (std::fread(sig, 1, 8, file.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0)
@@ -123,6 +127,10 @@ std::vector<std::uint8_t> readPng(const std::string& path, int& width, int& heig
     int passes = 1;
     if (!decodeHeader(s.png, s.info, file.get(), &w, &h, &passes))
         throw Error("cannot read '" + path + "': libpng: " + err.message);
+    // libpng allows a million pixels a side: a header may claim terabytes.
+    if (double(w) * double(h) * 4 > double(availableMemoryBytes()))
+        throw Error("cannot read '" + path + "': its " + std::to_string(w) + "x" + std::to_string(h) +
+                    " pixels need more memory than this machine has available");
     std::vector<std::uint8_t> rgba(std::size_t(w) * h * 4);
     if (!decodeRows(s.png, s.info, passes, w, h, rgba.data()))
         throw Error("cannot read '" + path + "': libpng: " + err.message);

@@ -57,7 +57,9 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
-DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
+DataScales dataScales(const PvbInfo& info) {
+    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.vUnit};
+}
 
 double minStrengthOf(const RenderOptions& o, const DataScales& s) {
     return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
@@ -84,20 +86,24 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.voxel = float(std::max({L.spacing[0], L.spacing[1], L.spacing[2]}));
     p.step = float(o.stepVoxels * hmin);
     p.radius = float(tubeRadius(o, L));
-    p.min_swirl = float(o.minSwirl);
+    // The data are normalised (DataScales): what the user gives in the input's units of swirl and vorticity is
+    // divided by the velocity unit, the one place it enters.
+    const double unit = s.vUnit > 0 && std::isfinite(s.vUnit) ? s.vUnit : 1;
+    p.min_swirl = float(o.minSwirl / unit);
     if (o.skip < pvk::PV_SKIP_NONE || o.skip > pvk::PV_SKIP_HDDA) throw Error("--skip must be none, mask or hdda");
     p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
     if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
-    const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
+    const double contextMax = o.contextMax > 0 ? o.contextMax / unit : s.contextMax;
     p.context_max = float(contextMax);
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(o.dvrOpacity);
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
     if (o.colormap < 0 || o.colormap >= pvk::PV_CMAP_COUNT) throw Error("--colormap names no known colormap");
     if (o.dvrColormap < 0 || o.dvrColormap >= pvk::PV_CMAP_COUNT) throw Error("--dvr-colormap names no known colormap");
-    const std::array<double, 2> range = colorRange(o, contextMax);
+    std::array<double, 2> range = colorRange(o, contextMax);
+    if (o.colorRange) range = {range[0] / unit, range[1] / unit};
     // Compared as the kernel gets them: a range that rounds to one float would divide by zero there.
     if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
         throw Error("--color-range needs two finite numbers LO < HI");

@@ -50,9 +50,11 @@ inline const char* skipName(int skip) {
 }
 
 // What a frame needs to know about its data besides the lattice: the residual unit, rms|v| (the strength
-// criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none).
+// criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none);
+// all of the normalised fields, whose v times vUnit is the input's (core/fields.h unitOf). The frame's own numbers
+// in the input's units (--min-swirl, --color-range, --context-max) are divided by vUnit once, here.
 struct DataScales {
-    double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1;
+    double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1, vUnit = 1;
 };
 DataScales dataScales(const PvbInfo& info);
 
@@ -73,7 +75,7 @@ std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 // Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
 inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
-    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1});
+    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1, fs.vUnit});
 }
 
 }  // namespace pv

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "render/brick_pager.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "render/memory_budget.h"
 #include "render/render_options.h"
@@ -234,6 +235,7 @@ Image VulkanRenderer::render(const pvk::pv_grid& grid, const pvk::pv_render_para
     Image img(m.gridW, m.gridH);
     auto start = std::chrono::steady_clock::now();
     for (int y0 = 0; y0 < m.gridH; y0 += rows) {
+        checkCancelled();
         const int bandRows = std::min(rows, m.gridH - y0);
         m.writeFrame(grid, params, y0, 0);
         m.dispatchBand(y0, bandRows, m.gridW, counters);

@@ -3,23 +3,40 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
-#include <cstring>
-#include <fstream>
 #include <map>
 #include <sstream>
 
 #include "core/error.h"
+#include "core/files.h"
+#include "core/printable.h"
 
 namespace pv {
 
 namespace {
 
+// Scripts are small: a megabyte is some 50000 events. A line holds one event, a few hundred bytes with its flags.
+constexpr std::size_t kMaxScriptBytes = std::size_t(16) << 20;
+constexpr std::size_t kMaxLineBytes = 4096;
+// The largest motion one step may ask for: an orbit of 1e308 degrees made the camera NaN (and `wait` spin
+// forever), and no script needs more than a million degrees, window heights or a zoom by a million.
+constexpr double kMaxMotion = 1e6;
+
 double number(const std::string& word, const std::string& what) {
     char* end = nullptr;
     errno = 0;
     const double v = std::strtod(word.c_str(), &end);
-    if (word.empty() || *end || errno || !std::isfinite(v)) throw Error(what + " must be a number, not '" + word + "'");
+    // An underflow (5e-324) is a number still; an overflow is not.
+    if (word.empty() || *end || !std::isfinite(v) || (errno && !(errno == ERANGE && std::abs(v) < 1)))
+        throw Error(what + " must be a number, not '" + shown(word) + "'");
+    return v;
+}
+
+// A number within [-1e6, 1e6].
+double motion(const std::string& word, const std::string& what) {
+    const double v = number(word, what);
+    if (!(std::abs(v) <= kMaxMotion)) throw Error(what + " must lie between -1e6 and 1e6, not " + shown(word));
     return v;
 }
 
@@ -45,26 +62,26 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
         {"print-command", ScriptStep::PrintCommand}, {"panel", ScriptStep::Panel},
         {"help", ScriptStep::Help},            {"quit", ScriptStep::Quit}};
     auto it = kinds.find(words[0]);
-    if (it == kinds.end()) throw Error("unknown event '" + words[0] + "'");
+    if (it == kinds.end()) throw Error("unknown event '" + shown(words[0]) + "'");
     ScriptStep s{it->second, std::vector<std::string>(words.begin() + 1, words.end())};
     const std::vector<std::string>& w = s.args;
     switch (s.kind) {
         case ScriptStep::Orbit:
             arity(w, 1, 3, "orbit AZIMUTH [ELEVATION [FRAMES]]");
-            s.a = number(w[0], "the azimuth");
-            s.b = w.size() > 1 ? number(w[1], "the elevation") : 0;
+            s.a = motion(w[0], "the azimuth");
+            s.b = w.size() > 1 ? motion(w[1], "the elevation") : 0;
             s.frames = frameCount(w, 2);
             break;
         case ScriptStep::Zoom:
             arity(w, 1, 2, "zoom FACTOR [FRAMES]");
             s.a = number(w[0], "the zoom factor");
-            if (!(s.a > 0)) throw Error("the zoom factor must be positive");
+            if (!(s.a >= 1 / kMaxMotion && s.a <= kMaxMotion)) throw Error("the zoom factor must lie between 1e-6 and 1e6");
             s.frames = frameCount(w, 1);
             break;
         case ScriptStep::Pan:
             arity(w, 2, 3, "pan RIGHT UP [FRAMES]");
-            s.a = number(w[0], "the pan to the right");
-            s.b = number(w[1], "the pan upward");
+            s.a = motion(w[0], "the pan to the right");
+            s.b = motion(w[1], "the pan upward");
             s.frames = frameCount(w, 2);
             break;
         case ScriptStep::Frames:
@@ -92,26 +109,36 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
 
 }  // namespace
 
-std::vector<ScriptStep> readScript(const std::string& path) {
-    std::ifstream in(path);
-    if (!in) throw Error("cannot read script '" + path + "': " + std::strerror(errno));
+bool ScriptStep::writes() const {
+    return kind == Screenshot || kind == Capture || kind == SaveCamera || kind == PrintCommand;
+}
+
+std::vector<ScriptStep> parseScript(const std::string& text, const std::string& path) {
     std::vector<ScriptStep> steps;
-    std::string text;
-    for (int line = 1; std::getline(in, text); ++line) {
-        const std::size_t hash = text.find('#');
-        if (hash != std::string::npos) text.resize(hash);
-        std::istringstream words(text);
-        std::vector<std::string> w;
-        for (std::string word; words >> word;) w.push_back(word);
-        if (w.empty()) continue;
+    std::istringstream in(text);
+    std::string line;
+    for (int n = 1; std::getline(in, line); ++n) {
         try {
+            if (line.size() > kMaxLineBytes)
+                throw Error("the line is longer than " + std::to_string(kMaxLineBytes) + " bytes (it starts '" + shown(line) + "')");
+            const std::size_t hash = line.find('#');
+            if (hash != std::string::npos) line.resize(hash);
+            std::istringstream words(line);
+            std::vector<std::string> w;
+            for (std::string word; words >> word;) w.push_back(word);
+            if (w.empty()) continue;
             steps.push_back(parseLine(w));
-            steps.back().line = line;
+            steps.back().line = n;
+            steps.back().word = w[0];
         } catch (const Error& e) {
-            throw Error(path + ":" + std::to_string(line) + ": " + e.what());
+            throw Error(path + ":" + std::to_string(n) + ": " + e.what());
         }
     }
     return steps;
+}
+
+std::vector<ScriptStep> readScript(const std::string& path) {
+    return parseScript(readInputFile(path, kMaxScriptBytes, "script"), path);
 }
 
 }  // namespace pv

@@ -27,10 +27,17 @@ struct ScriptStep {
     double a = 0, b = 0;            // orbit: azimuth, elevation; zoom: factor; pan: right, up
     int frames = 1;                 // interaction frames an orbit, zoom or pan is spread over
     int line = 0;
+    std::string word;               // the event as the script spells it ("screenshot"), for messages
+    // Whether the step writes the file it names (screenshot, capture, save-camera, print-command).
+    bool writes() const;
 };
 
 // Reads and checks a whole script up front, so a typo fails before the window opens. Throws pv::Error
-// "FILE:LINE: what is wrong".
+// "FILE:LINE: what is wrong". The file is read under the input policy (core/files.h readInputFile): a regular
+// file of at most 16 MiB, lines of at most 4096 bytes; motions are bounded (|angle|, |pan| <= 1e6, zoom factors
+// within 1e-6..1e6), so no step can carry the camera beyond finite numbers.
 std::vector<ScriptStep> readScript(const std::string& path);
+// The same from the script's text, `path` naming it in messages (the fuzzer's entry).
+std::vector<ScriptStep> parseScript(const std::string& text, const std::string& path);
 
 }  // namespace pv

@@ -25,6 +25,9 @@ constexpr double kFrameBudget = 0.04;
 
 double seconds(std::chrono::steady_clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// dolly in the shape of the other motions, for ViewLoop::move.
+CameraSpec zoomBy(const CameraSpec& c, double factor, double) { return dolly(c, factor); }
+
 // What a printed command writes: beside the command's file, never onto a screenshot of the same name.
 std::string pngName(const std::string& path) { return path + ".png"; }
 
@@ -34,10 +37,9 @@ ViewLoop::ViewLoop(const ViewerOptions& o, std::vector<ScriptStep> script, GLFWw
                    FrameRenderer& renderer)
     : opt_(o), window_(window), presenter_(presenter), renderer_(renderer), progressive_(o.coarseStride), frame_(o.frame),
       home_(o.frame), script_(std::move(script)) {
-    if (!o.frameLog.empty()) {
-        log_.open(o.frameLog, std::ios::trunc);
-        if (!log_) throw Error("cannot write the frame log '" + o.frameLog + "'");
-    }
+    // Through the atomic writer like every output: a log named after an input is refused (the role table has
+    // checked it already; AtomicFile also refuses a file open for reading), and a write error fails the run.
+    if (!o.frameLog.empty()) log_ = std::make_unique<AtomicFile>(o.frameLog);
     status_.backend = renderer.backend();
     status_.device = renderer.deviceName();
     radius_.defaultRadius = renderer.defaultRadius();
@@ -86,6 +88,18 @@ void ViewLoop::run() {
             if (!opt_.screenshot.empty() && script_.empty()) quit_ = true;
         }
     }
+    if (log_) log_->commit();
+}
+
+void ViewLoop::checkWrite(const std::string& role, const std::string& path) const { opt_.roles.checkWrite(role, path); }
+
+void ViewLoop::move(CameraSpec (*motion)(const CameraSpec&, double, double), double a, double b) {
+    explicitCamera();
+    try {
+        frame_.camera = motion(frame_.camera, a, b);
+    } catch (const Error& e) {
+        status_.message = e.what();
+    }
 }
 
 // The frame is rendered at the window's framebuffer size, so it fills the window pixel for pixel.
@@ -107,18 +121,18 @@ void ViewLoop::mouseAndKeys() {
     const float dx = io.MouseDelta.x, dy = io.MouseDelta.y;
     const bool moved = (dx != 0 || dy != 0) && io.MouseDelta.x > -1e6f;
     if (!io.WantCaptureMouse) {
-        if (moved && io.MouseDown[0] && !io.KeyShift) explicitCamera(), frame_.camera = orbit(frame_.camera, -0.3 * dx, 0.3 * dy);
+        if (moved && io.MouseDown[0] && !io.KeyShift) move(orbit, -0.3 * dx, 0.3 * dy);
         else if (moved && (io.MouseDown[1] || io.MouseDown[2] || (io.MouseDown[0] && io.KeyShift)))
-            explicitCamera(), frame_.camera = pan(frame_.camera, dx / frame_.height, -dy / frame_.height);
-        if (io.MouseWheel != 0) explicitCamera(), frame_.camera = dolly(frame_.camera, std::pow(1.15, io.MouseWheel));
+            move(pan, dx / frame_.height, -dy / frame_.height);
+        if (io.MouseWheel != 0) move(zoomBy, std::pow(1.15, io.MouseWheel), 0);
     }
     if (io.WantCaptureKeyboard) return;
     const double az = ImGui::IsKeyPressed(GLFW_KEY_LEFT) ? 5 : ImGui::IsKeyPressed(GLFW_KEY_RIGHT) ? -5 : 0;
     const double el = ImGui::IsKeyPressed(GLFW_KEY_UP) ? 5 : ImGui::IsKeyPressed(GLFW_KEY_DOWN) ? -5 : 0;
-    if (az != 0 || el != 0) explicitCamera(), frame_.camera = orbit(frame_.camera, az, el);
+    if (az != 0 || el != 0) move(orbit, az, el);
     const bool in = ImGui::IsKeyPressed(GLFW_KEY_EQUAL) || ImGui::IsKeyPressed(GLFW_KEY_KP_ADD);
     const bool out = ImGui::IsKeyPressed(GLFW_KEY_MINUS) || ImGui::IsKeyPressed(GLFW_KEY_KP_SUBTRACT);
-    if (in || out) explicitCamera(), frame_.camera = dolly(frame_.camera, in ? 1.15 : 1 / 1.15);
+    if (in || out) move(zoomBy, in ? 1.15 : 1 / 1.15, 0);
 }
 
 void ViewLoop::act(const UiActions& a) {
@@ -126,8 +140,17 @@ void ViewLoop::act(const UiActions& a) {
     if (a.reset) frame_.camera = home_.camera;
     if (a.far) frame_.camera = CameraSpec{}, frame_.camera.fovDeg = home_.camera.fovDeg;
     if (a.closeUp) frame_.camera = closeUpCamera(L.origin, L.upper()), frame_.camera.fovDeg = home_.camera.fovDeg;
-    if (a.screenshot) pendingScreenshot_ = "pvcast-view-" + std::to_string(++saved_) + ".png";
-    if (a.saveCamera) saveCamera("pvcast-view-" + std::to_string(++saved_) + ".pvcc");
+    // The buttons' files are checked like the script's: a camera file called pvcast-view-2.pvcc stays as it is.
+    try {
+        if (a.screenshot) {
+            const std::string name = "pvcast-view-" + std::to_string(++saved_) + ".png";
+            checkWrite("the screenshot", name);
+            pendingScreenshot_ = name;
+        }
+        if (a.saveCamera) saveCamera("pvcast-view-" + std::to_string(++saved_) + ".pvcc");
+    } catch (const Error& e) {
+        status_.message = e.what();
+    }
     if (a.printCommand) {
         const std::string line = printCommand("pvcast-view.png");
         std::printf("%s\n", line.c_str());
@@ -145,7 +168,8 @@ bool ViewLoop::runScript() {
                 case ScriptStep::Orbit:
                 case ScriptStep::Zoom:
                 case ScriptStep::Pan: {
-                    // One part of the motion per frame: each is an interaction frame, as under a dragging mouse.
+                    // One part of the motion per frame: each is an interaction frame, as under a dragging mouse. A
+                    // motion the camera cannot take fails the script on its line.
                     explicitCamera();
                     const double n = s.frames;
                     if (s.kind == ScriptStep::Orbit) frame_.camera = orbit(frame_.camera, s.a / n, s.b / n);
@@ -167,16 +191,22 @@ bool ViewLoop::runScript() {
                     break;
                 case ScriptStep::Screenshot:
                     if (!upToDate()) return true;
+                    checkWrite("`screenshot`", s.args[0]);
                     writeScreenshot(s.args[0]);
                     break;
                 case ScriptStep::Capture:
                     if (!pendingCapture_.empty()) return true;
+                    checkWrite("`capture`", s.args[0]);
                     pendingCapture_ = s.args[0];
                     ++step_;
                     return true;  // written after this frame is shown
-                case ScriptStep::SaveCamera: saveCamera(s.args[0]); break;
+                case ScriptStep::SaveCamera:
+                    checkWrite("`save-camera`", s.args[0]);
+                    saveCamera(s.args[0]);
+                    break;
                 case ScriptStep::LoadCamera: frame_.camera = readPvcc(s.args[0]); break;
                 case ScriptStep::PrintCommand:
+                    checkWrite("`print-command`", s.args[0]);
                     writeFileAtomically(s.args[0], printCommand(pngName(s.args[0])) + "\n");
                     break;
                 case ScriptStep::Panel: panels_.parameters = s.args[0] == "on"; break;
@@ -237,13 +267,13 @@ void ViewLoop::logFrame(double frameSeconds, double renderSeconds, bool interact
                   "\"passes\": %d, \"stride\": %d, \"interaction\": %s, \"converged\": %s",
                   frames_, seconds(Clock::now() - start_), frameSeconds * 1e3, renderSeconds * 1e3, passesRun, status_.pass,
                   status_.passes, status_.stride, interaction ? "true" : "false", status_.converged ? "true" : "false");
-    log_ << line;
+    std::string text = line;
     if (status_.converged && passesRun > 0) {
         std::snprintf(line, sizeof line, ", \"converged_s\": %.4f, \"ray_s\": %.4f", status_.convergedSeconds, status_.work.seconds);
-        log_ << line;
+        text += line;
     }
-    log_ << "}\n";
-    log_.flush();
+    text += "}\n";
+    log_->write(text.data(), text.size());
 }
 
 void ViewLoop::writeScreenshot(const std::string& path) {

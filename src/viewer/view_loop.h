@@ -1,10 +1,11 @@
 // The viewer's frame loop: input and script events change the frame, progressive passes refine it, the window shows it.
 #pragma once
 #include <chrono>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "render/progressive.h"
 #include "viewer/presenter.h"
 #include "viewer/script.h"
@@ -36,6 +37,10 @@ private:
     void logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun);
     bool upToDate() const { return progressive_.converged() && refined_ == frame_; }
     void explicitCamera();
+    // The role table's check of a file the viewer is about to write (`role` names the step or button).
+    void checkWrite(const std::string& role, const std::string& path) const;
+    // A camera motion; interactively a refused one (core of camera_control.h) is shown and the camera stays.
+    void move(CameraSpec (*motion)(const CameraSpec&, double, double), double a, double b);
     void writeScreenshot(const std::string& path);
     void saveCamera(const std::string& path);
     std::string printCommand(const std::string& output);
@@ -49,7 +54,7 @@ private:
     std::vector<ScriptStep> script_;
     std::size_t step_ = 0;
     int stepFrame_ = 0;  // frames of the current motion step done
-    std::ofstream log_;
+    std::unique_ptr<AtomicFile> log_;  // --frame-log, published when run() ends well
     ViewStatus status_;
     UiPanels panels_;
     RadiusLimits radius_;

@@ -83,7 +83,18 @@ std::unique_ptr<VulkanContext> presentingContext(GLFWwindow* window, const Viewe
 
 int runViewer(const ViewerOptions& o) {
     if (!o.renderCommand || !o.applyFlags) throw Error("internal: the viewer needs the command line's spelling of render flags");
+    ViewerOptions opts = o;
+    opts.roles.input("the script", o.script);
+    opts.roles.output("--frame-log", o.frameLog);
+    opts.roles.output("--screenshot", o.screenshot);
     std::vector<ScriptStep> script = o.script.empty() ? std::vector<ScriptStep>{} : readScript(o.script);  // typos first
+    // and every file the script writes, against the inputs and the standing outputs, before the window opens.
+    for (const ScriptStep& s : script)
+        if (s.writes()) try {
+                opts.roles.checkWrite("`" + s.word + "`", s.args[0]);
+            } catch (const Error& e) {
+                throw Error(o.script + ":" + std::to_string(s.line) + ": " + e.what());
+            }
     GlfwSession glfw;
     glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
     const std::string title = "pvcast view";
@@ -101,7 +112,7 @@ int runViewer(const ViewerOptions& o) {
         ImGuiSession imgui(window.get());
         presenter.initImGui();
         try {
-            ViewLoop(o, std::move(script), window.get(), presenter, renderer).run();
+            ViewLoop(opts, std::move(script), window.get(), presenter, renderer).run();
         } catch (...) {
             presenter.shutdownImGui();
             throw;

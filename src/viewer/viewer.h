@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/file_roles.h"
 #include "render/frame_renderer.h"
 
 namespace pv {
@@ -15,7 +16,11 @@ struct ViewerOptions {
     RenderOptions frame;       // the first frame; its size is the window's
     std::string script;        // events to run (viewer/script.h); empty: interactive only
     std::string screenshot;    // render until converged, write the frame here, exit
-    std::string frameLog;      // one JSON line per presented frame
+    std::string frameLog;      // one JSON line per presented frame, published (atomically) when the viewer ends
+    // The command's files (core/file_roles.h): every file the viewer writes (the script's screenshots, captures,
+    // cameras and commands, the panel's buttons) is checked against it and refused when it is an input or a
+    // standing output. The viewer adds the script (an input), the frame log and the screenshot (outputs) itself.
+    FileRoles roles;
     bool validation = false;   // validation layers on the presenting device (and, via `renderer`, the renderer's)
     int coarseStride = 4;      // progressive refinement's first pass (render/progressive.h)
     bool verbose = false, quiet = false;
