@@ -87,6 +87,7 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
     info.vScale = sv;
     info.vUnit = plan.vUnit;
+    info.wUnit = wUnitOf(plan.kind, plan.vUnit, plan.wUnit);
     info.minStrength = plan.minRate > 0 ? opts.minStrength : 0.0;
     info.contextMax = sums.contextMax > 0 ? sums.contextMax : 1.0;
     info.provenance = opts.provenance + "w: " + opts.w.name() + "\nradius: " + std::to_string(plan.radius) +

@@ -70,7 +70,7 @@ std::vector<std::uint8_t> TopologyBuilder::finish() {
 }
 
 void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& maskBuffer, const Lattice& lattice,
-                   const std::function<Brick(std::size_t)>& brick) {
+                   const std::function<Brick(std::size_t)>& brick, double vUnit, double wUnit) {
     initOpenVdb();
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(maskBuffer.size());
     std::memcpy(buf.data(), maskBuffer.data(), maskBuffer.size());
@@ -101,10 +101,11 @@ void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& mas
                     if (c[0] >= lattice.dims[0] || c[1] >= lattice.dims[1] || c[2] >= lattice.dims[2]) continue;
                     int q = Brick::node(i, j, k);
                     bool on = leaf.isActive(nanovdb::Coord(c[0], c[1], c[2]));
-                    va.setValue(c, openvdb::Vec3f(b.channel(0)[q], b.channel(1)[q], b.channel(2)[q]));
-                    wa.setValue(c, openvdb::Vec3f(b.channel(3)[q], b.channel(4)[q], b.channel(5)[q]));
-                    oa.setValue(c, b.channel(6)[q]);
-                    sa.setValue(c, b.channel(7)[q]);
+                    auto in = [&](int ch, double unit) { return float(double(b.channel(ch)[q]) * unit); };
+                    va.setValue(c, openvdb::Vec3f(in(0, vUnit), in(1, vUnit), in(2, vUnit)));
+                    wa.setValue(c, openvdb::Vec3f(in(3, wUnit), in(4, wUnit), in(5, wUnit)));
+                    oa.setValue(c, in(6, vUnit));
+                    sa.setValue(c, in(7, vUnit));
                     if (on) ma.setValueOn(c);
                 }
     }

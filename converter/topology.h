@@ -32,8 +32,10 @@ private:
 };
 
 // Writes v, w, vorticity, swirl (values at each leaf voxel's lowest node) and the mask as standard NanoVDB
-// grids of one .nvdb file, readable by nanovdb::io::readGrid. `brick(i)` returns leaf i's decoded brick.
+// grids of one .nvdb file, readable by nanovdb::io::readGrid. `brick(i)` returns leaf i's decoded brick, whose
+// fields are normalised (core/fields.h): the grids get v and the scalars times vUnit, w times wUnit, the input's
+// own values (exactly: the units are powers of two).
 void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& maskBuffer, const Lattice& lattice,
-                   const std::function<Brick(std::size_t)>& brick);
+                   const std::function<Brick(std::size_t)>& brick, double vUnit = 1, double wUnit = 1);
 
 }  // namespace pv

@@ -138,13 +138,14 @@ inline void checkScaling(const pv::Grid& v, const std::string& w, const std::str
     ImageDiff rounding;
     if (measureRounding)
         rounding = imageDiff(v.lattice, refImage, renderOf(pv::deriveFields(scaled(v, 1 + 1e-7), pv::WChoice::parse(w)), true));
-    for (double c : {std::ldexp(1.0, -100), std::ldexp(1.0, -50), std::ldexp(1.0, -10), std::ldexp(1.0, 10),
-                     std::ldexp(1.0, 50), std::ldexp(1.0, 100)}) {
+    // (Not 2^-100: there the data's smallest components fall below float's normal range, so c v itself is rounded.)
+    for (double c : {std::ldexp(1.0, -50), std::ldexp(1.0, -10), std::ldexp(1.0, 10), std::ldexp(1.0, 50),
+                     std::ldexp(1.0, 100)}) {
         INFO(name << " with w = " << w << ", v scaled by " << c);
         const pv::FieldSet fs = pv::deriveFields(scaled(v, c), pv::WChoice::parse(w));
         checkIdentical(refLines, linesOf(fs), refImage, renderOf(fs, true), c);
     }
-    for (double c : {1e-30, 1e-15, 1e-6, 1e6, 1e15, 1e30}) {
+    for (double c : {1e-30, std::ldexp(1.0, -100), 1e-15, 1e-6, 1e6, 1e15, 1e30}) {
         INFO(name << " with w = " << w << ", v scaled by " << c);
         const pv::FieldSet fs = pv::deriveFields(scaled(v, c), pv::WChoice::parse(w));
         checkNearlyIdentical(v.lattice, refLines, linesOf(fs), refImage, renderOf(fs, true), rounding);

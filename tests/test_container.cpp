@@ -207,11 +207,15 @@ TEST_CASE("standard NanoVDB export opens with nanovdb::io::readGrid", "[containe
     std::string path = convert(t, "stuart", {40, 40, 40});
     pv::PvbFile file(path);
     std::string nvdb = t / "stuart.nvdb";
-    pv::exportNanoVdb(nvdb, file.maskBytes(), file.info().lattice, [&](std::size_t i) {
-        pv::Brick b;
-        file.readBrick(i, b);
-        return b;
-    });
+    // The bricks hold normalised fields; the export gives the input's values back, exactly (powers of two).
+    pv::exportNanoVdb(
+        nvdb, file.maskBytes(), file.info().lattice,
+        [&](std::size_t i) {
+            pv::Brick b;
+            file.readBrick(i, b);
+            return b;
+        },
+        file.info().vUnit, file.info().wUnit);
     auto v = nanovdb::io::readGrid(nvdb, "v");
     auto* gv = v.grid<nanovdb::Vec3f>();
     REQUIRE(gv != nullptr);
@@ -312,9 +316,12 @@ TEST_CASE("with w from a file, bricks hold that w, v and the vorticity exactly",
     pv::convertToPvb([&] { return pv::openGenerator("stuart", dims, 0.0); }, out, o);
     pv::PvbFile file(out);
     CHECK(file.info().wKind == 2);
-    CHECK(file.info().fScale == dense.fScale);
+    // The converter normalises that w by its own unit, as the dense path does with the same file.
+    const pv::FieldSet expected = pv::deriveFields(v, pv::WChoice::parse(wPath), &dense.w);
+    CHECK(file.info().fScale == expected.fScale);
+    CHECK(file.info().wUnit == expected.wUnit);
     CHECK(file.leafCount() > 0);
-    CHECK(brickMismatches(file, dense) == 0);
+    CHECK(brickMismatches(file, expected) == 0);
 }
 
 // The march's topology queries (shaders/pv_topology.h) are a hand-written descent, so they are checked against

@@ -58,9 +58,10 @@ TEST_CASE("a and b of the moving center vanish exactly on its line", "[fields]")
                 // a = (3/2 - x - t/2, t/2 - 1/2 - y, 0), b = (y - t/2 + 1/2, 3/2 - x - t/2, 0).
                 double ea[3] = {1.5 - x[0] - x[2] / 2, x[2] / 2 - 0.5 - x[1], 0};
                 double eb[3] = {x[1] - x[2] / 2 + 0.5, 1.5 - x[0] - x[2] / 2, 0};
+                // The fields are normalised (fields.h): w in the input's units is the stored w times wUnit.
                 for (int c = 0; c < 3; ++c) {
-                    REQUIRE(fa.w.at(i, j, k)[c] == Approx(ea[c]).margin(1e-5));
-                    REQUIRE(fb.w.at(i, j, k)[c] == Approx(eb[c]).margin(1e-4));
+                    REQUIRE(fa.w.at(i, j, k)[c] * fa.wUnit == Approx(ea[c]).margin(1e-5));
+                    REQUIRE(fb.w.at(i, j, k)[c] * fb.wUnit == Approx(eb[c]).margin(1e-4));
                 }
             }
 }
@@ -96,5 +97,26 @@ TEST_CASE("a user-supplied w must sit on the lattice of v", "[fields]") {
     CHECK_THROWS_WITH(pv::deriveFields(v, c, &w), Catch::Contains("w file 'w.nhdr' is not on the lattice of v"));
     pv::Grid same = pv::generate("moving-center", {8, 8, 8});
     pv::FieldSet fs = pv::deriveFields(v, c, &same);
-    CHECK(fs.w.data == same.data);
+    // The user's w as given, divided by its own unit, a power of two: exactly.
+    REQUIRE(fs.wUnit > 0);
+    std::size_t differ = 0;
+    for (std::size_t n = 0; n < same.data.size(); ++n) differ += double(fs.w.data[n]) * fs.wUnit != double(same.data[n]);
+    CHECK(differ == 0);
+}
+
+TEST_CASE("normalisation divides v by a power of two near its rms, and w as its kind scales", "[fields][scale]") {
+    CHECK(pv::unitOf(0.75) == 1);
+    CHECK(pv::unitOf(1.0) == 2);
+    CHECK(pv::unitOf(3e20) == std::ldexp(1.0, 69));  // 3e20 = 0.508 * 2^69
+    CHECK(pv::unitOf(0) == 1);
+    CHECK(pv::unitOf(std::nan("")) == 1);
+    CHECK(pv::unitOf(HUGE_VAL) == 1);
+    pv::Grid v = pv::generate("moving-center", {9, 9, 9});
+    for (float& x : v.data) x *= 1e30f;
+    const pv::FieldSet fs = pv::deriveFields(v, pv::WChoice::parse("b"));
+    CHECK(fs.vScale >= 0.5);
+    CHECK(fs.vScale < 1);
+    CHECK(fs.wUnit == fs.vUnit * fs.vUnit * fs.vUnit);
+    CHECK(std::isfinite(fs.fScale));
+    for (float x : fs.w.data) REQUIRE(std::isfinite(x));  // b = (grad a) v of 1e30 v is 1e90: held as b / vUnit^3
 }

@@ -141,7 +141,9 @@ TEST_CASE("camera motions that a float cannot hold are refused and leave the cam
     // orbit 0 1e308 made the camera NaN (1e308 degrees overflow to Inf radians), pan 1e308 1e308 made it Inf.
     CHECK_THROWS_WITH(pv::orbit(c, 0, 1e308), "the orbit would move the camera beyond finite numbers");
     CHECK_THROWS_WITH(pv::pan(c, 1e308, 1e308), "the pan would move the camera beyond finite numbers");
-    CHECK_THROWS_WITH(pv::pan(c, 1e38, 0), "the pan would move the camera beyond finite numbers");
+    CHECK_THROWS_WITH(pv::pan(c, 1e39, 0), "the pan would move the camera beyond finite numbers");
+    // Within float range but so far out that eye and focal point round together: no view direction is left.
+    CHECK_THROWS_WITH(pv::pan(c, 1e37, 0), "the pan would bring the camera onto its focal point (no view direction left)");
     CHECK_THROWS_WITH(pv::dolly(c, 1e-300), "the zoom would move the camera beyond finite numbers");
     CHECK_THROWS_WITH(pv::dolly(c, 1e300), Contains("would bring the camera onto its focal point"));
     // Large but holdable motions work, and a full turn returns.

@@ -106,7 +106,7 @@ TEST_CASE("Stuart cores have swirling strength 2/3", "[kernel]") {
     pv_root r = pv_newton(&src, src.grid(), newtonParams(fs), vec3(2.0f, 0.01f, 2.0f));
     REQUIRE(r.ok);
     CHECK(r.cls == PV_CLASS_CORE);
-    CHECK(r.swirl == Approx(2.0 / 3.0).epsilon(0.01));
+    CHECK(r.swirl * fs.vUnit == Approx(2.0 / 3.0).epsilon(0.01));  // the kernel sees the normalised fields
     // The tangent of the line x = t, y = 0 is (1, 0, 1)/sqrt 2.
     CHECK(std::abs(std::abs(r.tangent.x) - 0.70710678) < 1e-3);
     CHECK(std::abs(r.tangent.y) < 1e-3);

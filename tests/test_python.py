@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
-ctest runs one group per test (python.lines, python.images, python.convert, python.errors) with PYTHONPATH at
+ctest runs one group per test (python.lines, python.images, python.gil, python.convert, python.errors,
+python.hostile) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
 import math
@@ -302,6 +303,7 @@ def test_hostile():
     os.mkfifo(fifo)
     expect_error(lambda: pvcast.render(v, spacing=spacing, origin=origin, camera=fifo),
                  "cannot read camera file '%s': it is a FIFO, not a regular file" % fifo)
+    expect_error(lambda: pvcast.read_png(fifo), "cannot open '%s': it is a FIFO, not a regular file" % fifo)
     # Outputs onto inputs: convert's output, write_vtk's path.
     nhdr = os.path.join(d, "g.nhdr")
     cli("generate", "moving-center", "--dims", 12, 12, 12, "-o", nhdr)
@@ -362,12 +364,12 @@ def check_scaling(v, spacing, origin):
     ref = pvcast.extract(v, spacing=spacing, origin=origin)
     ref_img = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
     assert len(ref) == 3
-    for c in (2.0 ** -100, 2.0 ** -50, 2.0 ** 50, 2.0 ** 100, 1e-30, 1e-15, 1e15, 1e30):
+    for c in (2.0 ** -60, 2.0 ** -50, 2.0 ** 50, 2.0 ** 100, 2.0 ** -100, 1e-30, 1e-15, 1e15, 1e30):
         cv = (v.astype(np.float64) * c).astype(np.float32)
         assert np.all(np.isfinite(cv))
         lines = pvcast.extract(cv, spacing=spacing, origin=origin)
         img = pvcast.render(cv, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
-        exact = math.frexp(c)[0] == 0.5
+        exact = math.frexp(c)[0] == 0.5 and c > 2.0 ** -100  # at 2^-100 the smallest components fall below float's normal range
         if exact:
             assert np.array_equal(lines.points, ref.points) and np.array_equal(lines.offsets, ref.offsets), c
             assert np.array_equal(lines.swirl.astype(np.float64), ref.swirl.astype(np.float64) * c), c

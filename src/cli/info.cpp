@@ -56,7 +56,8 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"radius", num(h.radius)});
     f.push_back({"f_scale", num(h.fScale)});
     f.push_back({"v_scale", num(h.vScale * h.vUnit)});  // rms|v| in the input's units
-    f.push_back({"v_unit", num(h.vUnit)});
+    f.push_back({"v_unit", num(h.vUnit)});  // the bricks hold v / v_unit and w / w_unit
+    f.push_back({"w_unit", num(h.wUnit)});
     f.push_back({"min_strength", num(h.minStrength)});
     std::istringstream prov(file.info().provenance);
     std::string line;

@@ -78,11 +78,14 @@ int runConvert(const Command& c) {
                    fmt("%.2f s", st.totalSeconds) + " (" + fmt("%.0f MB/s", st.inputBytes / 1e6 / st.totalSeconds) + ")");
     if (!c.exportNanoVdb.empty()) {
         PvbFile f(c.output);
-        exportNanoVdb(c.exportNanoVdb, f.maskBytes(), f.info().lattice, [&](std::size_t i) {
-                          Brick b;
-                          f.readBrick(i, b);
-                          return b;
-                      });
+        exportNanoVdb(
+            c.exportNanoVdb, f.maskBytes(), f.info().lattice,
+            [&](std::size_t i) {
+                Brick b;
+                f.readBrick(i, b);
+                return b;
+            },
+            f.info().vUnit, f.info().wUnit);
         say(c, "wrote NanoVDB grids v, w, mask, vorticity, swirl to " + c.exportNanoVdb);
     }
     say(c, "wrote " + std::to_string(st.leaves) + " bricks (" + std::to_string(st.activeLeaves) + " with active cells, " +

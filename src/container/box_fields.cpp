@@ -28,6 +28,7 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
     fs.vUnit = info.vUnit;
+    fs.wUnit = info.wUnit;
 
     // The leaves whose 9^3 nodes meet the box, decoded in parallel, then copied in one thread: neighbouring bricks
     // share border nodes, and one writer keeps that free of races.

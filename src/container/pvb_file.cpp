@@ -77,6 +77,7 @@ void PvbWriter::finish(const PvbInfo& info, const std::vector<std::uint8_t>& mas
     h.vScale = info.vScale;
     h.minStrength = info.minStrength;
     h.vUnit = info.vUnit;
+    h.wUnit = info.wUnit;
     h.activeVoxels = activeVoxels;
     h.rawBrickBytes = std::uint64_t(table_.size()) * kBrickFloats * sizeof(float);
     h.maskOffset = offset_;
@@ -145,9 +146,11 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
         return "its context maximum " + number(h.contextMax) + " is not positive";
     if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
-    int e = 0;
-    if (!(std::isfinite(h.vUnit) && std::frexp(h.vUnit, &e) == 0.5 && e >= -1100 && e <= 1100))
-        return "its velocity unit " + number(h.vUnit) + " is not a power of two";
+    for (const double u : {h.vUnit, h.wUnit}) {
+        int e = 0;
+        if (!(std::isfinite(u) && u > 0 && std::frexp(u, &e) == 0.5))
+            return std::string(u == h.vUnit ? "its v unit " : "its w unit ") + number(u) + " is not a power of two";
+    }
     return "";
 }
 
@@ -189,6 +192,7 @@ PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
     info_.vScale = h.vScale;
     info_.minStrength = h.minStrength;
     info_.vUnit = h.vUnit;
+    info_.wUnit = h.wUnit;
 
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(h.maskSize);
     preadAll(fd_.get(), buf.data(), h.maskSize, h.maskOffset, path, "mask grid");

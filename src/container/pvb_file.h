@@ -24,7 +24,7 @@ struct PvbInfo {
     int wKind = 0;  // 0 = a, 1 = b, 2 = file
     double radius = 0, wander = 0, fScale = 1, contextMax = 1;
     double vScale = 1, minStrength = 0;  // rms|v| and the strength criterion the mask was built with
-    double vUnit = 1;  // the stored fields are normalised: the input's v is the stored v times vUnit
+    double vUnit = 1, wUnit = 1;  // the stored fields are normalised: the input's v and w are the stored ones times these
     std::string provenance;  // "key: value" lines: input, w, radius, pvcast version, ...
 };
 

@@ -30,6 +30,7 @@ struct PvbHeader {
     double vUnit;                  // the bricks hold v / vUnit, a power of two (core/fields.h unitOf); so are the
                                    // scales above and the context: swirl and vorticity in the input's units are
                                    // the stored ones times vUnit
+    double wUnit;                  // and w / wUnit (vUnit^2 for a, vUnit^3 for b, a file's own unit)
     std::uint64_t activeVoxels;    // mask-active cells
     std::uint64_t maskOffset, maskSize;
     std::uint64_t tableOffset, leafCount;
@@ -47,6 +48,6 @@ struct BrickEntry {
 
 static_assert(sizeof(BrickEntry) == 16, "brick table entries are 16 bytes on disk");
 static_assert(offsetof(PvbHeader, origin) == 32, "PvbHeader layout changed: bump kPvbVersion");
-static_assert(sizeof(PvbHeader) == 216, "PvbHeader layout changed: bump kPvbVersion");
+static_assert(sizeof(PvbHeader) == 224, "PvbHeader layout changed: bump kPvbVersion");
 
 }  // namespace pv

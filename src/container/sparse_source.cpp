@@ -100,6 +100,7 @@ FieldSet denseFields(const SparseSource& src) {
     fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
     fs.vUnit = info.vUnit;
+    fs.wUnit = info.wUnit;
     const auto& grid = src.file().mask();
     const auto* leaves = grid.tree().getFirstLeaf();
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, src.file().leafCount()), [&](const tbb::blocked_range<std::size_t>& r) {

@@ -64,7 +64,8 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<FaceId> kept;
     for (int a = 0; a < 3; ++a) {
         int hi[3] = {a == 0 ? dims[0] : dims[0] - 1, a == 1 ? dims[1] : dims[1] - 1, a == 2 ? dims[2] : dims[2] - 1};
-        for (int k = 0; k < hi[2]; ++k)
+        for (int k = 0; k < hi[2]; ++k) {
+            checkCancelled();
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
                     const FaceId id{a, {i, j, k}};
@@ -75,6 +76,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
                         r.facesKept += owned;
                     }
                 }
+        }
     }
 
     DenseSource src(fs, nullptr);

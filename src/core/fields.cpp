@@ -43,14 +43,17 @@ double unitOf(double rms) {
     return std::ldexp(1.0, e);
 }
 
+double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit) {
+    return kind == WChoice::Acceleration ? vUnit * vUnit : kind == WChoice::Jerk ? vUnit * vUnit * vUnit : fileUnit;
+}
+
 void divideByUnit(float* p, std::size_t n, double unit) {
     if (unit == 1) return;
     const float f = float(1 / unit);  // a power of two: 1 / unit is exact, and so is its float while in range
-    if (std::isnormal(f)) {
-        for (std::size_t i = 0; i < n; ++i) p[i] *= f;
-        return;
+    for (std::size_t i = 0; i < n; ++i) {
+        if ((i & 0xFFFFF) == 0) checkCancelled();  // a whole-grid pass: seconds at 1024^3
+        p[i] = std::isnormal(f) ? p[i] * f : float(double(p[i]) / unit);  // the second: a unit beyond 2^+-126
     }
-    for (std::size_t i = 0; i < n; ++i) p[i] = float(double(p[i]) / unit);  // a unit beyond 2^+-126
 }
 
 double sumSquares(const float* p, std::size_t n) {
@@ -195,11 +198,14 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.vUnit = unitOf(rmsNorm(v));
     divideByUnit(v.data.data(), v.data.size(), fs.vUnit);
     Grid userWn;
+    double fileUnit = 1;
     if (userW && userW->components == 3) {
         userWn = *userW;
-        divideByUnit(userWn.data.data(), userWn.data.size(), unitOf(rmsNorm(userWn)));
+        fileUnit = unitOf(rmsNorm(userWn));
+        divideByUnit(userWn.data.data(), userWn.data.size(), fileUnit);
         userW = &userWn;
     }
+    fs.wUnit = wUnitOf(w.kind, fs.vUnit, fileUnit);
     Derived d = deriveLocal(v, w, userW, false);
     fs.w = std::move(d.w);
     fs.context = std::move(d.context);
@@ -208,7 +214,10 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
     fs.vScale = sv;
     float cmax = 0;
-    for (float x : fs.context.data) cmax = std::max(cmax, x);
+    for (std::size_t i = 0; i < fs.context.data.size(); ++i) {
+        if ((i & 0xFFFFF) == 0) checkCancelled();
+        cmax = std::max(cmax, fs.context.data[i]);
+    }
     fs.contextMax = cmax > 0 ? cmax : 1.0;
     return fs;
 }

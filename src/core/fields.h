@@ -54,7 +54,11 @@ struct FieldSet {
     double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
     double contextMax = 1;
     double vUnit = 1;   // the input's v is the stored v times vUnit (a power of two): swirl and vorticity times vUnit
+    double wUnit = 1;   // and its w the stored w times wUnit (vUnit^2 for a, vUnit^3 for b, its own for a file)
 };
+
+// The unit of w for a normalised v of unit vUnit: a = Jv scales as v^2, b = (grad a) v as v^3; a file's is its own.
+double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit);
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
 // lattice's largest extent. The threshold is a rate that scales with v, so the criterion itself has no units:

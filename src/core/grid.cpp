@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/files.h"
 
@@ -43,7 +44,10 @@ void checkDims(const Dims& dims, int components, std::size_t maxBytes) {
 
 std::size_t countNonFinite(const Grid& g) {
     std::size_t n = 0;
-    for (float x : g.data) n += !std::isfinite(x);
+    for (std::size_t i = 0; i < g.data.size(); ++i) {
+        if ((i & 0xFFFFF) == 0) checkCancelled();  // a whole-grid pass: seconds at 1024^3
+        n += !std::isfinite(g.data[i]);
+    }
     return n;
 }
 

@@ -39,7 +39,7 @@ private:
     void explicitCamera();
     // The role table's check of a file the viewer is about to write (`role` names the step or button).
     void checkWrite(const std::string& role, const std::string& path) const;
-    // A camera motion; interactively a refused one (core of camera_control.h) is shown and the camera stays.
+    // A camera motion from the mouse or the keys: one render/camera_control.h refuses is shown, the camera stays.
     void move(CameraSpec (*motion)(const CameraSpec&, double, double), double a, double b);
     void writeScreenshot(const std::string& path);
     void saveCamera(const std::string& path);
