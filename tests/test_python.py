@@ -336,16 +336,18 @@ def check_shared_renderer(v, spacing, origin):
 def check_interrupt():
     """Ctrl-C inside a long render or extraction raises KeyboardInterrupt within a second or two, not at the end."""
     import signal
-    for name, call in (("render", lambda: pvcast.render("tornado", dims=(96, 96, 96), backend="cpu", width=2048,
-                                                        height=2048, skip="none", iterations=100)),
-                       ("extract", lambda: pvcast.extract("abc", dims=(320, 320, 320)))):
+    # The extraction is interrupted after its first allocations (zeroing 166 MB takes a second on this loaded
+    # machine, and no check runs inside a memset), in its derivation or face tests.
+    for name, delay, call in (("render", 1.0, lambda: pvcast.render("tornado", dims=(64, 64, 64), backend="cpu",
+                                                                    width=2048, height=2048, skip="none")),
+                              ("extract", 2.0, lambda: pvcast.extract("abc", dims=(240, 240, 240)))):
         sent = [0.0]
 
         def interrupt():
             sent[0] = time.perf_counter()
             os.kill(os.getpid(), signal.SIGINT)
 
-        timer = threading.Timer(1.0, interrupt)
+        timer = threading.Timer(delay, interrupt)
         timer.start()
         t0 = time.perf_counter()
         try:

@@ -1,6 +1,9 @@
 // The thread's innermost cancellation scope and its rate-limited poll.
 #include "core/cancel.h"
 
+#include <tbb/task.h>
+#include <tbb/task_group.h>
+
 #include <chrono>
 
 namespace pv {
@@ -16,7 +19,13 @@ CancelScope::~CancelScope() { current = outer_; }
 
 void checkCancelled() {
     CancelScope* s = current;
-    if (!s) return;
+    if (!s) {
+        // A worker of a parallel loop: when the calling thread's throw has cancelled the loop, its share of the work
+        // ends at the next check too, instead of the loop waiting for every chunk already begun (seconds at 320^3).
+        tbb::task_group_context* ctx = tbb::task::current_context();
+        if (ctx && ctx->is_group_execution_cancelled()) throw Cancelled();
+        return;
+    }
     if (!s->cancelled_) {
         const long long now =
             std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -29,9 +29,10 @@ private:
     bool cancelled_ = false;
 };
 
-// Throws Cancelled once the poll of this thread's scope has said stop. Free and silent on a thread without a
-// scope: the worker threads of a parallel loop return at once, and the calling thread, which runs its own share
-// of the loop's work, meets the check there; its throw cancels the whole loop.
+// Throws Cancelled once the poll of this thread's scope has said stop. The calling thread runs its own share of a
+// parallel loop's work and meets the check there; its throw cancels the loop, and the loop's worker threads (which
+// have no scope) throw too at their next check, so the loop ends within one slab instead of one chunk per worker.
+// Elsewhere, on a thread without a scope, it costs a thread-local read.
 void checkCancelled();
 
 }  // namespace pv
