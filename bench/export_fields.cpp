@@ -1,4 +1,5 @@
-// Writes a data set's v and w (pvcast's own derivation) as raw float32 for the VTK peer, and times pvcast's extraction on them.
+// Writes a data set's v and w (pvcast's own derivation, normalised by powers of two: the same directions, so the
+// same lines) as raw float32 for the VTK peer, and times pvcast's extraction on them.
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>

@@ -14,6 +14,14 @@ namespace pvtest {
 // Runs `CLI ARGS` (CLI: the binary, or a wrapper such as `timeout 30 pvcast`); exit status -1 when it died of a signal.
 inline Run pvcastWith(const Scratch& s, const std::string& cli, const std::string& args) { return runShell(s, cli + " " + args); }
 
+#ifdef PV_CLI_PATH
+// pvcast with a 30 s bound: a regression that blocks on a FIFO would hang the suite, `timeout` turns it into a
+// failed check instead.
+inline Run bounded(const Scratch& s, const std::string& args) {
+    return pvcastWith(s, std::string("timeout 30 ") + PV_CLI_PATH, args);
+}
+#endif
+
 inline void writeFloats(const std::string& path, const std::vector<float>& v) {
     std::ofstream f(path, std::ios::binary);
     f.write(reinterpret_cast<const char*>(v.data()), std::streamsize(v.size() * sizeof(float)));

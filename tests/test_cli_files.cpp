@@ -12,16 +12,12 @@
 
 namespace fs = std::filesystem;
 using pvtest::Run;
+using pvtest::bounded;
 using pvtest::Scratch;
 using pvtest::requireCleanFailure;
 using pvtest::slurp;
 
 namespace {
-
-// A regression that blocks on a FIFO would hang the suite: `timeout` turns it into a failed check instead.
-Run bounded(const Scratch& s, const std::string& args) {
-    return pvtest::pvcastWith(s, std::string("timeout 30 ") + PV_CLI_PATH, args);
-}
 
 std::string cameraFile(const Scratch& s, const std::string& name) {
     pv::CameraSpec c;
