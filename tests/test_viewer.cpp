@@ -193,6 +193,11 @@ TEST_CASE("a frame log that cannot be written fails the run, and a bad motion fa
     CHECK(r.status == 1);
     CHECK_THAT(r.err, Contains("cannot read camera file '" + (s / "none.pvcc") + "'"));
     CHECK_FALSE(std::filesystem::exists(s / "log.jsonl"));
+    // `load-camera FIFO` hung the window in open().
+    REQUIRE(::mkfifo((s / "fifo.pvcc").c_str(), 0600) == 0);
+    r = view(s, kInput + " --backend cpu --script " + script(s, "wait\nload-camera " + (s / "fifo.pvcc") + "\nquit\n"));
+    CHECK(r.status == 1);
+    CHECK_THAT(r.err, Contains("cannot read camera file '" + (s / "fifo.pvcc") + "': it is a FIFO, not a regular file"));
 }
 
 TEST_CASE("view --camera FILE --screenshot equals render --camera FILE byte for byte", "[viewer]") {

@@ -101,7 +101,8 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.context_max = float(contextMax);
     // The kernel works in float32: a positive maximum that rounds to 0 there would divide by zero.
     if (o.contextMax > 0 && !(p.context_max >= FLT_MIN && std::isfinite(p.context_max)))
-        throw Error("--context-max must lie within float32's range (1.2e-38 to 3.4e+38), got " + exactDecimal(o.contextMax));
+        throw Error("--context-max must lie within float32's range (" + exactDecimal(FLT_MIN * unit) + " to " +
+                    exactDecimal(FLT_MAX * unit) + " for this data's units), got " + exactDecimal(o.contextMax));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(o.dvrOpacity);
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
@@ -113,7 +114,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
         throw Error(o.colorRange ? "--color-range needs two finite numbers LO < HI that differ in float32"
                                  : "the default colour range (0 to half the context maximum, " +
-                                       exactDecimal(contextMax) + ") is empty in float32: give --color-range");
+                                       exactDecimal(contextMax * unit) + ") is empty in float32: give --color-range");
     p.color_by = o.colorBy;
     p.colormap = o.colormap;
     p.color_lo = float(range[0]);
