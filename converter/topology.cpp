@@ -101,11 +101,15 @@ void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& mas
                     if (c[0] >= lattice.dims[0] || c[1] >= lattice.dims[1] || c[2] >= lattice.dims[2]) continue;
                     int q = Brick::node(i, j, k);
                     bool on = leaf.isActive(nanovdb::Coord(c[0], c[1], c[2]));
-                    auto in = [&](int ch, double unit) { return float(double(b.channel(ch)[q]) * unit); };
-                    va.setValue(c, openvdb::Vec3f(in(0, vUnit), in(1, vUnit), in(2, vUnit)));
-                    wa.setValue(c, openvdb::Vec3f(in(3, wUnit), in(4, wUnit), in(5, wUnit)));
-                    oa.setValue(c, in(6, vUnit));
-                    sa.setValue(c, in(7, vUnit));
+                    // The bricks hold normalised fields: the grids get the input's values (exactly, powers of two).
+                    auto in = [&](int channel, double unit) { return float(double(b.channel(channel)[q]) * unit); };
+                    auto vec = [&](int channel, double unit) {
+                        return openvdb::Vec3f(in(channel, unit), in(channel + 1, unit), in(channel + 2, unit));
+                    };
+                    va.setValue(c, vec(PV_CHANNEL_V, vUnit));
+                    wa.setValue(c, vec(PV_CHANNEL_W, wUnit));
+                    oa.setValue(c, in(PV_CHANNEL_CONTEXT, vUnit));
+                    sa.setValue(c, in(PV_CHANNEL_SWIRL, vUnit));
                     if (on) ma.setValueOn(c);
                 }
     }

@@ -7,6 +7,7 @@
 #include "converter/convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_formats.h"
 #include "core/generators.h"
 #include "input/scene.h"
 #include "py_input.h"
@@ -38,8 +39,9 @@ void defineConvert(py::module_& m) {
             o.progress = s.progress;
             pv::ConvertStats st;
             {
-                ReleasedCall release;
+                pv::outputFormat("convert", output, "output");
                 f.roles().output("output", output);  // never onto the input or its w file
+                ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
             }

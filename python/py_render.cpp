@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/output_formats.h"
 #include "input/scene.h"
 #include "py_input.h"
 #include "py_params.h"
@@ -215,6 +216,7 @@ Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
         [](const std::string& path, const py::object& image) {
             std::vector<std::uint8_t> rgba;
             const auto [w, h] = rgbaBytes(image, rgba);
+            pv::outputFormat("render", path, "path");
             ReleasedCall release;
             pv::writePng(path, w, h, rgba);
         },

@@ -1,7 +1,5 @@
 // Runs generate, convert, info, extract and render over dense inputs or .pvb containers.
-#include <chrono>
 #include <cstdio>
-#include <filesystem>
 
 #include "cli/command_line.h"
 #include "cli/info.h"
@@ -11,12 +9,14 @@
 #include "converter/field_io.h"
 #include "converter/topology.h"
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
 #include "core/extract.h"
 #include "core/generators.h"
 #include "core/json.h"
 #include "core/line_pieces.h"
 #include "core/mask.h"
+#include "core/output_formats.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
 #include "input/input.h"
@@ -28,9 +28,6 @@
 namespace pv {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Fails early, before any long computation, when the output cannot be written; leaves nothing behind.
 void probeWritable(const std::string& path) { AtomicFile probe(path); }
@@ -55,9 +52,12 @@ int runGenerate(const Command& c) {
     if (!findGenerator(c.in.input)) throw Error("unknown data set '" + c.in.input + "'");
     probeWritable(c.output);
     Grid v = generate(c.in.input, c.in.dims, c.in.time);
-    std::string ext = std::filesystem::path(c.output).extension().string();
-    if (ext == ".nhdr" || ext == ".nrrd") writeNrrd(c.output, v);
-    else writeRaw(c.output, v);
+    switch (outputFormat("generate", c.output)) {
+        case OutputFormat::NrrdAttached:
+        case OutputFormat::NrrdDetached: writeNrrd(c.output, v); break;
+        case OutputFormat::VtkImageData: writeVti(c.output, v); break;
+        default: writeRaw(c.output, v);
+    }
     const Dims& d = v.dims();
     say(c, "wrote " + c.in.input + " " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
                std::to_string(d[2]) + " to " + c.output);
@@ -131,7 +131,7 @@ int runExtract(const Command& c) {
     keepSwirling(r.lines, c.render.minSwirl);
     verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
                    std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
-    writeVtkLines(c.output, r);
+    writeLines(c.output, r);
     summarizeLines(c, r);
     return 0;
 }
