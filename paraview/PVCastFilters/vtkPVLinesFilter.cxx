@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "container/extract_lines.h"
 #include "core/error.h"
 #include "core/field_part.h"
 #include "core/line_pieces.h"
@@ -25,6 +26,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVCastJoin.h"
 #include "vtkPVCastLines.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -43,12 +45,16 @@ pv::WChoice::Kind kindOf(const std::string& w) {
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what) {
+    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
+        const std::string name = a->GetName() ? a->GetName() : "";
         if (a->GetNumberOfComponents() != 3)
-            throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") + "' has " +
+            throw pv::Error("PVLines: the point array '" + name + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
         const vtkIdType n = a->GetNumberOfTuples();
+        if (n != nodes)
+            throw pv::Error("PVLines: the point array '" + name + "' holds " + std::to_string(n) + " tuples for " +
+                            std::to_string(nodes) + " points");
         if (auto* f = vtkFloatArray::FastDownCast(a)) {
             data = f->GetPointer(0);
         } else {
@@ -83,10 +89,10 @@ vtkPVLinesFilter::vtkPVLinesFilter() {
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
-       << indent << "MinSwirl: " << MinSwirl << "\n";
+       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n";
 }
 
-int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kPartMargin; }
+int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
 
 int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -100,7 +106,8 @@ int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector*
     inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), GhostLevels());
-    // Whole xy planes per piece: each rank then sums the residual scale's planes exactly as one process does.
+    // Whole xy planes per piece while there are cell layers enough (beyond, the translator splits y as well): each
+    // rank then sums the residual scale's planes exactly as one process does.
     inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
     return 1;
 }
@@ -115,22 +122,59 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
     const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
 
-    int whole[6], ext[6], owned[6];
+    int whole[6], ext[6], owned[6] = {0, -1, 0, -1, 0, -1};
     in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
     img->GetExtent(ext);
     vtkNew<vtkExtentTranslator> translator;
     const bool hasCells =
         translator->PieceToExtentThreadSafe(piece, pieces, 0, whole, owned, vtkExtentTranslator::Z_SLAB_MODE, 0) != 0;
 
-    // Everything up to the all-reduce may fail on one rank only; the others must still reach it, so failures
-    // travel in the reduced vector and every rank stops together.
+    // Every step below that may fail on one rank only is followed by a collective that tells the others, so all
+    // ranks stop together instead of waiting for one that gave up.
+    auto agree = [&](const std::string& failure) {
+        double bad = failure.empty() ? 0 : 1, any = bad;
+        if (distributed) controller->AllReduce(&bad, &any, 1, vtkCommunicator::MAX_OP);
+        if (any == 0) return true;
+        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
+        return false;
+    };
+    pv::LineOptions lo;
+    lo.tolerance = Tolerance;
+    lo.minStrength = MinStrength;
+    lo.minSwirl = MinSwirl;
     pv::Lattice L;
     pv::ExtractPart part;
     pv::FieldSet fs;
+    bool empty = true;
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(L.dims[2]) + 1, 0.0);
+    std::vector<double> sums(2 * std::size_t(std::max(L.dims[2], 0)), 0.0);
+    std::unique_ptr<FloatSamples> v, w;  // the input's arrays, kept from the units' pass to the derivation
+    pv::NodeBox inBox, box;
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the nodes this piece owns
+    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`), into sums[0..dims)
+    // (`first`) or sums[dims..): added in plane order afterwards, they give the whole lattice's, as one process.
+    auto addPlaneSums = [&](auto nodeRow, const pv::NodeBox& b, bool first) {
+        const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && b.lo[0] == 0 &&
+                                 b.lo[1] == 0 && b.size[0] == L.dims[0] && b.size[1] == L.dims[1];
+        for (int z = z0; z < z1; ++z) {
+            const int k = z - b.lo[2];
+            double sum = 0;
+            if (wholePlanes) {
+                sum = pv::sumSquares(nodeRow(0, 0, k), 3 * std::size_t(L.dims[0]) * L.dims[1]);
+            } else {  // a piece split across planes: the same sums, in another order
+                for (int y = y0; y < y1; ++y)
+                    sum += pv::sumSquares(nodeRow(x0 - b.lo[0], y - b.lo[1], k), 3 * std::size_t(x1 - x0));
+            }
+            sums[std::size_t(first ? z : L.dims[2] + z)] = sum;
+        }
+    };
+    auto inputRow = [&](const float* data) {
+        return [&inBox, data](int i, int j, int k) {
+            return data + 3 * ((std::size_t(k) * inBox.size[1] + j) * inBox.size[0] + i);
+        };
+    };
     try {
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
@@ -144,69 +188,82 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             L.spacing[a] = s[a];
             L.origin[a] = o[a] + whole[2 * a] * s[a];
         }
-        pv::NodeBox inBox;
+        pv::checkLineInput(L, lo);  // the CLI's checks and words, before anything is split or read
+        int association = -1;
+        vtkDataArray* vectors = GetInputArrayToProcess(0, img, association);
+        if (vectors && association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
+            throw pv::Error("PVLines: the vectors '" + std::string(vectors->GetName() ? vectors->GetName() : "") +
+                            "' are cell data; PVLines needs them on the points (apply Cell Data to Point Data first)");
         for (int a = 0; a < 3; ++a) {
             inBox.lo[a] = ext[2 * a] - whole[2 * a];
             inBox.size[a] = ext[2 * a + 1] - ext[2 * a] + 1;
             part.ownedLo[a] = hasCells ? owned[2 * a] - whole[2 * a] : 0;
             part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
         }
-        // The owned cells and kPartMargin more on every side (clipped at the lattice), as nodes.
-        pv::NodeBox box;
+        // The owned cells and kLineMargin more on every side (clipped at the lattice), as nodes.
         for (int a = 0; a < 3; ++a) {
-            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kPartMargin);
-            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kPartMargin) - box.lo[a] + 1;
+            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kLineMargin);
+            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kLineMargin) - box.lo[a] + 1;
         }
-        const bool empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
-                           part.ownedLo[2] == part.ownedHi[2];
+        empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
+                part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
-            std::unique_ptr<FloatSamples> w;
-            if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
+            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
+            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
+            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
+            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints());
+            if (kind == pv::WChoice::File)
+                w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
+                                                   img->GetNumberOfPoints());
+            // This piece's share of the units (core/fields.h unitOf of the whole lattice's rms): v and a user's w
+            // as given.
+            addPlaneSums(inputRow(v->data), inBox, true);
+            if (w) addPlaneSums(inputRow(w->data), inBox, false);
+        }
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    // Sums from every rank, added in plane order (as deriveFields does over the whole lattice); a piece cannot know
+    // the units itself, and ranks that normalised differently would find other lines.
+    double vUnit = 1, fileUnit = 1;
+    {
+        std::vector<double> total = sums;
+        if (distributed)
+            controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
+        double sv = 0, sw = 0;
+        for (int z = 0; z < L.dims[2]; ++z) {
+            sv += total[std::size_t(z)];
+            sw += total[std::size_t(L.dims[2] + z)];
+        }
+        vUnit = pv::unitOf(std::sqrt(sv / double(L.nodeCount())));
+        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(std::sqrt(sw / double(L.nodeCount())));
+    }
+    std::fill(sums.begin(), sums.end(), 0.0);
+    try {
+        if (!empty) {
             try {
-                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
+                fs = pv::derivePart(L, v->data, inBox, box, kind, w ? w->data : nullptr, false, vUnit, fileUnit);
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");
             }
             part.whole = L;
             part.offset = box.lo;
-            // This piece's share of the residual scale: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
-            int x0, x1, y0, y1, z0, z1;
-            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
-            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
-            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
-            const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && box.lo[0] == 0 &&
-                                     box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
-            for (int z = z0; z < z1; ++z) {
-                const int k = z - box.lo[2];
-                double sv = 0, sw = 0;
-                if (wholePlanes) {
-                    sv = pv::sliceSumSquares(fs.v, k);
-                    sw = pv::sliceSumSquares(fs.w, k);
-                } else {  // a piece split across planes: the same sums, in another order
-                    for (int y = y0; y < y1; ++y) {
-                        const int j = y - box.lo[1], i = x0 - box.lo[0];
-                        sv += pv::sumSquares(fs.v.at(i, j, k), 3 * std::size_t(x1 - x0));
-                        sw += pv::sumSquares(fs.w.at(i, j, k), 3 * std::size_t(x1 - x0));
-                    }
-                }
-                sums[std::size_t(z)] = sv;
-                sums[std::size_t(L.dims[2] + z)] = sw;
-            }
+            // This piece's share of the scales: per-plane sums of the normalised |v|^2 and |w|^2.
+            auto gridRow = [](const pv::Grid& g) {
+                return [&g](int i, int j, int k) { return g.at(i, j, k); };
+            };
+            addPlaneSums(gridRow(fs.v), box, true);
+            addPlaneSums(gridRow(fs.w), box, false);
         }
     } catch (const std::exception& e) {
         failure = e.what();
-        sums.back() = 1;
     }
+    if (!agree(failure)) return 0;
     std::vector<double> total = sums;
     if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-    if (total.back() > 0) {
-        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
-        return 0;
-    }
-    if (part.whole.dims[0] == 0) return 1;  // no cells in this piece: an empty output
-    // The residual scale as deriveFields computes it: plane sums added in plane order.
+    // The scales as deriveFields computes them: plane sums added in plane order.
     double sv = 0, sw = 0;
     for (int z = 0; z < L.dims[2]; ++z) {
         sv += total[std::size_t(z)];
@@ -215,13 +272,18 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     sv = std::sqrt(sv / double(L.nodeCount()));
     sw = std::sqrt(sw / double(L.nodeCount()));
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
+    fs.vScale = sv;
+    std::vector<pv::PolyLine> lines;
     try {
-        pv::ExtractOptions eo;
-        eo.tolerance = Tolerance;
-        eo.part = part;
-        pv::ExtractResult r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
-        pv::keepSwirling(r.lines, MinSwirl);
-        pvcastLinesToPolyData(r.lines, output);
+        if (!empty) lines = pv::extractFieldLines(fs, lo, part).lines;
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    try {
+        if (distributed) lines = pvcastJoinAcrossRanks(std::move(lines), part, !empty, controller);
+        pv::keepSwirling(lines, MinSwirl);
+        pvcastLinesToPolyData(lines, output);
         // Which piece this is: the point extent it owns and the one its input held (owned plus ghost planes).
         vtkNew<vtkIntArray> info;
         info->SetName("pvcast_piece");
