@@ -5,8 +5,10 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/cancel.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "core/fields.h"
 
 namespace pv {
 
@@ -31,10 +33,15 @@ SlabReader::~SlabReader() {
 
 SlabReader::Staged SlabReader::readInto(int from, int to, float* v, float* w) {
     Staged s{from, to, 0, 0};
+    const std::size_t floats = std::size_t(to - from) * v_->planeFloats();
     const MarkCounts mv = readMarked(*vr_, from, to, v, nan_);
     s.nonFinite += mv.nonFinite;
     s.solidNodes += mv.solidNodes;
-    if (wr_) s.nonFinite += readMarked(*wr_, from, to, w, nan_).nonFinite;
+    divideByUnit(v, floats, vUnit_);
+    if (wr_) {
+        s.nonFinite += readMarked(*wr_, from, to, w, nan_).nonFinite;
+        divideByUnit(w, floats, wUnit_);
+    }
     return s;
 }
 
@@ -49,6 +56,7 @@ void SlabReader::prefetch(int z0, int z1) {
 }
 
 void SlabReader::slide(int z0, int z1) {
+    checkCancelled();  // every pass of the converter moves slab by slab through here
     auto t = Clock::now();
     const int from = v_->slide(z0, z1);
     if (w_) w_->slide(z0, z1);

@@ -1,6 +1,7 @@
 // openVolume's dispatch (extension first, then the file's first bytes), shared lattice checks, readVolume.
 #include "converter/volume_reader.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -12,7 +13,9 @@
 #include "converter/input_file.h"
 #include "converter/reader_formats.h"
 #include "converter/text_parse.h"
+#include "core/cancel.h"
 #include "core/error.h"
+#include "core/lattice_check.h"
 
 namespace pv {
 
@@ -39,11 +42,10 @@ void checkLattice(const std::string& path, const Lattice& l, int components, Sha
             throw Error(where + e.what());
         }
     }
-    for (int a = 0; a < 3; ++a) {
-        if (!(std::isfinite(l.spacing[a]) && l.spacing[a] > 0))
-            throw Error(where + "spacing along axis " + std::to_string(a) + " is " + text::numberText(l.spacing[a]) +
-                        "; it must be positive and finite");
-        if (!std::isfinite(l.origin[a])) throw Error(where + "the origin is not finite");
+    try {
+        checkSpacing(l);
+    } catch (const Error& e) {
+        throw Error(where + e.what());
     }
 }
 
@@ -160,7 +162,14 @@ MarkCounts readMarked(VolumeReader& reader, int k0, int k1, float* out, NanPolic
 
 Grid readVolume(VolumeReader& reader) {
     Grid g(reader.lattice(), reader.components());
-    reader.readSlices(0, reader.lattice().dims[2], g.data.data());
+    // Slab by slab, so a long read can be interrupted (core/cancel.h) between slabs.
+    const int nz = reader.lattice().dims[2];
+    const std::size_t plane = std::size_t(g.dims()[0]) * std::size_t(g.dims()[1]) * std::size_t(g.components);
+    constexpr int kSlab = 16;
+    for (int k = 0; k < nz; k += kSlab) {
+        checkCancelled();
+        reader.readSlices(k, std::min(nz, k + kSlab), g.data.data() + std::size_t(k) * plane);
+    }
     return g;
 }
 

@@ -2,12 +2,14 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+
 #include "converter/convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_formats.h"
 #include "core/generators.h"
-#include "input/scene.h"
+#include "input/convert_input.h"
 #include "py_input.h"
 #include "py_params.h"
 
@@ -22,24 +24,15 @@ void defineConvert(py::module_& m) {
             applyKeywords(s, kw, pv::kCmdConvert, KeywordSet::All, "convert");
             FieldInput f = fieldInput(v, s, wArray, maskArray);
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
-            pv::ConvertOptions o;
-            if (f.kind == FieldInput::Name) {
-                o = pv::convertOptions(f.in, s.render.radius);
-            } else {
-                o.w = f.wChoice;
-                o.openW = f.openW();
-                o.radius = s.render.radius;
-                o.provenance = "input: NumPy array\n";
-            }
-            if (s.render.minStrength >= 0) o.minStrength = s.render.minStrength;
-            o.nanToZero = s.nan == "zero";
-            o.nanAsSolid = s.in.nanAsSolid;
-            o.zstdLevel = s.zstdLevel;
-            o.progress = s.progress;
+            const pv::ConvertParams p = pv::convertParams(s);
+            const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
+                                                                    : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
             pv::ConvertStats st;
             {
-                py::gil_scoped_release release;
+                // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
+                f.roles().output("output", output);  // never onto the input or its w file
                 pv::outputFormat("convert", output, "output");
+                ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
             }

@@ -11,6 +11,7 @@
 #include "converter/memory_reader.h"
 #include "input/input.h"
 #include "input/settings.h"
+#include "py_interrupt.h"
 
 namespace pvpy {
 
@@ -33,9 +34,13 @@ struct FieldInput {
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
     bool timeSeries = false;      // Name: a list of 2D frames
     std::shared_ptr<const pv::PvbFile> file;  // Opened
+    std::string filePath;                     // Opened: the container's path
 
     pv::ReaderFactory openV() const;  // with the fluid marks of an array mask_array
     pv::ReaderFactory openW() const;  // null unless w is an array
+    // The files this input reads, as the file-role table holds them (core/file_roles.h): what a call's output is
+    // checked against.
+    pv::FileRoles roles() const;
 };
 
 // Removes and returns keyword w when it holds an array (a second field), which the parameter table cannot spell;

@@ -1,17 +1,11 @@
-// Extraction split into parts (ExtractPart, derivePart, extractContainer) gives the whole lattice's lines point
-// for point, and joinPieces / keepSwirling do what they say.
+// Extraction split into parts (ExtractPart, derivePart) gives the whole lattice's lines point for point, and
+// joinPieces / keepSwirling do what they say (containers and the strength criterion: test_extract_lines.cpp).
 #include <algorithm>
 #include <catch2/catch.hpp>
-#include <filesystem>
 #include <map>
 #include <set>
 #include <tuple>
-#include <unistd.h>
 
-#include "container/box_fields.h"
-#include "container/sparse_source.h"
-#include "converter/convert.h"
-#include "converter/generator_reader.h"
 #include "core/error.h"
 #include "core/extract.h"
 #include "core/field_part.h"
@@ -62,8 +56,8 @@ std::multiset<std::pair<Point, Point>> segments(const std::vector<PolyLine>& ls)
 }
 
 // Splits the cells along each axis at the given cuts and extracts every part from a field set derived on the part's
-// box plus exactly the derivatives' reach (less would throw), with the whole lattice's fScale.
-std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, double fScale, const std::vector<int> cuts[3]) {
+// box plus exactly the derivatives' reach (less would throw), with the whole lattice's fScale and velocity unit.
+std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, const FieldSet& whole, const std::vector<int> cuts[3]) {
     const Lattice& L = v.lattice;
     std::vector<int> edges[3];
     for (int a = 0; a < 3; ++a) {
@@ -97,8 +91,8 @@ std::vector<ExtractResult> extractParts(const Grid& v, const WChoice& w, double 
                 const NodeBox less = grow(box, derivativeReach(w.kind) - 1, L.dims);
                 if (derivativeReach(w.kind) > 0 && !less.contains(in))
                     CHECK_THROWS_AS(derivePart(L, vin.data(), less, box, w.kind, nullptr, false), Error);
-                FieldSet fs = derivePart(L, vin.data(), in, box, w.kind, nullptr, false);
-                fs.fScale = fScale;
+                FieldSet fs = derivePart(L, vin.data(), in, box, w.kind, nullptr, false, whole.vUnit);
+                fs.fScale = whole.fScale;
                 ExtractOptions o;
                 o.part = part;
                 parts.push_back(extractLines(fs, computeFaceFlags(fs), o));
@@ -137,7 +131,7 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         for (const auto& l : whole.lines)
             for (const auto& p : l.points) CHECK(pvtest::nearestLine(v.lattice, p, pvtest::stuartLines()) < 0.01);
         std::vector<int> cuts[3] = {{}, {}, {11, 23}};
-        requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs.fScale, cuts));
+        requireSameAsWhole(whole, extractParts(v, WChoice::parse("a"), fs, cuts));
     }
     SECTION("tornado and ABC (3D flows, whose J has no zero row), w = a and b, blocks") {
         for (const char* name : {"tornado", "abc"})
@@ -147,7 +141,7 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
                 ExtractResult whole = extractLines(fs, computeFaceFlags(fs));
                 REQUIRE(!whole.lines.empty());
                 std::vector<int> cuts[3] = {{13}, {}, {9, 20}};
-                requireSameAsWhole(whole, extractParts(v, WChoice::parse(w), fs.fScale, cuts));
+                requireSameAsWhole(whole, extractParts(v, WChoice::parse(w), fs, cuts));
             }
     }
     SECTION("moving center, w = b, blocks split along every axis") {
@@ -158,33 +152,8 @@ TEST_CASE("lines of parts equal the whole lattice's, point for point, for w = a 
         for (const auto& p : whole.lines[0].points)
             CHECK(pvtest::nearestLine(v.lattice, p, pvtest::movingCenterLines()) < 0.01);
         std::vector<int> cuts[3] = {{12}, {9}, {10, 19}};
-        requireSameAsWhole(whole, extractParts(v, WChoice::parse("b"), fs.fScale, cuts));
+        requireSameAsWhole(whole, extractParts(v, WChoice::parse("b"), fs, cuts));
     }
-}
-
-TEST_CASE("a container's lines, slab by slab, equal the dense extraction of its bricks", "[extract][part]") {
-    namespace fs = std::filesystem;
-    const fs::path out = fs::temp_directory_path() / ("pvcast-part-" + std::to_string(::getpid()) + ".pvb");
-    ConvertOptions o;
-    o.w = WChoice::parse("a");
-    convertToPvb([] { return openGenerator("stuart", {40, 24, 36}, 0.0); }, out.string(), o);
-    {
-        PvbFile file(out.string());
-        SparseSource src(file);
-        FieldSet dense = denseFields(src);
-        FaceFlags faces = computeFaceFlags(dense);
-        restrictToActive(faces, src);
-        ExtractResult whole = extractLines(dense, faces);
-        for (int slab : {5, 32}) {
-            ExtractResult r = extractContainer(file, {}, 0, 35, slab);
-            CHECK(r.facesKept == whole.facesKept);
-            CHECK(r.facePoints == whole.facePoints);
-            CHECK(lineSet(r.lines) == lineSet(whole.lines));
-        }
-        CHECK_THROWS_WITH(extractContainer(file, {}, 0, 36),
-                          "extractContainer: cells [0, 36) are not a range of the container's 35 cell layers");
-    }
-    fs::remove(out);
 }
 
 TEST_CASE("joinPieces joins at shared ends, closes loops, and leaves the rest", "[extract][part]") {

@@ -58,10 +58,13 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"file_bytes", file.fileBytes()});
     f.push_back({"radius", num(h.radius)});
     f.push_back({"f_scale", num(h.fScale)});
-    f.push_back({"v_scale", num(h.vScale)});
+    f.push_back({"v_scale", num(h.vScale * h.vUnit)});  // rms|v| in the input's units
+    f.push_back({"v_unit", num(h.vUnit)});  // the bricks hold v / v_unit and w / w_unit
+    f.push_back({"w_unit", num(h.wUnit)});
     f.push_back({"min_strength", num(h.minStrength)});
-    f.push_back({"vorticity_max", num(h.contextMax)});
-    f.push_back({"context_range", Json::array({num(0), num(h.contextHigh)})});
+    // Vorticity in the input's units (the bricks hold it divided by v_unit).
+    f.push_back({"vorticity_max", num(h.contextMax * h.vUnit)});
+    f.push_back({"context_range", Json::array({num(0), num(h.contextHigh * h.vUnit)})});
     f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, file.info().lattice, dataScales(file.info())))});
     std::istringstream prov(file.info().provenance);
     std::string line;
@@ -86,12 +89,14 @@ std::vector<Fact> inputFacts(const Command& c) {
         std::uint64_t solid = 0;
         for (std::size_t q = 0; q < fs.v.lattice.nodeCount(); ++q) solid += !std::isfinite(fs.v.data[3 * q]);
         f.push_back({"solid_nodes", solid});
-        f.push_back({"v_scale", num(fs.vScale)});
+        // In the input's units (the fields are normalised by v_unit, core/fields.h).
+        f.push_back({"v_scale", num(fs.vScale * fs.vUnit)});
         f.push_back({"f_scale", num(fs.fScale)});
-        f.push_back({"vorticity_max", num(fs.contextMax)});
-        f.push_back({"context_range", Json::array({num(0), num(fs.contextHigh)})});
+        f.push_back({"vorticity_max", num(fs.contextMax * fs.vUnit)});
+        f.push_back({"context_range", Json::array({num(0), num(fs.contextHigh * fs.vUnit)})});
         f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, fs.v.lattice,
-                                                       {fs.fScale, fs.vScale, fs.contextMax, -1, fs.contextHigh, fs.contextFill}))});
+                                                       {fs.fScale, fs.vScale, fs.contextMax, -1, fs.vUnit, fs.contextHigh,
+                                                        fs.contextFill}))});
     } catch (const Error& e) {
         f.push_back({"derived", std::string("not computed: ") + e.what()});
     }

@@ -1,4 +1,4 @@
-// boxFields decodes the leaves over a box; extractContainer runs the part extraction of core/extract.h per z-slab.
+// boxFields decodes the leaves over a box; restrictToActive looks the box's cells up in the container's mask.
 #include "container/box_fields.h"
 
 #include <tbb/parallel_for.h>
@@ -7,7 +7,6 @@
 
 #include "container/sparse_source.h"
 #include "core/error.h"
-#include "core/line_pieces.h"
 
 namespace pv {
 
@@ -51,15 +50,20 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     return fs;
 }
 
-void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset) {
-    const Dims& whole = file.info().lattice.dims;
+std::function<bool(int, int, int)> maskActive(const PvbFile& file, const Dims& offset) {
+    const Dims whole = file.info().lattice.dims;
     const pnanovdb_buf_t buf = maskBuffer(file);
-    auto active = [&](int i, int j, int k) {
+    return [whole, buf, offset](int i, int j, int k) {
+        i += offset[0], j += offset[1], k += offset[2];
         if (i < 0 || j < 0 || k < 0 || i >= whole[0] - 1 || j >= whole[1] - 1 || k >= whole[2] - 1) return false;
         int leaf = -1, on = 0;
         pvk::pv_topo_lookup(buf, pvk::ivec3(i, j, k), leaf, on);
         return on != 0;
     };
+}
+
+void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset) {
+    const auto active = maskActive(file, offset);
     const Dims& n = faces.dims;
     for (int a = 0; a < 3; ++a) {
         int hx = a == 0 ? n[0] : n[0] - 1, hy = a == 1 ? n[1] : n[1] - 1, hz = a == 2 ? n[2] : n[2] - 1;
@@ -68,42 +72,13 @@ void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset)
                 for (int i = 0; i < hx; ++i) {
                     std::uint8_t& f = faces.flags[a][faces.faceIndex(a, i, j, k)];
                     if (!f) continue;
-                    int c[3] = {i + offset[0], j + offset[1], k + offset[2]};
+                    int c[3] = {i, j, k};
                     bool upper = active(c[0], c[1], c[2]);
                     c[a] -= 1;
                     if (!upper && !active(c[0], c[1], c[2])) f = 0;
                 }
         });
     }
-}
-
-ExtractResult extractContainer(const PvbFile& file, const ExtractOptions& options, int z0, int z1, int slabCells) {
-    const Lattice& W = file.info().lattice;
-    const Dims& d = W.dims;
-    if (z0 < 0 || z1 > d[2] - 1 || z0 > z1 || slabCells < 1)
-        throw Error("extractContainer: cells [" + std::to_string(z0) + ", " + std::to_string(z1) +
-                    ") are not a range of the container's " + std::to_string(d[2] - 1) + " cell layers");
-    ExtractResult all;
-    std::vector<PolyLine> pieces;
-    for (int c0 = z0; c0 < z1; c0 += slabCells) {
-        const int c1 = std::min(z1, c0 + slabCells);
-        // Nodes of the slab's cells and kPartMargin cells either side.
-        const int n0 = std::max(0, c0 - kPartMargin), n1 = std::min(d[2] - 1, c1 + kPartMargin);
-        const NodeBox box{{0, 0, n0}, {d[0], d[1], n1 - n0 + 1}};
-        FieldSet fs = boxFields(file, box);
-        FaceFlags faces = computeFaceFlags(fs);
-        restrictToActive(faces, file, box.lo);
-        ExtractOptions o = options;
-        o.part = ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}};
-        ExtractResult r = extractLines(fs, faces, o);
-        all.facesTested += r.facesTested;
-        all.facesKept += r.facesKept;
-        all.facePoints += r.facePoints;
-        all.facesDegenerate += r.facesDegenerate;
-        for (PolyLine& l : r.lines) pieces.push_back(std::move(l));
-    }
-    all.lines = joinPieces(std::move(pieces));
-    return all;
 }
 
 }  // namespace pv

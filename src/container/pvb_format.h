@@ -11,7 +11,8 @@
 namespace pv {
 
 constexpr char kPvbMagic[8] = {'P', 'V', 'B', 'R', 'I', 'C', 'K', '\0'};
-constexpr std::uint32_t kPvbVersion = 3;  // 2: vScale and minStrength; 3: contextHigh and contextFill, NaN marks of solids
+constexpr std::uint32_t kPvbVersion = 4;  // 2: vScale and minStrength; 3: normalised fields and vUnit;
+                                          // 4: contextHigh and contextFill, NaN marks of solids
 
 struct PvbHeader {
     char magic[8];
@@ -27,6 +28,10 @@ struct PvbHeader {
     double contextMax;             // largest vorticity magnitude
     double vScale;                 // rms|v|: with the extent, the unit of the strength criterion
     double minStrength;            // the strength criterion the mask was built with (0: none)
+    double vUnit;                  // the bricks hold v / vUnit, a power of two (core/fields.h unitOf); so are the
+                                   // scales above and the context: swirl and vorticity in the input's units are
+                                   // the stored ones times vUnit
+    double wUnit;                  // and w / wUnit (vUnit^2 for a, vUnit^3 for b, a file's own unit)
     double contextHigh;            // the vorticity magnitude's kContextQuantile quantile: the context's default top
     double contextFill;            // mean of min(vorticity / contextHigh, 1)^2: the default opacity's scale
     std::uint64_t activeVoxels;    // mask-active cells
@@ -46,6 +51,6 @@ struct BrickEntry {
 
 static_assert(sizeof(BrickEntry) == 16, "brick table entries are 16 bytes on disk");
 static_assert(offsetof(PvbHeader, origin) == 32, "PvbHeader layout changed: bump kPvbVersion");
-static_assert(sizeof(PvbHeader) == 224, "PvbHeader layout changed: bump kPvbVersion");
+static_assert(sizeof(PvbHeader) == 240, "PvbHeader layout changed: bump kPvbVersion");
 
 }  // namespace pv

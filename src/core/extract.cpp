@@ -4,9 +4,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <utility>
 
+#include "core/cancel.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/extract_chain.h"
@@ -35,13 +38,24 @@ void checkPart(const ExtractPart& p, const Lattice& L) {
 
 }  // namespace
 
+void checkTolerance(double tolerance) {
+    char got[32];
+    std::snprintf(got, sizeof got, "%g", tolerance);
+    if (!(tolerance > 0 && std::isfinite(tolerance)))
+        throw Error(std::string("--tolerance must be positive and finite, got ") + got);
+    if (tolerance < kMinTolerance)
+        throw Error(std::string("--tolerance ") + got + " is below 1e-07, float32's resolution (v x w is evaluated in "
+                    "float32, so smaller residuals are rounding): use 1e-07 or more");
+}
+
 ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const ExtractOptions& o) {
     const Lattice& L = fs.v.lattice;
     const Dims& dims = L.dims;
     if (fs.v.components != 3 || fs.w.components != 3 || !fs.w.lattice.sameAs(L))
         throw Error("extract needs 3-component v and w on one lattice");
     if (faces.dims != dims) throw Error("extract: the face flags were computed for another lattice");
-    if (!(o.tolerance > 0) || o.maxDepth < 0) throw Error("extract: tolerance must be positive and maxDepth >= 0");
+    checkTolerance(o.tolerance);
+    if (o.maxDepth < 0) throw Error("extract: maxDepth must be >= 0");
     const Dims off = o.part ? o.part->offset : Dims{0, 0, 0};
     const Lattice& W = o.part ? o.part->whole : L;  // where the points are placed
     if (o.part) checkPart(*o.part, L);
@@ -63,7 +77,8 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<FaceId> kept;
     for (int a = 0; a < 3; ++a) {
         int hi[3] = {a == 0 ? dims[0] : dims[0] - 1, a == 1 ? dims[1] : dims[1] - 1, a == 2 ? dims[2] : dims[2] - 1};
-        for (int k = 0; k < hi[2]; ++k)
+        for (int k = 0; k < hi[2]; ++k) {
+            checkCancelled();
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
                     const FaceId id{a, {i, j, k}};
@@ -74,6 +89,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
                         r.facesKept += owned;
                     }
                 }
+        }
     }
 
     DenseSource src(fs, nullptr);
@@ -81,6 +97,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<std::vector<Candidate>> perFace(kept.size());
     std::vector<std::uint8_t> degenerate(kept.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 16), [&](const tbb::blocked_range<std::size_t>& rg) {
+        checkCancelled();
         for (std::size_t f = rg.begin(); f != rg.end(); ++f) {
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
@@ -119,7 +136,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         pvk::pv_sample s = fe.sampleWorld(u, v, invSpacing);
         float swirl = 0;
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
-        fp.swirl = swirl;
+        fp.swirl = float(double(swirl) * fs.vUnit);  // in the input's units (the fields are normalised)
     });
     std::vector<char> ownsPoint(pts.size());
     for (int c = 0; c < clusters; ++c) {

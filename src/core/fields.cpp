@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/cancel.h"
 #include "core/jacobian_rows.h"
 #include "core/value_histogram.h"
 
@@ -19,7 +20,10 @@ namespace {
 template <class F>
 void forEachSlab(int nz, F&& f) {
     tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k != r.end(); ++k) f(k);
+        for (int k = r.begin(); k != r.end(); ++k) {
+            checkCancelled();
+            f(k);
+        }
     });
 }
 
@@ -43,6 +47,26 @@ double rmsNorm(const Grid& g) {
 }
 
 }  // namespace
+
+double unitOf(double rms) {
+    if (!(rms > 0) || !std::isfinite(rms)) return 1;
+    int e = 0;
+    std::frexp(rms, &e);
+    return std::ldexp(1.0, e);
+}
+
+double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit) {
+    return kind == WChoice::Acceleration ? vUnit * vUnit : kind == WChoice::Jerk ? vUnit * vUnit * vUnit : fileUnit;
+}
+
+void divideByUnit(float* p, std::size_t n, double unit) {
+    if (unit == 1) return;
+    const float f = float(1 / unit);  // a power of two: 1 / unit is exact, and so is its float while in range
+    for (std::size_t i = 0; i < n; ++i) {
+        if ((i & 0xFFFFF) == 0) checkCancelled();  // a whole-grid pass: seconds at 1024^3
+        p[i] = std::isnormal(f) ? p[i] * f : float(double(p[i]) / unit);  // the second: a unit beyond 2^+-126
+    }
+}
 
 double sumSquares(const float* p, std::size_t n) {
     // Four running sums: one add chain was latency-bound (seconds at 1024^3). The order is fixed, so the dense
@@ -203,6 +227,17 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     FieldSet fs;
+    fs.vUnit = unitOf(rmsNorm(v));
+    divideByUnit(v.data.data(), v.data.size(), fs.vUnit);
+    Grid userWn;
+    double fileUnit = 1;
+    if (userW && userW->components == 3) {
+        userWn = *userW;
+        fileUnit = unitOf(rmsNorm(userWn));
+        divideByUnit(userWn.data.data(), userWn.data.size(), fileUnit);
+        userW = &userWn;
+    }
+    fs.wUnit = wUnitOf(w.kind, fs.vUnit, fileUnit);
     Derived d = deriveLocal(v, w, userW, false);
     fs.w = std::move(d.w);
     fs.context = std::move(d.context);
@@ -213,6 +248,7 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     float cmax = 0;
     ValueHistogram h;
     for (std::size_t q = 0; q < fs.context.data.size(); ++q) {
+        if ((q & 0xFFFFF) == 0) checkCancelled();
         const float x = fs.context.data[q];
         cmax = std::max(cmax, x);
         if (std::isfinite(fs.v.data[3 * q])) h.add(x);

@@ -9,39 +9,21 @@
 #include "container/pvb_file.h"
 #include "core/error.h"
 #include "core/generators.h"
+#include "input/convert_input.h"
 
 namespace pv {
 
 bool isContainerInput(const InputOptions& in) { return !findGenerator(in.input) && isPvbFile(in.input); }
 
-ConvertOptions convertOptions(const InputOptions& in, double radius) {
-    ConvertOptions o;
-    o.w = WChoice::parse(in.w);
-    if (o.w.kind == WChoice::File) {
-        InputOptions win = in;
-        win.input = o.w.path;
-        win.maskArray.clear();  // the mask belongs to v
-        o.openW = inputFactory(win, false);
-    }
-    o.radius = radius;
-    o.nanAsSolid = in.nanAsSolid;
-    o.provenance = "input: " + in.input + "\n";
-    return o;
-}
-
 namespace {
 
 // The device renders bricks, so a dense input becomes a container in the temp folder. It is unlinked as soon as it
 // is open: the descriptor keeps its bytes readable, and nothing is left behind however the process ends later.
-std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o, double minStrength,
-                                                  bool progress) {
+std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, ConvertOptions o) {
     static std::atomic<int> serial{0};
     const std::string path = (std::filesystem::temp_directory_path() /
                               ("pvcast-render-" + std::to_string(::getpid()) + "-" + std::to_string(serial++) + ".pvb"))
                                  .string();
-    o.progress = progress;
-    // The frame's criterion: its hysteresis groups the whole field's cells, which the kernel cannot do per cell.
-    o.minStrength = minStrength;
     convertToPvb(open, path, o);
     std::shared_ptr<const PvbFile> file;
     try {
@@ -52,6 +34,17 @@ std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, Con
     }
     std::filesystem::remove(path);
     return file;
+}
+
+// The frame's criterion is the converter's: its hysteresis groups the whole field's cells, which the kernel cannot
+// do per cell.
+ConvertParams deviceParams(double radius, double minStrength, bool nanAsSolid, bool progress) {
+    ConvertParams p;
+    p.radius = radius;
+    p.minStrength = minStrength;
+    p.nanAsSolid = nanAsSolid;
+    p.progress = progress;
+    return p;
 }
 
 }  // namespace
@@ -66,7 +59,7 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
     s.convert = [open, in, progress](double radius, double minStrength) {
-        return temporaryContainer(open, convertOptions(in, radius), minStrength, progress);
+        return temporaryContainer(open, convertOptions(in, deviceParams(radius, minStrength, in.nanAsSolid, progress)));
     };
     return s;
 }
@@ -82,13 +75,8 @@ Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w,
         return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get(), nanAsSolid));
     };
     s.convert = [open, name, w, openW, progress, nanAsSolid](double radius, double minStrength) {
-        ConvertOptions o;
-        o.w = w;
-        o.nanAsSolid = nanAsSolid;
-        o.openW = openW;
-        o.radius = radius;
-        o.provenance = "input: " + name + "\n";
-        return temporaryContainer(open, o, minStrength, progress);
+        return temporaryContainer(open,
+                                  convertOptions(w, openW, name, deviceParams(radius, minStrength, nanAsSolid, progress)));
     };
     return s;
 }

@@ -6,8 +6,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "container/pvb_file.h"
+#include "container/sparse_source.h"
+#include "container/strength.h"
 #include "core/clock.h"
 #include "core/dense_source.h"
 #include "core/error.h"
@@ -44,6 +47,9 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
+    // One frame at a time: what a frame makes resident (fields, mask, pager, device pool) is shared state, so
+    // frames asked from several threads (one pvcast.Renderer in a thread pool) are rendered in turn.
+    mutable std::mutex frameMutex;
     Scene scene;
     RendererOptions opt;
     std::string backend;  // device's name
@@ -140,8 +146,14 @@ double FrameRenderer::defaultRadius() const {
 const std::string& FrameRenderer::backend() const { return impl_->backend; }
 std::string FrameRenderer::deviceName() const { return impl_->device->deviceName(); }
 std::string FrameRenderer::driverName() const { return impl_->device->driverName(); }
-std::uint64_t FrameRenderer::deviceBytesUploaded() const { return impl_->device->bytesUploaded(); }
-std::vector<std::string> FrameRenderer::validationMessages() const { return impl_->device->validationMessages(); }
+std::uint64_t FrameRenderer::deviceBytesUploaded() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->bytesUploaded();
+}
+std::vector<std::string> FrameRenderer::validationMessages() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->validationMessages();
+}
 
 Frame FrameRenderer::render(const RenderOptions& o) {
     Frame f = impl_->renderPixels(o, PixelSubset{});
@@ -165,6 +177,7 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    std::lock_guard<std::mutex> lock(frameMutex);
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;
@@ -261,9 +274,8 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
     // container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
     if (!scene.container) scales.maskStrength = -1;
-    else if (oo.minStrength >= 0 && oo.minStrength < info.minStrength && opt.note)
-        opt.note("--min-strength " + fmt("%g", oo.minStrength) + " is below the container's " + fmt("%g", info.minStrength) +
-                 "; its mask holds no weaker lines");
+    else if (opt.note && !strengthNote(oo.minStrength, info.minStrength).empty())
+        opt.note(strengthNote(oo.minStrength, info.minStrength));
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
     lastParams = p;
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.

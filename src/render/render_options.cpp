@@ -9,6 +9,7 @@
 #include "container/halo.h"
 #include "core/value_histogram.h"
 #include "render/annotate.h"
+#include "container/strength.h"
 #include "core/error.h"
 #include "render/exact_decimal.h"
 
@@ -62,7 +63,7 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
 }
 
 DataScales dataScales(const PvbInfo& info) {
-    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.contextHigh, info.contextFill};
+    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.vUnit, info.contextHigh, info.contextFill};
 }
 
 double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales& s) {
@@ -78,12 +79,12 @@ double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales
 }
 
 double contextTop(const RenderOptions& o, const DataScales& s) {
-    return o.contextMax > 0 ? o.contextMax : s.contextHigh > 0 ? s.contextHigh : s.contextMax;
+    // A user's maximum is in the input's units; the data's are normalised (DataScales).
+    const double unit = s.vUnit > 0 && std::isfinite(s.vUnit) ? s.vUnit : 1;
+    return o.contextMax > 0 ? o.contextMax / unit : s.contextHigh > 0 ? s.contextHigh : s.contextMax;
 }
 
-double minStrengthOf(const RenderOptions& o, const DataScales& s) {
-    return o.minStrength >= 0 ? o.minStrength : s.maskStrength >= 0 ? s.maskStrength : kDefaultMinStrength;
-}
+double minStrengthOf(const RenderOptions& o, const DataScales& s) { return resolveMinStrength(o.minStrength, s.maskStrength); }
 
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s) {
     if (o.width < 1 || o.height < 1 || o.width > 16384 || o.height > 16384)
@@ -92,7 +93,7 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     if (o.iterations < 1 || o.iterations > 100) throw Error("--iterations must be between 1 and 100");
     if (!(o.stepVoxels >= 0.05 && o.stepVoxels <= 8)) throw Error("--step must be between 0.05 and 8 voxels");
     if (!(o.minSwirl >= 0)) throw Error("--min-swirl must not be negative");
-    if (!std::isfinite(o.minStrength)) throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
+    checkMinStrength(o.minStrength);
     for (double c : o.background)
         if (!(c >= 0 && c <= 1)) throw Error("--background components must lie in [0, 1]");
     pvk::pv_render_params p;
@@ -106,28 +107,33 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.voxel = float(std::max({L.spacing[0], L.spacing[1], L.spacing[2]}));
     p.step = float(o.stepVoxels * hmin);
     p.radius = float(tubeRadius(o, L));
-    p.min_swirl = float(o.minSwirl);
+    // The data are normalised (DataScales): what the user gives in the input's units of swirl and vorticity is
+    // divided by the velocity unit, the one place it enters.
+    const double unit = s.vUnit > 0 && std::isfinite(s.vUnit) ? s.vUnit : 1;
+    p.min_swirl = float(o.minSwirl / unit);
     if (o.skip < pvk::PV_SKIP_NONE || o.skip > pvk::PV_SKIP_HDDA) throw Error("--skip must be none, mask or hdda");
     p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
     if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
-    const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
+    const double contextMax = o.contextMax > 0 ? o.contextMax / unit : s.contextMax;
     p.context_max = float(contextTop(o, s));
     // The kernel works in float32: a positive maximum that rounds to 0 there would divide by zero.
     if (o.contextMax > 0 && !(p.context_max >= FLT_MIN && std::isfinite(p.context_max)))
-        throw Error("--context-max must lie within float32's range (1.2e-38 to 3.4e+38), got " + exactDecimal(o.contextMax));
+        throw Error("--context-max must lie within float32's range (" + exactDecimal(FLT_MIN * unit) + " to " +
+                    exactDecimal(FLT_MAX * unit) + " for this data's units), got " + exactDecimal(o.contextMax));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
     p.dvr_opacity = float(contextOpacity(o, L, s));
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
     if (o.colormap < 0 || o.colormap >= pvk::PV_CMAP_COUNT) throw Error("--colormap names no known colormap");
     if (o.dvrColormap < 0 || o.dvrColormap >= pvk::PV_CMAP_COUNT) throw Error("--dvr-colormap names no known colormap");
-    const std::array<double, 2> range = colorRange(o, contextMax);
+    std::array<double, 2> range = colorRange(o, contextMax);
+    if (o.colorRange) range = {range[0] / unit, range[1] / unit};
     // Compared as the kernel gets them: a range that rounds to one float would divide by zero there.
     if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
         throw Error(o.colorRange ? "--color-range needs two finite numbers LO < HI that differ in float32"
                                  : "the default colour range (0 to half the context maximum, " +
-                                       exactDecimal(contextMax) + ") is empty in float32: give --color-range");
+                                       exactDecimal(contextMax * unit) + ") is empty in float32: give --color-range");
     p.color_by = o.colorBy;
     p.colormap = o.colormap;
     p.color_lo = float(range[0]);
