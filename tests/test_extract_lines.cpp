@@ -240,7 +240,10 @@ TEST_CASE("a container's lines, slab by slab and under any criterion, equal the 
             INFO("min strength " << s);
             FaceFlags faces = computeFaceFlags(dense);
             restrictToActive(faces, src);
-            keepStrongFaces(faces, dense, strengthRate(resolveMinStrength(s, 0.1), dense.vScale, dense.v.lattice));
+            // The strength groups (hysteresis) are the converter's, which the mask holds; a criterion above the
+            // container's is applied per cell within them.
+            keepStrongFaces(faces, dense, strengthRate(resolveMinStrength(s, 0.1), dense.vScale, dense.v.lattice),
+                            [&](int i, int j, int k) { return src.mask(pvk::ivec3(i, j, k)) != 0; });
             const ExtractResult whole = extractLines(dense, faces);
             for (int slab : {1, 4, 32}) {
                 LineOptions o;

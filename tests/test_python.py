@@ -395,7 +395,10 @@ def check_scaling(v, spacing, origin):
             assert len(lines) == len(ref) and abs(len(lines.points) - len(ref.points)) <= len(ref.points) // 100, c
             gap = max_voxel_distance(lines.points, spacing, STUART)
             assert gap < 0.01, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
-            differ = np.count_nonzero(np.any(img != ref_img, axis=-1))
+            # One level of difference is the context's default top (a quantile) moving with the rounding of the few
+            # nodes near it; more than that in 1 pixel of 100 at most.
+            off = np.abs(img.astype(np.int16) - ref_img.astype(np.int16)).max(axis=-1)
+            differ = np.count_nonzero(off > 1)
             assert differ <= img.shape[0] * img.shape[1] // 100, "c = %g: %d pixels differ" % (c, differ)
 
 

@@ -2,6 +2,7 @@
 // library and through the CLI.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -129,8 +130,16 @@ TEST_CASE("the CLI extracts and renders c v as v, for c from 1e-30 to 1e37", "[s
         CHECK(unmatched <= p.size() / 100);
         const std::vector<std::uint8_t> img = pv::readPng(s / "dec.png", w, h);
         REQUIRE(img.size() == refImage.size());
-        std::size_t differ = 0;
-        for (std::size_t i = 0; i < img.size(); i += 4) differ += std::memcmp(&img[i], &refImage[i], 4) != 0;
+        // Pixels may move by one level (the context's default top, a quantile, moves with the rounding of the few
+        // nodes near it); more than that in 1 pixel of 100 at most.
+        std::size_t differ = 0, off = 0;
+        for (std::size_t i = 0; i < img.size(); i += 4) {
+            int worst = 0;
+            for (int q = 0; q < 4; ++q) worst = std::max(worst, std::abs(int(img[i + q]) - int(refImage[i + q])));
+            differ += worst > 1;
+            off += worst > 0;
+        }
+        INFO(off << " pixels off by one level");
         CHECK(differ <= img.size() / 4 / 100);
     }
 }

@@ -16,6 +16,7 @@
 #include "core/extract.h"
 #include "core/generators.h"
 #include "core/mask.h"
+#include "input/convert_input.h"
 #include "input/input.h"
 #include "input/scene.h"
 #include "render/frame_renderer.h"
@@ -123,7 +124,7 @@ TEST_CASE("the data's scales leave the solid's nodes out", "[solids]") {
                 ++fluid;
             }
     const pv::FieldSet fs = pv::deriveFields(v, pv::WChoice::parse("a"));
-    CHECK(fs.vScale == Approx(std::sqrt(sum / double(fluid))).epsilon(1e-9));
+    CHECK(fs.vScale * fs.vUnit == Approx(std::sqrt(sum / double(fluid))).epsilon(1e-9));  // vScale is normalised
     CHECK(std::isfinite(fs.fScale));
     CHECK(fs.contextHigh > 0);
     CHECK(fs.contextHigh <= fs.contextMax);
@@ -240,7 +241,9 @@ TEST_CASE("the moving center's line stops at a solid ball's wall in the lines, a
     CHECK(tube > 50);
     CHECK(inside == 0);
     // The container carries the solid: its render is the dense one's, byte for byte, and so are all skip modes.
-    pv::ConvertOptions co = pv::convertOptions(ballInput(s), 0);
+    pv::ConvertParams cp;
+    cp.nanAsSolid = ballInput(s).nanAsSolid;
+    pv::ConvertOptions co = pv::convertOptions(ballInput(s), cp);
     pv::convertToPvb(pv::inputFactory(ballInput(s), false), s / "ball.pvb", co);
     pv::Scene sc;
     sc.container = std::make_shared<const pv::PvbFile>(s / "ball.pvb");

@@ -67,17 +67,20 @@ void decodeBrick(const void* frame, std::size_t size, Brick& out) {
     // components of w, and of v too unless only w's derivatives failed there; never Inf, never in the scalars, which
     // it sets to 0 there. Anything else would reach the image: such a brick is damaged or forged, whatever its
     // checksum says.
-    const float* ch[8];
-    for (int c = 0; c < kBrickChannels; ++c) ch[c] = out.channel(c);
+    const float* v = out.channel(PV_CHANNEL_V);
+    const float* w = out.channel(PV_CHANNEL_W);
+    const float* context = out.channel(PV_CHANNEL_CONTEXT);
+    const float* swirl = out.channel(PV_CHANNEL_SWIRL);
     for (int i = 0; i < kBrickNodes; ++i) {
-        int nan[2] = {0, 0};
-        for (int c = 0; c < 6; ++c) {
-            const float x = ch[c][i];
-            if (std::isnan(x)) ++nan[c / 3];
-            else if (!std::isfinite(x)) throw Error("corrupt brick: it holds NaN or Inf values");
+        int nanV = 0, nanW = 0;  // NaN components of v and of w
+        for (int c = 0; c < 3; ++c) {
+            const float a = v[c * kBrickNodes + i], b = w[c * kBrickNodes + i];
+            if (std::isinf(a) || std::isinf(b)) throw Error("corrupt brick: it holds NaN or Inf values");
+            nanV += std::isnan(a);
+            nanW += std::isnan(b);
         }
-        const bool marked = (nan[0] == 0 || nan[0] == 3) && (nan[1] == 0 || nan[1] == 3) && (nan[0] == 0 || nan[1] == 3);
-        if (!marked || !std::isfinite(ch[6][i]) || !std::isfinite(ch[7][i]))
+        const bool marked = (nanV == 0 || nanV == 3) && (nanW == 0 || nanW == 3) && (nanV == 0 || nanW == 3);
+        if (!marked || !std::isfinite(context[i]) || !std::isfinite(swirl[i]))
             throw Error("corrupt brick: it holds NaN or Inf values");
     }
 }

@@ -262,6 +262,7 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
         const std::size_t plane = std::size_t(c[0]) * c[1];
         std::vector<std::uint8_t> bytes(static_cast<std::size_t>(c[0]));
         for (int k = 0; k < c[2]; ++k) {
+            checkCancelled();  // one thread walks every plane here
             BitPlane cand(c[0], c[1]), strong(c[0], c[1]), fx(c[0] + 1, c[1]), fy(c[0], c[1] + 1), fz(c[0], c[1]);
             for (int j = 0; j < c[1]; ++j) {
                 const std::uint8_t* row = &raw[std::size_t(k) * plane + std::size_t(j) * c[0]];
@@ -282,6 +283,7 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
         }
         groups.resolve();
         for (int k = 0; k < c[2]; ++k) {
+            checkCancelled();
             BitPlane kept, dropped;
             groups.plane(k, kept, dropped);
             for (int j = 0; j < c[1]; ++j)

@@ -1,4 +1,4 @@
-// Quantiles of the binned values: the first bin at which the running count reaches the quantile's rank.
+// Quantiles of the binned values: the bin at which the running count reaches the quantile's rank, interpolated in it.
 #include "core/value_histogram.h"
 
 #include <algorithm>
@@ -20,11 +20,15 @@ double ValueHistogram::quantile(double q) const {
         run += bins_[i];
         if (run >= rank && run > 0) {
             if (i == 0) return 0;  // the bin of zero (and the smallest subnormals)
-            // The bin's upper edge: the largest float with these top 16 bits.
-            const std::uint32_t b = std::uint32_t(i) << 16 | 0xFFFFu;
-            float x;
-            std::memcpy(&x, &b, sizeof x);
-            return double(x);
+            // Linear within the bin, between the smallest and the largest float with these top 16 bits: a quantile
+            // at a bin's upper edge jumped by the bin's width (0.8%) when c v moved a few values across an edge,
+            // which changed a render of c v; interpolated, it moves by what those few values move it.
+            const std::uint32_t lo = std::uint32_t(i) << 16, hi = lo | 0xFFFFu;
+            float a, b;
+            std::memcpy(&a, &lo, sizeof a);
+            std::memcpy(&b, &hi, sizeof b);
+            const double f = double(rank - (run - bins_[i])) / double(bins_[i]);
+            return double(a) + f * (double(b) - double(a));
         }
     }
     return 0;

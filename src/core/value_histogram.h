@@ -33,7 +33,7 @@ public:
     }
     void add(const ValueHistogram& o);
     std::uint64_t count() const { return count_; }
-    // The upper edge of the bin holding the q-quantile of the values added; 0 when there are none.
+    // The q-quantile of the values added, interpolated linearly by rank within its bin; 0 when there are none.
     double quantile(double q) const;
     // The mean of min(x / top, 1)^2 over the values added, each taken at its bin's middle: how much of a transfer
     // function whose opacity grows with the square of x / top the data fills (0 when there are none).
