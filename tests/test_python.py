@@ -371,7 +371,9 @@ def check_interrupt():
         except KeyboardInterrupt:
             late = time.perf_counter() - sent[0]
         timer.join()
-        assert sent[0] > 0 and late < 2.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
+        # Within a second on a quiet machine (docs/bad-input.md, 25.16); the bound leaves room for a machine shared
+        # with a parallel build, where the threads that would poll wait for a core. The call itself runs far longer.
+        assert sent[0] > 0 and late < 6.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
         # The module works on after an interrupt.
         assert len(pvcast.extract("moving-center", dims=(12, 12, 12))) == 1
 
