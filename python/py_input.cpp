@@ -1,8 +1,11 @@
 // fieldInput: NumPy arrays become in-place MemoryVolume readers after shape, dtype and geometry checks.
 #include "py_input.h"
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
+#include "converter/fluid_mask.h"
 #include "core/error.h"
 #include "core/generators.h"
 #include "input/params.h"
@@ -60,10 +63,30 @@ py::object takeArrayW(py::kwargs& kw) {
     return w;
 }
 
+py::object takeArrayMask(py::kwargs& kw) {
+    if (!kw.contains("mask_array")) return py::none();
+    py::object m = kw["mask_array"];
+    if (m.is_none() || py::isinstance<py::str>(m) || py::hasattr(m, "__fspath__")) return py::none();
+    PyDict_DelItemString(kw.ptr(), "mask_array");
+    return m;
+}
+
 pv::ReaderFactory FieldInput::openV() const {
     if (kind == Name) return pv::inputFactory(in, timeSeries);
     pv::MemoryVolume m = v;
-    return [m] { return pv::openMemoryVolume(m); };
+    if (!keepMask || keepMask.is_none()) return [m] { return pv::openMemoryVolume(m); };
+    pv::MemoryVolume k = mask;
+    return [m, k] {
+        return pv::withFluidMask(pv::openMemoryVolume(m), pv::openMemoryVolume(k), false, pv::FluidRule::NonZero,
+                                 "mask_array");
+    };
+}
+
+pv::FileRoles FieldInput::roles() const {
+    pv::FileRoles r;
+    if (kind == Name) pv::addInputRoles(r, in, false);
+    if (kind == Opened) r.input("the container", filePath);
+    return r;
 }
 
 pv::ReaderFactory FieldInput::openW() const {
@@ -72,15 +95,19 @@ pv::ReaderFactory FieldInput::openW() const {
     return [m] { return pv::openMemoryVolume(m); };
 }
 
-FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray) {
+FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray, const py::object& maskArray) {
     FieldInput f;
+    f.nanAsSolid = s.in.nanAsSolid;
     if (py::isinstance<Container>(v)) {
         f.kind = FieldInput::Opened;
         f.file = v.cast<const Container&>().file;
+        f.filePath = v.cast<const Container&>().path;
         return f;
     }
     if (py::isinstance<py::str>(v) || py::hasattr(v, "__fspath__")) {
         if (!wArray.is_none()) throw pv::Error("w must be 'a', 'b' or a file name when v names a data set or file");
+        if (!maskArray.is_none())
+            throw pv::Error("mask_array must name an array, grid or file (as --mask-array) when v names a data set or file");
         f.kind = FieldInput::Name;
         f.in = s.in;
         f.in.input = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string(py::str(v.attr("__fspath__")()));
@@ -92,15 +119,37 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
     const pv::Settings defaults;
     for (const pv::Param& p : pv::paramTable())
         if (p.group == pv::ParamGroup::Input && (p.fronts & pv::kFrontPython) && p.name != "spacing" &&
-            p.name != "origin" && p.name != "w" && p.get(s) != p.get(defaults))
+            p.name != "origin" && p.name != "w" && p.name != "nan-as-solid" && p.get(s) != p.get(defaults))
             throw pv::Error(p.pythonName() + " applies to a data set or file name, not to an array");
     py::array a = vectorArray(v, "v");
+    // Lattice axes are ints: a larger axis (a broadcast array can claim any size) must not wrap to a small or
+    // negative one.
+    constexpr py::ssize_t kMaxAxis = std::numeric_limits<int>::max();
+    for (int d = 0; d < 3; ++d)
+        if (a.shape(d) > kMaxAxis)
+            throw pv::Error("an array shaped " + shapeText(a) + " has " + std::to_string(a.shape(d)) + " nodes along axis " +
+                            std::to_string(d) + "; a lattice holds at most " + std::to_string(kMaxAxis) + " per axis");
     pv::Lattice L;
     L.dims = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
     L.spacing = s.in.spacing;
     L.origin = s.in.origin;
     f.keepV = a;
     f.v = volumeOf(a, L, "v");
+    if (!maskArray.is_none()) {
+        if (!py::isinstance<py::array>(maskArray))
+            throw pv::Error("mask_array must be a NumPy array shaped (nz, ny, nx) when v is an array; got " + typeName(maskArray));
+        // A float32 copy, a float per node: the mask may come as bool, integers or floats.
+        py::array_t<float, py::array::c_style | py::array::forcecast> mk(py::reinterpret_borrow<py::array>(maskArray));
+        if (mk.ndim() != 3 || mk.shape(0) != a.shape(0) || mk.shape(1) != a.shape(1) || mk.shape(2) != a.shape(2))
+            throw pv::Error("mask_array must be shaped (nz, ny, nx) like v " + shapeText(a) + "; got " + shapeText(mk));
+        f.keepMask = mk;
+        f.mask.data = mk.data();
+        f.mask.type = pv::SampleType::Float32;
+        f.mask.lattice = L;
+        f.mask.components = 1;
+        f.mask.strides = {std::int64_t(mk.strides(0)), std::int64_t(mk.strides(1)), std::int64_t(mk.strides(2)), 4};
+        f.mask.name = "mask_array";
+    }
     if (wArray.is_none()) {
         if (s.in.w != "a" && s.in.w != "b")
             throw pv::Error("w must be 'a', 'b' or an array shaped like v; got '" + s.in.w.substr(0, 40) + "'");

@@ -2,11 +2,13 @@
 #include "vtkPVLinesFilter.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <memory>
 #include <vector>
 
+#include "container/extract_lines.h"
 #include "core/error.h"
 #include "core/field_part.h"
 #include "core/line_pieces.h"
@@ -25,6 +27,7 @@
 #include "vtkMultiProcessController.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
+#include "vtkPVCastJoin.h"
 #include "vtkPVCastLines.h"
 #include "vtkPointData.h"
 #include "vtkPolyData.h"
@@ -39,16 +42,22 @@ pv::WChoice::Kind kindOf(const std::string& w) {
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
-// (no copy), else a narrowed copy (as the CLI's readers narrow float64). Throws pv::Error on bad arrays.
+// (no copy), else a narrowed copy (as the CLI's readers narrow float64). NaN and Inf are refused, or with nanAsSolid
+// mark their nodes as no fluid (all three components NaN, README "Solids"). Throws pv::Error on bad arrays.
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what) {
+    vtkIdType n = 0;
+    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes, bool nanAsSolid = false) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
+        const std::string name = a->GetName() ? a->GetName() : "";
         if (a->GetNumberOfComponents() != 3)
-            throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") + "' has " +
+            throw pv::Error("PVLines: the point array '" + name + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
-        const vtkIdType n = a->GetNumberOfTuples();
+        n = a->GetNumberOfTuples();
+        if (n != nodes)
+            throw pv::Error("PVLines: the point array '" + name + "' holds " + std::to_string(n) + " tuples for " +
+                            std::to_string(nodes) + " points");
         if (auto* f = vtkFloatArray::FastDownCast(a)) {
             data = f->GetPointer(0);
         } else {
@@ -62,11 +71,55 @@ struct FloatSamples {
         }
         std::size_t bad = 0;
         for (std::size_t i = 0; i < std::size_t(n) * 3; ++i) bad += !std::isfinite(data[i]);
-        if (bad)
+        if (bad && !nanAsSolid)
             throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") +
-                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing (NanAsSolid takes them for "
+                            "nodes that are no fluid)");
+        for (vtkIdType i = 0; bad && i < n; ++i)
+            if (!std::isfinite(data[3 * i]) || !std::isfinite(data[3 * i + 1]) || !std::isfinite(data[3 * i + 2])) mark(i);
+    }
+    // Node i is no fluid.
+    void mark(vtkIdType i) {
+        if (copy.empty()) {
+            copy.assign(data, data + std::size_t(n) * 3);
+            data = copy.data();
+        }
+        for (int c = 0; c < 3; ++c) copy[std::size_t(i) * 3 + c] = NAN;
     }
 };
+
+// Marks the nodes a blanking array leaves out: MaskArray by name (nonzero is fluid), else VTK's vtkGhostType
+// (HIDDENPOINT) or vtkValidPointMask (0 where vtkProbeFilter found no data) where the input has them.
+void markBlanked(vtkImageData* img, const std::string& maskArray, FloatSamples& v) {
+    vtkPointData* pd = img->GetPointData();
+    vtkDataArray* m = nullptr;
+    bool ghost = false;
+    if (!maskArray.empty()) {
+        m = pd->GetArray(maskArray.c_str());
+        if (!m) throw pv::Error("PVLines: the input has no point array '" + maskArray + "' for MaskArray");
+        ghost = maskArray == "vtkGhostType";
+    } else if ((m = pd->GetArray("vtkGhostType"))) {
+        ghost = true;
+    } else {
+        m = pd->GetArray("vtkValidPointMask");
+    }
+    if (!m) return;
+    if (m->GetNumberOfComponents() != 1 || m->GetNumberOfTuples() != v.n)
+        throw pv::Error("PVLines: the mask array '" + std::string(m->GetName()) + "' needs one value per point");
+    for (vtkIdType i = 0; i < v.n; ++i) {
+        const double x = m->GetComponent(i, 0);
+        if (ghost ? (int(x) & 2) != 0 : !(x != 0)) v.mark(i);
+    }
+}
+
+// rms|v| and rms|w| over the fluid nodes from the reduced per-plane sums (see addPlaneSums), added in plane order
+// as deriveFields adds them.
+std::array<double, 2> planeRms(const std::vector<double>& total, std::size_t D) {
+    double s[4] = {0, 0, 0, 0};
+    for (int q = 0; q < 4; ++q)
+        for (std::size_t z = 0; z < D; ++z) s[q] += total[q * D + z];
+    return {s[2] > 0 ? std::sqrt(s[0] / s[2]) : 0.0, s[3] > 0 ? std::sqrt(s[1] / s[3]) : 0.0};
+}
 
 // Nodes a piece owns along one axis: its cells [lo, hi), and the last node where it holds the last cell.
 void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
@@ -83,10 +136,11 @@ vtkPVLinesFilter::vtkPVLinesFilter() {
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
-       << indent << "MinSwirl: " << MinSwirl << "\n";
+       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n"
+       << indent << "MaskArray: " << MaskArray << "\n" << indent << "NanAsSolid: " << NanAsSolid << "\n";
 }
 
-int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kPartMargin; }
+int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
 
 int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -100,7 +154,8 @@ int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector*
     inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), GhostLevels());
-    // Whole xy planes per piece: each rank then sums the residual scale's planes exactly as one process does.
+    // Whole xy planes per piece while there are cell layers enough (beyond, the translator splits y as well): each
+    // rank then sums the residual scale's planes exactly as one process does.
     inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
     return 1;
 }
@@ -115,22 +170,65 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
     const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
 
-    int whole[6], ext[6], owned[6];
+    int whole[6], ext[6], owned[6] = {0, -1, 0, -1, 0, -1};
     in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
     img->GetExtent(ext);
     vtkNew<vtkExtentTranslator> translator;
     const bool hasCells =
         translator->PieceToExtentThreadSafe(piece, pieces, 0, whole, owned, vtkExtentTranslator::Z_SLAB_MODE, 0) != 0;
 
-    // Everything up to the all-reduce may fail on one rank only; the others must still reach it, so failures
-    // travel in the reduced vector and every rank stops together.
+    // Every step below that may fail on one rank only is followed by a collective that tells the others, so all
+    // ranks stop together instead of waiting for one that gave up.
+    auto agree = [&](const std::string& failure) {
+        double bad = failure.empty() ? 0 : 1, any = bad;
+        if (distributed) controller->AllReduce(&bad, &any, 1, vtkCommunicator::MAX_OP);
+        if (any == 0) return true;
+        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
+        return false;
+    };
+    pv::LineOptions lo;
+    lo.tolerance = Tolerance;
+    lo.minStrength = MinStrength;
+    lo.minSwirl = MinSwirl;
     pv::Lattice L;
     pv::ExtractPart part;
     pv::FieldSet fs;
+    bool empty = true;
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(L.dims[2]) + 1, 0.0);
+    // Per plane: the sums of |v|^2 and |w|^2 over the nodes this piece owns, then their fluid nodes.
+    const std::size_t D = std::size_t(std::max(L.dims[2], 0));
+    std::vector<double> sums(4 * D, 0.0);
+    std::unique_ptr<FloatSamples> v, w;  // the input's arrays, kept from the units' pass to the derivation
+    pv::NodeBox inBox, box;
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the nodes this piece owns
+    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`) and their fluid nodes,
+    // into sums[0..D) and [2D..3D) (`first`) or [D..2D) and [3D..4D): added in plane order afterwards, they give the
+    // whole lattice's, as one process. Nodes that are no fluid (NaN) add nothing to either.
+    auto addPlaneSums = [&](auto nodeRow, const pv::NodeBox& b, bool first) {
+        const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && b.lo[0] == 0 &&
+                                 b.lo[1] == 0 && b.size[0] == L.dims[0] && b.size[1] == L.dims[1];
+        for (int z = z0; z < z1; ++z) {
+            const int k = z - b.lo[2];
+            double sum = 0, fluid = 0;
+            for (int y = y0; y < y1; ++y)
+                fluid += double(pv::fluidNodes(nodeRow(x0 - b.lo[0], y - b.lo[1], k), std::size_t(x1 - x0), 3));
+            if (wholePlanes) {
+                sum = pv::sumSquares(nodeRow(0, 0, k), 3 * std::size_t(L.dims[0]) * L.dims[1]);
+            } else {  // a piece split across planes: the same sums, in another order
+                for (int y = y0; y < y1; ++y)
+                    sum += pv::sumSquares(nodeRow(x0 - b.lo[0], y - b.lo[1], k), 3 * std::size_t(x1 - x0));
+            }
+            sums[(first ? 0 : D) + std::size_t(z)] = sum;
+            sums[(first ? 2 * D : 3 * D) + std::size_t(z)] = fluid;
+        }
+    };
+    auto inputRow = [&](const float* data) {
+        return [&inBox, data](int i, int j, int k) {
+            return data + 3 * ((std::size_t(k) * inBox.size[1] + j) * inBox.size[0] + i);
+        };
+    };
     try {
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
@@ -144,84 +242,94 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             L.spacing[a] = s[a];
             L.origin[a] = o[a] + whole[2 * a] * s[a];
         }
-        pv::NodeBox inBox;
+        pv::checkLineInput(L, lo);  // the CLI's checks and words, before anything is split or read
+        int association = -1;
+        vtkDataArray* vectors = GetInputArrayToProcess(0, img, association);
+        if (vectors && association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
+            throw pv::Error("PVLines: the vectors '" + std::string(vectors->GetName() ? vectors->GetName() : "") +
+                            "' are cell data; PVLines needs them on the points (apply Cell Data to Point Data first)");
         for (int a = 0; a < 3; ++a) {
             inBox.lo[a] = ext[2 * a] - whole[2 * a];
             inBox.size[a] = ext[2 * a + 1] - ext[2 * a] + 1;
             part.ownedLo[a] = hasCells ? owned[2 * a] - whole[2 * a] : 0;
             part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
         }
-        // The owned cells and kPartMargin more on every side (clipped at the lattice), as nodes.
-        pv::NodeBox box;
+        // The owned cells and kLineMargin more on every side (clipped at the lattice), as nodes.
         for (int a = 0; a < 3; ++a) {
-            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kPartMargin);
-            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kPartMargin) - box.lo[a] + 1;
+            box.lo[a] = std::max(0, part.ownedLo[a] - pv::kLineMargin);
+            box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kLineMargin) - box.lo[a] + 1;
         }
-        const bool empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
-                           part.ownedLo[2] == part.ownedHi[2];
+        empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
+                part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
-            std::unique_ptr<FloatSamples> w;
-            if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
+            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
+            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
+            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
+            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints(), NanAsSolid != 0);
+            markBlanked(img, MaskArray, *v);
+            if (kind == pv::WChoice::File)
+                w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
+                                                   img->GetNumberOfPoints());
+            // This piece's share of the units (core/fields.h unitOf of the whole lattice's rms): v and a user's w
+            // as given.
+            addPlaneSums(inputRow(v->data), inBox, true);
+            if (w) addPlaneSums(inputRow(w->data), inBox, false);
+        }
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    // Sums from every rank, added in plane order (as deriveFields does over the whole lattice); a piece cannot know
+    // the units itself, and ranks that normalised differently would find other lines.
+    double vUnit = 1, fileUnit = 1;
+    {
+        std::vector<double> total = sums;
+        if (distributed)
+            controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
+        const std::array<double, 2> rms = planeRms(total, D);
+        vUnit = pv::unitOf(rms[0]);
+        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(rms[1]);
+    }
+    std::fill(sums.begin(), sums.end(), 0.0);
+    try {
+        if (!empty) {
             try {
-                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
+                fs = pv::derivePart(L, v->data, inBox, box, kind, w ? w->data : nullptr, false, vUnit, fileUnit);
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");
             }
             part.whole = L;
             part.offset = box.lo;
-            // This piece's share of the residual scale: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
-            int x0, x1, y0, y1, z0, z1;
-            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
-            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
-            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
-            const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && box.lo[0] == 0 &&
-                                     box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
-            for (int z = z0; z < z1; ++z) {
-                const int k = z - box.lo[2];
-                double sv = 0, sw = 0;
-                if (wholePlanes) {
-                    sv = pv::sliceSumSquares(fs.v, k);
-                    sw = pv::sliceSumSquares(fs.w, k);
-                } else {  // a piece split across planes: the same sums, in another order
-                    for (int y = y0; y < y1; ++y) {
-                        const int j = y - box.lo[1], i = x0 - box.lo[0];
-                        sv += pv::sumSquares(fs.v.at(i, j, k), 3 * std::size_t(x1 - x0));
-                        sw += pv::sumSquares(fs.w.at(i, j, k), 3 * std::size_t(x1 - x0));
-                    }
-                }
-                sums[std::size_t(z)] = sv;
-                sums[std::size_t(L.dims[2] + z)] = sw;
-            }
+            // This piece's share of the scales: per-plane sums of the normalised |v|^2 and |w|^2.
+            auto gridRow = [](const pv::Grid& g) {
+                return [&g](int i, int j, int k) { return g.at(i, j, k); };
+            };
+            addPlaneSums(gridRow(fs.v), box, true);
+            addPlaneSums(gridRow(fs.w), box, false);
         }
     } catch (const std::exception& e) {
         failure = e.what();
-        sums.back() = 1;
     }
+    if (!agree(failure)) return 0;
     std::vector<double> total = sums;
     if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-    if (total.back() > 0) {
-        vtkErrorMacro(<< (failure.empty() ? std::string("PVLines failed on another rank") : failure));
-        return 0;
-    }
-    if (part.whole.dims[0] == 0) return 1;  // no cells in this piece: an empty output
-    // The residual scale as deriveFields computes it: plane sums added in plane order.
-    double sv = 0, sw = 0;
-    for (int z = 0; z < L.dims[2]; ++z) {
-        sv += total[std::size_t(z)];
-        sw += total[std::size_t(L.dims[2] + z)];
-    }
-    sv = std::sqrt(sv / double(L.nodeCount()));
-    sw = std::sqrt(sw / double(L.nodeCount()));
+    // The scales as deriveFields computes them.
+    const std::array<double, 2> rms = planeRms(total, D);
+    const double sv = rms[0], sw = rms[1];
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
+    fs.vScale = sv;
+    std::vector<pv::PolyLine> lines;
     try {
-        pv::ExtractOptions eo;
-        eo.tolerance = Tolerance;
-        eo.part = part;
-        pv::ExtractResult r = pv::extractLines(fs, pv::computeFaceFlags(fs), eo);
-        pv::keepSwirling(r.lines, MinSwirl);
-        pvcastLinesToPolyData(r.lines, output);
+        if (!empty) lines = pv::extractFieldLines(fs, lo, part).lines;
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    try {
+        if (distributed) lines = pvcastJoinAcrossRanks(std::move(lines), part, !empty, controller);
+        pv::keepSwirling(lines, MinSwirl);
+        pvcastLinesToPolyData(lines, output);
         // Which piece this is: the point extent it owns and the one its input held (owned plus ghost planes).
         vtkNew<vtkIntArray> info;
         info->SetName("pvcast_piece");

@@ -6,9 +6,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
+#include "core/cancel.h"
 #include "core/jacobian_rows.h"
+#include "core/value_histogram.h"
 
 namespace pv {
 
@@ -17,30 +20,71 @@ namespace {
 template <class F>
 void forEachSlab(int nz, F&& f) {
     tbb::parallel_for(tbb::blocked_range<int>(0, nz), [&](const tbb::blocked_range<int>& r) {
-        for (int k = r.begin(); k != r.end(); ++k) f(k);
+        for (int k = r.begin(); k != r.end(); ++k) {
+            checkCancelled();
+            f(k);
+        }
     });
 }
 
 double rmsNorm(const Grid& g) {
     // Per-slice sums added in slice order: the same bits whether the grid is whole or streamed in slabs.
-    std::vector<double> slices(std::size_t(g.dims()[2]));
-    forEachSlab(g.dims()[2], [&](int k) { slices[std::size_t(k)] = sliceSumSquares(g, k); });
+    const int nz = g.dims()[2];
+    std::vector<double> slices(std::size_t(nz), 0.0);
+    std::vector<std::uint64_t> nodes(std::size_t(nz), 0);
+    const std::size_t plane = std::size_t(g.dims()[0]) * g.dims()[1];
+    forEachSlab(nz, [&](int k) {
+        slices[std::size_t(k)] = sliceSumSquares(g, k);
+        nodes[std::size_t(k)] = fluidNodes(g.data.data() + std::size_t(k) * plane * g.components, plane, g.components);
+    });
     double sum = 0;
-    for (double x : slices) sum += x;
-    return std::sqrt(sum / double(g.lattice.nodeCount()));
+    std::uint64_t count = 0;
+    for (int k = 0; k < nz; ++k) {
+        sum += slices[std::size_t(k)];
+        count += nodes[std::size_t(k)];
+    }
+    return count > 0 ? std::sqrt(sum / double(count)) : 0.0;
 }
 
 }  // namespace
 
+double unitOf(double rms) {
+    if (!(rms > 0) || !std::isfinite(rms)) return 1;
+    int e = 0;
+    std::frexp(rms, &e);
+    return std::ldexp(1.0, e);
+}
+
+double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit) {
+    return kind == WChoice::Acceleration ? vUnit * vUnit : kind == WChoice::Jerk ? vUnit * vUnit * vUnit : fileUnit;
+}
+
+void divideByUnit(float* p, std::size_t n, double unit) {
+    if (unit == 1) return;
+    const float f = float(1 / unit);  // a power of two: 1 / unit is exact, and so is its float while in range
+    for (std::size_t i = 0; i < n; ++i) {
+        if ((i & 0xFFFFF) == 0) checkCancelled();  // a whole-grid pass: seconds at 1024^3
+        p[i] = std::isnormal(f) ? p[i] * f : float(double(p[i]) / unit);  // the second: a unit beyond 2^+-126
+    }
+}
+
 double sumSquares(const float* p, std::size_t n) {
     // Four running sums: one add chain was latency-bound (seconds at 1024^3). The order is fixed, so the dense
     // path and the converter, which share this function, still agree to the bit.
+    // Nodes that are no fluid (NaN, README "Solids") add nothing; finite values add what they always did.
+    auto sq = [](float x) { return std::isfinite(x) ? double(x) * x : 0.0; };
     double acc[4] = {0, 0, 0, 0};
     std::size_t i = 0;
     for (; i + 4 <= n; i += 4)
-        for (int q = 0; q < 4; ++q) acc[q] += double(p[i + q]) * p[i + q];
-    for (; i < n; ++i) acc[0] += double(p[i]) * p[i];
+        for (int q = 0; q < 4; ++q) acc[q] += sq(p[i + q]);
+    for (; i < n; ++i) acc[0] += sq(p[i]);
     return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+std::uint64_t fluidNodes(const float* p, std::size_t nodes, int components) {
+    std::uint64_t n = 0;
+    for (std::size_t i = 0; i < nodes; ++i) n += std::isfinite(p[i * std::size_t(components)]);
+    return n;
 }
 
 double sliceSumSquares(const Grid& g, int k) {
@@ -132,6 +176,18 @@ void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
         for (int q = 0; q < count; ++q) context[q] = vorticityOf(&Jv[std::size_t(9) * q]);
     if (swirl)
         for (int q = 0; q < count; ++q) swirl[q] = swirlOf(&Jv[std::size_t(9) * q]);
+    // Nodes that are no fluid (NaN in v, README "Solids") keep NaN in w and no context: the volume is clear there.
+    auto finite3 = [](const float* x) { return std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]); };
+    for (int q = 0; q < count; ++q) {
+        if (finite3(p + 3 * q) && finite3(w + 3 * q)) {
+            if (context && !std::isfinite(context[q])) context[q] = 0.f;  // a user's w beside a node without J
+            if (swirl && !std::isfinite(swirl[q])) swirl[q] = 0.f;
+            continue;
+        }
+        for (int c = 0; c < 3; ++c) w[3 * q + c] = std::numeric_limits<float>::quiet_NaN();
+        if (context) context[q] = 0.f;
+        if (swirl) swirl[q] = 0.f;
+    }
 }
 
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl) {
@@ -171,6 +227,17 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     FieldSet fs;
+    fs.vUnit = unitOf(rmsNorm(v));
+    divideByUnit(v.data.data(), v.data.size(), fs.vUnit);
+    Grid userWn;
+    double fileUnit = 1;
+    if (userW && userW->components == 3) {
+        userWn = *userW;
+        fileUnit = unitOf(rmsNorm(userWn));
+        divideByUnit(userWn.data.data(), userWn.data.size(), fileUnit);
+        userW = &userWn;
+    }
+    fs.wUnit = wUnitOf(w.kind, fs.vUnit, fileUnit);
     Derived d = deriveLocal(v, w, userW, false);
     fs.w = std::move(d.w);
     fs.context = std::move(d.context);
@@ -179,8 +246,17 @@ FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
     fs.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
     fs.vScale = sv;
     float cmax = 0;
-    for (float x : fs.context.data) cmax = std::max(cmax, x);
+    ValueHistogram h;
+    for (std::size_t q = 0; q < fs.context.data.size(); ++q) {
+        if ((q & 0xFFFFF) == 0) checkCancelled();
+        const float x = fs.context.data[q];
+        cmax = std::max(cmax, x);
+        if (std::isfinite(fs.v.data[3 * q])) h.add(x);
+    }
     fs.contextMax = cmax > 0 ? cmax : 1.0;
+    const double high = h.quantile(kContextQuantile);
+    fs.contextHigh = high > 0 ? std::min(high, fs.contextMax) : fs.contextMax;
+    fs.contextFill = h.meanSquareFill(fs.contextHigh);
     return fs;
 }
 

@@ -2,6 +2,7 @@
 #pragma once
 #include "converter/convert.h"
 #include "core/fields.h"
+#include "core/file_roles.h"
 #include "core/grid.h"
 
 namespace pv {
@@ -20,10 +21,16 @@ struct InputOptions {
     std::string array;       // .vti/.vtk: point array name
     std::string grid;        // .vdb: grid name
     double dt = 1;           // 2D time series: time step between frames
+    std::string maskArray;   // --mask-array: which nodes hold flow (ReaderOptions::maskArray)
+    bool nanAsSolid = false; // --nan-as-solid: NaN/Inf mark nodes that are no fluid instead of refusing the input
 };
 
 
 ReaderOptions readerOptions(const InputOptions& in);
+
+// The files this input reads, into a command's role table: the data file (or a time series' frames and its @list),
+// and the w file. A data set name reads no file; a frame list that does not expand is left to the reader's message.
+void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries);
 
 // Opens a fresh reader on each call (the converter reads its input twice).
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);
@@ -32,7 +39,9 @@ ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);
 FieldSet loadFields(const InputOptions& in, bool timeSeries);
 
 // The same from open readers (any source, e.g. arrays in memory): v from `v`, named `name` in messages, and for
-// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its words.
-FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW);
+// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its
+// words; NaN and Inf are refused unless nanAsSolid makes them the marks of nodes that are no fluid.
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW,
+                    bool nanAsSolid = false);
 
 }  // namespace pv

@@ -10,15 +10,14 @@ namespace pv {
 // Whether the input names a .pvb container (and not a data set).
 bool isContainerInput(const InputOptions& in);
 
-// What the converter gets for this input at mask dilation `radius` (0: one voxel): w and its reader, provenance.
-ConvertOptions convertOptions(const InputOptions& in, double radius);
-
 // Opens the input now, so bad input fails with its own line before any backend starts; loads nothing large.
 // `progress`: show the conversion's progress on a terminal.
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress);
 
 // The scene of fields from any readers (arrays in memory): `open` gives v's reader, named `name` in messages; w as
 // the converter takes it, `openW` giving the second field for w = file. Loads nothing until the renderer asks.
-Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress);
+// nanAsSolid: NaN and Inf mark nodes that are no fluid (--nan-as-solid) instead of refusing the input.
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress,
+                  bool nanAsSolid = false);
 
 }  // namespace pv

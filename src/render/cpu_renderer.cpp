@@ -5,8 +5,9 @@
 #include <tbb/combinable.h>
 #include <tbb/parallel_for.h>
 
-#include <chrono>
 
+#include "core/cancel.h"
+#include "core/clock.h"
 #include "core/progress.h"
 
 namespace pv {
@@ -14,13 +15,14 @@ namespace pv {
 
 Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk::pv_render_params& p,
                 RenderStats* stats, bool progress, const PixelSubset& sub) {
-    auto start = std::chrono::steady_clock::now();
+    auto start = Clock::now();
     checkSubset(sub);
     const int w = sub.width(p.width), h = sub.height(p.height);
     Image img(w, h);
     tbb::combinable<RenderStats> partial;
     Progress bar("render", std::size_t(h), progress);
     tbb::parallel_for(tbb::blocked_range2d<int>(0, h, 8, 0, w, 32), [&](const tbb::blocked_range2d<int>& r) {
+        checkCancelled();
         pvk::pv_ray_stats rs;
         rs.samples = rs.seeds = rs.hits = 0;
         for (int y = r.rows().begin(); y != r.rows().end(); ++y)
@@ -43,7 +45,7 @@ Image renderCpu(const pvk::FieldSource& src, const pvk::pv_grid& grid, const pvk
             stats->seeds += s.seeds;
             stats->hits += s.hits;
         });
-        stats->seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        stats->seconds = since(start);
     }
     return img;
 }

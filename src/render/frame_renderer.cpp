@@ -4,25 +4,26 @@
 #include <tbb/info.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
+#include "container/strength.h"
+#include "core/clock.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/fields.h"
 #include "core/mask.h"
+#include "core/value_histogram.h"
+#include "render/annotate.h"
 #include "render/cpu_renderer.h"
-#include "render/paged_cpu_renderer.h"
+#include "render/frame_backend.h"
 
 namespace pv {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 std::string fmt(const char* f, double x) {
     char buf[64];
@@ -46,10 +47,12 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
+    // One frame at a time: what a frame makes resident (fields, mask, pager, device pool) is shared state, so
+    // frames asked from several threads (one pvcast.Renderer in a thread pool) are rendered in turn.
+    mutable std::mutex frameMutex;
     Scene scene;
     RendererOptions opt;
-    std::string backend;
-    std::unique_ptr<VulkanRenderer> vk;
+    std::string backend;  // device's name
 
     // Dense input on the CPU: the fields and the mask, dilated by maskRadius.
     std::shared_ptr<const FieldSet> fields;
@@ -59,15 +62,22 @@ struct FrameRenderer::Impl {
     float maskRate = -1;  // the strength criterion's rate the mask was computed with
 
     // A container (the scene's, or the dense input converted for the device at fileRadius) and what of it is
-    // resident under `plan`: decoded bricks (CPU in-core), an uploaded pool (Vulkan), or a pager and its pool.
+    // resident under `plan`: the backend's bricks or pool, and the pager when paging.
     std::shared_ptr<const PvbFile> file;
-    double fileRadius = 0;
+    double fileRadius = 0, fileStrength = -1;
+    bool contextLogged = false;
+    pvk::pv_render_params lastParams{};  // the last frame's kernel block: what its annotations draw
+    // What the context volume's default transfer function spans, once per renderer (-v).
+    void logContext(double high, double peak) {
+        log("context: vorticity magnitude 0 .. " + fmt("%.4g", high) + " (" + fmt("%g", 100 * kContextQuantile) +
+            "% of the fluid nodes lie below; peak " + fmt("%.4g", peak) + "), --context-max sets the top");
+        contextLogged = true;
+    }
     bool planned = false;
     PoolPlan plan;
-    std::unique_ptr<SparseSource> sparse;
     std::unique_ptr<BrickPager> pager;
-    std::unique_ptr<CpuBrickPool> cpuPool;
-    bool uploaded = false;
+    // Chosen once, at construction; declared last, so what it holds of `file` goes before the file does.
+    std::unique_ptr<FrameBackend> device;
 
     void log(const std::string& line) const {
         if (opt.log) opt.log(line);
@@ -75,10 +85,8 @@ struct FrameRenderer::Impl {
 
     void chooseBackend();
     void dropResident() {
-        sparse.reset();
-        cpuPool.reset();
+        device->drop();
         pager.reset();
-        uploaded = false;
         planned = false;
     }
     // The frame's pixels of `sub`, as an image of the subset's grid (the whole frame for the default subset).
@@ -103,13 +111,8 @@ void FrameRenderer::Impl::chooseBackend() {
         else if (vulkanAvailable()) log("backend: CPU (" + why + ")");
         else if (opt.note) opt.note("no Vulkan device (" + why + "); rendering on the CPU");
     }
-    backend = vulkan ? "vulkan" : "cpu";
-    if (!vulkan) return;
-    VulkanOptions vo = opt.vulkan;
-    vo.device = opt.device;
-    vo.log = opt.log;
-    vk = std::make_unique<VulkanRenderer>(vo);
-    log("vulkan device: " + vk->deviceName() + " (driver " + vk->driverName() + ")");
+    device = vulkan ? makeVulkanBackend(opt) : makeCpuBackend(opt);
+    backend = device->name();
 }
 
 FrameRenderer::FrameRenderer(Scene scene, RendererOptions options) : impl_(std::make_unique<Impl>()) {
@@ -141,14 +144,29 @@ double FrameRenderer::defaultRadius() const {
 }
 
 const std::string& FrameRenderer::backend() const { return impl_->backend; }
-std::string FrameRenderer::deviceName() const { return impl_->vk ? impl_->vk->deviceName() : "CPU (TBB)"; }
-std::string FrameRenderer::driverName() const { return impl_->vk ? impl_->vk->driverName() : "none"; }
-std::uint64_t FrameRenderer::deviceBytesUploaded() const { return impl_->vk ? impl_->vk->bytesUploaded() : 0; }
+std::string FrameRenderer::deviceName() const { return impl_->device->deviceName(); }
+std::string FrameRenderer::driverName() const { return impl_->device->driverName(); }
+std::uint64_t FrameRenderer::deviceBytesUploaded() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->bytesUploaded();
+}
 std::vector<std::string> FrameRenderer::validationMessages() const {
-    return impl_->vk ? impl_->vk->validationMessages() : std::vector<std::string>{};
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->validationMessages();
 }
 
-Frame FrameRenderer::render(const RenderOptions& o) { return impl_->renderPixels(o, PixelSubset{}); }
+Frame FrameRenderer::render(const RenderOptions& o) {
+    Frame f = impl_->renderPixels(o, PixelSubset{});
+    annotate(o, f.image.rgba, f.image.depth);
+    return f;
+}
+
+void FrameRenderer::annotate(const RenderOptions& o, std::vector<std::uint8_t>& rgba, const std::vector<float>& depth) const {
+    if (!wantsAnnotations(o)) return;
+    const pvk::pv_render_params& p = impl_->lastParams;
+    if (p.width != o.width || p.height != o.height || rgba.size() != std::size_t(o.width) * o.height * 4) return;
+    pv::annotate(rgba, depth, p, o);
+}
 
 FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& subset, Image& into) {
     checkSubset(subset);
@@ -159,12 +177,13 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    std::lock_guard<std::mutex> lock(frameMutex);
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;
     st.backend = backend;
-    st.device = vk ? vk->deviceName() : "CPU (TBB)";
-    st.driver = vk ? vk->driverName() : "none";
+    st.device = device->deviceName();
+    st.driver = device->driverName();
     st.threads = tbb::info::default_concurrency();
     // A subset that misses a small frame altogether (an offset past its edge) has no pixel to render.
     if (sub.width(o.width) < 1 || sub.height(o.height) < 1) {
@@ -172,7 +191,7 @@ Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubse
         f.image = Image(sub.width(o.width), sub.height(o.height));
         return f;
     }
-    f.image = vk || scene.container ? renderContainer(o, st, t0, sub) : renderDense(o, st, t0, sub);
+    f.image = scene.container || device->needsContainer() ? renderContainer(o, st, t0, sub) : renderDense(o, st, t0, sub);
     return f;
 }
 
@@ -180,8 +199,10 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
     if (!fields) {
         fields = scene.fields();
         log("fields: " + fmt("%.3f s", since(t0)));
+        logContext(fields->contextHigh, fields->contextMax);
     }
     const pvk::pv_render_params p = makeRenderParams(o, *fields);
+    lastParams = p;
     // A mask dilated further than the tubes need gives the same image (Newton accepts only roots within the
     // radius of their seed), so it is recomputed only for a wider radius.
     const double r = tubeRadius(o, fields->v.lattice);
@@ -194,7 +215,8 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
         maskRadius = r;
         maskRate = p.newton.min_rate;
         log("mask: " + fmt("%.3f s", since(t)) + ", active fraction " + fmt("%.4f", mask->activeFraction) +
-            " (before dilation " + fmt("%.4f", mask->rawFraction) + ")");
+            " (before dilation " + fmt("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
+            " cells with no fluid, " + std::to_string(mask->droppedCells) + " of weak lines dropped");
     }
     st.activeFraction = mask->activeFraction;
     st.rawFraction = mask->rawFraction;
@@ -207,12 +229,14 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
 const PvbFile& FrameRenderer::Impl::containerFor(const RenderOptions& o) {
     if (scene.container) return *scene.container;
     const double r = tubeRadius(o, scene.lattice);
-    if (!file || r > fileRadius) {
+    const double strength = minStrengthOf(o, DataScales{});
+    if (!file || r > fileRadius || strength != fileStrength) {
         const auto t = Clock::now();
         dropResident();
         file.reset();
-        file = scene.convert(r);
+        file = scene.convert(r, strength);
         fileRadius = r;
+        fileStrength = strength;
         log("converted for the device in " + fmt("%.3f s", since(t)));
     }
     return *file;
@@ -221,9 +245,8 @@ const PvbFile& FrameRenderer::Impl::containerFor(const RenderOptions& o) {
 // Bricks are paged only when the container's bricks do not fit the budget beside the frame's other buffers; a
 // frame whose plan differs from the resident one (another image size) starts over.
 void FrameRenderer::Impl::replan(const pvk::pv_render_params& p) {
-    const std::uint64_t budget = opt.vramBudgetMiB > 0 ? std::uint64_t(opt.vramBudgetMiB * double(1 << 20))
-                                 : vk                  ? defaultDeviceBudget(vk->deviceHeapBytes())
-                                                       : defaultHostBudget();
+    const std::uint64_t budget =
+        opt.vramBudgetMiB > 0 ? std::uint64_t(opt.vramBudgetMiB * double(1 << 20)) : device->defaultBudget();
     const std::uint64_t overhead = frameOverheadBytes(file->leafCount(), file->header().maskSize, p.width, p.height);
     const PoolPlan next = planPool(budget, overhead, file->leafCount(), minPoolSlots(p.newton.max_wander, file->info().lattice));
     if (planned && next.inCore == plan.inCore && next.slots == plan.slots) return;
@@ -240,20 +263,21 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
                                            const PixelSubset& sub) {
     const PvbFile& c = containerFor(o);
     const PvbInfo& info = c.info();
+    if (!contextLogged) logContext(info.contextHigh, info.contextMax);
     RenderOptions oo = o;
     if (oo.radius <= 0) oo.radius = info.radius;
     if (oo.radius > info.radius * (1 + 1e-9))
         throw Error("a tube radius of " + fmt("%g", oo.radius) + " exceeds the " + fmt("%g", info.radius) +
                     " the container's mask was dilated by, so tubes would be cut where the mask ends; convert again with "
                     "--radius " + fmt("%g", oo.radius));
-    // A container converted here for the device keeps every cell (see src/input/scene.cpp), so the frame's own
-    // criterion applies; a user's container holds only the lines its recorded criterion kept.
+    // A container converted here for the device holds the frame's own criterion (see containerFor); a user's
+    // container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
     if (!scene.container) scales.maskStrength = -1;
-    else if (oo.minStrength >= 0 && oo.minStrength < info.minStrength && opt.note)
-        opt.note("--min-strength " + fmt("%g", oo.minStrength) + " is below the container's " + fmt("%g", info.minStrength) +
-                 "; its mask holds no weaker lines");
+    else if (opt.note && !strengthNote(oo.minStrength, info.minStrength).empty())
+        opt.note(strengthNote(oo.minStrength, info.minStrength));
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
+    lastParams = p;
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.
     p.newton.max_wander = std::min(p.newton.max_wander, float(info.wander));
     replan(p);
@@ -263,32 +287,15 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
                         (double(std::max(n[0] - 1, 1)) * double(std::max(n[1] - 1, 1)) * double(std::max(n[2] - 1, 1)));
     const pvk::pv_grid g = toKernelGrid(info.lattice);
     if (plan.inCore) {
-        const bool loadNow = vk ? !uploaded : !sparse;
-        if (loadNow) {
-            const auto t = Clock::now();
-            if (vk) {
-                uploadContainer(*vk, c);
-                uploaded = true;
-                log("upload: " + std::to_string(c.leafCount()) + " bricks in " + fmt("%.3f s", since(t)));
-            } else {
-                sparse = std::make_unique<SparseSource>(c, opt.progress);
-                log("container: " + std::to_string(c.leafCount()) + " bricks decoded in " + fmt("%.3f s", since(t)));
-            }
-        }
-        st.paging = inCoreStats(c, plan, loadNow);
+        st.paging = inCoreStats(c, plan, device->loadAll(c));
         st.prepareSeconds = since(t0);
-        return vk ? vk->render(g, p, &st.work, sub) : renderCpu(*sparse, g, p, &st.work, opt.progress, sub);
+        return device->render(g, p, &st.work, sub);
     }
     if (!pager) pager = std::make_unique<BrickPager>(c, plan.slots, std::uint64_t(opt.hostCacheMiB * double(1 << 20)));
-    if (vk && !uploaded) {
-        vk->uploadPaged(c.maskBytes(), plan.slots);
-        uploaded = true;
-    }
-    if (!vk && !cpuPool) cpuPool = std::make_unique<CpuBrickPool>(c, plan.slots);
+    device->preparePaged(c, plan.slots);
     pager->beginFrame();
     st.prepareSeconds = since(t0);
-    Image img = vk ? vk->renderPaged(g, p, *pager, &st.work, sub)
-                   : cpuPool->render(g, p, *pager, &st.work, opt.progress, opt.log, sub);
+    Image img = device->renderPaged(g, p, *pager, &st.work, sub);
     st.paging = pager->stats();
     return img;
 }

@@ -2,17 +2,13 @@
 #include "render/paged_frame.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 
+#include "core/cancel.h"
+#include "core/clock.h"
 #include "core/progress.h"
 
 namespace pv {
-
-namespace {
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-}  // namespace
 
 Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int height, int rowsPerBand, RenderStats* stats,
                        Progress* progress, const std::function<void(const std::string&)>& log) {
@@ -25,6 +21,7 @@ Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int he
     for (int y0 = 0; y0 < height; y0 += rowsPerBand) {
         const int rows = std::min(rowsPerBand, height - y0);
         for (bool resume = false;; resume = true) {
+            checkCancelled();
             const std::uint32_t pass = pager.nextPass();
             const auto t = Clock::now();
             const PassResult r = passes.runPass(y0, rows, pass, resume, img);

@@ -25,8 +25,9 @@ struct RenderOptions {
     int skip = pvk::PV_SKIP_HDDA;  // none: Newton everywhere; mask: per-cell filter; hdda: also skip empty nodes
     bool spheres = false;
     bool dvr = false;
-    double dvrOpacity = 0.05;
-    double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's largest
+    double dvrOpacity = 0;   // extinction per voxel at the transfer function's top; 0: from the data (kContextDepth)
+    double contextMax = 0;   // the context value at the top of the transfer function; 0: the data's own range
+                             // (a high quantile of the vorticity magnitude, value_histogram.h)
     int dvrColormap = pvk::PV_CMAP_RAMP;
     int colorBy = pvk::PV_COLOR_CLASS;  // tubes by line class, or by swirling strength through `colormap`
     int colormap = pvk::PV_CMAP_VIRIDIS;
@@ -34,6 +35,8 @@ struct RenderOptions {
     // rotation's swirling strength), so the range follows the data's own scale.
     std::optional<std::array<double, 2>> colorRange;
     bool showCores = true, showBifurcations = true;
+    // Annotations drawn over the finished frame (render/annotate.h): the domain box, the colour legend, the axes.
+    bool outline = false, legend = false, axes = false;
     bool quiet = true;       // no progress line
 
     // Whether two frames are the same (a viewer restarts refinement on any change); `quiet` does not count.
@@ -50,10 +53,19 @@ inline const char* skipName(int skip) {
 }
 
 // What a frame needs to know about its data besides the lattice: the residual unit, rms|v| (the strength
-// criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none).
+// criterion's unit), the context scalar's peak, and the criterion a container's mask was built with (< 0: none);
+// all of the normalised fields, whose v times vUnit is the input's (core/fields.h unitOf). The frame's own numbers
+// in the input's units (--min-swirl, --color-range, --context-max) are divided by vUnit once, here.
 struct DataScales {
-    double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1;
+    double fScale = 1, vScale = 1, contextMax = 1, maskStrength = -1, vUnit = 1;
+    double contextHigh = 0;  // the context's default top (FieldSet::contextHigh); 0: contextMax
+    double contextFill = 0;  // FieldSet::contextFill; 0: unknown, the default opacity is then kFallbackOpacity
 };
+
+// The context's extinction per voxel at the transfer function's top: o.dvrOpacity, else the one that makes a ray
+// along the lattice's longest axis kContextDepth deep on average (contextFill), at most 1 / kCoreVoxels, else this.
+constexpr double kFallbackOpacity = 0.05;
+double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales& s);
 DataScales dataScales(const PvbInfo& info);
 
 // The strength criterion a frame uses: the one asked for, else the container's, else the default.
@@ -67,13 +79,17 @@ int colormapId(const std::string& name);
 // "none"); throws pv::Error whose text follows the option's name ("lists cores and/or ...").
 void applyShowList(RenderOptions& o, const std::string& list);
 
-// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2.
+// The context value at the top of the transfer function: o.contextMax, else the data's default range.
+double contextTop(const RenderOptions& o, const DataScales& s);
+
+// The swirling strengths a frame maps to the colormap's ends: o.colorRange, else 0 .. contextMax / 2 (o.contextMax
+// when given, else the data's peak).
 std::array<double, 2> colorRange(const RenderOptions& o, double contextMax);
 
 // Validates `o` and turns it into the kernel's parameter block (throws pv::Error on bad values).
 pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L, const DataScales& s);
 inline pvk::pv_render_params makeRenderParams(const RenderOptions& o, const FieldSet& fs) {
-    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1});
+    return makeRenderParams(o, fs.v.lattice, {fs.fScale, fs.vScale, fs.contextMax, -1, fs.vUnit, fs.contextHigh, fs.contextFill});
 }
 
 }  // namespace pv
