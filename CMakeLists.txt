@@ -163,6 +163,7 @@ file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 file(GLOB PV_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS tests/test_vulkan*.cpp)
 list(REMOVE_ITEM PV_TEST_SOURCES ${PV_VULKAN_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
      ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris_3d.cpp
+     ${CMAKE_SOURCE_DIR}/tests/test_gerris_tgv.cpp
      ${CMAKE_SOURCE_DIR}/tests/test_viewer.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
@@ -189,17 +190,22 @@ target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 
 # The Gerris reader's tests run a tiny real simulation; without gerris2D that one exits 77 (skipped, visibly).
-add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp)
+add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp
+               tests/test_gerris_tgv.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
+# The TGV test runs the data set script, which converts through the CLI.
+target_compile_definitions(pvcast-gerris-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>" PV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(pvcast-gerris-tests pvcast)
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter pvrender Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
 
 # The cylinder data set script checks its options before it simulates anything (no Gerris needed for that).
 add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_make_dataset.sh)
+add_test(NAME "tgv data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_tgv_dataset.sh)
 
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.
-foreach(group lines images gil convert errors)
+foreach(group lines images gil convert errors series)
   add_test(NAME python.${group} COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_python.py ${group})
   set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>")

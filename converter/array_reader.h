@@ -23,6 +23,8 @@ public:
     ArrayReader(const std::string& path, const Lattice& lattice, int components, SampleType type, bool bigEndian,
                 std::unique_ptr<ByteSource> source, std::string description);
     void readSlices(int k0, int k1, float* out) override;
+    // The snapshot's time, when its file records one (a NRRD "time:=" key).
+    void setTime(double t) { time_ = t; }
 
 private:
     SampleType type_;

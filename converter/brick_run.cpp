@@ -16,7 +16,7 @@ void RunDeriver::derive(const FieldBox& v, const FieldBox* user, WChoice::Kind k
     hi_[1] = std::min(n[1], lo_[1] + kBrickDim);
     hi_[2] = std::min(n[2], z0 + kBrickDim);
     FieldBox second;
-    if (kind == WChoice::File) second = *user;
+    if (kind == WChoice::File || kind == WChoice::Material) second = *user;
     if (kind == WChoice::Jerk) {
         // a on the run's box plus what b's stencils read around it.
         Dims alo, asz;

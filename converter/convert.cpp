@@ -78,7 +78,7 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     sw = std::sqrt(sw / double(L.nodeCount()));
     PvbInfo info;
     info.lattice = L;
-    info.wKind = plan.kind == WChoice::Acceleration ? 0 : (plan.kind == WChoice::Jerk ? 1 : 2);
+    info.wKind = plan.kind == WChoice::Acceleration ? 0 : plan.kind == WChoice::Jerk ? 1 : plan.kind == WChoice::File ? 2 : 3;
     info.radius = plan.radius;
     info.wander = layout.wander;
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;

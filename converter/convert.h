@@ -14,7 +14,7 @@ using ReaderFactory = std::function<std::unique_ptr<VolumeReader>()>;
 
 struct ConvertOptions {
     WChoice w;
-    ReaderFactory openW;          // for w = file: the second field, on the lattice of v
+    ReaderFactory openW;          // for w = file: the second field; for w = Da: dv/dt (both on v's lattice)
     double radius = 0;            // mask dilation, world units; 0 picks one voxel (the largest spacing)
     double minStrength = kDefaultMinStrength;  // the strength criterion cells must pass to be active (0: none)
     bool nanToZero = false;       // otherwise NaN/Inf refuse the input

@@ -63,7 +63,7 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
         auto t = Clock::now();
         const FieldBox vbox = reader.v().box();
         FieldBox second;
-        if (kind == WChoice::File) second = reader.w()->box();
+        if (kind == WChoice::File || kind == WChoice::Material) second = reader.w()->box();
         if (aWin) {
             int a0, a1;
             stencilReach(wFrom, nodeEnd, n[2], a0, a1);

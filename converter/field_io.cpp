@@ -2,6 +2,7 @@
 #include "converter/field_io.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -55,13 +56,12 @@ void checkGridSize(const std::string& path, const Grid& g) {
                     std::to_string(need));
 }
 
-std::string headerText(const Grid& g) {
+std::string headerText(const Lattice& l, int components) {
     using text::numberText;
-    const Lattice& l = g.lattice;
-    const bool vec = g.components > 1;
+    const bool vec = components > 1;
     std::string h = "NRRD0004\n# pvcast field\ntype: float\n";
     h += std::string("dimension: ") + (vec ? "4" : "3") + "\nspace dimension: 3\nsizes:";
-    if (vec) h += " " + std::to_string(g.components);
+    if (vec) h += " " + std::to_string(components);
     h += " " + text::dimsText(l.dims) + "\nkinds: " + (vec ? "vector " : "") + "domain domain domain\n";
     h += "encoding: raw\nendian: little\nspace origin: (" + numberText(l.origin[0]) + "," + numberText(l.origin[1]) +
          "," + numberText(l.origin[2]) + ")\nspace directions:" + (vec ? " none" : "");
@@ -95,7 +95,7 @@ Grid readNrrd(const std::string& nhdrPath) { return readVolume(*openNrrdVolume(n
 
 void writeNrrd(const std::string& nhdrPath, const Grid& g) {
     checkGridSize(nhdrPath, g);
-    std::string header = headerText(g);
+    std::string header = headerText(g.lattice, g.components);
     if (extensionOf(nhdrPath) == ".nrrd") {
         header += "\n";  // the blank line that separates an attached header from its data
         AtomicFile out(nhdrPath);
@@ -112,6 +112,46 @@ void writeNrrd(const std::string& nhdrPath, const Grid& g) {
                     "'; use a .nhdr or .nrrd extension");
     // Data first, so a header on disk never names a data file that is not there yet.
     writeRaw(dataPath.string(), g);
+    header += "data file: " + dataName + "\n";
+    writeFileAtomically(nhdrPath, header);
+}
+
+void writeNrrd(const std::string& nhdrPath, VolumeReader& reader) {
+    const Lattice& l = reader.lattice();
+    const int comps = reader.components();
+    std::string header = headerText(l, comps);
+    if (!std::isnan(reader.time())) header += "time:=" + text::numberText(reader.time()) + "\n";
+    // A few slices at a time: 8 MiB of floats, at least one slice.
+    const std::size_t slice = std::size_t(l.dims[0]) * std::size_t(l.dims[1]) * std::size_t(comps);
+    const int per = int(std::max<std::size_t>(1, (std::size_t(8) << 20) / sizeof(float) / std::max<std::size_t>(slice, 1)));
+    std::vector<float> buf;
+    auto stream = [&](AtomicFile& out) {
+        for (int k0 = 0; k0 < l.dims[2]; k0 += per) {
+            const int k1 = std::min(l.dims[2], k0 + per);
+            buf.resize(std::size_t(k1 - k0) * slice);
+            reader.readSlices(k0, k1, buf.data());
+            writeSamples(out, buf);
+        }
+    };
+    if (extensionOf(nhdrPath) == ".nrrd") {
+        header += "\n";
+        AtomicFile out(nhdrPath);
+        out.write(header.data(), header.size());
+        stream(out);
+        out.commit();
+        return;
+    }
+    const fs::path hp(nhdrPath);
+    const std::string dataName = hp.stem().string() + ".raw";
+    const fs::path dataPath = hp.parent_path() / dataName;
+    if (dataPath == hp)
+        throw Error("cannot write '" + nhdrPath + "': header and data file would both be named '" + dataName +
+                    "'; use a .nhdr or .nrrd extension");
+    {
+        AtomicFile out(dataPath.string());
+        stream(out);
+        out.commit();
+    }
     header += "data file: " + dataName + "\n";
     writeFileAtomically(nhdrPath, header);
 }

@@ -25,6 +25,11 @@ Grid readNrrd(const std::string& nhdrPath);
 // A path ending in .nrrd gets one attached file; anything else a detached header plus "<stem>.raw".
 void writeNrrd(const std::string& nhdrPath, const Grid& g);
 
+// The same from a reader, a few slices at a time (the field is never whole in memory); a time the reader knows (a
+// Gerris snapshot's) is kept as the key "time:=T", which the NRRD reader gives back as the reader's time.
+class VolumeReader;
+void writeNrrd(const std::string& nhdrPath, VolumeReader& reader);
+
 // Plain little-endian float32, written atomically.
 void writeRaw(const std::string& path, const Grid& g);
 

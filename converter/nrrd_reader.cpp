@@ -1,5 +1,6 @@
 // NRRD input (detached .nhdr or attached .nrrd): strict header parsing, raw or gzip encoding, float or double.
 #include <algorithm>
+#include <charconv>
 #include <climits>
 #include <cmath>
 #include <filesystem>
@@ -31,6 +32,7 @@ struct NrrdHeader {
     std::optional<std::vector<double>> spacings;
     std::optional<std::vector<std::optional<Vec3d>>> directions;  // nullopt entries are "none"
     long long lineSkip = 0, byteSkip = 0;
+    std::optional<double> time;    // "time:=T", which pvcast writes for a snapshot of a time series
     bool sawBlankLine = false;     // the header ended at a blank line, so attached data may follow
     std::uint64_t dataOffset = 0;  // just past that blank line
 };
@@ -89,7 +91,17 @@ void parseField(const std::string& path, int lineNo, const std::string& line, Nr
     const std::size_t colon = line.find(':');
     if (colon == std::string::npos)
         throw Error("'" + path + "' line " + std::to_string(lineNo) + ": expected 'field: value', got '" + shown(line) + "'");
-    if (colon + 1 < line.size() && line[colon + 1] == '=') return;  // "key:=value" pairs carry no geometry
+    if (colon + 1 < line.size() && line[colon + 1] == '=') {  // "key:=value" pairs carry no geometry; one a time
+        if (lower(trim(line.substr(0, colon))) == "time") {
+            double t = 0;
+            const std::string v = trim(line.substr(colon + 2));
+            const auto r = std::from_chars(v.data(), v.data() + v.size(), t);
+            if (r.ec != std::errc() || r.ptr != v.data() + v.size() || !std::isfinite(t))
+                throw Error("'" + path + "' line " + std::to_string(lineNo) + ": 'time:=" + shown(v) + "' is not a finite number");
+            h.time = t;
+        }
+        return;
+    }
     const std::string key = lower(trim(line.substr(0, colon)));
     const std::string value = trim(line.substr(colon + 1));
     auto intOf = [&](const std::string& s) {
@@ -306,8 +318,10 @@ std::unique_ptr<VolumeReader> openNrrdVolume(const std::string& nhdrPath, Shape 
                         std::to_string(need) + " (" + sizeVerdict(have, need) + ")");
         source = std::make_unique<FileRangeSource>(dataFile, offset, need);
     }
-    return std::make_unique<ArrayReader>(nhdrPath, l, components, type, h.endian == "big", std::move(source),
-                                         description);
+    auto reader = std::make_unique<ArrayReader>(nhdrPath, l, components, type, h.endian == "big", std::move(source),
+                                                description);
+    if (h.time) reader->setTime(*h.time);
+    return reader;
 }
 
 }  // namespace pv

@@ -30,10 +30,14 @@ SlabReader::SlabReader(const ReaderFactory& openV, const ConvertOptions& o, Conv
     : vr_(openV()), stats_(st) {
     if (vr_->components() != 3)
         throw Error("the input holds " + std::to_string(vr_->components()) + " components per node; a velocity field needs 3");
-    if (o.w.kind == WChoice::File) {
+    if (o.w.readsSecond()) {
+        if (!o.openW) throw Error(o.w.kind == WChoice::Material ? "w = Da needs a time series (--series): dv/dt comes from "
+                                                                  "the neighbouring steps"
+                                                                : "w file '" + o.w.path + "' has no reader");
         wr_ = o.openW();
-        if (wr_->components() != 3) throw Error("w file '" + o.w.path + "' must hold a 3-component field");
-        if (!wr_->lattice().sameAs(vr_->lattice())) throw Error("w file '" + o.w.path + "' is not on the lattice of v");
+        const std::string what = o.w.kind == WChoice::File ? "w file '" + o.w.path + "'" : std::string("dv/dt for w = Da");
+        if (wr_->components() != 3) throw Error(what + " must hold a 3-component field");
+        if (!wr_->lattice().sameAs(vr_->lattice())) throw Error(what + " is not on the lattice of v");
     }
     v_.emplace(lattice().dims, capacity);
     if (wr_) w_.emplace(lattice().dims, capacity);

@@ -32,7 +32,7 @@ public:
     int components() const { return components_; }
     // What was opened, for logs: e.g. "NRRD float little-endian gzip".
     const std::string& description() const { return description_; }
-    // The simulation time of a 2D frame whose file records it (Gerris); NaN otherwise.
+    // The simulation time of a frame whose file records it (Gerris, a NRRD "time:=" key); NaN otherwise.
     double time() const { return time_; }
 
     // Reads z-slices [k0, k1) into out: components() floats per node, x fastest, then y, then z.

@@ -22,6 +22,15 @@ inline void requireGerris(const std::string& solver = "gerris2D") {
     std::exit(77);
 }
 
+// gerris3D and what it compiles expressions with (libgfs-dev): the sphere's solid, the TGV's initial field.
+inline void requireGerris3D() {
+    requireGerris("gerris3D");
+    if (std::system("pkg-config --exists gerris3D") == 0) return;
+    WARN("libgfs-dev is not installed: gerris3D cannot compile expressions");
+    std::cout << "SKIP: libgfs-dev is not installed (apt-get install libgfs-dev)" << std::endl;
+    std::exit(77);
+}
+
 // Runs a shell command in `dir`, its output into dir/log; fails the test with the log when it fails.
 inline void runIn(const TempDir& dir, const std::string& command) {
     const int rc = std::system(("cd '" + dir.path.string() + "' && (" + command + ") > run.log 2>&1").c_str());

@@ -25,14 +25,6 @@ const int kLevel = 4, kN = 1 << kLevel;
 const double kH = 1.0 / kN, kR = 0.2;
 double node(int i) { return -0.5 + (i + 0.5) * kH; }
 
-void requireGerris3D() {
-    pvtest::requireGerris("gerris3D");
-    if (std::system("pkg-config --exists gerris3D") == 0) return;
-    WARN("libgfs-dev is not installed: gerris3D cannot compile the sphere");
-    std::cout << "SKIP: libgfs-dev is not installed (apt-get install libgfs-dev)" << std::endl;
-    std::exit(77);
-}
-
 std::string runSphere(const TempDir& dir, const std::string& outputs) {
     std::ostringstream pts;
     pts.precision(9);
@@ -123,7 +115,7 @@ pv::ExtractResult linesOf(const std::string& loc) {
 }  // namespace
 
 TEST_CASE("the wake of a turning gerris3D sphere has a vortex coreline on its axis, a still one's none", "[gerris]") {
-    requireGerris3D();
+    pvtest::requireGerris3D();
     // On the axis v = (u, 0, 0) and a = (u du/dx, 0, 0) are parallel by symmetry whether or not the sphere turns;
     // the swirl the turning surface sheds gives J complex eigenvalues there, so the axis is a vortex coreline.
     TempDir turning, still;
@@ -138,7 +130,7 @@ TEST_CASE("the wake of a turning gerris3D sphere has a vortex coreline on its ax
 }
 
 TEST_CASE("a tiny real gerris3D run reads back as a 3D volume with the sphere filled", "[gerris]") {
-    requireGerris3D();
+    pvtest::requireGerris3D();
     TempDir dir;
     const std::string loc =
         runSphere(dir, "  OutputLocation { start = 0.05 } loc.txt points.txt { precision = %.9g }\n"

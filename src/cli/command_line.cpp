@@ -22,19 +22,25 @@ void addInputOptions(CLI::App* sub, Command& c, std::vector<double>& dims, std::
     sub->add_option("--dims", dims, "NX NY NZ: resolution of a data set, or of a raw file")->expected(3);
     sub->add_option("--spacing", spacing, "SX SY SZ of a raw file (world units)")->expected(3);
     sub->add_option("--origin", origin, "OX OY OZ of a raw file (world units)")->expected(3);
-    sub->add_option("--time", c.in.time, "time parameter of the tornado data set");
+    sub->add_option("--time", c.in.time, "a time series' step: the one stored nearest to this time (an error outside its "
+                                         "range; default: the first); the tornado data set's time parameter");
     sub->add_option("--type", c.in.type, "sample type of a raw file: f32 or f64")->capture_default_str();
     sub->add_option("--endian", c.in.endian, "byte order of a raw file: little or big")->capture_default_str();
     sub->add_option("--components", c.in.components, "values per node of a raw file (2D frames: 2 or 3)")
         ->capture_default_str();
     sub->add_option("--array", c.in.array, ".vti/.vtk input: the point array to read");
     sub->add_option("--grid", c.in.grid, ".vdb input: the Vec3 grid to read");
-    sub->add_option("--dt", c.in.dt, "2D time series: time between frames (the stacked axis spacing)")->capture_default_str();
+    sub->add_option("--dt", c.in.dt, "time between frames: of a 2D --time-series (the stacked axis' spacing), or of "
+                                     "--series snapshots that record no time of their own")->capture_default_str();
     sub->add_flag("--time-series", c.timeSeries, "input is a list of 2D frames: a glob, a comma list or @listfile");
+    sub->add_flag("--series", c.in.series, "input is a 3D time series: one snapshot per file (any reader), a glob, a "
+                                           "comma list or @listfile")
+        ->excludes("--time-series");
 }
 
 void addWOption(CLI::App* sub, Command& c) {
-    sub->add_option("--w", c.in.w, "second field: a (acceleration Jv), b (jerk (grad a) v) or a file on the same grid")
+    sub->add_option("--w", c.in.w, "second field: a (acceleration Jv), b (jerk (grad a) v), Da (a time series' material "
+                                   "acceleration dv/dt + Jv) or a file on the same grid")
         ->capture_default_str();
 }
 
@@ -109,6 +115,9 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     addInputOptions(extract_, cmd_, dims_, spacing_, origin_);
     addWOption(extract_, cmd_);
     extract_->add_option("-o,--output", cmd_.output, "output .vtk file")->required();
+    extract_->add_flag("--all-times", cmd_.allTimes, "a time series: one .vtk per step (NAME-NNNNN.vtk) and NAME.vtk.series, "
+                                                     "which ParaView opens as one time-varying data set; lines carry a "
+                                                     "track_id that follows each line from step to step");
     extract_->add_option("--tolerance", cmd_.tolerance, "relative residual at which subdivision stops")
         ->capture_default_str();
     const std::string strengthDefault = std::to_string(kDefaultMinStrength).substr(0, 3);
@@ -118,7 +127,9 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
     convert_ = app_.add_subcommand("convert", "convert a field into a sparse .pvb brick container");
     addInputOptions(convert_, cmd_, dims_, spacing_, origin_, false);  // a container is output, not input
     addWOption(convert_, cmd_);
-    convert_->add_option("-o,--output", cmd_.output, "output .pvb file")->required();
+    convert_->add_option("-o,--output", cmd_.output, "output .pvb container (with --series: the series' index, its "
+                                                     "steps in NAME.steps/), or .nrrd/.nhdr for the dense velocity")
+        ->required();
     convert_->add_option("--radius", cmd_.render.radius, "tube radius the mask is dilated by, world units (default: one voxel)");
     convert_->add_option("--nan", cmd_.nan, "refuse: NaN/Inf stop the conversion; zero: replace them by 0")
         ->capture_default_str();
@@ -264,6 +275,16 @@ Command CommandLine::parse(int argc, const char* const* argv) {
     bool listing = (render_->parsed() || view_->parsed()) && c.listDevices;
     if (!generate_->parsed() && c.in.input.empty() && !listing) throw CLI::RequiredError("input");
     if (render_->parsed() && c.output.empty() && !listing) throw CLI::RequiredError("--output");
+    for (CLI::App* sub : {extract_, render_, convert_, info_, view_})
+        if (sub->parsed()) {
+            // A time given picks a series' step for every command, and is a frame's parameter for render and view;
+            // parseOnto's flags without one keep base's.
+            if (sub->count("--time")) {
+                c.in.timeGiven = true;
+                if (sub == render_ || sub == view_) c.render.time = c.in.time;
+            }
+            if (sub->count("--dt")) c.in.dtGiven = true;
+        }
     if (generate_->parsed()) c.kind = Command::Generate;
     else if (extract_->parsed()) c.kind = Command::Extract;
     else if (convert_->parsed()) c.kind = Command::Convert;

@@ -16,6 +16,7 @@ struct Command {
     std::string output;
     RenderOptions render;
     double tolerance = 1e-5;  // extract: residual at which subdivision stops
+    bool allTimes = false;    // extract: every step of a time series, with track ids
     bool quiet = false;
     bool verbose = false;
     // convert

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "core/generators.h"
 #include "core/json.h"
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 
 namespace pv {
 
@@ -66,10 +68,54 @@ std::vector<Fact> containerFacts(const std::string& path) {
     return f;
 }
 
+Json timesOf(const TimeAxis& axis) {
+    Json t = Json::array();
+    for (double x : axis.times()) t.push_back(num(x));
+    return t;
+}
+
+// A series container: its steps and their files, then the facts of the step --time selects (the first by default),
+// so `provenance_w` and the like describe what a render of the series shows.
+std::vector<Fact> seriesFacts(const Command& c) {
+    PvbSeries series(c.in.input);
+    std::vector<Fact> f;
+    f.push_back({"kind", "pvb series version " + std::to_string(kSeriesVersion) + " (" + std::to_string(series.size()) +
+                             " step containers)"});
+    f.push_back({"steps", series.size()});
+    f.push_back({"times", timesOf(series.axis())});
+    std::uint64_t total = 0;
+    Json bytes = Json::array();
+    for (std::size_t k = 0; k < series.size(); ++k) {
+        const std::uint64_t b = std::filesystem::file_size(series.stepPath(k));
+        bytes.push_back(b);
+        total += b;
+    }
+    f.push_back({"step_file_bytes", bytes});
+    f.push_back({"series_bytes", total});
+    const std::size_t k = selectedStep(c.in, series.axis());
+    f.push_back({"step", k});
+    f.push_back({"step_time", num(series.axis().times()[k])});
+    f.push_back({"step_file", series.stepPath(k)});
+    for (Fact& g : containerFacts(series.stepPath(k)))
+        if (g.key != "kind") f.push_back(std::move(g));
+    return f;
+}
+
 std::vector<Fact> inputFacts(const Command& c) {
     auto reader = inputFactory(c.in, c.timeSeries)();
     std::vector<Fact> f;
-    f.push_back({"kind", reader->description()});
+    if (c.in.series) {
+        const SeriesFrames frames = inputFrames(c.in);
+        f.push_back({"kind", "3D series of " + std::to_string(frames.paths.size()) + " snapshots"});
+        f.push_back({"steps", frames.paths.size()});
+        f.push_back({"times", timesOf(frames.axis)});
+        const std::size_t k = selectedStep(c.in, frames.axis);
+        f.push_back({"step", k});
+        f.push_back({"step_file", frames.paths[k]});
+        f.push_back({"step_kind", reader->description()});
+    } else {
+        f.push_back({"kind", reader->description()});
+    }
     latticeFacts(f, reader->lattice());
     f.push_back({"components", reader->components()});
     f.push_back({"float32_bytes", std::uint64_t(reader->lattice().nodeCount()) * std::uint64_t(reader->components()) * 4});
@@ -95,8 +141,12 @@ std::string text(const Json& v) {
 }  // namespace
 
 int runInfo(const Command& c) {
-    bool container = !findGenerator(c.in.input) && isPvbFile(c.in.input);
-    std::vector<Fact> facts = container ? containerFacts(c.in.input) : inputFacts(c);
+    checkTimeAllowed(c.in);
+    const bool named = !findGenerator(c.in.input) && !c.in.series;
+    const bool container = named && isPvbFile(c.in.input);
+    std::vector<Fact> facts = named && isPvbSeries(c.in.input) ? seriesFacts(c)
+                              : container                      ? containerFacts(c.in.input)
+                                                               : inputFacts(c);
     if (c.json) {
         Json j;
         for (const Fact& f : facts) j[f.key] = f.value;

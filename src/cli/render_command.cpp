@@ -35,7 +35,9 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (in.dims != din.dims) s << " --dims " << in.dims[0] << " " << in.dims[1] << " " << in.dims[2];
     if (in.spacing != din.spacing) s << " --spacing " << vec(in.spacing);
     if (in.origin != din.origin) s << " --origin " << vec(in.origin);
-    if (in.time != din.time) s << " --time " << num(in.time);
+    // One --time: the frame's step of a series, or the tornado's parameter.
+    if (o.time) s << " --time " << num(*o.time);
+    else if (in.time != din.time) s << " --time " << num(in.time);
     if (in.type != din.type) s << " --type " << in.type;
     if (in.endian != din.endian) s << " --endian " << in.endian;
     if (in.components != din.components) s << " --components " << in.components;
@@ -43,6 +45,7 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     if (!in.grid.empty()) s << " --grid " << quote(in.grid);
     if (in.dt != din.dt) s << " --dt " << num(in.dt);
     if (c.timeSeries) s << " --time-series";
+    if (in.series) s << " --series";
     if (in.w != din.w) s << " --w " << quote(in.w);
     if (c.backend != "auto") s << " --backend " << c.backend;
     if (!c.device.empty()) s << " --device " << quote(c.device);

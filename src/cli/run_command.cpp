@@ -1,20 +1,26 @@
 // Runs generate, convert, info, extract and render over dense inputs or .pvb containers.
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
 
 #include "cli/command_line.h"
 #include "cli/info.h"
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 #include "container/sparse_source.h"
 #include "converter/convert.h"
 #include "converter/field_io.h"
+#include "converter/series_convert.h"
 #include "converter/topology.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/extract.h"
+#include "core/files.h"
 #include "core/generators.h"
 #include "core/json.h"
+#include "core/line_tracks.h"
 #include "core/mask.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
@@ -63,6 +69,28 @@ int runGenerate(const Command& c) {
     return 0;
 }
 
+// `pvcast convert --series`: one container per snapshot and the index naming them, a line per step.
+int runConvertSeries(const Command& c, ConvertOptions o) {
+    if (!c.exportNanoVdb.empty()) throw Error("--export-nanovdb writes one field; convert a series' step alone for it");
+    if (c.in.timeGiven) throw Error("--time picks a step to show; a series converts all of its steps");
+    const SeriesFrames frames = inputFrames(c.in);
+    o.provenance = "input: " + c.in.input + "\n";
+    say(c, "series: " + std::to_string(frames.paths.size()) + " snapshots, " + frames.axis.rangeText() + ", w = " + o.w.name());
+    const SeriesConvertStats st = convertSeries(frames, readerOptions(c.in), c.output, o,
+                                                [&](std::size_t k, const ConvertStats& cs, bool reused) {
+        const std::string head = "step " + std::to_string(k + 1) + "/" + std::to_string(frames.paths.size()) + " (t = " +
+                                 fmt("%g", frames.axis.times()[k]) + "): ";
+        if (reused) say(c, head + "kept (converted before from the same snapshots)");
+        else
+            say(c, head + std::to_string(cs.leaves) + " bricks, " + fmt("%.4f", cs.activeFraction) + " of cells active, " +
+                       fmt("%.2f s", cs.totalSeconds) + " (" + fmt("%.0f MB/s", cs.inputBytes / 1e6 / cs.totalSeconds) + ")");
+    });
+    say(c, "wrote " + std::to_string(st.steps) + " steps (" + std::to_string(st.converted) + " converted, " +
+               std::to_string(st.reused) + " kept; " + fmt("%.1f MB", double(st.bytes) / 1e6) + ") in " +
+               fmt("%.1f s", st.seconds) + "; index " + c.output);
+    return 0;
+}
+
 int runConvert(const Command& c) {
     probeWritable(c.output);
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
@@ -71,6 +99,21 @@ int runConvert(const Command& c) {
     o.nanToZero = c.nan == "zero";
     o.zstdLevel = c.zstdLevel;
     o.progress = Progress::wanted(c.quiet);
+    if (c.in.series) return runConvertSeries(c, o);
+    checkTimeAllowed(c.in);
+    const std::string ext = std::filesystem::path(c.output).extension().string();
+    if (ext == ".nrrd" || ext == ".nhdr") {
+        // A dense snapshot of the input's v, streamed: the form a solver's text output is kept in (a tenth of it).
+        auto reader = inputFactory(c.in, c.timeSeries)();
+        if (reader->components() != 3)
+            throw Error("'" + c.in.input + "' holds " + std::to_string(reader->components()) + " components per node; a velocity field needs 3");
+        writeNrrd(c.output, *reader);
+        say(c, "wrote the velocity of " + c.in.input + " (" + std::to_string(reader->lattice().nodeCount()) + " nodes" +
+                   (std::isnan(reader->time()) ? std::string() : ", t = " + fmt("%g", reader->time())) + ") to " + c.output);
+        return 0;
+    }
+    if (o.w.kind == WChoice::Material)
+        throw Error("w = Da needs a time series: convert the snapshots with --series (dv/dt comes from the neighbouring steps)");
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
@@ -101,21 +144,21 @@ void summarizeLines(const Command& c, const ExtractResult& r) {
                std::to_string(r.lines.size() - cores) + " bifurcation lines) to " + c.output);
 }
 
-int runExtract(const Command& c) {
-    probeWritable(c.output);
+// The lines of one field: a container's (from its bricks), or a dense input's (with its w derived).
+ExtractResult extractFrom(const Command& c, const std::string& container, const InputOptions& in) {
     auto t0 = Clock::now();
     FieldSet fs;
     FaceFlags faces;
     DataScales scales;  // only the container's criterion matters here
-    if (isContainer(c)) {
-        PvbFile file(c.in.input);
+    if (!container.empty()) {
+        PvbFile file(container);
         SparseSource src(file);
         fs = denseFields(src);
         faces = computeFaceFlags(fs);
         restrictToActive(faces, src);
         scales.maskStrength = file.info().minStrength;
     } else {
-        fs = loadFields(c.in, c.timeSeries);
+        fs = loadFields(in, c.timeSeries);
         faces = computeFaceFlags(fs);
     }
     keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
@@ -126,6 +169,81 @@ int runExtract(const Command& c) {
     ExtractResult r = extractLines(fs, faces, eo);
     verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
                    std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
+    return r;
+}
+
+// `extract --all-times`: a .vtk per step, tracked from step to step, and the .vtk.series ParaView opens as one
+// time-varying data set. Only the step before stays in memory.
+int runExtractAllTimes(const Command& c) {
+    if (c.in.timeGiven) throw Error("--all-times extracts every step; --time picks one");
+    std::unique_ptr<PvbSeries> series;
+    SeriesFrames frames;
+    TimeAxis axis;
+    Lattice L;
+    if (c.in.series) {
+        frames = inputFrames(c.in);
+        axis = frames.axis;
+        L = frames.lattice;
+    } else {
+        series = std::make_unique<PvbSeries>(c.in.input);
+        axis = series->axis();
+        L = series->lattice();
+    }
+    const std::filesystem::path out(c.output);
+    if (out.extension() != ".vtk") throw Error("--all-times writes legacy VTK: -o must end in .vtk, got '" + c.output + "'");
+    const std::string seriesPath = c.output + ".series";
+    probeWritable(seriesPath);
+    Json files = Json::array();
+    std::vector<PolyLine> prev;
+    long long nextId = 0;
+    std::size_t lines = 0;
+    for (std::size_t k = 0; k < axis.size(); ++k) {
+        InputOptions in = c.in;
+        in.time = axis.times()[k];
+        in.timeGiven = true;
+        ExtractResult r = extractFrom(c, series ? series->stepPath(k) : std::string(), in);
+        assignTracks(prev, r.lines, L, nextId);
+        char name[32];
+        std::snprintf(name, sizeof name, "-%05zu.vtk", k);
+        const std::string file = out.stem().string() + name;
+        writeVtkLines((out.parent_path() / file).string(), r);
+        files.push_back(Json{{"name", file}, {"time", axis.times()[k]}});
+        std::set<long long> before;
+        for (const PolyLine& p : prev) before.insert(p.track);
+        std::size_t continued = 0;
+        for (const PolyLine& l : r.lines) continued += before.count(l.track);
+        lines += r.lines.size();
+        say(c, "step " + std::to_string(k + 1) + "/" + std::to_string(axis.size()) + " (t = " + fmt("%g", axis.times()[k]) +
+                   "): " + std::to_string(r.lines.size()) + " lines, " + std::to_string(continued) +
+                   " continuing a line of the step before, to " + file);
+        prev = std::move(r.lines);
+    }
+    Json j;
+    j["file-series-version"] = "1.0";
+    j["files"] = files;
+    writeFileAtomically(seriesPath, j.dump(1) + "\n");
+    say(c, "wrote " + std::to_string(lines) + " lines in " + std::to_string(nextId) + " tracks over " +
+               std::to_string(axis.size()) + " steps; " + seriesPath + " opens them in ParaView");
+    return 0;
+}
+
+int runExtract(const Command& c) {
+    if (c.allTimes) {
+        if (!isSeriesInput(c.in)) {
+            if (!findGenerator(c.in.input)) InputFd exists(c.in.input);  // a missing file says so
+            throw Error("--all-times extracts every step of a time series; '" + c.in.input + "' is a single field");
+        }
+        return runExtractAllTimes(c);
+    }
+    probeWritable(c.output);
+    checkTimeAllowed(c.in);
+    std::string container;
+    if (isContainer(c)) container = c.in.input;
+    else if (!c.in.series && isSeriesInput(c.in)) {
+        PvbSeries series(c.in.input);
+        container = series.stepPath(selectedStep(c.in, series.axis()));
+    }
+    ExtractResult r = extractFrom(c, container, c.in);
     writeVtkLines(c.output, r);
     summarizeLines(c, r);
     return 0;
@@ -170,6 +288,8 @@ void writeStatsJson(const Command& c, const Image& img, const FrameStats& st) {
 RenderOptions frameOptions(const Command& c) {
     RenderOptions o = c.render;
     if (!c.cameraFile.empty()) o.camera = readPvcc(c.cameraFile);
+    checkTimeAllowed(c.in);
+    if (findGenerator(c.in.input)) o.time.reset();  // the tornado's time made its field; there is no axis to pick on
     return o;
 }
 

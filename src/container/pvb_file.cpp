@@ -143,7 +143,7 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     if (!(std::isfinite(h.fScale) && h.fScale > 0 && h.fScale < 1e30)) return "its residual scale " + number(h.fScale) + " is not positive";
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
         return "its context maximum " + number(h.contextMax) + " is not positive";
-    if (h.wKind < 0 || h.wKind > 2) return "its w kind " + std::to_string(h.wKind) + " is unknown";
+    if (h.wKind < 0 || h.wKind > 3) return "its w kind " + std::to_string(h.wKind) + " is unknown";
     return "";
 }
 
@@ -226,6 +226,15 @@ std::uint64_t PvbFile::compressedBytes() const {
 
 void PvbFile::readBrick(std::size_t leaf, Brick& out) const {
     if (leaf >= table_.size()) throw Error("brick " + std::to_string(leaf) + " does not exist in '" + path_ + "'");
+    {
+        std::lock_guard<std::mutex> lock(aheadMutex_);
+        auto it = ahead_.find(leaf);
+        if (it != ahead_.end()) {
+            out = std::move(it->second);
+            ahead_.erase(it);
+            return;
+        }
+    }
     const BrickEntry& e = table_[leaf];
     thread_local std::vector<char> frame;
     frame.resize(e.size);
@@ -238,6 +247,27 @@ void PvbFile::readBrick(std::size_t leaf, Brick& out) const {
         throw Error("'" + path_ + "' is corrupt: brick " + std::to_string(leaf) + ": " + err.what());
     }
     bricksRead_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void PvbFile::prefetch(const std::vector<std::size_t>& leaves, std::uint64_t maxBytes, const std::atomic<bool>* stop) const {
+    const std::uint64_t brickBytes = std::uint64_t(kBrickFloats) * sizeof(float);
+    for (std::size_t leaf : leaves) {
+        if (stop && stop->load(std::memory_order_relaxed)) return;
+        {
+            std::lock_guard<std::mutex> lock(aheadMutex_);
+            if ((ahead_.size() + 1) * brickBytes > maxBytes) return;
+            if (ahead_.count(leaf)) continue;
+        }
+        Brick b;
+        readBrick(leaf, b);
+        std::lock_guard<std::mutex> lock(aheadMutex_);
+        ahead_.emplace(leaf, std::move(b));
+    }
+}
+
+std::size_t PvbFile::prefetchedBricks() const {
+    std::lock_guard<std::mutex> lock(aheadMutex_);
+    return ahead_.size();
 }
 
 }  // namespace pv

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "core/atomic_file.h"
@@ -21,7 +22,7 @@ namespace pv {
 // Everything about a container except its bricks.
 struct PvbInfo {
     Lattice lattice;
-    int wKind = 0;  // 0 = a, 1 = b, 2 = file
+    int wKind = 0;  // 0 = a, 1 = b, 2 = file, 3 = Da
     double radius = 0, wander = 0, fScale = 1, contextMax = 1;
     double vScale = 1, minStrength = 0;  // rms|v| and the strength criterion the mask was built with
     std::string provenance;  // "key: value" lines: input, w, radius, pvcast version, ...
@@ -63,8 +64,13 @@ public:
     std::uint64_t compressedBytes() const;
     std::uint64_t fileBytes() const { return fileSize_; }
 
-    // Reads, checks (CRC) and decodes brick `leaf`; thread-safe.
+    // Reads, checks (CRC) and decodes brick `leaf`; thread-safe. A brick read ahead by prefetch() is handed out from
+    // memory, once.
     void readBrick(std::size_t leaf, Brick& out) const;
+    // Reads ahead: decodes `leaves` in order into memory (at most maxBytes of them) for later readBrick calls, the
+    // next step of a series while the viewer shows this one. Stops early when *stop becomes true; thread-safe.
+    void prefetch(const std::vector<std::size_t>& leaves, std::uint64_t maxBytes, const std::atomic<bool>* stop) const;
+    std::size_t prefetchedBricks() const;
     // Bricks read so far: what tells a caller (and the frame API's tests) whether a frame re-read its data.
     std::uint64_t bricksRead() const { return bricksRead_.load(std::memory_order_relaxed); }
 
@@ -78,6 +84,8 @@ private:
     const nanovdb::NanoGrid<nanovdb::ValueMask>* mask_ = nullptr;
     std::vector<BrickEntry> table_;
     mutable std::atomic<std::uint64_t> bricksRead_{0};
+    mutable std::mutex aheadMutex_;
+    mutable std::unordered_map<std::size_t, Brick> ahead_;  // prefetched bricks not yet read
 };
 
 // True when the path is a regular file that starts with the .pvb magic (never blocks on a FIFO).

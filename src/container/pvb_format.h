@@ -18,7 +18,7 @@ struct PvbHeader {
     std::uint32_t version;
     std::uint32_t headerBytes;     // sizeof(PvbHeader): lets a reader reject foreign layouts
     std::int32_t dims[3];          // nodes of the lattice
-    std::int32_t wKind;            // 0 = a, 1 = b, 2 = user file
+    std::int32_t wKind;            // 0 = a, 1 = b, 2 = user file, 3 = Da (material derivative)
     double origin[3];
     double spacing[3];
     double radius;                 // mask dilation radius, world units

@@ -42,6 +42,7 @@ struct PolyLine {
     std::vector<float> swirl;
     std::vector<float> residual;
     bool closed = false;  // a loop: the last point connects back to the first, which is not repeated
+    long long track = -1;  // in a time series: the id shared with the line it continues in the step before (-1: none)
 };
 
 struct ExtractResult {

@@ -62,7 +62,8 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
     const NodeBox wholeBox{{0, 0, 0}, n};
     if (!wholeBox.contains(in) || !in.contains(out) || out.nodeCount() == 0)
         throw Error("derivePart: the boxes must nest: output in input in the lattice");
-    if (kind == WChoice::File && !userW) throw Error("derivePart: w = file needs the second field");
+    if ((kind == WChoice::File || kind == WChoice::Material) && !userW)
+        throw Error(kind == WChoice::File ? "derivePart: w = file needs the second field" : "derivePart: w = Da needs dv/dt");
     // v itself is needed on `out`; J (for w = a and the vorticity) on out's stencils; w = b needs a on those, and v
     // on theirs.
     const NodeBox mid = stencilBox(out, n);
@@ -98,7 +99,7 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
         a.resize(3 * mid.nodeCount());
         deriveBox(vb, nullptr, WChoice::Acceleration, whole.spacing, mid, a.data(), nullptr);
         second = {a.data(), mid.lo, mid.size, n};
-    } else if (kind == WChoice::File) {
+    } else if (kind == WChoice::File || kind == WChoice::Material) {
         second = {userW, in.lo, in.size, n};
     }
     deriveBox(vb, kind == WChoice::Acceleration ? nullptr : &second, kind, whole.spacing, out, fs.w.data.data(),

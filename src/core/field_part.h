@@ -13,7 +13,7 @@ struct NodeBox {
 };
 
 // How many nodes beyond a node the derivation of its w reads: the fourth-order central differences of J reach 2
-// nodes, w = b differentiates a = Jv once more (4), a second field is read as is (0). The one-sided border
+// nodes (w = Da too, its dv/dt read as is), w = b differentiates a = Jv once more (4), a second field is read as is (0). The one-sided border
 // stencils reach further inward, but only at the lattice's own border, where nothing lies beyond.
 int derivativeReach(WChoice::Kind kind);
 
@@ -22,7 +22,7 @@ NodeBox grow(const NodeBox& box, int n, const Dims& whole);
 
 // The field set of box `out` of lattice `whole` (v, w and, with `context`, vorticity magnitude; fScale and
 // contextMax are left at 1, being statistics of the whole lattice) from v given on box `in`, 3 floats per node,
-// x fastest; `userW` (w = file) on `in` too. The stencils take their one-sided forms from whole-lattice indices
+// x fastest; `userW` (w = file, or dv/dt for w = Da) on `in` too. The stencils take their one-sided forms from whole-lattice indices
 // only, so every value equals a derivation over the whole lattice. Throws pv::Error unless `in` holds every node
 // the stencils read (the vorticity needs J, 2 nodes, even for w = file).
 FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, const NodeBox& out, WChoice::Kind kind,

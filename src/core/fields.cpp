@@ -99,6 +99,7 @@ WChoice WChoice::parse(const std::string& s) {
     WChoice w;
     if (s == "a") w.kind = Acceleration;
     else if (s == "b") w.kind = Jerk;
+    else if (s == "Da") w.kind = Material;
     else { w.kind = File; w.path = s; }
     return w;
 }
@@ -107,6 +108,7 @@ std::string WChoice::name() const {
     switch (kind) {
         case Acceleration: return "a";
         case Jerk: return "b";
+        case Material: return "Da";
         default: return path;
     }
 }
@@ -125,6 +127,12 @@ void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
     } else if (kind == WChoice::File) {
         const float* u = second->at(i0, j, k);
         std::copy(u, u + 3 * count, w);
+    } else if (kind == WChoice::Material) {
+        const float* dt = second->at(i0, j, k);
+        for (int q = 0; q < count; ++q) {
+            jacobianTimes(&Jv[std::size_t(9) * q], p + 3 * q, w + 3 * q);
+            for (int c = 0; c < 3; ++c) w[3 * q + c] += dt[3 * q + c];
+        }
     } else {
         for (int q = 0; q < count; ++q) jacobianTimes(&Jv[std::size_t(9) * q], p + 3 * q, w + 3 * q);
     }
@@ -141,10 +149,11 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
     Grid a;
     const FieldBox* second = nullptr;
     FieldBox secondBox;
-    if (w.kind == WChoice::File) {
-        if (!userW) throw Error("w file '" + w.path + "' was not loaded");
-        if (userW->components != 3) throw Error("w file '" + w.path + "' must hold a 3-component field");
-        if (!userW->lattice.sameAs(L)) throw Error("w file '" + w.path + "' is not on the lattice of v");
+    if (w.readsSecond()) {
+        const std::string what = w.kind == WChoice::File ? "w file '" + w.path + "'" : std::string("dv/dt for w = Da");
+        if (!userW) throw Error(what + " was not loaded");
+        if (userW->components != 3) throw Error(what + " must hold a 3-component field");
+        if (!userW->lattice.sameAs(L)) throw Error(what + " is not on the lattice of v");
         secondBox = FieldBox::of(*userW);
         second = &secondBox;
     } else if (w.kind == WChoice::Jerk) {

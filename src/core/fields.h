@@ -24,12 +24,15 @@ double sliceSumSquares(const Grid& g, int k);
 // The same sum over n floats, in order: what the converter adds up per streamed plane.
 double sumSquares(const float* p, std::size_t n);
 
-// Which second field w the PV problem v || w uses.
+// Which second field w the PV problem v || w uses. Material is the material (total) derivative of v, the unsteady
+// acceleration Da = dv/dt + Jv (Fuchs et al. 2008): its second field is dv/dt, which a time series supplies.
 struct WChoice {
-    enum Kind { Acceleration, Jerk, File } kind = Acceleration;
+    enum Kind { Acceleration, Jerk, File, Material } kind = Acceleration;
     std::string path;  // for File
-    static WChoice parse(const std::string& s);  // "a", "b" or a path
+    static WChoice parse(const std::string& s);  // "a", "b", "Da" or a path
     std::string name() const;
+    // Whether w is derived from a second field read beside v: the user's w, or dv/dt for Da.
+    bool readsSecond() const { return kind == File || kind == Material; }
 };
 
 // Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales.
@@ -56,8 +59,8 @@ struct Derived {
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl);
 
 // The derived fields of nodes [i0, i1) of row (j, k), one row at a time: the one derivation code the dense path
-// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b and the
-// user's w for w = file (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
+// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b, the
+// user's w for w = file and dv/dt for w = Da (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
 // node to w; context and swirl (1 per node) may be null.
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);

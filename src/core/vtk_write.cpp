@@ -79,6 +79,13 @@ void writeVtkLines(const std::string& path, const ExtractResult& r) {
         s += "SCALARS residual float 1\nLOOKUP_TABLE default\n";
         for (const PolyLine& l : r.lines)
             for (float x : l.residual) appendf(s, "%.9g\n", x);
+        bool tracked = false;
+        for (const PolyLine& l : r.lines) tracked = tracked || l.track >= 0;
+        if (tracked) {
+            s += "SCALARS track_id int 1\nLOOKUP_TABLE default\n";
+            for (const PolyLine& l : r.lines)
+                for (std::size_t i = 0; i < l.points.size(); ++i) { appendInt(s, l.track); s += '\n'; }
+        }
     }
     writeFileAtomically(path, s);
 }

@@ -8,7 +8,8 @@ namespace pv {
 
 // The lines as ASCII "# vtk DataFile Version 3.0" POLYDATA: POINTS float, LINES (a closed line repeats its first
 // point index, never its coordinates), single-point lines as VERTICES, and POINT_DATA class (int), swirling_strength
-// and residual (float). Written atomically; throws pv::Error.
+// and residual (float), and track_id (int, the line's, on each of its points) when the lines carry tracks. Written
+// atomically; throws pv::Error.
 void writeVtkLines(const std::string& path, const ExtractResult& result);
 
 }  // namespace pv

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "container/pvb_series.h"
 #include "converter/generator_reader.h"
 #include "core/error.h"
 #include "core/generators.h"
@@ -24,8 +25,28 @@ ReaderOptions readerOptions(const InputOptions& in) {
     return ro;
 }
 
+bool isSeriesInput(const InputOptions& in) { return in.series || (!findGenerator(in.input) && isPvbSeries(in.input)); }
+
+SeriesFrames inputFrames(const InputOptions& in) {
+    if (!in.series) throw Error("internal: '" + in.input + "' is not a list of series snapshots");
+    return seriesFrames(in.input, readerOptions(in), in.dtGiven);
+}
+
+std::size_t selectedStep(const InputOptions& in, const TimeAxis& axis) { return in.timeGiven ? axis.nearest(in.time) : 0; }
+
+void checkTimeAllowed(const InputOptions& in) {
+    if (in.timeGiven && !findGenerator(in.input) && !isSeriesInput(in))
+        throw Error("--time picks a step of a time series (a series container, or --series snapshots) or is the tornado's "
+                    "parameter; '" + in.input + "' is a single field");
+}
+
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
     if (findGenerator(in.input)) return [in] { return openGenerator(in.input, in.dims, in.time); };
+    if (in.series) {
+        if (timeSeries) throw Error("--series (3D snapshots) and --time-series (2D frames stacked in space-time) exclude each other");
+        const SeriesFrames f = inputFrames(in);
+        return stepReader(f, readerOptions(in), selectedStep(in, f.axis));
+    }
     ReaderOptions ro = readerOptions(in);
     if (timeSeries) {
         std::vector<std::string> frames = expandFrameList(in.input);
@@ -45,17 +66,32 @@ FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, 
     Grid g = readVolume(v);
     std::size_t bad = countNonFinite(g);
     if (bad) throw Error("'" + name + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
-    if (w.kind != WChoice::File) return deriveFields(std::move(g), w);
-    if (!userW) throw Error("w file '" + w.path + "' was not loaded");
+    if (!w.readsSecond()) return deriveFields(std::move(g), w);
+    if (!userW)
+        throw Error(w.kind == WChoice::Material ? "w = Da needs a time series (a series container or --series snapshots): "
+                                                  "dv/dt comes from the neighbouring steps"
+                                                : "w file '" + w.path + "' was not loaded");
+    const std::string what = w.kind == WChoice::Material ? "dv/dt of '" + name + "'" : "'" + w.path + "'";
+    if (userW->components() != 3) throw Error(what + " must hold a 3-component field");
+    if (!userW->lattice().sameAs(v.lattice())) throw Error(what + " is not on the lattice of v");
     Grid user = readVolume(*userW);
     bad = countNonFinite(user);
-    if (bad) throw Error("'" + w.path + "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+    if (bad) throw Error(what + " contains " + std::to_string(bad) + " NaN/Inf values; refusing");
     return deriveFields(std::move(g), w, &user);
 }
 
 FieldSet loadFields(const InputOptions& in, bool timeSeries) {
-    auto reader = inputFactory(in, timeSeries)();
     WChoice w = WChoice::parse(in.w);
+    if (in.series) {
+        if (timeSeries) throw Error("--series (3D snapshots) and --time-series (2D frames stacked in space-time) exclude each other");
+        if (w.kind == WChoice::File) throw Error("--w FILE names one field; a series takes w = a, b or Da");
+        const SeriesFrames f = inputFrames(in);
+        const std::size_t k = selectedStep(in, f.axis);
+        auto v = stepReader(f, readerOptions(in), k)();
+        auto dvdt = w.kind == WChoice::Material ? stepTimeDerivative(f, readerOptions(in), k)() : nullptr;
+        return loadFields(*v, f.paths[k], w, dvdt.get());
+    }
+    auto reader = inputFactory(in, timeSeries)();
     if (w.kind != WChoice::File) return loadFields(*reader, in.input, w, nullptr);
     // A raw w shares v's geometry unless the command line says otherwise.
     ReaderOptions ro = readerOptions(in);

@@ -1,8 +1,11 @@
-// Opens what the command line names: a data set, a file of any supported format, or a 2D time series.
+// Opens what the command line names: a data set, a file of any supported format, a 2D time series, or a 3D series
+// (a series container, or a list of 3D snapshots).
 #pragma once
 #include "converter/convert.h"
+#include "converter/series_convert.h"
 #include "core/fields.h"
 #include "core/grid.h"
+#include "core/time_axis.h"
 
 namespace pv {
 
@@ -12,27 +15,41 @@ struct InputOptions {
     Dims dims{0, 0, 0};      // generators: resolution; raw files: required
     Vec3d spacing{1, 1, 1};  // raw files only
     Vec3d origin{0, 0, 0};   // raw files only
-    std::string w = "a";     // a, b or the path of a second field on the same lattice
-    double time = 0;         // the tornado's time parameter
+    std::string w = "a";     // a, b, Da (series only) or the path of a second field on the same lattice
+    double time = 0;         // the tornado's time parameter; for a series, the step nearest to it (with timeGiven)
+    bool timeGiven = false;  // `time` was asked for; a series without it shows its first step
+    bool series = false;     // the input names 3D snapshots (a glob, a comma list or @listfile), one per step
     std::string type = "f32";      // raw files: f32 or f64
     std::string endian = "little"; // raw files
     int components = 3;            // raw files: values per node (2D frames may hold 2)
     std::string array;       // .vti/.vtk: point array name
     std::string grid;        // .vdb: grid name
-    double dt = 1;           // 2D time series: time step between frames
+    double dt = 1;           // 2D time series: time step between frames; 3D series: between snapshots without times
+    bool dtGiven = false;    // dt was asked for: snapshots that record their times are checked against it
 };
 
 
 ReaderOptions readerOptions(const InputOptions& in);
 
+// Whether the input is a 3D time series: a series container, or snapshots named with `series`.
+bool isSeriesInput(const InputOptions& in);
+// A series input's frames (series snapshots only; a series container has its own PvbSeries).
+SeriesFrames inputFrames(const InputOptions& in);
+// The step `in.time` selects on `axis` (the first without a time); refuses a time beyond the axis' range.
+std::size_t selectedStep(const InputOptions& in, const TimeAxis& axis);
+// Refuses a time asked of an input that has no time axis (the tornado's is its generator parameter).
+void checkTimeAllowed(const InputOptions& in);
+
 // Opens a fresh reader on each call (the converter reads its input twice).
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);
 
-// v on the whole lattice, with w derived or read; for the dense render and extract paths.
+// v on the whole lattice, with w derived or read; for the dense render and extract paths. A series of snapshots
+// gives the selected step (w = Da reads dv/dt from its neighbours).
 FieldSet loadFields(const InputOptions& in, bool timeSeries);
 
 // The same from open readers (any source, e.g. arrays in memory): v from `v`, named `name` in messages, and for
-// w = file the second field from `userW` (named w.path), on v's lattice. Refuses what loadFields refuses, in its words.
+// w = file the second field from `userW` (named w.path), for w = Da dv/dt, on v's lattice. Refuses what loadFields
+// refuses, in its words.
 FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW);
 
 }  // namespace pv

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 #include "core/error.h"
 #include "core/generators.h"
 
@@ -53,12 +54,43 @@ std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, Con
 
 }  // namespace
 
+Scene seriesScene(std::shared_ptr<const PvbSeries> series) {
+    Scene s;
+    s.lattice = series->lattice();
+    s.times = series->axis();
+    s.step = [series](std::size_t k) {
+        Scene c;
+        c.container = series->openStep(k);
+        return c;
+    };
+    return s;
+}
+
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     Scene s;
+    if (!findGenerator(in.input) && isPvbSeries(in.input)) return seriesScene(std::make_shared<const PvbSeries>(in.input));
+    if (in.series) {
+        if (timeSeries) throw Error("--series (3D snapshots) and --time-series (2D frames stacked in space-time) exclude each other");
+        const WChoice w = WChoice::parse(in.w);
+        if (w.kind == WChoice::File) throw Error("--w FILE names one field; a series takes w = a, b or Da");
+        auto frames = std::make_shared<const SeriesFrames>(inputFrames(in));
+        const ReaderOptions ro = readerOptions(in);
+        if (w.kind == WChoice::Material) timeDerivativeStencil(frames->axis, 0);  // a single snapshot has no dv/dt
+        s.lattice = frames->lattice;
+        s.times = frames->axis;
+        s.step = [frames, ro, w, progress](std::size_t k) {
+            return readerScene(stepReader(*frames, ro, k), frames->paths[k], w,
+                               w.kind == WChoice::Material ? stepTimeDerivative(*frames, ro, k) : ReaderFactory{}, progress);
+        };
+        return s;
+    }
     if (isContainerInput(in)) {
         s.container = std::make_shared<const PvbFile>(in.input);
         return s;
     }
+    if (WChoice::parse(in.w).kind == WChoice::Material)
+        throw Error("w = Da needs a time series (a series container or --series snapshots): dv/dt comes from the "
+                    "neighbouring steps");
     ReaderFactory open = inputFactory(in, timeSeries);
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
@@ -70,11 +102,14 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
 
 Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress) {
     if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
+    if (w.kind == WChoice::Material && !openW)
+        throw Error("w = Da needs a time series (a series container or --series snapshots): dv/dt comes from the "
+                    "neighbouring steps");
     Scene s;
     s.lattice = open()->lattice();
     s.fields = [open, name, w, openW] {
         auto v = open();
-        auto user = w.kind == WChoice::File ? openW() : nullptr;
+        auto user = w.readsSecond() ? openW() : nullptr;
         return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get()));
     };
     s.convert = [open, name, w, openW, progress](double radius) {

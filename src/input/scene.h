@@ -7,8 +7,13 @@
 
 namespace pv {
 
+class PvbSeries;
+
 // Whether the input names a .pvb container (and not a data set).
 bool isContainerInput(const InputOptions& in);
+
+// The scene of a series container: its times, and step k's container opened when a frame shows it.
+Scene seriesScene(std::shared_ptr<const PvbSeries> series);
 
 // What the converter gets for this input at mask dilation `radius` (0: one voxel): w and its reader, provenance.
 ConvertOptions convertOptions(const InputOptions& in, double radius);

@@ -7,6 +7,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <optional>
 
 #include "container/pvb_file.h"
 #include "container/sparse_source.h"
@@ -46,7 +48,9 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
-    Scene scene;
+    Scene series;  // a time series' scene (times and step opener); empty for a single field
+    std::size_t step = 0;
+    Scene scene;   // what renders: the single field, or the series' current step
     RendererOptions opt;
     std::string backend;
     std::unique_ptr<VulkanRenderer> vk;
@@ -73,7 +77,26 @@ struct FrameRenderer::Impl {
         if (opt.log) opt.log(line);
     }
 
+    // A step read ahead (prefetch): its scene, the worker decoding its bricks and the flag that stops it.
+    struct Ahead {
+        std::size_t step = 0;
+        Scene scene;
+        std::shared_ptr<std::atomic<bool>> stop;
+        std::future<void> job;
+    };
+    std::optional<Ahead> ahead;
+    void dropAhead() {
+        if (!ahead) return;
+        ahead->stop->store(true);
+        if (ahead->job.valid()) ahead->job.wait();
+        ahead.reset();
+    }
+    // The leaves of `next` at the places of this step's resident bricks (the current view's), then the rest.
+    std::vector<std::size_t> aheadOrder(const PvbFile& next) const;
+
     void chooseBackend();
+    // Makes step k the scene; what the previous step held resident is released first.
+    void selectStep(std::size_t k);
     void dropResident() {
         sparse.reset();
         cpuPool.reset();
@@ -114,6 +137,12 @@ void FrameRenderer::Impl::chooseBackend() {
 
 FrameRenderer::FrameRenderer(Scene scene, RendererOptions options) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
+    if (scene.step) {
+        if (scene.times.size() == 0) throw Error("internal: a series scene needs its times");
+        m.series = std::move(scene);
+        scene = m.series.step(0);
+        if (scene.step) throw Error("internal: a series step cannot be a series");
+    }
     if (!scene.container && !scene.fields) throw Error("internal: a scene needs a container or fields");
     if (scene.container) scene.lattice = scene.container->info().lattice;
     if (!(options.vramBudgetMiB >= 0 && options.vramBudgetMiB < 1e9))
@@ -126,9 +155,99 @@ FrameRenderer::FrameRenderer(Scene scene, RendererOptions options) : impl_(std::
     m.chooseBackend();
 }
 
-FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::~FrameRenderer() { impl_->dropAhead(); }
+
+std::vector<std::size_t> FrameRenderer::Impl::aheadOrder(const PvbFile& next) const {
+    std::vector<std::size_t> order;
+    std::vector<bool> taken(next.leafCount(), false);
+    if (file) {
+        const auto* leaves = file->mask().tree().getFirstLeaf();
+        const pnanovdb_buf_t buf = maskBuffer(next);
+        auto take = [&](std::size_t i) {
+            const nanovdb::Coord o = leaves[i].origin();
+            int leaf = -1, active = 0;
+            pvk::pv_topo_lookup(buf, pvk::ivec3(o[0], o[1], o[2]), leaf, active);
+            if (leaf >= 0 && !taken[std::size_t(leaf)]) taken[std::size_t(leaf)] = true, order.push_back(std::size_t(leaf));
+        };
+        if (pager) {
+            const std::vector<std::int32_t>& table = pager->pageTable();
+            for (std::size_t i = 0; i < table.size(); ++i)
+                if (table[i] >= 0) take(i);
+        } else {
+            for (std::size_t i = 0; i < file->leafCount(); ++i) take(i);
+        }
+    }
+    for (std::size_t i = 0; i < taken.size(); ++i)
+        if (!taken[i]) order.push_back(i);
+    return order;
+}
+
+void FrameRenderer::prefetch(double time) {
+    Impl& m = *impl_;
+    if (!m.series.step) return;
+    const std::size_t k = m.series.times.nearest(time);
+    if (k == m.step || (m.ahead && m.ahead->step == k)) return;
+    m.dropAhead();
+    Scene next = m.series.step(k);
+    if (!next.container) return;  // dense input: its fields are derived when shown
+    Impl::Ahead a;
+    a.step = k;
+    a.stop = std::make_shared<std::atomic<bool>>(false);
+    auto file = next.container;
+    a.scene = std::move(next);
+    const std::uint64_t bytes = std::uint64_t(m.opt.hostCacheMiB * double(1 << 20));
+    a.job = std::async(std::launch::async, [file, order = m.aheadOrder(*file), bytes, stop = a.stop] {
+        try {
+            file->prefetch(order, bytes, stop.get());
+        } catch (const Error&) {
+            // A damaged brick is reported when the step is shown and reads it itself.
+        }
+    });
+    m.log("step " + std::to_string(k) + ": reading ahead up to " + std::to_string(bytes >> 20) + " MiB of its bricks");
+    m.ahead = std::move(a);
+}
+
+std::size_t FrameRenderer::prefetchedBricks() const {
+    const Impl& m = *impl_;
+    if (m.ahead && m.ahead->scene.container) return m.ahead->scene.container->prefetchedBricks();
+    return m.file ? m.file->prefetchedBricks() : 0;
+}
+
+void FrameRenderer::Impl::selectStep(std::size_t k) {
+    if (k == step) return;
+    const auto t = Clock::now();
+    dropResident();
+    fields.reset();
+    dense.reset();
+    mask.reset();
+    file.reset();
+    fileRadius = 0;
+    maskRadius = 0;
+    maskRate = -1;
+    Scene next;
+    if (ahead && ahead->step == k) {
+        ahead->stop->store(true);  // what it has decoded so far stays with the file
+        if (ahead->job.valid()) ahead->job.wait();
+        next = std::move(ahead->scene);
+        log("step " + std::to_string(k) + ": " + std::to_string(next.container ? next.container->prefetchedBricks() : 0) +
+            " bricks read ahead");
+        ahead.reset();
+    } else {
+        dropAhead();
+        next = series.step(k);
+    }
+    if (next.container) next.lattice = next.container->info().lattice;
+    if (!next.lattice.sameAs(scene.lattice))
+        throw Error("step " + std::to_string(k) + " of the series is not on the lattice of its other steps");
+    scene = std::move(next);
+    file = scene.container;
+    step = k;
+    log("step " + std::to_string(k) + " (t = " + fmt("%g", series.times.times()[k]) + ") opened in " + fmt("%.3f s", since(t)));
+}
 
 const Lattice& FrameRenderer::lattice() const { return impl_->scene.lattice; }
+const TimeAxis* FrameRenderer::times() const { return impl_->series.step ? &impl_->series.times : nullptr; }
+std::size_t FrameRenderer::step() const { return impl_->step; }
 
 double FrameRenderer::maxRadius() const {
     const Impl& m = *impl_;
@@ -159,6 +278,9 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    if (series.step) selectStep(o.time ? series.times.nearest(*o.time) : 0);
+    else if (o.time)
+        throw Error("--time picks a step of a time series; this input is a single field (no time axis)");
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;

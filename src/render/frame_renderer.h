@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/grid.h"
+#include "core/time_axis.h"
 #include "render/brick_pager.h"
 #include "render/image.h"
 #include "render/memory_budget.h"
@@ -29,6 +30,10 @@ struct Scene {
     // `radius`. Conversion is the converter's job, a layer this library does not link; the front end that opened
     // the input hands it in (src/input does). Null keeps dense inputs on the CPU backend.
     std::function<std::shared_ptr<const PvbFile>(double radius)> convert;
+    // A time series: its stored times, and the scene of step k (a container, or fields) opened when a frame asks
+    // for that step's time. Only one step is resident at a time, so a series' memory is one step's.
+    TimeAxis times;
+    std::function<Scene(std::size_t k)> step;
 };
 
 struct RendererOptions {
@@ -70,7 +75,9 @@ public:
 
     // Renders one frame. What the previous frame made resident (fields, mask, decoded or uploaded bricks, the
     // pager's pool) stays so unless this frame needs more: a wider radius on dense input recomputes the mask
-    // (and the device's container), a new image size that changes the memory plan re-plans the pool.
+    // (and the device's container), a new image size that changes the memory plan re-plans the pool. A series
+    // renders the step stored nearest to frame.time (the first without one); another step replaces what is
+    // resident. A time asked of a scene without a time axis is refused.
     Frame render(const RenderOptions& frame);
 
     // Progressive refinement (render/progressive.h): renders only the pixels of `subset` into `into`, a frame-sized
@@ -78,7 +85,18 @@ public:
     // gets the bytes render() gives it, so the passes of a subset schedule add up to render()'s frame exactly.
     FrameStats renderInto(const RenderOptions& frame, const PixelSubset& subset, Image& into);
 
+    // A series: starts reading the bricks of the step stored nearest to `time` on a worker thread, at most the host
+    // cache's size of them, those where this step's frame needed its own first; a later frame of that step then finds
+    // them decoded. Another prefetch, or a frame of another step, drops what was read ahead. Nothing for a single
+    // field, the step shown, or dense input.
+    void prefetch(double time);
+    // Bricks read ahead and not yet used (tests, the viewer's overlay).
+    std::size_t prefetchedBricks() const;
+
     const Lattice& lattice() const;
+    // The series' stored times (null for a single field) and the step the last frame rendered.
+    const TimeAxis* times() const;
+    std::size_t step() const;
     // The widest tube radius a frame may ask for: a container's mask dilation; unbounded for dense input.
     double maxRadius() const;
     // The radius a frame with radius 0 gets: a container's own, else one voxel.

@@ -24,7 +24,7 @@ bool RenderOptions::operator==(const RenderOptions& o) const {
            skip == o.skip && spheres == o.spheres && dvr == o.dvr && dvrOpacity == o.dvrOpacity &&
            dvrColormap == o.dvrColormap && colorBy == o.colorBy && colormap == o.colormap && colorRange == o.colorRange &&
            showCores == o.showCores && showBifurcations == o.showBifurcations && minStrength == o.minStrength &&
-           contextMax == o.contextMax;
+           contextMax == o.contextMax && time == o.time;
 }
 
 const char* colormapName(int id) { return id >= 0 && id < pvk::PV_CMAP_COUNT ? kColormaps[id] : "unknown"; }

@@ -34,6 +34,7 @@ struct RenderOptions {
     // rotation's swirling strength), so the range follows the data's own scale.
     std::optional<std::array<double, 2>> colorRange;
     bool showCores = true, showBifurcations = true;
+    std::optional<double> time;  // a series' step: the one stored nearest to this time (none: the first)
     bool quiet = true;       // no progress line
 
     // Whether two frames are the same (a viewer restarts refinement on any change); `quiet` does not count.
