@@ -18,8 +18,9 @@ void defineConvert(py::module_& m) {
            const py::object& w, double radius, const std::string& nan, int level, const py::object& dims, double time,
            const std::string& array, bool progress) {
             if (nan != "refuse" && nan != "zero") throw pv::Error("nan must be refuse or zero, got '" + nan + "'");
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
-            if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
+            FieldInput f = fieldInput(v, {spacing, origin, w, dims, py::none(), array});
+            if (f.kind == FieldInput::Opened || f.series) throw pv::Error("convert needs a field, not an opened container");
+            f.in.time = time;  // the tornado's parameter
             pv::ConvertOptions o;
             if (f.kind == FieldInput::Name) {
                 o = pv::convertOptions(f.in, radius);

@@ -3,8 +3,10 @@
 #include <pybind11/pybind11.h>
 
 #include "container/box_fields.h"
+#include "core/error.h"
 #include "core/extract.h"
 #include "core/line_pieces.h"
+#include "core/line_tracks.h"
 #include "core/mask.h"
 #include "core/vtk_write.h"
 #include "input/scene.h"
@@ -23,8 +25,10 @@ struct Lines {
     py::array_t<std::int32_t> cls;
     py::array_t<float> swirl, residual;
     py::array_t<bool> closed;
+    py::array_t<std::int64_t> track;  // per line; -1 outside a time series
+    py::object time;                  // the step's time, None for a single field
 
-    explicit Lines(pv::ExtractResult r) : result(std::move(r)) {
+    explicit Lines(pv::ExtractResult r, py::object t = py::none()) : result(std::move(r)), time(std::move(t)) {
         std::size_t n = 0;
         for (const auto& l : result.lines) n += l.points.size();
         const std::size_t L = result.lines.size();
@@ -34,6 +38,8 @@ struct Lines {
         swirl = py::array_t<float>(py::ssize_t(n));
         residual = py::array_t<float>(py::ssize_t(n));
         closed = py::array_t<bool>(py::ssize_t(L));
+        track = py::array_t<std::int64_t>(py::ssize_t(L));
+        auto tr = track.mutable_unchecked<1>();
         auto p = points.mutable_unchecked<2>();
         auto o = offsets.mutable_unchecked<1>();
         auto c = cls.mutable_unchecked<1>();
@@ -45,6 +51,7 @@ struct Lines {
             const pv::PolyLine& l = result.lines[i];
             o(py::ssize_t(i)) = q;
             cl(py::ssize_t(i)) = l.closed;
+            tr(py::ssize_t(i)) = l.track;
             for (std::size_t k = 0; k < l.points.size(); ++k, ++q) {
                 for (int a = 0; a < 3; ++a) p(q, a) = l.points[k][std::size_t(a)];
                 c(q) = l.cls[k];
@@ -58,7 +65,7 @@ struct Lines {
 
 // What `pvcast extract` does for each kind of input, with the per-point swirl threshold after it.
 pv::ExtractResult extractInput(const FieldInput& f, const pv::ExtractOptions& eo) {
-    std::shared_ptr<const pv::PvbFile> file = f.file;
+    std::shared_ptr<const pv::PvbFile> file = selectedContainer(f);
     if (f.kind == FieldInput::Name && pv::isContainerInput(f.in)) file = std::make_shared<const pv::PvbFile>(f.in.input);
     if (file) return pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
     pv::FieldSet fs;
@@ -85,6 +92,9 @@ void defineExtract(py::module_& m) {
         .def_readonly("swirl", &Lines::swirl)
         .def_readonly("residual", &Lines::residual)
         .def_readonly("closed", &Lines::closed)
+        .def_readonly("track_id", &Lines::track, "per line: the id it shares with the line it continues in the step "
+                                                 "before (extract_all_times), -1 outside a time series")
+        .def_readonly("time", &Lines::time, "the step's time (a time series), None for a single field")
         .def_property_readonly("faces_tested", [](const Lines& l) { return l.result.facesTested; })
         .def_property_readonly("faces_kept", [](const Lines& l) { return l.result.facesKept; })
         .def_property_readonly("face_points", [](const Lines& l) { return l.result.facePoints; })
@@ -104,7 +114,7 @@ void defineExtract(py::module_& m) {
     m.def(
         "extract",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, double time, const std::string& array) {
+           double tolerance, double minSwirl, const py::object& dims, const py::object& time, const std::string& array) {
             FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
             pv::ExtractOptions eo;
             eo.tolerance = tolerance;
@@ -118,16 +128,46 @@ void defineExtract(py::module_& m) {
         },
         py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
         py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",
+        py::arg("dims") = py::none(), py::arg("time") = py::none(), py::arg("array") = "",
         R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
    derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input; dims, time and
    array as its --dims, --time, --array), or a Container from pvcast.open (extracted slab by slab).
+time: a series container's step, the one stored nearest to it (default: the first); the tornado's parameter.
 spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
 w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
 tolerance: the relative residual at which subdivision stops (--tolerance).
 min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).)");
+
+    m.def(
+        "extract_all_times",
+        [](const py::object& v, double tolerance, double minSwirl) {
+            FieldInput f = fieldInput(v, {py::none(), py::none(), py::none(), py::none(), py::none(), ""});
+            if (!f.series) throw pv::Error("extract_all_times needs a series container (pvcast.open of a series index)");
+            std::vector<std::pair<double, pv::ExtractResult>> steps;
+            {
+                py::gil_scoped_release release;
+                pv::ExtractOptions eo;
+                eo.tolerance = tolerance;
+                std::vector<pv::PolyLine> prev;
+                long long next = 0;
+                for (std::size_t k = 0; k < f.series->size(); ++k) {
+                    auto file = f.series->openStep(k);
+                    pv::ExtractResult r = pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
+                    pv::keepSwirling(r.lines, minSwirl);
+                    pv::assignTracks(prev, r.lines, f.series->lattice(), next);
+                    prev = r.lines;
+                    steps.emplace_back(f.series->axis().times()[k], std::move(r));
+                }
+            }
+            py::list out;
+            for (auto& [t, r] : steps) out.append(Lines(std::move(r), py::float_(t)));
+            return out;
+        },
+        py::arg("v"), py::kw_only(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
+        R"(The lines of every step of a series container, as `pvcast extract --all-times` writes them: a list of Lines
+(one per step, each with its .time), whose track_id follows each line to the step after where it continues.)");
 }
 
 }  // namespace pvpy

@@ -80,11 +80,28 @@ pv::ReaderFactory FieldInput::openW() const {
     return [m] { return pv::openMemoryVolume(m); };
 }
 
+std::shared_ptr<const pv::PvbFile> selectedContainer(const FieldInput& f) {
+    if (!f.series) {
+        if (f.time && f.file) throw pv::Error("time picks a step of a time series; this container is a single field");
+        return f.file;
+    }
+    return f.series->openStep(f.time ? f.series->axis().nearest(*f.time) : 0);
+}
+
 FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
     FieldInput f;
+    if (!args.time.is_none()) {
+        try {
+            f.time = args.time.cast<double>();
+        } catch (const py::cast_error&) {
+            throw pv::Error("time must be a number; got " + std::string(py::repr(args.time)));
+        }
+    }
     if (py::isinstance<Container>(v)) {
+        const Container& c = v.cast<const Container&>();
         f.kind = FieldInput::Opened;
-        f.file = v.cast<const Container&>().file;
+        f.file = c.file;
+        f.series = c.series;
         return f;
     }
     if (py::isinstance<py::str>(v)) {
@@ -92,7 +109,7 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
         f.in.input = v.cast<std::string>();
         if (!args.w.is_none()) {
             if (!py::isinstance<py::str>(args.w))
-                throw pv::Error("w must be 'a', 'b' or a file name when v names a data set or file");
+                throw pv::Error("w must be 'a', 'b', 'Da' or a file name when v names a data set or file");
             f.in.w = args.w.cast<std::string>();
         }
         if (!args.dims.is_none()) {
@@ -103,17 +120,23 @@ FieldInput fieldInput(const py::object& v, const FieldArgs& args) {
         }
         if (!args.spacing.is_none()) f.in.spacing = vec3(args.spacing, "spacing");
         if (!args.origin.is_none()) f.in.origin = vec3(args.origin, "origin");
-        f.in.time = args.time;
+        if (f.time) f.in.time = *f.time, f.in.timeGiven = true;
         f.in.array = args.array;
         f.wChoice = pv::WChoice::parse(f.in.w);
+        if (!pv::findGenerator(f.in.input) && pv::isPvbSeries(f.in.input))
+            f.series = std::make_shared<const pv::PvbSeries>(f.in.input);
+        else pv::checkTimeAllowed(f.in);
         return f;
     }
+    if (f.time) throw pv::Error("time picks a step of a time series (a series container); an array is a single field");
     py::array a = vectorArray(v, "v");
     const pv::Lattice L = arrayLattice(a, args.spacing, args.origin);
     f.keepV = a;
     f.v = volumeOf(a, L, "v");
     if (args.w.is_none() || py::isinstance<py::str>(args.w)) {
         const std::string w = args.w.is_none() ? "a" : args.w.cast<std::string>();
+        if (w == "Da")
+            throw pv::Error("w = Da needs a time series (a series container): an array holds one time, so dv/dt is not known");
         if (w != "a" && w != "b") throw pv::Error("w must be 'a', 'b' or an array shaped like v; got '" + w + "'");
         f.wChoice = pv::WChoice::parse(w);
         return f;

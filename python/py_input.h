@@ -5,9 +5,11 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 #include "converter/memory_reader.h"
 #include "input/input.h"
 
@@ -15,9 +17,11 @@ namespace pvpy {
 
 namespace py = pybind11;
 
-// An opened .pvb (pvcast.open): rendered paged out of core through the frame API, or extracted slab by slab.
+// An opened .pvb (pvcast.open): rendered paged out of core through the frame API, or extracted slab by slab. A series
+// index opens as a series: `file` is then its first step, and a time picks the step a frame or extract shows.
 struct Container {
     std::shared_ptr<const pv::PvbFile> file;
+    std::shared_ptr<const pv::PvbSeries> series;
     std::string path;
 };
 
@@ -29,6 +33,8 @@ struct FieldInput {
     pv::WChoice wChoice;
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
     std::shared_ptr<const pv::PvbFile> file;  // Opened
+    std::shared_ptr<const pv::PvbSeries> series;  // Opened, or named: a series container
+    std::optional<double> time;   // the time keyword: a series' step (nearest), or the tornado's parameter
 
     pv::ReaderFactory openV() const;
     pv::ReaderFactory openW() const;  // null unless w is an array
@@ -37,9 +43,12 @@ struct FieldInput {
 // Geometry and w keywords shared by extract, render and convert.
 struct FieldArgs {
     py::object spacing, origin, w, dims;
-    double time = 0;
+    py::object time;  // None, or a number: the step of a series stored nearest to it, or the tornado's parameter
     std::string array;
 };
+
+// The container of the step f.time selects (the first without one): f's own, or its series' step.
+std::shared_ptr<const pv::PvbFile> selectedContainer(const FieldInput& f);
 
 // Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with its
 // keywords; throws pv::Error with the message Python shows.

@@ -27,6 +27,7 @@ py::array_t<std::uint8_t> imageArray(pv::Image&& img) {
 }
 
 pv::Scene sceneOf(const FieldInput& f, bool progress) {
+    if (f.kind == FieldInput::Opened && f.series) return pv::seriesScene(f.series);
     if (f.kind == FieldInput::Opened) {
         pv::Scene s;
         s.container = f.file;
@@ -46,7 +47,10 @@ public:
         renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), o);
     }
 
-    py::array_t<std::uint8_t> render(const pv::RenderOptions& ro) {
+    // `time`: the frame's step of a series (the nearest stored); without one, the time the session was opened with.
+    py::array_t<std::uint8_t> render(pv::RenderOptions ro, const py::object& time = py::none()) {
+        if (!time.is_none()) ro.time = time.cast<double>();
+        else if (renderer_->times() && input_.time) ro.time = input_.time;
         pv::Frame f;
         {
             py::gil_scoped_release release;
@@ -191,7 +195,7 @@ const pv::RendererOptions kRenderer;
     }
 #define PV_RENDERER_ARGS                                                                                              \
     py::arg("spacing") = py::none(), py::arg("origin") = py::none(), py::arg("w") = py::none(),                      \
-        py::arg("dims") = py::none(), py::arg("time") = 0.0, py::arg("array") = "",                                  \
+        py::arg("dims") = py::none(), py::arg("time") = py::none(), py::arg("array") = "",                           \
         py::arg("backend") = kRenderer.backend, py::arg("device") = kRenderer.device,                                \
         py::arg("vram_budget") = kRenderer.vramBudgetMiB, py::arg("host_cache") = kRenderer.hostCacheMiB,            \
         py::arg("progress") = false
@@ -199,8 +203,17 @@ const pv::RendererOptions kRenderer;
 }  // namespace
 
 void defineRender(py::module_& m) {
-    py::class_<Container>(m, "Container", "An opened .pvb container (pvcast.open).")
+    py::class_<Container>(m, "Container", "An opened .pvb container (pvcast.open), or a time series of them.")
         .def_property_readonly("path", [](const Container& c) { return c.path; })
+        .def_property_readonly("times", [](const Container& c) {
+            return c.series ? py::tuple(py::cast(c.series->axis().times())) : py::tuple();
+        }, "a series' stored times, one per step (empty for a single container)")
+        .def_property_readonly("steps", [](const Container& c) { return c.series ? c.series->size() : std::size_t(1); })
+        .def("step_path", [](const Container& c, std::size_t k) {
+            if (!c.series) throw pv::Error("step_path: this container is a single field");
+            if (k >= c.series->size()) throw pv::Error("step_path: the series has " + std::to_string(c.series->size()) + " steps");
+            return c.series->stepPath(k);
+        }, py::arg("k"), "the file of step k's container")
         .def_property_readonly("dims", [](const Container& c) {
             const auto& d = c.file->info().lattice.dims;
             return py::make_tuple(d[0], d[1], d[2]);
@@ -223,14 +236,19 @@ void defineRender(py::module_& m) {
         "open",
         [](const std::string& path) {
             py::gil_scoped_release release;
-            return Container{std::make_shared<const pv::PvbFile>(path), path};
+            if (pv::isPvbSeries(path)) {
+                auto series = std::make_shared<const pv::PvbSeries>(path);
+                return Container{series->openStep(0), series, path};
+            }
+            return Container{std::make_shared<const pv::PvbFile>(path), nullptr, path};
         },
-        py::arg("path"), "Opens a .pvb container: its mask is read now, its bricks when a frame or extract needs them.");
+        py::arg("path"), "Opens a .pvb container, or a series index (then .times lists its steps, and time= picks one): "
+                         "its mask is read now, its bricks when a frame or extract needs them.");
 
     py::class_<Renderer>(m, "Renderer", R"(A rendering session over one field (as pvcast.render takes it): frames
 after the first reuse what is resident (fields, mask, decoded bricks, the pager's pool).)")
         .def(py::init([](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-                         const py::object& dims, double time, const std::string& array, const std::string& backend,
+                         const py::object& dims, const py::object& time, const std::string& array, const std::string& backend,
                          const std::string& device, double vram, double cache, bool progress) {
                  return std::make_unique<Renderer>(v, FieldArgs{spacing, origin, w, dims, time, array},
                                                    rendererOptions(backend, device, vram, cache, progress));
@@ -238,8 +256,13 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
              py::arg("v"), py::kw_only(), PV_RENDERER_ARGS)
         .def(
             "render",
-            [](Renderer& r, PV_FRAME_PARAMS) { return r.render(renderOptions(PV_FRAME_VALUES)); },
-            py::kw_only(), PV_FRAME_ARGS, "One frame as an (H, W, 4) uint8 array, the pixels `pvcast render` writes.")
+            [](Renderer& r, PV_FRAME_PARAMS, const py::object& time) { return r.render(renderOptions(PV_FRAME_VALUES), time); },
+            py::kw_only(), PV_FRAME_ARGS, py::arg("time") = py::none(),
+            "One frame as an (H, W, 4) uint8 array, the pixels `pvcast render` writes; time: a series' step (the one "
+            "stored nearest to it; default: the session's time, else the first).")
+        .def_property_readonly("times", [](const Renderer& r) {
+            return r.frames().times() ? py::tuple(py::cast(r.frames().times()->times())) : py::tuple();
+        })
         .def_property_readonly("stats", &Renderer::stats, "What the last frame did (backend, device, seconds, ...).")
         .def_property_readonly("backend", [](const Renderer& r) { return r.frames().backend(); })
         .def_property_readonly("device", [](const Renderer& r) { return r.frames().deviceName(); });
@@ -247,7 +270,7 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
     m.def(
         "render",
         [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           const py::object& dims, double time, const std::string& array, const std::string& backend,
+           const py::object& dims, const py::object& time, const std::string& array, const std::string& backend,
            const std::string& device, double vram, double cache, bool progress, PV_FRAME_PARAMS) {
             pv::RenderOptions ro = renderOptions(PV_FRAME_VALUES);
             Renderer r(v, FieldArgs{spacing, origin, w, dims, time, array},
@@ -257,7 +280,8 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
         py::arg("v"), py::kw_only(), PV_RENDERER_ARGS, PV_FRAME_ARGS,
         R"(One frame of v (an array, a name or a Container, as pvcast.extract takes it) as an (H, W, 4) uint8 array,
 equal to the PNG `pvcast render` writes with the same options. A Container is paged out of core within
-vram_budget MiB (0: the backend's default), as the CLI's --vram-budget. The frame keywords are render's flags
+vram_budget MiB (0: the backend's default), as the CLI's --vram-budget. time: a series' step (the one stored nearest
+to it), or the tornado's parameter, as --time. The frame keywords are render's flags
 with underscores (camera_position, dvr_opacity, color_by, color_range, ...; camera: a .pvcc file, as --camera;
 show: "cores", "bifurcations", "cores,bifurcations" or "none", as --show).)");
 

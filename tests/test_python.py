@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
-ctest runs one group per test (python.lines, python.images, python.convert, python.errors) with PYTHONPATH at
+ctest runs one group per test (python.lines, python.images, python.convert, python.errors, python.series) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
 import os
@@ -266,7 +266,63 @@ def test_errors():
     expect_error(lambda: pvcast.generate("nope"), cli_error("generate", "nope", "-o", os.path.join(d, "x.raw")))
 
 
-TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors}
+def test_series():
+    d = workdir("py-series")
+    # The tornado at three values of its time parameter, converted by the CLI as a series with w = Da.
+    for k in range(3):
+        cli("generate", "tornado", "--dims", 24, 24, 24, "--time", 20 * k, "-o", os.path.join(d, "t%d.nhdr" % k))
+    idx = os.path.join(d, "t.pvb")
+    cli("convert", os.path.join(d, "t*.nhdr"), "--series", "--dt", 20, "--w", "Da", "-o", idx)
+    c = pvcast.open(idx)
+    assert c.times == (0.0, 20.0, 40.0) and c.steps == 3, c.times
+    assert "w: Da" in c.provenance
+    # extract(time=): the step nearest to it, the CLI's lines.
+    ref = os.path.join(d, "cli-19.vtk")
+    cli("extract", idx, "--time", 19, "-o", ref)
+    lines = pvcast.extract(c, time=19)
+    assert Lines.from_module(lines).canonical() == read_vtk_lines(ref).canonical()
+    assert lines.time is None and (lines.track_id == -1).all()
+    # render(time=) and one Renderer over several steps give the CLI's pixels of each.
+    frame = dict(width=64, height=48, backend="cpu")
+    r = pvcast.Renderer(c, backend="cpu")
+    for t in (40, 0, 20):
+        png = os.path.join(d, "cli-%d.png" % t)
+        cli("render", idx, "--time", t, "--width", 64, "--height", 48, "--backend", "cpu", "-o", png)
+        want = pvcast.read_png(png)
+        assert np.array_equal(pvcast.render(c, time=t, **frame), want), t
+        assert np.array_equal(r.render(time=t, width=64, height=48), want), t
+    assert r.times == (0.0, 20.0, 40.0)
+    # A session opened at a time renders that step by default; a name works as the container does.
+    assert np.array_equal(pvcast.Renderer(idx, time=20, backend="cpu").render(width=64, height=48),
+                          pvcast.read_png(os.path.join(d, "cli-20.png")))
+    # extract_all_times: one Lines per step with its time, tracks as `extract --all-times` writes them.
+    steps = pvcast.extract_all_times(c)
+    assert [s.time for s in steps] == [0.0, 20.0, 40.0]
+    out = os.path.join(d, "all.vtk")
+    cli("extract", idx, "--all-times", "-o", out)
+    ids = {}  # the module's track id -> the CLI's: the same lines make the same tracks, whatever their numbers
+    for k, s in enumerate(steps):
+        mine = read_vtk_lines(os.path.join(d, "all-%05d.vtk" % k))
+        assert Lines.from_module(s).canonical() == mine.canonical(), k
+        assert (s.track_id >= 0).all() and len(set(s.track_id.tolist())) == len(s)
+        theirs = mine.tracks()
+        for line, t in Lines.from_module(s).tracks().items():
+            assert ids.setdefault(t, theirs[line]) == theirs[line], (k, t)
+    assert len(set(ids.values())) == len(ids)
+    # Lines that continue keep their ids (the tornado's core does; many of its short pieces split or vanish).
+    kept = len(set(steps[0].track_id.tolist()) & set(steps[1].track_id.tolist()))
+    assert 0 < kept <= len(steps[1]), (kept, len(steps[1]))
+    # Errors in the CLI's words.
+    msg = cli_error("render", idx, "--time", 50, "-o", os.path.join(d, "x.png"))
+    expect_error(lambda: pvcast.render(c, time=50, backend="cpu"), msg)
+    expect_error(lambda: pvcast.extract(c, time=-5), cli_error("extract", idx, "--time", -5, "-o", os.path.join(d, "x.vtk")))
+    v, spacing, origin = pvcast.generate("moving-center", dims=(8, 8, 8))
+    expect_error(lambda: pvcast.extract(v, w="Da"),
+                 "w = Da needs a time series (a series container): an array holds one time, so dv/dt is not known")
+
+
+TESTS = {"lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert, "errors": test_errors,
+         "series": test_series}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -42,8 +42,9 @@ def cli_error(*args):
 class Lines:
     """Polylines as lists of point indices into float32 points, with per-point class, swirl and residual."""
 
-    def __init__(self, points, cells, closed, cls, swirl, residual):
+    def __init__(self, points, cells, closed, cls, swirl, residual, track=None):
         self.points = np.asarray(points, dtype=np.float32).reshape(-1, 3)
+        self.track = None if track is None else np.asarray(track, dtype=np.int64)  # per point: its line's track id
         self.cells = [list(c) for c in cells]
         self.closed = list(closed)
         self.cls = np.asarray(cls, dtype=np.int32)
@@ -55,7 +56,8 @@ class Lines:
         """From a pvcast.Lines."""
         o = l.offsets
         cells = [list(range(o[i], o[i + 1])) for i in range(len(o) - 1)]
-        return Lines(l.points, cells, l.closed, l.line_class, l.swirl, l.residual)
+        track = np.repeat(l.track_id, np.diff(o)) if (l.track_id >= 0).any() else None
+        return Lines(l.points, cells, l.closed, l.line_class, l.swirl, l.residual, track)
 
     def canonical(self):
         """Each line as a tuple of (point, class, swirl, residual), in one direction and, for a loop, from its
@@ -72,6 +74,16 @@ class Lines:
                 r = s[::-1]
             out.append((closed, tuple(min(s, r))))
         return sorted(out)
+
+    def tracks(self):
+        """The track id of each line, keyed by the line's canonical form (a time series' lines carry ids)."""
+        keys = [k for k in self.canonical()]
+        ids = {}
+        for c, closed in zip(self.cells, self.closed):
+            one = Lines(self.points, [c], [closed], self.cls, self.swirl, self.residual).canonical()[0]
+            ids[one] = int(self.track[c[0]])
+        assert len(ids) == len(keys)
+        return ids
 
     def segments(self):
         """Unordered point pairs of every segment (a loop's closing one too) and lone points, as a sorted list."""
@@ -168,7 +180,7 @@ def read_vtk_lines(path):
         else:
             i += 1
     return Lines(points, cells, closed, data.get("class", []), data.get("swirling_strength", []),
-                 data.get("residual", []))
+                 data.get("residual", []), data.get("track_id"))
 
 
 # The exact PV lines (DESIGN.md section 3), as point + direction in world coordinates.
