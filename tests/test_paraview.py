@@ -18,7 +18,34 @@ ranks = load_plugin(plugin, globals())
 
 with open(os.path.join(work, "cases.json")) as f:
     cases = json.load(f)
+def save_ranks(src, name, time=None):
+    if time is None:
+        src.UpdatePipeline()
+    else:
+        src.UpdatePipeline(time)
+    for r in range(ranks):
+        save(servermanager.Fetch(src, r) if ranks > 1 else servermanager.Fetch(src), os.path.join(work, "%s-rank%d.vtp" % (name, r)))
+
+
 for c in cases:
+    if c["kind"] == "filter-da":  # time-varying image data: PVLines asks for the neighbouring steps itself
+        reader = XMLImageDataReader(FileName=c["frames"])  # a file series, timed by its index
+        reader.PointArrayStatus = ["v"]
+        assert list(reader.TimestepValues) == c["times"], reader.TimestepValues
+        src = PVLines(Input=reader)
+        src.Vectors = ["POINTS", "v"]
+        src.W = "Da"
+        for k, t in enumerate(c["times"]):
+            save_ranks(src, "%s-t%d" % (c["name"], k), t)
+        continue
+    if c["kind"] == "series-reader":
+        src = OpenDataFile(c["pvb"])
+        assert src.GetXMLName() == "PVBReader", src.GetXMLName()
+        with open(os.path.join(work, c["name"] + "-times.txt"), "w") as f:
+            f.write(" ".join(repr(t) for t in src.TimestepValues) + "\n")
+        for k, t in enumerate(c["times"]):
+            save_ranks(src, "%s-t%d" % (c["name"], k), t)
+        continue
     if c["kind"] == "filter":
         reader = XMLImageDataReader(FileName=[c["vti"]])
         reader.PointArrayStatus = c["arrays"]

@@ -5,7 +5,12 @@ On Stuart (w = a) and the moving center (w = b, and w = a second point array: it
 run along z and so cross every rank boundary of the Z-slab split: the union of the ranks' lines equals the CLI's
 segment for segment, joined at the shared end points they are the CLI's lines, each rank read only its slab plus
 the ghost planes PVLines asked for, and every point lies within 0.01 voxel of the exact line. The reader's lines
-equal `pvcast extract` on the same container. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
+equal `pvcast extract` on the same container. Time: PVLines with W = Da on a file series of the unsteady moving center
+(v = (-y + t/2 - 1, x + t/2 - 1, 1) at t = 0 .. 4, one .vti per t, which ParaView's file series reader times 0 .. 4) asks
+for the neighbouring steps and finds the exact line x = 3/2 - t/2, y = t/2 - 1/2 at every step, as
+`pvcast extract --series --w Da --time t` does; the reader of a series index
+advertises its times and gives each step's lines with the track ids of `extract --all-times`. Exits 77 (skipped)
+without pvbatch, mpirun or the plugin.
 
 Usage: test_paraview_run.py --ranks N   (PVCAST_CLI and PVCAST_PLUGIN from the environment)
 """
@@ -117,6 +122,27 @@ def main():
     cli("extract", pvb, "-o", ref)
     refs["reader"] = (read_vtk_lines(ref), "stuart", None, STUART)
     cases.append({"kind": "reader", "name": "reader", "pvb": pvb})
+    # A time series: the moving center seen as 3D snapshots, as .vti files in a .pvd, and as a series container.
+    mc_dims, mc_spacing, mc_origin, mc_times = (20, 20, 9), (0.2, 0.2, 0.125), (-1.93, -1.91, 0.0), [0.0, 1.0, 2.0, 3.0, 4.0]
+    frames = []
+    for k, t in enumerate(mc_times):
+        x = mc_origin[0] + mc_spacing[0] * np.arange(mc_dims[0])
+        y = mc_origin[1] + mc_spacing[1] * np.arange(mc_dims[1])
+        Z, Y, X = np.meshgrid(np.zeros(mc_dims[2]), y, x, indexing="ij")
+        v = np.stack([-Y + t / 2 - 1, X + t / 2 - 1, np.ones_like(X)], axis=-1)
+        frames.append(os.path.join(d, "mc-%d.vti" % k))
+        write_vti(frames[-1], mc_dims, mc_spacing, mc_origin, {"v": v})
+    glob = os.path.join(d, "mc-*.vti")
+    series_refs = {}
+    for k, t in enumerate(mc_times):
+        ref = os.path.join(d, "mc-da-%d-cli.vtk" % k)
+        cli("extract", glob, "--series", "--dt", 1, "--array", "v", "--w", "Da", "--time", t, "-o", ref)
+        series_refs[k] = read_vtk_lines(ref)
+    cases.append({"kind": "filter-da", "name": "mc-da", "frames": frames, "times": mc_times})
+    series = os.path.join(d, "mcs.pvb")
+    cli("convert", glob, "--series", "--dt", 1, "--array", "v", "--w", "Da", "-o", series)
+    cli("extract", series, "--all-times", "-o", os.path.join(d, "mcs.vtk"))
+    cases.append({"kind": "series-reader", "name": "mcs", "pvb": series, "times": mc_times})
     with open(os.path.join(d, "cases.json"), "w") as f:
         json.dump(cases, f)
 
@@ -152,6 +178,28 @@ def main():
             assert got[:4] == [0, dims[0] - 1, 0, dims[1] - 1] and owned[:4] == got[:4]
         print("ok %s: %d lines, %d pieces on %d rank(s), max %.2g voxel from the exact lines" %
               (case, len(ref.cells), len(union.cells), ranks, dist))
+    for k, t in enumerate(mc_times):
+        exact = [((1.5 - t / 2, t / 2 - 0.5, 0.0), (0.0, 0.0, 1.0))]
+        union = merge([read_vtp(os.path.join(d, "mc-da-t%d-rank%d.vtp" % (k, r)))[0] for r in range(ranks)])
+        ref = series_refs[k]
+        assert union.segments() == ref.segments(), "mc-da at t = %g: the ranks' segments differ from the CLI's" % t
+        dist = max_voxel_distance(union.points, mc_spacing, exact)
+        assert len(union.points) >= mc_dims[2] and dist < 0.01, "mc-da at t = %g: %d points, %.3g voxel off" % (
+            t, len(union.points), dist)
+    print("ok mc-da: PVLines W = Da at %d times on %d rank(s), every step's line the exact one" % (len(mc_times), ranks))
+    with open(os.path.join(d, "mcs-times.txt")) as f:
+        advertised = [float(x) for x in f.read().split()]
+    assert advertised == mc_times, advertised
+    for k in range(len(mc_times)):
+        mine = merge([read_vtp(os.path.join(d, "mcs-t%d-rank%d.vtp" % (k, r)))[0] for r in range(ranks)])
+        theirs = read_vtk_lines(os.path.join(d, "mcs-%05d.vtk" % k))
+        assert mine.segments() == theirs.segments(), "series reader at step %d" % k
+        _, _, pd = read_vtp(os.path.join(d, "mcs-t%d-rank0.vtp" % k))
+        assert pd.GetPointData().GetArray("track_id") is not None, "no track_id at step %d" % k
+        if ranks == 1:  # one piece tracks the whole line: one id through the series, as the CLI's
+            ids = set(pd.GetPointData().GetArray("track_id").GetValue(i) for i in range(pd.GetNumberOfPoints()))
+            assert ids == set(int(x) for x in theirs.track), (k, ids)
+    print("ok series reader: %d steps advertised and read, with track ids" % len(mc_times))
     _, _, outline = read_vtp(os.path.join(d, "reader-outline.vtp"))
     assert outline.GetNumberOfPoints() == 8 and outline.GetNumberOfCells() == 12
     dims, spacing = lattices["stuart"]

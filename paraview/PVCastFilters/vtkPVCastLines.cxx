@@ -18,6 +18,10 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     cls->SetName("class");
     swirl->SetName("swirling_strength");
     residual->SetName("residual");
+    bool tracked = false;
+    for (const pv::PolyLine& l : lines) tracked = tracked || l.track >= 0;
+    vtkNew<vtkIntArray> track;
+    track->SetName("track_id");
     for (const pv::PolyLine& l : lines) {
         const vtkIdType base = points->GetNumberOfPoints();
         for (std::size_t i = 0; i < l.points.size(); ++i) {
@@ -25,6 +29,7 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
             cls->InsertNextValue(l.cls[i]);
             swirl->InsertNextValue(l.swirl[i]);
             residual->InsertNextValue(l.residual[i]);
+            if (tracked) track->InsertNextValue(int(l.track));
         }
         const vtkIdType n = vtkIdType(l.points.size());
         if (n == 1) {
@@ -41,5 +46,6 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     out->GetPointData()->AddArray(cls);
     out->GetPointData()->AddArray(swirl);
     out->GetPointData()->AddArray(residual);
+    if (tracked) out->GetPointData()->AddArray(track);
     out->GetPointData()->SetActiveScalars("class");
 }

@@ -11,6 +11,7 @@
 #include "core/field_part.h"
 #include "core/line_pieces.h"
 #include "core/mask.h"
+#include "core/time_axis.h"
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkExtentTranslator.h"
@@ -35,7 +36,7 @@ vtkStandardNewMacro(vtkPVLinesFilter);
 namespace {
 
 pv::WChoice::Kind kindOf(const std::string& w) {
-    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : pv::WChoice::File;
+    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : w == "Da" ? pv::WChoice::Material : pv::WChoice::File;
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
@@ -77,7 +78,12 @@ void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
 }  // namespace
 
 vtkPVLinesFilter::vtkPVLinesFilter() {
+    SetNumberOfInputPorts(1);
+    SetNumberOfOutputPorts(1);
     SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::VECTORS);
+    // Playing forward, the next frame's stencil shares two steps with this one's.
+    CacheData = true;
+    NumberOfCacheEntries = 3;
 }
 
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
@@ -93,30 +99,91 @@ int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     return 1;
 }
 
-int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
-    vtkInformation* outInfo = out->GetInformationObject(0);
-    vtkInformation* inInfo = in[0]->GetInformationObject(0);
+int vtkPVLinesFilter::FillOutputPortInformation(int, vtkInformation* info) {
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+    return 1;
+}
+
+void vtkPVLinesFilter::RequestPiece(vtkInformation* inInfo, vtkInformation* outInfo) const {
     using SDDP = vtkStreamingDemandDrivenPipeline;
     inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), GhostLevels());
     // Whole xy planes per piece: each rank then sums the residual scale's planes exactly as one process does.
     inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
+}
+
+vtkTypeBool vtkPVLinesFilter::ProcessRequest(vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out) {
+    const vtkTypeBool r = Superclass::ProcessRequest(request, in, out);
+    if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
+        RequestPiece(in[0]->GetInformationObject(0), out->GetInformationObject(0));
+    return r;
+}
+
+int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
+    vtkInformation* outInfo = out->GetInformationObject(0);
+    vtkInformation* inInfo = in[0]->GetInformationObject(0);
+    using SDDP = vtkStreamingDemandDrivenPipeline;
+    RequestPiece(inInfo, outInfo);
+    // The time shown first; for W = Da its stencil's other steps after it.
+    const bool timed = outInfo->Has(SDDP::UPDATE_TIME_STEP());
+    const double t = timed ? outInfo->Get(SDDP::UPDATE_TIME_STEP()) : 0.0;
+    std::vector<double> times{t};
+    StencilWeights.clear();
+    if (kindOf(W) == pv::WChoice::Material) {
+        const int n = inInfo->Length(SDDP::TIME_STEPS());
+        if (n < 2) {
+            vtkErrorMacro(<< "PVLines: W = Da needs time-varying input (at least 2 time steps); this input has " << n);
+            return 0;
+        }
+        try {
+            const double* steps = inInfo->Get(SDDP::TIME_STEPS());
+            const pv::TimeAxis axis(std::vector<double>(steps, steps + n), "PVLines' input");
+            const std::size_t k = axis.nearest(timed ? t : steps[0]);
+            times[0] = axis.times()[k];
+            const pv::TimeStencil st = pv::timeDerivativeStencil(axis, k);
+            double largest = 0;
+            for (int a = 0; a < st.count; ++a) largest = std::max(largest, std::abs(st.weight[a]));
+            for (int a = 0; a < st.count; ++a)
+                if (std::abs(st.weight[a]) > 1e-9 * largest) {  // central differences weigh the middle step nothing
+                    times.push_back(axis.times()[st.step[a]]);
+                    StencilWeights.push_back(st.weight[a]);
+                }
+        } catch (const std::exception& e) {
+            vtkErrorMacro(<< e.what());
+            return 0;
+        }
+    }
+    inInfo->Set(vtkMultiTimeStepAlgorithm::UPDATE_TIME_STEPS(), times.data(), int(times.size()));
     return 1;
 }
 
-int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
-    using SDDP = vtkStreamingDemandDrivenPipeline;
-    vtkImageData* img = vtkImageData::GetData(in[0]);
-    vtkPolyData* output = vtkPolyData::GetData(out);
+int vtkPVLinesFilter::Execute(vtkInformation*, const std::vector<vtkSmartPointer<vtkDataObject>>& inputs,
+                              vtkInformationVector* out) {
+    std::vector<vtkImageData*> steps;
+    for (const auto& d : inputs) steps.push_back(vtkImageData::SafeDownCast(d));
+    if (steps.empty() || std::find(steps.begin(), steps.end(), nullptr) != steps.end()) {
+        vtkErrorMacro(<< "PVLines: the input is not image data");
+        return 0;
+    }
     vtkInformation* outInfo = out->GetInformationObject(0);
+    vtkPolyData* output = vtkPolyData::GetData(out);
+    const int ok = Extract(steps[0], std::vector<vtkImageData*>(steps.begin() + 1, steps.end()), StencilWeights, outInfo, output);
+    if (ok && steps[0]->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()))
+        output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), steps[0]->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()));
+    return ok;
+}
+
+int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*>& others, const std::vector<double>& weights,
+                              vtkInformation* outInfo, vtkPolyData* output) {
+    using SDDP = vtkStreamingDemandDrivenPipeline;
     const int piece = outInfo->Get(SDDP::UPDATE_PIECE_NUMBER());
     const int pieces = outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES());
     vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
     const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
 
     int whole[6], ext[6], owned[6];
-    in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
+    GetInputInformation(0, 0)->Get(SDDP::WHOLE_EXTENT(), whole);
     img->GetExtent(ext);
     vtkNew<vtkExtentTranslator> translator;
     const bool hasCells =
@@ -162,9 +229,24 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
         if (!empty) {
             FloatSamples v(GetInputArrayToProcess(0, img), "of vectors");
             std::unique_ptr<FloatSamples> w;
+            std::vector<float> dvdt;
             if (kind == pv::WChoice::File) w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'");
+            if (kind == pv::WChoice::Material) {
+                // dv/dt on this piece's extent: every step of the stencil came with the same extent.
+                if (others.size() != weights.size() || others.empty())
+                    throw pv::Error("PVLines: W = Da got " + std::to_string(others.size()) + " neighbouring time steps");
+                dvdt.assign(std::size_t(img->GetNumberOfPoints()) * 3, 0.f);
+                for (std::size_t q = 0; q < others.size(); ++q) {
+                    int e[6];
+                    others[q]->GetExtent(e);
+                    if (!std::equal(e, e + 6, ext)) throw pv::Error("PVLines: a neighbouring time step came with another extent");
+                    FloatSamples u(GetInputArrayToProcess(0, others[q]), "of vectors at a neighbouring time step");
+                    const float wq = float(weights[q]);
+                    for (std::size_t i = 0; i < dvdt.size(); ++i) dvdt[i] += wq * u.data[i];
+                }
+            }
             try {
-                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
+                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : dvdt.empty() ? nullptr : dvdt.data(), false);
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");

@@ -2,25 +2,35 @@
 #pragma once
 #include <string>
 
+#include <vector>
+
 #include "PVCastFiltersModule.h"
-#include "vtkPolyDataAlgorithm.h"
+#include "vtkMultiTimeStepAlgorithm.h"
+
+class vtkImageData;
+class vtkPolyData;
 
 // Extracts the lines `pvcast extract` writes (explicit lines by subdivision, classified by the eigenvalues of J)
-// from the input's vector array (SetInputArrayToProcess 0) with w = "a" (acceleration), "b" (jerk) or the name of a
-// second point array. Output: polylines with point arrays class, swirling_strength and residual.
+// from the input's vector array (SetInputArrayToProcess 0) with w = "a" (acceleration), "b" (jerk), "Da" (the
+// material acceleration dv/dt + Jv of time-varying input) or the name of a second point array. Output: polylines
+// with point arrays class, swirling_strength and residual.
+//
+// For W = "Da" it asks the pipeline for the time step shown and its neighbours (the second-order stencil of
+// pv::timeDerivativeStencil over the input's TIME_STEPS: central, one-sided at the ends), the way temporal filters
+// do (vtkMultiTimeStepAlgorithm), and derives dv/dt from them on each piece's own extent.
 //
 // Piece p of n owns a z-slab of cells (the translator's Z_SLAB split of the whole extent) and asks upstream for
 // kPartMargin + the derivatives' reach (2 for a, 4 for b, 0 for an array) ghost node planes; the residual scale is
 // the whole field's (per-plane sums all-reduced over the ranks). The union of the pieces' lines is the serial
 // result point for point; a line that crosses from one piece into another is split at the face they share, and
 // both pieces end it at the same point, bit for bit.
-class PVCASTFILTERS_EXPORT vtkPVLinesFilter : public vtkPolyDataAlgorithm {
+class PVCASTFILTERS_EXPORT vtkPVLinesFilter : public vtkMultiTimeStepAlgorithm {
 public:
     static vtkPVLinesFilter* New();
-    vtkTypeMacro(vtkPVLinesFilter, vtkPolyDataAlgorithm);
+    vtkTypeMacro(vtkPVLinesFilter, vtkMultiTimeStepAlgorithm);
     void PrintSelf(ostream& os, vtkIndent indent) override;
 
-    // "a", "b" or the name of a point array (3 components) on the input's lattice.
+    // "a", "b", "Da" or the name of a point array (3 components) on the input's lattice.
     vtkSetStdStringFromCharMacro(W);
     vtkGetCharFromStdStringMacro(W);
     // Relative residual at which subdivision stops (pvcast extract --tolerance).
@@ -37,14 +47,25 @@ protected:
     vtkPVLinesFilter();
     ~vtkPVLinesFilter() override = default;
     int FillInputPortInformation(int port, vtkInformation* info) override;
+    int FillOutputPortInformation(int port, vtkInformation* info) override;
     int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
-    int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+    // The piece, ghost planes and Z-slab split asked of the input, again for each time step of a W = Da request:
+    // the executive resets them to its defaults before each.
+    vtkTypeBool ProcessRequest(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+    int Execute(vtkInformation*, const std::vector<vtkSmartPointer<vtkDataObject>>& inputs,
+                vtkInformationVector* out) override;
 
 private:
     vtkPVLinesFilter(const vtkPVLinesFilter&) = delete;
+    void RequestPiece(vtkInformation* inInfo, vtkInformation* outInfo) const;
     void operator=(const vtkPVLinesFilter&) = delete;
 
+    // The lines of `img` (the time shown); for W = Da, dv/dt is the sum of weights[i] times the vectors of steps[i].
+    int Extract(vtkImageData* img, const std::vector<vtkImageData*>& steps, const std::vector<double>& weights,
+                vtkInformation* outInfo, vtkPolyData* output);
+
     std::string W = "a";
+    std::vector<double> StencilWeights;  // W = Da: of the requested times after the first (the time shown)
     double Tolerance = 1e-5;
     double MinSwirl = 0;
 };

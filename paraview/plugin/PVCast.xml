@@ -27,7 +27,8 @@
         <Documentation>The velocity field v (3 components per point).</Documentation>
       </StringVectorProperty>
       <StringVectorProperty name="W" command="SetW" number_of_elements="1" default_values="a">
-        <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v) or the name of a second point array.</Documentation>
+        <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v), "Da" (the material acceleration dv/dt + Jv of
+        time-varying input: the neighbouring time steps are requested upstream) or the name of a second point array.</Documentation>
       </StringVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
         <DoubleRangeDomain name="range" min="1e-12"/>
@@ -44,9 +45,10 @@
   </ProxyGroup>
   <ProxyGroup name="sources">
     <SourceProxy name="PVBReader" class="vtkPVBReader" label="PVB Reader">
-      <Documentation short_help="Reads the PV lines and the domain outline of a pvcast .pvb container.">
+      <Documentation short_help="Reads the PV lines and the domain outline of a pvcast .pvb container or series.">
         Extracts the container's lines slab by slab from its bricks (the dense grid is never built); output 0 holds
-        the lines, output 1 the outline of the domain.
+        the lines, output 1 the outline of the domain. A series index (pvcast convert --series) gives one step per
+        time step of the animation; its lines carry a track_id that follows each line from step to step.
       </Documentation>
       <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" animateable="0">
         <FileListDomain name="files"/>
@@ -62,6 +64,10 @@
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Cell layers extracted at once (memory grows with it).</Documentation>
       </IntVectorProperty>
+      <DoubleVectorProperty name="TimestepValues" repeatable="1" information_only="1">
+        <TimeStepsInformationHelper/>
+        <Documentation>A series' stored times (the animation's time steps).</Documentation>
+      </DoubleVectorProperty>
       <OutputPort name="Lines" index="0"/>
       <OutputPort name="Outline" index="1"/>
       <Hints>
