@@ -4,6 +4,7 @@
 #   latest_output()   the latest simulated time the run's output files prove (empty when there are none)
 #   fresh_start()     removes the outputs of an earlier run before starting from t = 0
 #   before_resume()   keeps whatever a restarted Gerris would overwrite (may do nothing)
+# and may define after_partition FILE, run on the per-rank partition of the input before it runs.
 
 # The data sets' shared command line: the caller sets name, solver, level (its default), levels (a regex of the
 # allowed ones) and root; sets level, jobs, out, work, quiet, pvcast and tty, and checks the tools.
@@ -68,9 +69,14 @@ simulate() {
     fresh_start
   fi
   local cmd=("$solver" "$input")
-  # Two MPI ranks are about 1.4x faster than one; Gerris splits the boxes into per-rank parts first.
+  # Two MPI ranks are about 1.4x faster than one; Gerris splits the boxes into per-rank parts first. A restart
+  # snapshot's cell data goes with it only with -d: without, the resumed run would start from a zero field.
   if [ "$jobs" -gt 1 ] && command -v mpirun >/dev/null; then
-    "$solver" -b "$jobs" "$input" > parallel.gfs
+    local data=()
+    [ "$input" = sim.gfs ] || data=(-d)
+    "$solver" "${data[@]}" -b "$jobs" "$input" > parallel.gfs
+    # The partition prints parameters with six digits: a data set may need them in full again.
+    if declare -F after_partition >/dev/null; then after_partition parallel.gfs; fi
     local root_flag=()
     [ "$(id -u)" -ne 0 ] || root_flag=(--allow-run-as-root)
     cmd=(mpirun "${root_flag[@]}" --oversubscribe -np "$jobs" "$solver" parallel.gfs)

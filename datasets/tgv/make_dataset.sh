@@ -57,12 +57,20 @@ fresh_start() { rm -f snap-*.txt energy*.txt enstrophy*.txt snapshots/*.nrrd; }
 # drop the text snapshots it will write again, and give the restart file the box size in full (Gerris prints L with
 # six digits, which would break the periodicity by 1e-6).
 before_resume() {
-  local f
+  local f t
   for f in energy enstrophy; do [ -e "$f.txt" ] && mv "$f.txt" "$f-before-$1.txt"; done
-  rm -f snap-*.txt
+  # Text snapshots before the restart time are complete (a restart snapshot is written after them); the rest is
+  # written again.
+  for f in snap-*.txt; do
+    [ -e "$f" ] || continue
+    t="${f#snap-}"; t="${t%.txt}"
+    if awk -v a="$t" -v b="$1" 'BEGIN { exit !(a + 0 < b - 1e-9) }'; then convert_snapshot "$f"; else rm -f "$f"; fi
+  done
   sed -i 's/\( L = \)6\.28319\b/\16.283185307179586/' "snapshot-$1.gfs"
   return 0
 }
+# The MPI partition writes L with six digits again.
+after_partition() { sed -i 's/\( L = \)6\.28319\b/\16.283185307179586/' "$1"; }
 
 sed -e "s/@LEVEL@/$level/" -e "s/@END@/$stop/" -e "s/@EVERY@/$every/" -e "s/@RESTART@/$restart/" "$here/tgv.gfs.in" > one-box.gfs.new
 awk -v n="$samples" -v o="$origin" -v h="$spacing" 'BEGIN { for (k = 0; k < n; k++) for (j = 0; j < n; j++)
@@ -80,16 +88,18 @@ q=()
 [ "$quiet" -eq 0 ] || q=(--quiet)
 # A text snapshot is complete once Gerris has opened the next one (it closes a file when it opens the next) or has
 # exited; each complete one becomes snapshots/snap-T.nrrd (a tenth of the text's size) and its text is deleted.
+convert_snapshot() {
+  local t="${1#snap-}"
+  t="${t%.txt}"
+  "$pvcast" convert "$1" --dims "$samples" "$samples" "$samples" --origin "$origin" "$origin" "$origin" \
+    --spacing "$spacing" "$spacing" "$spacing" -q -o "snapshots/snap-$t.nrrd" || return 1
+  rm -f "$1"
+}
 stream_snapshots() {  # $1: "all" once the solver has exited, else all but the newest
-  local files f t
+  local files f
   mapfile -t files < <(ls snap-*.txt 2>/dev/null | sort)
   [ "$1" = all ] || files=("${files[@]:0:$((${#files[@]} > 0 ? ${#files[@]} - 1 : 0))}")
-  for f in ${files[@]+"${files[@]}"}; do
-    t="${f#snap-}"; t="${t%.txt}"
-    "$pvcast" convert "$f" --dims "$samples" "$samples" "$samples" --origin "$origin" "$origin" "$origin" \
-      --spacing "$spacing" "$spacing" "$spacing" -q -o "snapshots/snap-$t.nrrd" || return 1
-    rm -f "$f"
-  done
+  for f in ${files[@]+"${files[@]}"}; do convert_snapshot "$f" || return 1; done
   # A resumed run needs only the newest restart snapshot that a later output proves complete: keep two.
   local old
   mapfile -t old < <(ls snapshot-*.gfs 2>/dev/null | sort -V | head -n -2)
