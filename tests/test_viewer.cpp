@@ -178,6 +178,37 @@ TEST_CASE("a change shows a coarse frame at once, then refines to the exact one"
     CHECK(pixels(s / "coarse.png") != pixels(s / "exact.png"));
 }
 
+TEST_CASE("a series plays: time and play show the steps render --time gives, the log and overlay follow", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    // The tornado at three values of its time parameter, converted as a series with w = Da.
+    for (int k = 0; k < 3; ++k)
+        REQUIRE(pvtest::pvcast(s, "generate tornado --dims 24 24 24 --time " + std::to_string(20 * k) + " -q -o " +
+                                      (s / ("t" + std::to_string(k) + ".nhdr"))).status == 0);
+    REQUIRE(pvtest::pvcast(s, "convert '" + (s / "t*.nhdr") + "' --series --dt 20 --w Da -q -o " + (s / "t.pvb")).status == 0);
+    const std::string in = (s / "t.pvb") + " --width 96 --height 72";
+    const Run v = view(s, in + kLavapipe + " --frame-log " + (s / "frames.jsonl") + " --script " +
+                              script(s, "time 19\nscreenshot " + (s / "step1.png") + "\nplay 1\nscreenshot " + (s / "step2.png") +
+                                            "\nplay 1\nwait\ncapture " + (s / "window.png") + "\nprint-command " +
+                                            (s / "cmd") + "\nquit\n"));
+    requireSilentValidation(v);
+    for (int k : {1, 2}) {
+        const std::string png = s / ("render" + std::to_string(k) + ".png");
+        REQUIRE(pvtest::pvcast(s, "render " + in + kLavapipe + " --time " + std::to_string(20 * k) + " -q -o " + png).status == 0);
+        CHECK(pixels(s / ("step" + std::to_string(k) + ".png")) == pixels(png));
+    }
+    CHECK(pixels(s / "step1.png") != pixels(s / "step2.png"));
+    // Playing past the last step wraps to the first; the printed command names the step's time.
+    const std::vector<std::string> log = lines(s / "frames.jsonl");
+    REQUIRE(!log.empty());
+    CHECK_THAT(log.back(), Contains("\"time\": 0") && Contains("\"step\": 0"));
+    CHECK_THAT(lines(s / "cmd").at(0), Contains("--time 0"));
+    // Bad times fail the script on their line.
+    const Run late = view(s, in + kLavapipe + " --script " + script(s, "time 41\nquit\n"));
+    CHECK(late.status == 1);
+    CHECK_THAT(late.err, Contains("script.txt:1: --time 41 lies outside the series' t = 0 .. 40"));
+}
+
 TEST_CASE("ParaView reads the viewer's camera file back", "[paraview]") {
     requireDisplay();
     Scratch s;

@@ -43,7 +43,8 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
         {"screenshot", ScriptStep::Screenshot}, {"capture", ScriptStep::Capture},
         {"save-camera", ScriptStep::SaveCamera}, {"load-camera", ScriptStep::LoadCamera},
         {"print-command", ScriptStep::PrintCommand}, {"panel", ScriptStep::Panel},
-        {"help", ScriptStep::Help},            {"quit", ScriptStep::Quit}};
+        {"help", ScriptStep::Help},            {"time", ScriptStep::Time},
+        {"play", ScriptStep::Play},            {"quit", ScriptStep::Quit}};
     auto it = kinds.find(words[0]);
     if (it == kinds.end()) throw Error("unknown event '" + words[0] + "'");
     ScriptStep s{it->second, std::vector<std::string>(words.begin() + 1, words.end())};
@@ -69,6 +70,14 @@ ScriptStep parseLine(const std::vector<std::string>& words) {
             break;
         case ScriptStep::Frames:
             arity(w, 1, 1, "frames N");
+            s.frames = frameCount(w, 0);
+            break;
+        case ScriptStep::Time:
+            arity(w, 1, 1, "time T");
+            s.a = number(w[0], "the time");
+            break;
+        case ScriptStep::Play:
+            arity(w, 1, 1, "play N");
             s.frames = frameCount(w, 0);
             break;
         case ScriptStep::Set:

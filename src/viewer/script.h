@@ -18,14 +18,16 @@ namespace pv {
 //   save-camera FILE.pvcc / load-camera FILE.pvcc
 //   print-command FILE                   the `pvcast render` command of the current frame (its -o is FILE.png)
 //   panel on|off, help on|off            what the window shows beside the frame
+//   time T                               a time series' step stored nearest to T (an error outside its range)
+//   play N                               play N steps on, each shown converged (wrapping at the end)
 //   quit
 struct ScriptStep {
     enum Kind { Orbit, Zoom, Pan, Set, View, Wait, Frames, Screenshot, Capture, SaveCamera, LoadCamera, PrintCommand, Panel, Help,
-                Quit };
+                Time, Play, Quit };
     Kind kind;
     std::vector<std::string> args;  // the words after the command
-    double a = 0, b = 0;            // orbit: azimuth, elevation; zoom: factor; pan: right, up
-    int frames = 1;                 // interaction frames an orbit, zoom or pan is spread over
+    double a = 0, b = 0;            // orbit: azimuth, elevation; zoom: factor; pan: right, up; time: T
+    int frames = 1;                 // interaction frames an orbit, zoom or pan is spread over; play: steps
     int line = 0;
 };
 

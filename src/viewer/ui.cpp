@@ -4,7 +4,9 @@
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 
+#include <algorithm>
 #include <cfloat>
+#include <cstdio>
 #include <cmath>
 
 namespace pv {
@@ -103,7 +105,33 @@ void overlay(const ViewStatus& s) {
                     s.paging.passes, static_cast<unsigned long long>(s.paging.loaded),
                     static_cast<unsigned long long>(s.paging.distinct), s.paging.reloadFactor(),
                     static_cast<unsigned long long>(s.paging.cacheHits));
+    if (s.times)
+        ImGui::Text("t = %g (step %zu of %zu)%s", s.times->times()[s.step], s.step + 1, s.times->size(),
+                    s.playing ? ", playing" : "");
     if (!s.message.empty()) ImGui::TextUnformatted(s.message.c_str());
+    ImGui::End();
+}
+
+// The time slider and play button of a series, along the window's bottom edge.
+void timeBar(const ViewStatus& s, UiActions& a) {
+    const ImGuiIO& io = ImGui::GetIO();
+    ImGui::SetNextWindowPos(ImVec2(8, io.DisplaySize.y - 8), ImGuiCond_Always, ImVec2(0, 1));
+    ImGui::SetNextWindowSize(ImVec2(std::max(200.0f, io.DisplaySize.x - 16), 0), ImGuiCond_Always);
+    ImGui::SetNextWindowBgAlpha(0.6f);
+    const ImGuiWindowFlags flags = ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoNav;
+    ImGui::Begin("time", nullptr, flags);
+    if (ImGui::Button(s.playing ? "pause" : "play")) a.togglePlay = true;
+    ImGui::SameLine();
+    if (ImGui::ArrowButton("back", ImGuiDir_Left)) a.stepBy = -1;
+    ImGui::SameLine();
+    if (ImGui::ArrowButton("on", ImGuiDir_Right)) a.stepBy = 1;
+    ImGui::SameLine();
+    int k = int(s.step);
+    char label[64];
+    std::snprintf(label, sizeof label, "t = %g", s.times->times()[s.step]);
+    ImGui::PushItemWidth(-1);
+    if (ImGui::SliderInt("##step", &k, 0, int(s.times->size()) - 1, label)) a.toStep = k;
+    ImGui::PopItemWidth();
     ImGui::End();
 }
 
@@ -113,7 +141,8 @@ const char* const kHelp[][2] = {
     {"R", "reset to the first view"},             {"F / C", "the far view / the close-up"},
     {"S", "screenshot of the converged frame"},   {"K", "save the camera (.pvcc)"},
     {"P", "print the pvcast render command"},     {"Tab", "parameter panel"},
-    {"H, F1", "this help"},                       {"Q, Esc", "quit"}};
+    {"H, F1", "this help"},                       {"[ / ]", "a time series: step back / on"},
+    {"space", "play / pause the series"},         {"Q, Esc", "quit"}};
 
 void help(UiPanels& panels) {
     ImGui::SetNextWindowPos(ImVec2(8, 160), ImGuiCond_FirstUseEver);
@@ -132,6 +161,7 @@ void help(UiPanels& panels) {
 UiActions drawUi(RenderOptions& f, const ViewStatus& s, const RadiusLimits& lim, UiPanels& panels) {
     UiActions a;
     overlay(s);
+    if (s.times) timeBar(s, a);
     if (panels.help) help(panels);
     if (!panels.parameters) return a;
     const ImGuiIO& io = ImGui::GetIO();
@@ -172,6 +202,9 @@ UiActions shortcuts(UiPanels& panels) {
     a.saveCamera = ImGui::IsKeyPressed(GLFW_KEY_K, false);
     a.printCommand = ImGui::IsKeyPressed(GLFW_KEY_P, false);
     a.quit = ImGui::IsKeyPressed(GLFW_KEY_Q, false) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false);
+    if (ImGui::IsKeyPressed(GLFW_KEY_LEFT_BRACKET, false)) a.stepBy = -1;
+    if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT_BRACKET, false)) a.stepBy = 1;
+    a.togglePlay = ImGui::IsKeyPressed(GLFW_KEY_SPACE, false);
     if (ImGui::IsKeyPressed(GLFW_KEY_TAB, false)) panels.parameters = !panels.parameters;
     if (ImGui::IsKeyPressed(GLFW_KEY_H, false) || ImGui::IsKeyPressed(GLFW_KEY_F1, false)) panels.help = !panels.help;
     return a;

@@ -17,6 +17,9 @@ struct ViewStatus {
     RenderStats work;                      // of the last converged frame
     PagingStats paging;                    // of the last pass (a paged container)
     std::string message;                   // the last action's outcome ("wrote view-1.png")
+    const TimeAxis* times = nullptr;       // a time series' stored times (null: a single field)
+    std::size_t step = 0;                  // the step shown
+    bool playing = false;
     std::string command;                   // the last printed `pvcast render` command
 };
 
@@ -30,6 +33,9 @@ struct RadiusLimits {
 struct UiActions {
     bool screenshot = false, saveCamera = false, printCommand = false;
     bool reset = false, far = false, closeUp = false, quit = false;
+    int stepBy = 0;            // a time series: go this many steps on (negative: back)
+    long long toStep = -1;     // or to this step (the time slider)
+    bool togglePlay = false;
 };
 
 // Which windows are open.

@@ -6,6 +6,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -44,7 +45,21 @@ ViewLoop::ViewLoop(const ViewerOptions& o, std::vector<ScriptStep> script, GLFWw
     radius_.capped = std::isfinite(renderer.maxRadius());
     radius_.maxRadius = radius_.capped ? renderer.maxRadius() : 0;
     pendingScreenshot_ = o.screenshot;
+    times_ = renderer.times();
+    if (times_) {
+        showStep(frame_.time ? times_->nearest(*frame_.time) : 0);
+        home_.time = frame_.time;
+    }
     start_ = Clock::now();
+}
+
+void ViewLoop::showStep(std::size_t k) {
+    timeStep_ = std::min(k, times_->size() - 1);
+    frame_.time = times_->times()[timeStep_];
+}
+
+void ViewLoop::syncTime() {
+    if (times_ && frame_.time && *frame_.time != times_->times()[timeStep_]) showStep(times_->nearest(*frame_.time));
 }
 
 void ViewLoop::run() {
@@ -61,13 +76,25 @@ void ViewLoop::run() {
         const UiActions keys = shortcuts(panels_);
         a.reset |= keys.reset, a.far |= keys.far, a.closeUp |= keys.closeUp, a.screenshot |= keys.screenshot;
         a.saveCamera |= keys.saveCamera, a.printCommand |= keys.printCommand, a.quit |= keys.quit;
+        a.stepBy += keys.stepBy, a.togglePlay ^= keys.togglePlay;
         mouseAndKeys();
         act(a);
         if (!runScript()) quit_ = true;
+        syncTime();
+        // Playing shows each step converged, then the next (wrapping at the end).
+        if (times_ && playing_ && upToDate()) showStep((timeStep_ + 1) % times_->size());
         ImGui::Render();
         bool interaction = false;
         int passesRun = 0;
         const double renderSeconds = refine(interaction, passesRun);
+        // Once a step is shown, the next one's bricks are read ahead (within the host cache) while the window idles.
+        if (times_ && upToDate() && times_->size() > 1) {
+            const std::size_t next = (timeStep_ + 1) % times_->size();
+            if (prefetched_ != next) renderer_.prefetch(times_->times()[next]), prefetched_ = next;
+        }
+        status_.times = times_;
+        status_.step = timeStep_;
+        status_.playing = playing_;
         const bool capture = !pendingCapture_.empty();
         presenter_.present(progressive_.preview().data(), frame_.width, frame_.height, ImGui::GetDrawData(), capture);
         if (capture) {
@@ -135,6 +162,11 @@ void ViewLoop::act(const UiActions& a) {
         ImGui::SetClipboardText(line.c_str());
     }
     if (a.quit) quit_ = true;
+    if (!times_) return;
+    if (a.togglePlay) playing_ = !playing_;
+    if (a.toStep >= 0) showStep(std::size_t(a.toStep));
+    if (a.stepBy != 0)
+        showStep(std::size_t(std::clamp<long long>((long long)timeStep_ + a.stepBy, 0, (long long)times_->size() - 1)));
 }
 
 bool ViewLoop::runScript() {
@@ -178,6 +210,20 @@ bool ViewLoop::runScript() {
                 case ScriptStep::LoadCamera: frame_.camera = readPvcc(s.args[0]); break;
                 case ScriptStep::PrintCommand:
                     writeFileAtomically(s.args[0], printCommand(pngName(s.args[0])) + "\n");
+                    break;
+                case ScriptStep::Time:
+                    if (!times_) throw Error("time: this input is a single field, not a time series");
+                    showStep(times_->nearest(s.a));
+                    break;
+                case ScriptStep::Play:
+                    if (!times_) throw Error("play: this input is a single field, not a time series");
+                    if (!upToDate()) return true;
+                    if (stepFrame_ < s.frames) {
+                        ++stepFrame_;
+                        showStep((timeStep_ + 1) % times_->size());
+                        return true;
+                    }
+                    stepFrame_ = 0;
                     break;
                 case ScriptStep::Panel: panels_.parameters = s.args[0] == "on"; break;
                 case ScriptStep::Help: panels_.help = s.args[0] == "on"; break;
@@ -238,6 +284,10 @@ void ViewLoop::logFrame(double frameSeconds, double renderSeconds, bool interact
                   frames_, seconds(Clock::now() - start_), frameSeconds * 1e3, renderSeconds * 1e3, passesRun, status_.pass,
                   status_.passes, status_.stride, interaction ? "true" : "false", status_.converged ? "true" : "false");
     log_ << line;
+    if (times_) {
+        std::snprintf(line, sizeof line, ", \"time\": %.9g, \"step\": %zu", times_->times()[timeStep_], timeStep_);
+        log_ << line;
+    }
     if (status_.converged && passesRun > 0) {
         std::snprintf(line, sizeof line, ", \"converged_s\": %.4f, \"ray_s\": %.4f", status_.convergedSeconds, status_.work.seconds);
         log_ << line;

@@ -36,6 +36,9 @@ private:
     void logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun);
     bool upToDate() const { return progressive_.converged() && refined_ == frame_; }
     void explicitCamera();
+    // A series: shows step k (frame_.time becomes its stored time); syncTime snaps a time set by flags to its step.
+    void showStep(std::size_t k);
+    void syncTime();
     void writeScreenshot(const std::string& path);
     void saveCamera(const std::string& path);
     std::string printCommand(const std::string& output);
@@ -58,6 +61,10 @@ private:
     int frames_ = 0, saved_ = 0;
     Clock::time_point start_, frameStart_;
     double passSeconds_ = 0;  // the last pass's time per pixel, for the frame budget
+    const TimeAxis* times_ = nullptr;  // a series' times, null for a single field
+    std::size_t timeStep_ = 0;
+    bool playing_ = false;
+    std::size_t prefetched_ = std::size_t(-1);  // the step whose bricks were last asked to be read ahead
 };
 
 }  // namespace pv
