@@ -2,10 +2,12 @@
 // containers (conversion, resumption, steps), the CLI's --time and extract --all-times with track ids.
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "cli_run.h"
@@ -19,6 +21,8 @@
 #include "core/line_tracks.h"
 #include "core/mask.h"
 #include "input/input.h"
+#include "input/scene.h"
+#include "render/frame_renderer.h"
 #include "test_bytes.h"
 
 namespace fs = std::filesystem;
@@ -217,6 +221,57 @@ TEST_CASE("a series conversion resumes: unchanged steps are kept, a changed snap
     CHECK(shorter.converted == 4);
     CHECK(pv::PvbSeries(index).size() == 4);
     CHECK(!fs::exists(pv::seriesStepPath(index, 4)));
+}
+
+TEST_CASE("one renderer moves across a series' steps, reads the next one ahead, and draws what fresh ones do", "[series]") {
+    pvtest::TempDir dir;
+    writeFrames(dir);
+    const std::string index = dir.file("mc.pvb");
+    const pv::ReaderOptions ro = pv::readerOptions(seriesInput("", "Da"));
+    pv::ConvertOptions o;
+    o.w = pv::WChoice::parse("Da");
+    pv::convertSeries(pv::seriesFrames(dir.file("mc-*.nhdr"), ro, false), ro, index, o);
+    pv::InputOptions in;
+    in.input = index;
+    for (double budget : {0.0, 1.55}) {  // in core, and paged through a pool of 4 bricks
+        INFO("budget " << budget << " MiB");
+        pv::RendererOptions opts;
+        opts.backend = "cpu";
+        opts.vramBudgetMiB = budget;
+        pv::FrameRenderer r(pv::openScene(in, false, false), opts);
+        REQUIRE(r.times());
+        CHECK(r.times()->size() == std::size_t(kSteps));
+        pv::RenderOptions f;
+        f.width = 48, f.height = 36;
+        f.time = 0;
+        CHECK(r.render(f).stats.paging.paged == (budget > 0));
+        CHECK(r.step() == 0);
+        r.prefetch(0.3);  // step 1, read ahead on a worker
+        for (int i = 0; i < 400 && r.prefetchedBricks() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        const std::size_t ahead = r.prefetchedBricks();
+        CHECK(ahead > 0);
+        f.time = 0.25;
+        const pv::Image moved = r.render(f).image;
+        CHECK(r.step() == 1);
+        // The frame took what was read ahead: all of it in core, the bricks its rays reached when paged.
+        if (budget == 0) CHECK(r.prefetchedBricks() == 0);
+        else CHECK(r.prefetchedBricks() < ahead);
+        pv::FrameRenderer fresh(pv::openScene(in, false, false), opts);
+        CHECK(fresh.render(f).image.rgba == moved.rgba);
+        // Back to a step read before, and a time outside the series.
+        f.time = 0;
+        CHECK(r.render(f).image.rgba == fresh.render(f).image.rgba);
+        f.time = 2;
+        CHECK_THROWS_WITH(r.render(f), Contains("outside the series' t = 0 .. 1"));
+    }
+    // A single field has no time to pick.
+    pv::InputOptions single;
+    single.input = dir.file("mc-0.nhdr");
+    pv::FrameRenderer one(pv::openScene(single, false, false), pv::RendererOptions{"cpu"});
+    pv::RenderOptions f;
+    f.width = 16, f.height = 16;
+    f.time = 0;
+    CHECK_THROWS_WITH(one.render(f), Contains("this input is a single field"));
 }
 
 TEST_CASE("series inputs refuse what has no meaning for them, in one line", "[series]") {
