@@ -11,6 +11,7 @@
 #include "core/vtk_write.h"
 #include "input/scene.h"
 #include "py_input.h"
+#include "py_params.h"
 
 namespace pvpy {
 
@@ -113,49 +114,51 @@ void defineExtract(py::module_& m) {
 
     m.def(
         "extract",
-        [](const py::object& v, const py::object& spacing, const py::object& origin, const py::object& w,
-           double tolerance, double minSwirl, const py::object& dims, const py::object& time, const std::string& array) {
-            FieldInput f = fieldInput(v, {spacing, origin, w, dims, time, array});
+        [](const py::object& v, py::kwargs kw) {
+            pv::Settings s;
+            const py::object wArray = takeArrayW(kw);
+            applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract");
+            FieldInput f = fieldInput(v, s, wArray);
             pv::ExtractOptions eo;
-            eo.tolerance = tolerance;
+            eo.tolerance = s.tolerance;
             pv::ExtractResult r;
             {
                 py::gil_scoped_release release;
                 r = extractInput(f, eo);
-                pv::keepSwirling(r.lines, minSwirl);
+                pv::keepSwirling(r.lines, s.render.minSwirl);
             }
             return Lines(std::move(r));
         },
-        py::arg("v"), py::kw_only(), py::arg("spacing") = py::none(), py::arg("origin") = py::none(),
-        py::arg("w") = py::none(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        py::arg("dims") = py::none(), py::arg("time") = py::none(), py::arg("array") = "",
-        R"(Explicit PV lines, as `pvcast extract` writes them.
+        py::arg("v"),
+        (R"(Explicit PV lines, as `pvcast extract` writes them.
 
 v: a NumPy array (nz, ny, nx, 3) of float32 or float64 (read in place; copied once into the float32 grid the
-   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input; dims, time and
-   array as its --dims, --time, --array), or a Container from pvcast.open (extracted slab by slab).
-time: a series container's step, the one stored nearest to it (default: the first); the tornado's parameter.
-spacing, origin: (x, y, z) of an array's lattice (default 1 and 0).
-w: "a" (acceleration, default), "b" (jerk) or a second array shaped like v (a file name for a named input).
-tolerance: the relative residual at which subdivision stops (--tolerance).
-min_swirl: keep only points whose swirling strength reaches this (lines are cut where they fall below).)");
+   derivatives need, as the CLI copies a file), a data set name or file name (as the CLI's input), or a Container
+   from pvcast.open (extracted slab by slab).
+w: also a second array shaped like v.
+Keywords, as `pvcast extract` takes them (the flags with '_' for '-'):
+)" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
+            .c_str());
 
     m.def(
         "extract_all_times",
-        [](const py::object& v, double tolerance, double minSwirl) {
-            FieldInput f = fieldInput(v, {py::none(), py::none(), py::none(), py::none(), py::none(), ""});
+        [](const py::object& v, py::kwargs kw) {
+            pv::Settings s;
+            applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract_all_times");
+            FieldInput f = fieldInput(v, s, py::none());
             if (!f.series) throw pv::Error("extract_all_times needs a series container (pvcast.open of a series index)");
+            if (f.time) throw pv::Error("extract_all_times extracts every step; time picks one");
             std::vector<std::pair<double, pv::ExtractResult>> steps;
             {
                 py::gil_scoped_release release;
                 pv::ExtractOptions eo;
-                eo.tolerance = tolerance;
+                eo.tolerance = s.tolerance;
                 std::vector<pv::PolyLine> prev;
                 long long next = 0;
                 for (std::size_t k = 0; k < f.series->size(); ++k) {
                     auto file = f.series->openStep(k);
                     pv::ExtractResult r = pv::extractContainer(*file, eo, 0, file->info().lattice.dims[2] - 1);
-                    pv::keepSwirling(r.lines, minSwirl);
+                    pv::keepSwirling(r.lines, s.render.minSwirl);
                     pv::assignTracks(prev, r.lines, f.series->lattice(), next);
                     prev = r.lines;
                     steps.emplace_back(f.series->axis().times()[k], std::move(r));
@@ -165,9 +168,12 @@ min_swirl: keep only points whose swirling strength reaches this (lines are cut 
             for (auto& [t, r] : steps) out.append(Lines(std::move(r), py::float_(t)));
             return out;
         },
-        py::arg("v"), py::kw_only(), py::arg("tolerance") = pv::ExtractOptions{}.tolerance, py::arg("min_swirl") = 0.0,
-        R"(The lines of every step of a series container, as `pvcast extract --all-times` writes them: a list of Lines
-(one per step, each with its .time), whose track_id follows each line to the step after where it continues.)");
+        py::arg("v"),
+        (R"(The lines of every step of a series container, as `pvcast extract --all-times` writes them: a list of Lines
+(one per step, each with its .time), whose track_id follows each line to the step after where it continues.
+Keywords, as for extract:
+)" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
+            .c_str());
 }
 
 }  // namespace pvpy

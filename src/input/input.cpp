@@ -35,9 +35,9 @@ SeriesFrames inputFrames(const InputOptions& in) {
 std::size_t selectedStep(const InputOptions& in, const TimeAxis& axis) { return in.timeGiven ? axis.nearest(in.time) : 0; }
 
 void checkTimeAllowed(const InputOptions& in) {
-    if (in.timeGiven && !findGenerator(in.input) && !isSeriesInput(in))
-        throw Error("--time picks a step of a time series (a series container, or --series snapshots) or is the tornado's "
-                    "parameter; '" + in.input + "' is a single field");
+    if (in.timeGiven && !in.input.empty() && !findGenerator(in.input) && !isSeriesInput(in))
+        throw Error("--time picks a step of a time series (a series container, or --series snapshots) or is a data "
+                    "set's time parameter; '" + in.input + "' is a single field");
 }
 
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {

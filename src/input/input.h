@@ -37,7 +37,8 @@ bool isSeriesInput(const InputOptions& in);
 SeriesFrames inputFrames(const InputOptions& in);
 // The step `in.time` selects on `axis` (the first without a time); refuses a time beyond the axis' range.
 std::size_t selectedStep(const InputOptions& in, const TimeAxis& axis);
-// Refuses a time asked of an input that has no time axis (the tornado's is its generator parameter).
+// Refuses a time asked of an input that has no time axis (a data set's is its generator's parameter, which the
+// tornado uses and the others ignore).
 void checkTimeAllowed(const InputOptions& in);
 
 // Opens a fresh reader on each call (the converter reads its input twice).
