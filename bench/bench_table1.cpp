@@ -1,7 +1,6 @@
 // The paper's Table 1 on this machine: baseline extraction, filter precompute and far/close-up fps per skip mode and backend.
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -13,7 +12,8 @@
 #include "bench_common.h"
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
-#include "core/extract.h"
+#include "container/extract_lines.h"
+#include "core/clock.h"
 #include "core/line_stats.h"
 
 namespace {
@@ -21,9 +21,7 @@ namespace {
 using pvbench::Json;
 using pvbench::num;
 
-double since(std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
+using pv::since;
 
 // Table 1 of Witschi & Günther (VIS 2020), for the data sets this project generates or simulates too.
 Json paperJson() {
@@ -74,8 +72,9 @@ Json benchOne(const std::string& name, const std::function<pv::Grid()>& load, co
 
     // The baseline: Bernstein face flags plus subdivision to 1e-5, as the paper's "PV baseline" column.
     int baseRepeat = std::min(a.timing.repeat, 3);
-    pv::ExtractOptions eo;
-    eo.tolerance = 1e-5;
+    pv::LineOptions lo;
+    lo.tolerance = 1e-5;
+    lo.minStrength = minStrength;
     pv::ExtractResult lines;
     auto strongFaces = [&] {
         pv::FaceFlags f = pv::computeFaceFlags(fs);
@@ -83,7 +82,7 @@ Json benchOne(const std::string& name, const std::function<pv::Grid()>& load, co
         return f;
     };
     double flagsS = pvbench::medianSeconds(baseRepeat, [&] { (void)strongFaces(); });
-    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractLines(fs, strongFaces(), eo); });
+    double baseS = pvbench::medianSeconds(baseRepeat, [&] { lines = pv::extractFieldLines(fs, lo); });
     pv::PvMask mask;
     double filterS = pvbench::medianSeconds(baseRepeat, [&] { mask = pv::computeMask(fs, radius, minRate); });
     const pv::CorelineRoughness rough = pv::corelineRoughness(lines.lines, fs.v.lattice);

@@ -2,11 +2,15 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+
 #include "converter/convert.h"
+#include "converter/series_convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/output_formats.h"
 #include "core/generators.h"
-#include "input/scene.h"
+#include "input/convert_input.h"
 #include "py_input.h"
 #include "py_params.h"
 
@@ -21,21 +25,13 @@ void defineConvert(py::module_& m) {
             applyKeywords(s, kw, pv::kCmdConvert, KeywordSet::All, "convert");
             FieldInput f = fieldInput(v, s, wArray);
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
-            pv::ConvertOptions o;
-            if (f.kind == FieldInput::Name) {
-                o = pv::convertOptions(f.in, s.render.radius);
-            } else {
-                o.w = f.wChoice;
-                o.openW = f.openW();
-                o.radius = s.render.radius;
-                o.provenance = "input: NumPy array\n";
-            }
-            if (s.render.minStrength >= 0) o.minStrength = s.render.minStrength;
-            o.nanToZero = s.nan == "zero";
-            o.zstdLevel = s.zstdLevel;
-            o.progress = s.progress;
+            const pv::ConvertParams p = pv::convertParams(s);
+            const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
+                                                                    : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            const pv::OutputFormat format = pv::outputFormat("convert", output, "output");
             if (f.kind == FieldInput::Name && f.in.series) {  // a series: one container per snapshot and the index
                 if (f.time) throw pv::Error("time picks a step to show; a series converts all of its steps");
+                if (format != pv::OutputFormat::Pvb) throw pv::Error("output: a series converts into a .pvb index");
                 pv::SeriesConvertStats st;
                 {
                     py::gil_scoped_release release;
@@ -47,6 +43,17 @@ void defineConvert(py::module_& m) {
                 d["kept"] = st.reused;
                 d["bytes"] = st.bytes;
                 d["seconds"] = st.seconds;
+                return d;
+            }
+            if (format != pv::OutputFormat::Pvb) {  // the velocity alone, densely (as convert -o x.nrrd)
+                double t;
+                {
+                    py::gil_scoped_release release;
+                    const std::string name = f.kind == FieldInput::Name ? f.in.input : "NumPy array";
+                    t = pv::writeVelocitySnapshot(f.openV(), name, output);
+                }
+                py::dict d;
+                d["time"] = std::isnan(t) ? py::object(py::none()) : py::object(py::float_(t));
                 return d;
             }
             pv::ConvertStats st;
@@ -67,7 +74,8 @@ void defineConvert(py::module_& m) {
         py::arg("v"), py::arg("output"),
         (R"(Converts v into a .pvb container, as `pvcast convert` does. An array is streamed slab by slab out of its
 own memory: no copy of it is made. w: also a second array shaped like v. With series=True, v names 3D snapshots and
-output is a series index (as `pvcast convert --series`). Returns statistics.
+output is a series index (as `pvcast convert --series`). An output ending in .nrrd or .nhdr gets v alone, densely (a
+Gerris snapshot's time kept), as `pvcast convert -o x.nrrd`. Returns statistics.
 Keywords, as `pvcast convert` takes them (the flags with '_' for '-'):
 )" + keywordDoc(pv::kCmdConvert, KeywordSet::All))
             .c_str());

@@ -9,6 +9,7 @@
 
 #include "core/error.h"
 #include "core/generators.h"
+#include "core/output_formats.h"
 #include "input/scene.h"
 #include "py_input.h"
 #include "py_params.h"
@@ -45,8 +46,13 @@ public:
     Renderer(const py::object& v, const pv::Settings& s, const py::object& wArray, const pv::RendererOptions& o)
         : input_(fieldInput(v, s, wArray)) {
         pv::Scene scene = sceneOf(input_, o.progress);
+        // A frame's notes (the CLI's, e.g. a criterion below the container's), kept until the GIL is back, then
+        // warned; the backend's choice at construction stays as silent as before.
+        pv::RendererOptions withNotes = o;
+        withNotes.note = [this](const std::string& n) { notes_.push_back(n); };
         py::gil_scoped_release release;
-        renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), o);
+        renderer_ = std::make_unique<pv::FrameRenderer>(std::move(scene), withNotes);
+        notes_.clear();
     }
 
     // A frame without a time of its own shows the step of the time the session was opened with (a series).
@@ -62,6 +68,10 @@ public:
             f = renderer_->render(ro);
         }
         stats_ = f.stats;
+        std::vector<std::string> notes;
+        notes.swap(notes_);
+        for (const std::string& n : notes)
+            if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
         return imageArray(std::move(f.image));
     }
 
@@ -86,6 +96,7 @@ public:
 
 private:
     FieldInput input_;  // owns the arrays the scene reads
+    std::vector<std::string> notes_;
     std::unique_ptr<pv::FrameRenderer> renderer_;
     pv::FrameStats stats_;
 };
@@ -208,6 +219,7 @@ Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
         [](const std::string& path, const py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>& img) {
             if (img.ndim() != 3 || img.shape(2) != 4) throw pv::Error("write_png needs an (H, W, 4) uint8 image");
             std::vector<std::uint8_t> rgba(img.data(), img.data() + img.size());
+            pv::outputFormat("render", path, "path");
             py::gil_scoped_release release;
             pv::writePng(path, int(img.shape(1)), int(img.shape(0)), rgba);
         },

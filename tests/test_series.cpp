@@ -20,6 +20,8 @@
 #include "core/json.h"
 #include "core/line_tracks.h"
 #include "core/mask.h"
+#include "input/convert_input.h"
+#include "input/extract_input.h"
 #include "input/input.h"
 #include "input/scene.h"
 #include "render/frame_renderer.h"
@@ -380,4 +382,52 @@ TEST_CASE("the CLI converts a series, lists its times, renders a time and extrac
     REQUIRE(d.status == 0);
     REQUIRE(p.status == 0);
     CHECK(pvtest::slurp(s / "d.vtk") == pvtest::slurp(s / "p.vtk"));
+    // VTK XML line files per step carry the tracks too.
+    pvtest::Run x = pvtest::pvcast(s, "extract " + (s / "mc.pvb") + " --all-times -q -o " + (s / "xml.vtp"));
+    REQUIRE(x.status == 0);
+    CHECK_THAT(pvtest::slurp(s / "xml-00004.vtp"), Contains("Name=\"track_id\""));
+    CHECK(pv::Json::parse(pvtest::slurp(s / "xml.vtp.series"))["files"][0]["name"] == "xml-00000.vtp");
+}
+
+TEST_CASE("every step through the one library call: snapshots and their container give the same lines and tracks", "[series]") {
+    pvtest::TempDir dir;
+    writeFrames(dir);
+    const pv::InputOptions snaps = seriesInput(dir.file("mc-*.nhdr"), "Da");
+    pv::ConvertOptions co = pv::convertOptions(snaps, pv::ConvertParams{});
+    pv::convertSeries(pv::inputFrames(snaps), pv::readerOptions(snaps), dir.file("mc.pvb"), co);
+    pv::InputOptions index;
+    index.input = dir.file("mc.pvb");
+    std::vector<pv::ExtractResult> dense, sparse;
+    std::vector<double> times;
+    pv::extractAllTimes(snaps, pv::LineOptions{}, [&](std::size_t k, double t, pv::ExtractResult& r, std::size_t continued) {
+        CHECK(k == dense.size());
+        CHECK(continued == (k == 0 ? 0u : r.lines.size()));  // the one line continues from step to step
+        times.push_back(t);
+        dense.push_back(r);
+    });
+    pv::extractAllTimes(index, pv::LineOptions{}, [&](std::size_t, double, pv::ExtractResult& r, std::size_t) {
+        sparse.push_back(r);
+    });
+    REQUIRE(dense.size() == std::size_t(kSteps));
+    REQUIRE(sparse.size() == std::size_t(kSteps));
+    for (int k = 0; k < kSteps; ++k) {
+        const pv::ExtractResult& a = dense[std::size_t(k)];
+        const pv::ExtractResult& b = sparse[std::size_t(k)];
+        CHECK(times[std::size_t(k)] == Approx(k * kDt));
+        REQUIRE(a.lines.size() == 1);
+        REQUIRE(b.lines.size() == 1);
+        CHECK(a.lines[0].track == 0);
+        CHECK(b.lines[0].track == 0);
+        CHECK(pointCount(a) == pointCount(b));
+        const double t = k * kDt;
+        CHECK(worstDistance(b, 1.5 - t / 2, t / 2 - 0.5) < 0.01);
+        // One step at its time is the same call's step: extractInput with --time.
+        pv::InputOptions at = index;
+        at.time = t;
+        at.timeGiven = true;
+        CHECK(pointCount(pv::extractInput(at, false, pv::LineOptions{})) == pointCount(b));
+    }
+    index.timeGiven = true;
+    CHECK_THROWS_WITH(pv::extractAllTimes(index, pv::LineOptions{}, [](std::size_t, double, pv::ExtractResult&, std::size_t) {}),
+                      "--all-times extracts every step; --time picks one");
 }

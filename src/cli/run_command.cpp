@@ -1,30 +1,29 @@
 // Runs generate, convert, info, extract and render over dense inputs or .pvb containers.
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <set>
 
 #include "cli/command_line.h"
 #include "cli/info.h"
 #include "container/pvb_file.h"
 #include "container/pvb_series.h"
-#include "container/sparse_source.h"
 #include "converter/convert.h"
 #include "converter/field_io.h"
 #include "converter/series_convert.h"
 #include "converter/topology.h"
 #include "core/atomic_file.h"
+#include "core/clock.h"
 #include "core/error.h"
-#include "core/extract.h"
 #include "core/files.h"
 #include "core/generators.h"
 #include "core/json.h"
-#include "core/line_pieces.h"
-#include "core/line_tracks.h"
-#include "core/mask.h"
+#include "core/line_stats.h"
+#include "core/output_formats.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
+#include "input/convert_input.h"
+#include "input/extract_input.h"
 #include "input/input.h"
 #include "input/scene.h"
 #include "render/camera_file.h"
@@ -34,9 +33,6 @@
 namespace pv {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Fails early, before any long computation, when the output cannot be written; leaves nothing behind.
 void probeWritable(const std::string& path) { AtomicFile probe(path); }
@@ -55,15 +51,16 @@ std::string fmt(const char* f, double x) {
     return buf;
 }
 
-bool isContainer(const Command& c) { return isContainerInput(c.in); }
-
 int runGenerate(const Command& c) {
     if (!findGenerator(c.in.input)) throw Error("unknown data set '" + c.in.input + "'");
     probeWritable(c.output);
     Grid v = generate(c.in.input, c.in.dims, c.in.time);
-    std::string ext = std::filesystem::path(c.output).extension().string();
-    if (ext == ".nhdr" || ext == ".nrrd") writeNrrd(c.output, v);
-    else writeRaw(c.output, v);
+    switch (outputFormat("generate", c.output)) {
+        case OutputFormat::NrrdAttached:
+        case OutputFormat::NrrdDetached: writeNrrd(c.output, v); break;
+        case OutputFormat::VtkImageData: writeVti(c.output, v); break;
+        default: writeRaw(c.output, v);
+    }
     const Dims& d = v.dims();
     say(c, "wrote " + c.in.input + " " + std::to_string(d[0]) + "x" + std::to_string(d[1]) + "x" +
                std::to_string(d[2]) + " to " + c.output);
@@ -74,6 +71,7 @@ int runGenerate(const Command& c) {
 int runConvertSeries(const Command& c, ConvertOptions o) {
     if (!c.exportNanoVdb.empty()) throw Error("--export-nanovdb writes one field; convert a series' step alone for it");
     if (c.in.timeGiven) throw Error("--time picks a step to show; a series converts all of its steps");
+    if (outputFormat("convert", c.output) != OutputFormat::Pvb) throw Error("-o: a series converts into a .pvb index");
     const SeriesFrames frames = inputFrames(c.in);
     o.provenance = "input: " + c.in.input + "\n";
     say(c, "series: " + std::to_string(frames.paths.size()) + " snapshots, " + frames.axis.rangeText() + ", w = " + o.w.name());
@@ -95,26 +93,17 @@ int runConvertSeries(const Command& c, ConvertOptions o) {
 int runConvert(const Command& c) {
     probeWritable(c.output);
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
-    ConvertOptions o = convertOptions(c.in, c.render.radius);
-    if (c.render.minStrength >= 0) o.minStrength = c.render.minStrength;
-    o.nanToZero = c.nan == "zero";
-    o.zstdLevel = c.zstdLevel;
-    o.progress = Progress::wanted(c.quiet);
+    ConvertParams p = convertParams(c);
+    p.progress = Progress::wanted(c.quiet);
+    const ConvertOptions o = convertOptions(c.in, p);
     if (c.in.series) return runConvertSeries(c, o);
     checkTimeAllowed(c.in);
-    const std::string ext = std::filesystem::path(c.output).extension().string();
-    if (ext == ".nrrd" || ext == ".nhdr") {
-        // A dense snapshot of the input's v, streamed: the form a solver's text output is kept in (a tenth of it).
-        auto reader = inputFactory(c.in, c.timeSeries)();
-        if (reader->components() != 3)
-            throw Error("'" + c.in.input + "' holds " + std::to_string(reader->components()) + " components per node; a velocity field needs 3");
-        writeNrrd(c.output, *reader);
-        say(c, "wrote the velocity of " + c.in.input + " (" + std::to_string(reader->lattice().nodeCount()) + " nodes" +
-                   (std::isnan(reader->time()) ? std::string() : ", t = " + fmt("%g", reader->time())) + ") to " + c.output);
+    if (outputFormat("convert", c.output) != OutputFormat::Pvb) {
+        const double t = writeVelocitySnapshot(inputFactory(c.in, c.timeSeries), c.in.input, c.output);
+        say(c, "wrote the velocity of " + c.in.input + (std::isnan(t) ? std::string() : " (t = " + fmt("%g", t) + ")") +
+                   " to " + c.output);
         return 0;
     }
-    if (o.w.kind == WChoice::Material)
-        throw Error("w = Da needs a time series: convert the snapshots with --series (dv/dt comes from the neighbouring steps)");
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
@@ -134,120 +123,51 @@ int runConvert(const Command& c) {
     return 0;
 }
 
-void summarizeLines(const Command& c, const ExtractResult& r) {
-    std::size_t cores = 0;
-    for (const auto& l : r.lines) {
-        std::size_t n = 0;
-        for (int k : l.cls) n += k == 1;
-        cores += 2 * n > l.cls.size();
-    }
-    say(c, "wrote " + std::to_string(r.lines.size()) + " lines (" + std::to_string(cores) + " vortex corelines, " +
-               std::to_string(r.lines.size() - cores) + " bifurcation lines) to " + c.output);
-}
-
-// The lines of one field: a container's (from its bricks), or a dense input's (with its w derived).
-ExtractResult extractFrom(const Command& c, const std::string& container, const InputOptions& in) {
-    auto t0 = Clock::now();
-    FieldSet fs;
-    FaceFlags faces;
-    DataScales scales;  // only the container's criterion matters here
-    if (!container.empty()) {
-        PvbFile file(container);
-        SparseSource src(file);
-        fs = denseFields(src);
-        faces = computeFaceFlags(fs);
-        restrictToActive(faces, src);
-        scales.maskStrength = file.info().minStrength;
-    } else {
-        fs = loadFields(in, c.timeSeries);
-        faces = computeFaceFlags(fs);
-    }
-    keepStrongFaces(faces, fs, strengthRate(minStrengthOf(c.render, scales), fs.vScale, fs.v.lattice));
-    verbose(c, "fields and face flags: " + fmt("%.3f s", since(t0)));
-    auto t2 = Clock::now();
-    ExtractOptions eo;
-    eo.tolerance = c.tolerance;
-    ExtractResult r = extractLines(fs, faces, eo);
-    keepSwirling(r.lines, c.render.minSwirl);
-    verbose(c, "extract: " + fmt("%.3f s", since(t2)) + ", " + std::to_string(r.facesKept) + " of " +
-                   std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
-    return r;
-}
-
-// `extract --all-times`: a .vtk per step, tracked from step to step, and the .vtk.series ParaView opens as one
-// time-varying data set. Only the step before stays in memory.
-int runExtractAllTimes(const Command& c) {
-    if (c.in.timeGiven) throw Error("--all-times extracts every step; --time picks one");
-    std::unique_ptr<PvbSeries> series;
-    SeriesFrames frames;
-    TimeAxis axis;
-    Lattice L;
-    if (c.in.series) {
-        frames = inputFrames(c.in);
-        axis = frames.axis;
-        L = frames.lattice;
-    } else {
-        series = std::make_unique<PvbSeries>(c.in.input);
-        axis = series->axis();
-        L = series->lattice();
-    }
+// `extract --all-times`: a line file per step (NAME-NNNNN.vtk or .vtp), tracked from step to step, and the
+// NAME.vtk.series ParaView opens as one time-varying data set; extractAllTimes keeps only the step before.
+int runExtractAllTimes(const Command& c, const LineOptions& o) {
     const std::filesystem::path out(c.output);
-    if (out.extension() != ".vtk") throw Error("--all-times writes legacy VTK: -o must end in .vtk, got '" + c.output + "'");
+    outputFormat("extract", c.output);
     const std::string seriesPath = c.output + ".series";
     probeWritable(seriesPath);
     Json files = Json::array();
-    std::vector<PolyLine> prev;
-    long long nextId = 0;
-    std::size_t lines = 0;
-    for (std::size_t k = 0; k < axis.size(); ++k) {
-        InputOptions in = c.in;
-        in.time = axis.times()[k];
-        in.timeGiven = true;
-        ExtractResult r = extractFrom(c, series ? series->stepPath(k) : std::string(), in);
-        assignTracks(prev, r.lines, L, nextId);
+    std::size_t lines = 0, steps = 0;
+    long long tracks = 0;
+    extractAllTimes(c.in, o, [&](std::size_t k, double t, ExtractResult& r, std::size_t continued) {
+        for (const std::string& n : r.notes)
+            if (!c.quiet && k == 0) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
         char name[32];
-        std::snprintf(name, sizeof name, "-%05zu.vtk", k);
-        const std::string file = out.stem().string() + name;
-        writeVtkLines((out.parent_path() / file).string(), r);
-        files.push_back(Json{{"name", file}, {"time", axis.times()[k]}});
-        std::set<long long> before;
-        for (const PolyLine& p : prev) before.insert(p.track);
-        std::size_t continued = 0;
-        for (const PolyLine& l : r.lines) continued += before.count(l.track);
+        std::snprintf(name, sizeof name, "-%05zu", k);
+        const std::string file = out.stem().string() + name + out.extension().string();
+        writeLines((out.parent_path() / file).string(), r);
+        files.push_back(Json{{"name", file}, {"time", t}});
         lines += r.lines.size();
-        say(c, "step " + std::to_string(k + 1) + "/" + std::to_string(axis.size()) + " (t = " + fmt("%g", axis.times()[k]) +
-                   "): " + std::to_string(r.lines.size()) + " lines, " + std::to_string(continued) +
-                   " continuing a line of the step before, to " + file);
-        prev = std::move(r.lines);
-    }
+        for (const PolyLine& l : r.lines) tracks = std::max(tracks, l.track + 1);
+        ++steps;
+        say(c, "step " + std::to_string(k + 1) + " (t = " + fmt("%g", t) + "): " + lineSummary(r.lines) + ", " +
+                   std::to_string(continued) + " continuing a line of the step before, to " + file);
+    });
     Json j;
     j["file-series-version"] = "1.0";
     j["files"] = files;
     writeFileAtomically(seriesPath, j.dump(1) + "\n");
-    say(c, "wrote " + std::to_string(lines) + " lines in " + std::to_string(nextId) + " tracks over " +
-               std::to_string(axis.size()) + " steps; " + seriesPath + " opens them in ParaView");
+    say(c, "wrote " + std::to_string(lines) + " lines in " + std::to_string(tracks) + " tracks over " +
+               std::to_string(steps) + " steps; " + seriesPath + " opens them in ParaView");
     return 0;
 }
 
 int runExtract(const Command& c) {
-    if (c.allTimes) {
-        if (!isSeriesInput(c.in)) {
-            if (!findGenerator(c.in.input)) InputFd exists(c.in.input);  // a missing file says so
-            throw Error("--all-times extracts every step of a time series; '" + c.in.input + "' is a single field");
-        }
-        return runExtractAllTimes(c);
-    }
+    const LineOptions o = lineOptions(c);
+    if (c.allTimes) return runExtractAllTimes(c, o);
     probeWritable(c.output);
-    checkTimeAllowed(c.in);
-    std::string container;
-    if (isContainer(c)) container = c.in.input;
-    else if (!c.in.series && isSeriesInput(c.in)) {
-        PvbSeries series(c.in.input);
-        container = series.stepPath(selectedStep(c.in, series.axis()));
-    }
-    ExtractResult r = extractFrom(c, container, c.in);
-    writeVtkLines(c.output, r);
-    summarizeLines(c, r);
+    auto t0 = Clock::now();
+    ExtractResult r = extractInput(c.in, c.timeSeries, o);
+    for (const std::string& n : r.notes)
+        if (!c.quiet) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
+    verbose(c, "extract: " + fmt("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +
+                   std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
+    writeLines(c.output, r);
+    say(c, "wrote " + lineSummary(r.lines) + " to " + c.output);
     return 0;
 }
 

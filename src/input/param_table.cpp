@@ -143,9 +143,9 @@ std::vector<Param> makeTable() {
         B("all-times", kCmdExtract, G::Run)
             .flag([](Settings& s) -> bool& { return s.allTimes; })
             .fronts(kFrontCli)
-            .help("a time series: one .vtk per step (NAME-NNNNN.vtk) and NAME.vtk.series, which ParaView opens as "
-                  "one time-varying data set; each line carries a track_id that follows it from step to step (Python: "
-                  "extract_all_times)"),
+            .help("a time series: one line file per step (NAME-NNNNN.vtk, or .vtp for -o NAME.vtp) and NAME.vtk.series "
+                  "(-o's name and .series), which ParaView opens as one time-varying data set; each line carries a "
+                  "track_id that follows it from step to step (Python: extract_all_times)"),
         B("tolerance", kCmdExtract, G::Lines)
             .number([](Settings& s) -> double& { return s.tolerance; })
             .range(0, 1, true, true)

@@ -15,9 +15,6 @@ bool isContainerInput(const InputOptions& in);
 // The scene of a series container: its times, and step k's container opened when a frame shows it.
 Scene seriesScene(std::shared_ptr<const PvbSeries> series);
 
-// What the converter gets for this input at mask dilation `radius` (0: one voxel): w and its reader, provenance.
-ConvertOptions convertOptions(const InputOptions& in, double radius);
-
 // Opens the input now, so bad input fails with its own line before any backend starts; loads nothing large.
 // `progress`: show the conversion's progress on a terminal.
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress);
