@@ -70,7 +70,7 @@ std::vector<std::uint8_t> TopologyBuilder::finish() {
 }
 
 void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& maskBuffer, const Lattice& lattice,
-                   const std::function<Brick(std::size_t)>& brick) {
+                   const std::function<Brick(std::size_t)>& brick, double vUnit, double wUnit) {
     initOpenVdb();
     nanovdb::HostBuffer buf = nanovdb::HostBuffer::create(maskBuffer.size());
     std::memcpy(buf.data(), maskBuffer.data(), maskBuffer.size());
@@ -101,13 +101,15 @@ void exportNanoVdb(const std::string& path, const std::vector<std::uint8_t>& mas
                     if (c[0] >= lattice.dims[0] || c[1] >= lattice.dims[1] || c[2] >= lattice.dims[2]) continue;
                     int q = Brick::node(i, j, k);
                     bool on = leaf.isActive(nanovdb::Coord(c[0], c[1], c[2]));
-                    auto vec = [&](int channel) {
-                        return openvdb::Vec3f(b.channel(channel)[q], b.channel(channel + 1)[q], b.channel(channel + 2)[q]);
+                    // The bricks hold normalised fields: the grids get the input's values (exactly, powers of two).
+                    auto in = [&](int channel, double unit) { return float(double(b.channel(channel)[q]) * unit); };
+                    auto vec = [&](int channel, double unit) {
+                        return openvdb::Vec3f(in(channel, unit), in(channel + 1, unit), in(channel + 2, unit));
                     };
-                    va.setValue(c, vec(PV_CHANNEL_V));
-                    wa.setValue(c, vec(PV_CHANNEL_W));
-                    oa.setValue(c, b.channel(PV_CHANNEL_CONTEXT)[q]);
-                    sa.setValue(c, b.channel(PV_CHANNEL_SWIRL)[q]);
+                    va.setValue(c, vec(PV_CHANNEL_V, vUnit));
+                    wa.setValue(c, vec(PV_CHANNEL_W, wUnit));
+                    oa.setValue(c, in(PV_CHANNEL_CONTEXT, vUnit));
+                    sa.setValue(c, in(PV_CHANNEL_SWIRL, vUnit));
                     if (on) ma.setValueOn(c);
                 }
     }

@@ -28,13 +28,15 @@ void defineConvert(py::module_& m) {
             const pv::ConvertParams p = pv::convertParams(s);
             const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
                                                                     : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
+            f.roles().output("output", output);  // never onto the input or its w file
             const pv::OutputFormat format = pv::outputFormat("convert", output, "output");
             if (f.kind == FieldInput::Name && f.in.series) {  // a series: one container per snapshot and the index
                 if (f.time) throw pv::Error("time picks a step to show; a series converts all of its steps");
                 if (format != pv::OutputFormat::Pvb) throw pv::Error("output: a series converts into a .pvb index");
                 pv::SeriesConvertStats st;
                 {
-                    py::gil_scoped_release release;
+                    ReleasedCall release;
                     st = pv::convertSeries(pv::inputFrames(f.in), pv::readerOptions(f.in), output, o);
                 }
                 py::dict d;
@@ -48,7 +50,7 @@ void defineConvert(py::module_& m) {
             if (format != pv::OutputFormat::Pvb) {  // the velocity alone, densely (as convert -o x.nrrd)
                 double t;
                 {
-                    py::gil_scoped_release release;
+                    ReleasedCall release;
                     const std::string name = f.kind == FieldInput::Name ? f.in.input : "NumPy array";
                     t = pv::writeVelocitySnapshot(f.openV(), name, output);
                 }
@@ -58,7 +60,7 @@ void defineConvert(py::module_& m) {
             }
             pv::ConvertStats st;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
             }

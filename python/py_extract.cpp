@@ -21,6 +21,7 @@ namespace {
 // points[offsets[i]:offsets[i + 1]]; per line its id, whether it is closed, its length and coreline share.
 struct Lines {
     pv::ExtractResult result;
+    pv::FileRoles inputs;  // the files the lines were extracted from: write_vtk never replaces one
     py::array_t<double> points;
     py::array_t<std::int64_t> offsets, lineId;
     py::array_t<std::int32_t> cls;
@@ -161,8 +162,9 @@ void defineExtract(py::module_& m) {
         .def(
             "write_vtk",
             [](const Lines& l, const std::string& path) {
-                pv::outputFormat("extract", path, "path");  // names the argument, not the CLI's -o
-                py::gil_scoped_release release;
+                l.inputs.checkWrite("write_vtk's path", path);  // roles first, as the CLI
+                pv::outputFormat("extract", path, "path");         // names the argument, not the CLI's -o
+                ReleasedCall release;
                 pv::writeLines(path, l.result);
             },
             py::arg("path"),
@@ -187,12 +189,14 @@ void defineExtract(py::module_& m) {
             const pv::LineOptions o = pv::lineOptions(s);
             pv::ExtractResult r;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
                 r = extractField(f, o);
             }
             for (const std::string& n : r.notes)
                 if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
-            return Lines(std::move(r));
+            Lines lines(std::move(r));
+            lines.inputs = f.roles();
+            return lines;
         },
         py::arg("v"),
         (R"(Explicit PV lines, as `pvcast extract` writes them.

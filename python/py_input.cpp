@@ -1,6 +1,8 @@
 // fieldInput: NumPy arrays become in-place MemoryVolume readers after shape, dtype and geometry checks.
 #include "py_input.h"
 
+#include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "core/error.h"
@@ -66,6 +68,13 @@ pv::ReaderFactory FieldInput::openV() const {
     return [m] { return pv::openMemoryVolume(m); };
 }
 
+pv::FileRoles FieldInput::roles() const {
+    pv::FileRoles r;
+    if (kind == Name) pv::addInputRoles(r, in, false);
+    if (kind == Opened) r.input("the container", filePath);
+    return r;
+}
+
 pv::ReaderFactory FieldInput::openW() const {
     if (kind != Array || wChoice.kind != pv::WChoice::File) return nullptr;
     pv::MemoryVolume m = w;
@@ -88,6 +97,7 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
         f.kind = FieldInput::Opened;
         f.file = c.file;
         f.series = c.series;
+        f.filePath = c.path;
         return f;
     }
     if (py::isinstance<py::str>(v) || py::hasattr(v, "__fspath__")) {
@@ -111,6 +121,13 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
             p.name != "origin" && p.name != "w" && p.get(s) != p.get(defaults))
             throw pv::Error(p.pythonName() + " applies to a data set or file name, not to an array");
     py::array a = vectorArray(v, "v");
+    // Lattice axes are ints: a larger axis (a broadcast array can claim any size) must not wrap to a small or
+    // negative one.
+    constexpr py::ssize_t kMaxAxis = std::numeric_limits<int>::max();
+    for (int d = 0; d < 3; ++d)
+        if (a.shape(d) > kMaxAxis)
+            throw pv::Error("an array shaped " + shapeText(a) + " has " + std::to_string(a.shape(d)) + " nodes along axis " +
+                            std::to_string(d) + "; a lattice holds at most " + std::to_string(kMaxAxis) + " per axis");
     pv::Lattice L;
     L.dims = {int(a.shape(2)), int(a.shape(1)), int(a.shape(0))};
     L.spacing = s.in.spacing;

@@ -13,6 +13,7 @@
 #include "converter/memory_reader.h"
 #include "input/input.h"
 #include "input/settings.h"
+#include "py_interrupt.h"
 
 namespace pvpy {
 
@@ -37,9 +38,13 @@ struct FieldInput {
     std::shared_ptr<const pv::PvbFile> file;  // Opened
     std::shared_ptr<const pv::PvbSeries> series;  // Opened, or named: a series container
     std::optional<double> time;   // the time keyword: a series' step (nearest), or the tornado's parameter
+    std::string filePath;                     // Opened: the container's (or series index's) path
 
     pv::ReaderFactory openV() const;
     pv::ReaderFactory openW() const;  // null unless w is an array
+    // The files this input reads, as the file-role table holds them (core/file_roles.h): what a call's output is
+    // checked against.
+    pv::FileRoles roles() const;
 };
 
 // Removes and returns keyword w when it holds an array (a second field), which the parameter table cannot spell;

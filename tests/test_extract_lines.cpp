@@ -71,7 +71,7 @@ Rank extractRank(const Grid& v, const WChoice& w, const FieldSet& whole, int c0,
     NodeBox box{{0, 0, std::max(0, c0 - kLineMargin)}, {L.dims[0], L.dims[1], 0}};
     box.size[2] = std::min(L.dims[2] - 1, c1 + kLineMargin) - box.lo[2] + 1;
     r.part.offset = box.lo;
-    FieldSet fs = derivePart(L, v.data.data(), NodeBox{{0, 0, 0}, L.dims}, box, w.kind, nullptr, false);
+    FieldSet fs = derivePart(L, v.data.data(), NodeBox{{0, 0, 0}, L.dims}, box, w.kind, nullptr, false, whole.vUnit);
     fs.fScale = whole.fScale;
     fs.vScale = whole.vScale;
     r.pieces = extractFieldLines(fs, o, r.part).lines;

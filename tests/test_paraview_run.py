@@ -5,7 +5,7 @@ Every case's lines, the ranks' outputs taken together, are the CLI's lines point
 where a loop starts aside): whole, each on one rank, the rank whose cells hold its first point, on Stuart (w = a)
 and the moving center (w = b, and w = a second point array: its exact acceleration), whose lines run along z and
 so cross every rank boundary of the Z-slab split; on Borromean rings with the default strength criterion and with
-none; on a moving center two cells deep (more ranks than z-slabs from 3 ranks on; at 4 ParaView's translator
+none; on Stuart times 1e30 (the ranks normalise by the whole lattice's unit); on a moving center two cells deep (more ranks than z-slabs from 3 ranks on; at 4 ParaView's translator
 splits y too); and for the .pvb reader. Each rank
 read only its slab plus the ghost planes PVLines asked for, and every point of the analytic cases lies within
 0.01 voxel of the exact line. The per-line cell arrays hold each line's id, closed flag, length and coreline
@@ -129,12 +129,15 @@ def main():
     d = workdir("paraview-np%d" % args.ranks)
     cases, lattices = [], {}
     fields = (("stuart", (40, 24, 36)), ("moving-center", (24, 24, 30)), ("borromean", (24, 24, 24)),
-              ("mc-thin", (24, 24, 3)))
+              ("mc-thin", (24, 24, 3)), ("stuart-1e30", (40, 24, 36)))
+    generator = {"mc-thin": "moving-center", "stuart-1e30": "stuart"}
     for name, dims in fields:
         nhdr = os.path.join(d, name + ".nhdr")
-        cli("generate", "moving-center" if name == "mc-thin" else name, "--dims", *dims, "-o", nhdr)
+        cli("generate", generator.get(name, name), "--dims", *dims, "-o", nhdr)
         dims, spacing, origin = nrrd_lattice(nhdr)
         v = np.fromfile(os.path.join(d, name + ".raw"), dtype="<f4").reshape(dims[2], dims[1], dims[0], 3)
+        if name == "stuart-1e30":  # every rank must normalise by the whole lattice's unit, not its piece's
+            v = (v * np.float32(1e30)).astype(np.float32)
         arrays = {"v": v}
         if name == "moving-center":
             arrays["u"] = moving_center_acceleration(dims, spacing, origin)
@@ -147,7 +150,8 @@ def main():
              ("mc-array", "moving-center", "u", ["v", "u"], MOVING_CENTER, {}, []),
              ("borromean", "borromean", "a", ["v"], None, {}, []),
              ("borromean-s0", "borromean", "a", ["v"], None, {"MinStrength": 0.0}, ["--min-strength", 0]),
-             ("mc-thin", "mc-thin", "a", ["v"], MOVING_CENTER, {}, [])]
+             ("mc-thin", "mc-thin", "a", ["v"], MOVING_CENTER, {}, []),
+             ("stuart-1e30", "stuart-1e30", "a", ["v"], STUART, {}, [])]
     refs = {}
     for case, field, w, arrays, exact, props, flags in specs:
         vti = os.path.join(d, field + ".vti")

@@ -217,6 +217,32 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
     std::vector<double> sums(2 * std::size_t(std::max(L.dims[2], 0)), 0.0);
+    std::unique_ptr<FloatSamples> v, w;  // the input's arrays, kept from the units' pass to the derivation
+    std::vector<float> dvdt;             // W = Da: the stencil's sum over the neighbouring steps
+    pv::NodeBox inBox, box;
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the nodes this piece owns
+    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`), into sums[0..dims)
+    // (`first`) or sums[dims..): added in plane order afterwards, they give the whole lattice's, as one process.
+    auto addPlaneSums = [&](auto nodeRow, const pv::NodeBox& b, bool first) {
+        const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && b.lo[0] == 0 &&
+                                 b.lo[1] == 0 && b.size[0] == L.dims[0] && b.size[1] == L.dims[1];
+        for (int z = z0; z < z1; ++z) {
+            const int k = z - b.lo[2];
+            double sum = 0;
+            if (wholePlanes) {
+                sum = pv::sumSquares(nodeRow(0, 0, k), 3 * std::size_t(L.dims[0]) * L.dims[1]);
+            } else {  // a piece split across planes: the same sums, in another order
+                for (int y = y0; y < y1; ++y)
+                    sum += pv::sumSquares(nodeRow(x0 - b.lo[0], y - b.lo[1], k), 3 * std::size_t(x1 - x0));
+            }
+            sums[std::size_t(first ? z : L.dims[2] + z)] = sum;
+        }
+    };
+    auto inputRow = [&](const float* data) {
+        return [&inBox, data](int i, int j, int k) {
+            return data + 3 * ((std::size_t(k) * inBox.size[1] + j) * inBox.size[0] + i);
+        };
+    };
     try {
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
@@ -236,7 +262,6 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
         if (vectors && association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
             throw pv::Error("PVLines: the vectors '" + std::string(vectors->GetName() ? vectors->GetName() : "") +
                             "' are cell data; PVLines needs them on the points (apply Cell Data to Point Data first)");
-        pv::NodeBox inBox;
         for (int a = 0; a < 3; ++a) {
             inBox.lo[a] = ext[2 * a] - whole[2 * a];
             inBox.size[a] = ext[2 * a + 1] - ext[2 * a] + 1;
@@ -244,7 +269,6 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
             part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
         }
         // The owned cells and kLineMargin more on every side (clipped at the lattice), as nodes.
-        pv::NodeBox box;
         for (int a = 0; a < 3; ++a) {
             box.lo[a] = std::max(0, part.ownedLo[a] - pv::kLineMargin);
             box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kLineMargin) - box.lo[a] + 1;
@@ -252,9 +276,10 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
         empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
                 part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(vectors, "of vectors", img->GetNumberOfPoints());
-            std::unique_ptr<FloatSamples> w;
-            std::vector<float> dvdt;
+            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
+            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
+            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
+            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints());
             if (kind == pv::WChoice::File)
                 w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
                                                    img->GetNumberOfPoints());
@@ -273,37 +298,50 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
                     for (std::size_t i = 0; i < dvdt.size(); ++i) dvdt[i] += wq * u.data[i];
                 }
             }
+            // This piece's share of the units (core/fields.h unitOf of the whole lattice's rms): v and a user's w
+            // as given.
+            addPlaneSums(inputRow(v->data), inBox, true);
+            if (w) addPlaneSums(inputRow(w->data), inBox, false);
+        }
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    // Sums from every rank, added in plane order (as deriveFields does over the whole lattice); a piece cannot know
+    // the units itself, and ranks that normalised differently would find other lines.
+    double vUnit = 1, fileUnit = 1;
+    {
+        std::vector<double> total = sums;
+        if (distributed)
+            controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
+        double sv = 0, sw = 0;
+        for (int z = 0; z < L.dims[2]; ++z) {
+            sv += total[std::size_t(z)];
+            sw += total[std::size_t(L.dims[2] + z)];
+        }
+        vUnit = pv::unitOf(std::sqrt(sv / double(L.nodeCount())));
+        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(std::sqrt(sw / double(L.nodeCount())));
+    }
+    std::fill(sums.begin(), sums.end(), 0.0);
+    try {
+        if (!empty) {
             try {
-                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : dvdt.empty() ? nullptr : dvdt.data(), false);
+                // dv/dt for Da is divided by vUnit^2 (core/fields.h secondUnitOf), a user's w by its own unit.
+                const float* second = w ? w->data : dvdt.empty() ? nullptr : dvdt.data();
+                fs = pv::derivePart(L, v->data, inBox, box, kind, second, false, vUnit,
+                                    pv::secondUnitOf(kind, vUnit, fileUnit));
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");
             }
             part.whole = L;
             part.offset = box.lo;
-            // This piece's share of the scales: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
-            int x0, x1, y0, y1, z0, z1;
-            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
-            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
-            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
-            const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && box.lo[0] == 0 &&
-                                     box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
-            for (int z = z0; z < z1; ++z) {
-                const int k = z - box.lo[2];
-                double sv = 0, sw = 0;
-                if (wholePlanes) {
-                    sv = pv::sliceSumSquares(fs.v, k);
-                    sw = pv::sliceSumSquares(fs.w, k);
-                } else {  // a piece split across planes: the same sums, in another order
-                    for (int y = y0; y < y1; ++y) {
-                        const int j = y - box.lo[1], i = x0 - box.lo[0];
-                        sv += pv::sumSquares(fs.v.at(i, j, k), 3 * std::size_t(x1 - x0));
-                        sw += pv::sumSquares(fs.w.at(i, j, k), 3 * std::size_t(x1 - x0));
-                    }
-                }
-                sums[std::size_t(z)] = sv;
-                sums[std::size_t(L.dims[2] + z)] = sw;
-            }
+            // This piece's share of the scales: per-plane sums of the normalised |v|^2 and |w|^2.
+            auto gridRow = [](const pv::Grid& g) {
+                return [&g](int i, int j, int k) { return g.at(i, j, k); };
+            };
+            addPlaneSums(gridRow(fs.v), box, true);
+            addPlaneSums(gridRow(fs.w), box, false);
         }
     } catch (const std::exception& e) {
         failure = e.what();

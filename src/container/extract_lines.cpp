@@ -7,6 +7,7 @@
 
 #include "container/box_fields.h"
 #include "container/strength.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/lattice_check.h"
 #include "core/line_pieces.h"
@@ -67,6 +68,7 @@ ExtractResult extractContainerLines(const PvbFile& f, const LineOptions& o, int 
     if (!note.empty()) all.notes.push_back(note);
     std::vector<PolyLine> pieces;
     for (int c0 = z0; c0 < z1; c0 += slabCells) {
+        checkCancelled();
         const int c1 = std::min(z1, c0 + slabCells);
         // Nodes of the slab's cells and kLineMargin cells either side.
         const int n0 = std::max(0, c0 - kLineMargin), n1 = std::min(d[2] - 1, c1 + kLineMargin);

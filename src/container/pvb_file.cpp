@@ -52,6 +52,8 @@ void eachInfoField(Header& h, Info& info, Copy copy) {
     copy(h.contextMax, info.contextMax);
     copy(h.vScale, info.vScale);
     copy(h.minStrength, info.minStrength);
+    copy(h.vUnit, info.vUnit);
+    copy(h.wUnit, info.wUnit);
 }
 
 }  // namespace
@@ -151,6 +153,11 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
         return "its context maximum " + number(h.contextMax) + " is not positive";
     if (h.wKind < 0 || h.wKind > 3) return "its w kind " + std::to_string(h.wKind) + " is unknown";
+    for (const double u : {h.vUnit, h.wUnit}) {
+        int e = 0;
+        if (!(std::isfinite(u) && u > 0 && std::frexp(u, &e) == 0.5))
+            return std::string(u == h.vUnit ? "its v unit " : "its w unit ") + number(u) + " is not a power of two";
+    }
     return "";
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "core/cancel.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/extract_chain.h"
@@ -76,7 +77,8 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<FaceId> kept;
     for (int a = 0; a < 3; ++a) {
         int hi[3] = {a == 0 ? dims[0] : dims[0] - 1, a == 1 ? dims[1] : dims[1] - 1, a == 2 ? dims[2] : dims[2] - 1};
-        for (int k = 0; k < hi[2]; ++k)
+        for (int k = 0; k < hi[2]; ++k) {
+            checkCancelled();
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
                     const FaceId id{a, {i, j, k}};
@@ -87,6 +89,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
                         r.facesKept += owned;
                     }
                 }
+        }
     }
 
     DenseSource src(fs, nullptr);
@@ -94,6 +97,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<std::vector<Candidate>> perFace(kept.size());
     std::vector<std::uint8_t> degenerate(kept.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 16), [&](const tbb::blocked_range<std::size_t>& rg) {
+        checkCancelled();
         for (std::size_t f = rg.begin(); f != rg.end(); ++f) {
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
@@ -132,7 +136,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         pvk::pv_sample s = fe.sampleWorld(u, v, invSpacing);
         float swirl = 0;
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
-        fp.swirl = swirl;
+        fp.swirl = float(double(swirl) * fs.vUnit);  // in the input's units (the fields are normalised)
     });
     std::vector<char> ownsPoint(pts.size());
     for (int c = 0; c < clusters; ++c) {

@@ -35,7 +35,20 @@ struct WChoice {
     bool readsSecond() const { return kind == File || kind == Material; }
 };
 
-// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales.
+// Normalisation: before anything multiplies them, v (and a user's w) are divided by unitOf(their rms), a power of two
+// near their own scale, so the stored fields have an rms in [0.5, 1) and v x w, a = Jv and b = (grad a) v stay
+// within float32's range for every c v that float32 holds (at |v| ~ 1e15 v x a overflowed, at 1e-15 it vanished).
+// Lines depend on the directions of v and w only, so they do not change; a power of two scales every float
+// exactly, so v and 2^k v store the same bits. What has units of J (swirling strength, vorticity) is reported in the
+// input's units by multiplying with the velocity unit (FieldSet::vUnit, the container's vUnit).
+//
+// 2^e for rms = m 2^e with m in [0.5, 1); 1 for 0, NaN or Inf (a zero field, or one the callers refuse anyway).
+double unitOf(double rms);
+// Divides n floats by `unit`, a power of two (exact, unless a value falls below float's normal range).
+void divideByUnit(float* p, std::size_t n, double unit);
+
+// Everything the kernel reads: v, w, the context scalar (vorticity magnitude) and the data's own scales, all of the
+// normalised fields (see unitOf).
 struct FieldSet {
     Grid v;
     Grid w;
@@ -43,7 +56,17 @@ struct FieldSet {
     double fScale = 1;  // rms|v| * rms|w|: the unit of the relative residuals
     double vScale = 1;  // rms|v|: with the domain's extent, the unit of the strength criterion
     double contextMax = 1;
+    double vUnit = 1;   // the input's v is the stored v times vUnit (a power of two): swirl and vorticity times vUnit
+    double wUnit = 1;   // and its w the stored w times wUnit (vUnit^2 for a and Da, vUnit^3 for b, its own for a file)
 };
+
+// The unit of w for a normalised v of unit vUnit: a = Jv and Da = dv/dt + Jv scale as v^2, b = (grad a) v as v^3;
+// a file's is its own.
+double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit);
+// What the second field read beside v is divided by: a user's w by its own unit (fileUnit, unitOf of its rms);
+// dv/dt for w = Da by vUnit^2, because Jv of the normalised v is Jv / vUnit^2: the sum is then Da / vUnit^2, whose
+// directions are Da's (dv/dt divided by vUnit alone would weigh the two terms differently and move the lines).
+double secondUnitOf(WChoice::Kind kind, double vUnit, double fileUnit);
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
 // lattice's largest extent. The threshold is a rate that scales with v, so the criterion itself has no units:
@@ -65,7 +88,7 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);
 
-// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice).
+// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice), normalised (unitOf).
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
 
 }  // namespace pv

@@ -40,6 +40,27 @@ void checkTimeAllowed(const InputOptions& in) {
                     "set's time parameter; '" + in.input + "' is a single field");
 }
 
+void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries) {
+    if (in.input.empty() || findGenerator(in.input)) return;
+    if (timeSeries || in.series) {  // 2D frames, or 3D snapshots: each file is an input
+        try {
+            for (const std::string& f : expandFrameList(in.input)) roles.input("the input frame", f);
+        } catch (const Error&) {
+        }
+        if (in.input[0] == '@') roles.input("the frame list", in.input.substr(1));
+    } else {
+        roles.input("the input", in.input);
+        if (isPvbSeries(in.input)) {  // a series index: its step containers are read too
+            try {
+                const PvbSeries series(in.input);
+                for (std::size_t k = 0; k < series.size(); ++k) roles.input("a series step", series.stepPath(k));
+            } catch (const Error&) {  // a bad index says so when it is opened
+            }
+        }
+    }
+    if (in.w != "a" && in.w != "b" && in.w != "Da" && !in.w.empty()) roles.input("the w file", in.w);
+}
+
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
     if (findGenerator(in.input)) return [in] { return openGenerator(in.input, in.dims, in.time); };
     if (in.series) {

@@ -4,6 +4,7 @@
 #include "converter/convert.h"
 #include "converter/series_convert.h"
 #include "core/fields.h"
+#include "core/file_roles.h"
 #include "core/grid.h"
 #include "core/time_axis.h"
 
@@ -40,6 +41,11 @@ std::size_t selectedStep(const InputOptions& in, const TimeAxis& axis);
 // Refuses a time asked of an input that has no time axis (a data set's is its generator's parameter, which the
 // tornado uses and the others ignore).
 void checkTimeAllowed(const InputOptions& in);
+
+// The files this input reads, into a command's role table: the data file (or a time series' frames or 3D
+// snapshots and its @list; a series index and its step containers), and the w file. A data set name reads no
+// file; a frame list that does not expand is left to the reader's message.
+void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries);
 
 // Opens a fresh reader on each call (the converter reads its input twice).
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries);

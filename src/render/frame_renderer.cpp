@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <future>
+#include <mutex>
 #include <optional>
 
 #include "container/pvb_file.h"
@@ -46,6 +47,9 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
+    // One frame at a time: what a frame makes resident (fields, mask, pager, device pool) is shared state, so
+    // frames asked from several threads (one pvcast.Renderer in a thread pool) are rendered in turn.
+    mutable std::mutex frameMutex;
     Scene series;  // a time series' scene (times and step opener); empty for a single field
     std::size_t step = 0;
     Scene scene;   // what renders: the single field, or the series' current step
@@ -173,6 +177,7 @@ std::vector<std::size_t> FrameRenderer::Impl::aheadOrder(const PvbFile& next) co
 
 void FrameRenderer::prefetch(double time) {
     Impl& m = *impl_;
+    std::lock_guard<std::mutex> lock(m.frameMutex);  // the step shown and the one ahead change under a frame's lock
     if (!m.series.step) return;
     const std::size_t k = m.series.times.nearest(time);
     if (k == m.step || (m.ahead && m.ahead->step == k)) return;
@@ -198,6 +203,7 @@ void FrameRenderer::prefetch(double time) {
 
 std::size_t FrameRenderer::prefetchedBricks() const {
     const Impl& m = *impl_;
+    std::lock_guard<std::mutex> lock(m.frameMutex);
     if (m.ahead && m.ahead->scene.container) return m.ahead->scene.container->prefetchedBricks();
     return m.file ? m.file->prefetchedBricks() : 0;
 }
@@ -251,8 +257,14 @@ double FrameRenderer::defaultRadius() const {
 const std::string& FrameRenderer::backend() const { return impl_->backend; }
 std::string FrameRenderer::deviceName() const { return impl_->device->deviceName(); }
 std::string FrameRenderer::driverName() const { return impl_->device->driverName(); }
-std::uint64_t FrameRenderer::deviceBytesUploaded() const { return impl_->device->bytesUploaded(); }
-std::vector<std::string> FrameRenderer::validationMessages() const { return impl_->device->validationMessages(); }
+std::uint64_t FrameRenderer::deviceBytesUploaded() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->bytesUploaded();
+}
+std::vector<std::string> FrameRenderer::validationMessages() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->validationMessages();
+}
 
 Frame FrameRenderer::render(const RenderOptions& o) { return impl_->renderPixels(o, PixelSubset{}); }
 
@@ -265,6 +277,7 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    std::lock_guard<std::mutex> lock(frameMutex);
     if (series.step) selectStep(o.time ? series.times.nearest(*o.time) : 0);
     else if (o.time)
         throw Error("--time picks a step of a time series; this input is a single field (no time axis)");

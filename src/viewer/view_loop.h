@@ -1,10 +1,11 @@
 // The viewer's frame loop: input and script events change the frame, progressive passes refine it, the window shows it.
 #pragma once
 #include <chrono>
-#include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.h"
 #include "render/progressive.h"
 #include "viewer/presenter.h"
 #include "viewer/script.h"
@@ -39,6 +40,10 @@ private:
     // A series: shows step k (frame_.time becomes its stored time); syncTime snaps a time set by flags to its step.
     void showStep(std::size_t k);
     void syncTime();
+    // The role table's check of a file the viewer is about to write (`role` names the step or button).
+    void checkWrite(const std::string& role, const std::string& path) const;
+    // A camera motion from the mouse or the keys: one render/camera_control.h refuses is shown, the camera stays.
+    void move(CameraSpec (*motion)(const CameraSpec&, double, double), double a, double b);
     void writeScreenshot(const std::string& path);
     void saveCamera(const std::string& path);
     std::string printCommand(const std::string& output);
@@ -52,7 +57,7 @@ private:
     std::vector<ScriptStep> script_;
     std::size_t step_ = 0;
     int stepFrame_ = 0;  // frames of the current motion step done
-    std::ofstream log_;
+    std::unique_ptr<AtomicFile> log_;  // --frame-log, published when run() ends well
     ViewStatus status_;
     UiPanels panels_;
     RadiusLimits radius_;
