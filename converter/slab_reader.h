@@ -20,7 +20,8 @@ public:
     const PlaneWindow* w() const { return w_ ? &*w_ : nullptr; }
 
     // Holds node planes [z0, z1), reading only the planes the previous range did not hold (slabs overlap).
-    // Non-finite values are counted into the stats and replaced by 0; then v and w are divided by their units.
+    // Nodes that are no fluid are marked (readMarked); non-finite values are counted into the stats; then v and w
+    // are divided by their units.
     void slide(int z0, int z1);
     // The powers of two the planes read from now on are divided by (core/fields.h unitOf); 1 and 1 at first.
     void setUnits(double v, double w) { vUnit_ = v, wUnit_ = w; }
@@ -31,13 +32,14 @@ public:
 private:
     struct Staged {
         int from = 0, to = 0;
-        std::uint64_t nonFinite = 0;
+        std::uint64_t nonFinite = 0, solidNodes = 0;
     };
     Staged readInto(int from, int to, float* v, float* w);
 
     std::unique_ptr<VolumeReader> vr_, wr_;
     std::optional<PlaneWindow> v_, w_;
     ConvertStats& stats_;
+    NanPolicy nan_;
     std::vector<float> stageV_, stageW_;
     std::future<Staged> pending_;
     double vUnit_ = 1, wUnit_ = 1;

@@ -21,9 +21,9 @@ void defineConvert(py::module_& m) {
         "convert",
         [](const py::object& v, const std::string& output, py::kwargs kw) {
             pv::Settings s;
-            const py::object wArray = takeArrayW(kw);
+            const py::object wArray = takeArrayW(kw), maskArray = takeArrayMask(kw);
             applyKeywords(s, kw, pv::kCmdConvert, KeywordSet::All, "convert");
-            FieldInput f = fieldInput(v, s, wArray);
+            FieldInput f = fieldInput(v, s, wArray, maskArray);
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
             const pv::ConvertParams p = pv::convertParams(s);
             const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
@@ -69,6 +69,9 @@ void defineConvert(py::module_& m) {
             d["active_leaves"] = st.activeLeaves;
             d["active_fraction"] = st.activeFraction;
             d["non_finite"] = st.nonFinite;
+            d["solid_nodes"] = st.solidNodes;
+            d["solid_cells"] = st.solidCells;
+            d["dropped_cells"] = st.droppedCells;
             d["input_bytes"] = st.inputBytes;
             d["seconds"] = st.totalSeconds;
             return d;

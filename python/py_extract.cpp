@@ -82,7 +82,7 @@ struct Lines {
 pv::ExtractResult extractField(const FieldInput& f, const pv::LineOptions& o) {
     if (f.kind == FieldInput::Opened) return pv::extractContainerLines(*selectedContainer(f), o);
     if (f.kind == FieldInput::Name) return pv::extractInput(f.in, false, o);
-    return pv::extractInput(f.openV(), "v", f.wChoice, f.openW(), o);
+    return pv::extractInput(f.openV(), "v", f.wChoice, f.openW(), o, f.nanAsSolid);
 }
 
 // Lines.to_vtk: the vtkPolyData PVLines outputs (pvcastLinesToPolyData in the plugin), built with ParaView's VTK
@@ -183,9 +183,9 @@ void defineExtract(py::module_& m) {
         "extract",
         [](const py::object& v, py::kwargs kw) {
             pv::Settings s;
-            const py::object wArray = takeArrayW(kw);
+            const py::object wArray = takeArrayW(kw), maskArray = takeArrayMask(kw);
             applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract");
-            FieldInput f = fieldInput(v, s, wArray);
+            FieldInput f = fieldInput(v, s, wArray, maskArray);
             const pv::LineOptions o = pv::lineOptions(s);
             pv::ExtractResult r;
             {

@@ -31,7 +31,9 @@ struct Container {
 struct FieldInput {
     enum Kind { Array, Name, Opened } kind = Array;
     py::object keepV, keepW;      // the arrays read in place (Array)
-    pv::MemoryVolume v, w;        // where their samples lie
+    py::object keepMask;          // an array's fluid mask as float32 (mask_array given as an array)
+    pv::MemoryVolume v, w, mask;  // where their samples lie
+    bool nanAsSolid = false;      // NaN and Inf mark nodes that are no fluid (nan_as_solid)
     pv::WChoice wChoice;
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
     bool timeSeries = false;      // Name: a list of 2D frames
@@ -40,7 +42,7 @@ struct FieldInput {
     std::optional<double> time;   // the time keyword: a series' step (nearest), or the tornado's parameter
     std::string filePath;                     // Opened: the container's (or series index's) path
 
-    pv::ReaderFactory openV() const;
+    pv::ReaderFactory openV() const;  // with the fluid marks of an array mask_array
     pv::ReaderFactory openW() const;  // null unless w is an array
     // The files this input reads, as the file-role table holds them (core/file_roles.h): what a call's output is
     // checked against.
@@ -51,10 +53,15 @@ struct FieldInput {
 // None otherwise (w = "a", "b" or a file name stays a keyword like any other).
 py::object takeArrayW(py::kwargs& kw);
 
+// Removes and returns keyword mask_array when it holds an array (nz, ny, nx) of the nodes that hold flow (nonzero):
+// the table spells mask_array as the CLI's --mask-array name only. None otherwise.
+py::object takeArrayMask(py::kwargs& kw);
+
 // Reads `v` (an ndarray (nz, ny, nx, 3) of float32 or float64, a data set or file name, or a Container) with the
-// input settings (dims, time, array; spacing and origin of an array; w) and `wArray` (from takeArrayW); throws
-// pv::Error with the message Python shows.
-FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray);
+// input settings (dims, time, array; spacing and origin of an array; w; nan_as_solid), `wArray` (from takeArrayW)
+// and `maskArray` (from takeArrayMask); throws pv::Error with the message Python shows.
+FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray,
+                      const py::object& maskArray = py::none());
 
 // The container of the step f.time selects (the first without one): f's own, or its series' step.
 std::shared_ptr<const pv::PvbFile> selectedContainer(const FieldInput& f);

@@ -68,15 +68,16 @@ pv::Scene sceneOf(const FieldInput& f, bool progress) {
         return s;
     }
     if (f.kind == FieldInput::Name) return pv::openScene(f.in, false, progress);
-    return pv::readerScene(f.openV(), "v", f.wChoice, f.openW(), progress);
+    return pv::readerScene(f.openV(), "v", f.wChoice, f.openW(), progress, f.nanAsSolid);
 }
 
 // A renderer session: what the first frame made resident stays for the next (FrameRenderer), so a notebook that
 // moves the camera pays for loading and decoding once.
 class Renderer {
 public:
-    Renderer(const py::object& v, const pv::Settings& s, const py::object& wArray, const pv::RendererOptions& o)
-        : input_(fieldInput(v, s, wArray)) {
+    Renderer(const py::object& v, const pv::Settings& s, const py::object& wArray, const py::object& maskArray,
+             const pv::RendererOptions& o)
+        : input_(fieldInput(v, s, wArray, maskArray)) {
         pv::Scene scene = sceneOf(input_, o.progress);
         // A frame's notes (the CLI's, e.g. a criterion below the container's), kept until the GIL is back, then
         // warned; the backend's choice at construction stays as silent as before.
@@ -134,9 +135,11 @@ private:
 };
 
 // The keywords of a Renderer (the field, its w, the backend) and of its frames, apart or together.
-pv::Settings sessionSettings(py::kwargs& kw, py::object& wArray, KeywordSet set, const char* function) {
+pv::Settings sessionSettings(py::kwargs& kw, py::object& wArray, py::object& maskArray, KeywordSet set,
+                             const char* function) {
     pv::Settings s;
     wArray = takeArrayW(kw);
+    maskArray = takeArrayMask(kw);
     applyKeywords(s, kw, pv::kCmdRender, set, function);
     return s;
 }
@@ -193,9 +196,9 @@ after the first reuse what is resident (fields, mask, decoded bricks, the pager'
 Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
 )" + sessionDoc).c_str())
         .def(py::init([](const py::object& v, py::kwargs kw) {
-                 py::object wArray;
-                 const pv::Settings s = sessionSettings(kw, wArray, KeywordSet::Session, "Renderer");
-                 return std::make_unique<Renderer>(v, s, wArray, pv::rendererOptions(s));
+                 py::object wArray, maskArray;
+                 const pv::Settings s = sessionSettings(kw, wArray, maskArray, KeywordSet::Session, "Renderer");
+                 return std::make_unique<Renderer>(v, s, wArray, maskArray, pv::rendererOptions(s));
              }),
              py::arg("v"))
         .def(
@@ -216,16 +219,17 @@ Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
     m.def(
         "render",
         [](const py::object& v, py::kwargs kw) {
-            py::object wArray;
-            const pv::Settings s = sessionSettings(kw, wArray, KeywordSet::All, "render");
+            py::object wArray, maskArray;
+            const pv::Settings s = sessionSettings(kw, wArray, maskArray, KeywordSet::All, "render");
             const pv::RenderOptions frame = pv::frameOptions(s);
-            Renderer r(v, s, wArray, pv::rendererOptions(s));
+            Renderer r(v, s, wArray, maskArray, pv::rendererOptions(s));
             return r.render(frame);
         },
         py::arg("v"),
         (R"(One frame of v (an array, a name or a Container, as pvcast.extract takes it) as an (H, W, 4) uint8 array,
 equal to the PNG `pvcast render` writes with the same options. A Container is paged out of core within
-vram_budget MiB (0: the backend's default), as the CLI's --vram-budget. w: also a second array shaped like v.
+vram_budget MiB (0: the backend's default), as the CLI's --vram-budget. w: also a second array shaped like v;
+mask_array: also an array (nz, ny, nx) whose nonzero nodes hold flow.
 Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
 )" + sessionDoc + frameDoc)
             .c_str());

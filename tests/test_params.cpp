@@ -246,9 +246,11 @@ TEST_CASE("the ParaView plugin's properties have the table's defaults and ranges
             std::smatch range;
             if (std::regex_search(body, range, std::regex(R"re(RangeDomain name="range" min="([^"]*)")re")))
                 CHECK(std::stod(range[1]) >= p->lo);
-        } else {
+        } else if (p->type == pv::ParamType::Flag) {  // a boolean property: 0 for a flag not given
+            CHECK(value == (p->get(pv::Settings{}) ? "1" : "0"));
+        } else {  // text: an unset one (MaskArray) is the empty string
             const auto dflt = p->get(pv::Settings{});
-            CHECK((dflt && (*dflt)[0] == value));
+            CHECK((dflt ? (*dflt)[0] : std::string()) == value);
         }
     }
     CHECK(checked >= 3);

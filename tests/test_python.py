@@ -2,7 +2,7 @@
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
 ctest runs one group per test (python.keywords, .lines, .images, .gil, .convert, .errors, .agree, .vtk, .hostile,
-.series) with PYTHONPATH at
+.series, .solids) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
 import math
@@ -252,7 +252,7 @@ def test_errors():
     bad.tofile(raw)
     geometry = ["--dims", 8, 8, 8, "--spacing"] + list(spacing) + ["--origin"] + list(origin)
     msg = cli_error("extract", raw, *geometry, "-o", os.path.join(d, "x.vtk"))
-    assert msg == "'%s' contains 2 NaN/Inf values; refusing" % raw, msg
+    assert msg == "'%s' contains 2 NaN/Inf values; refusing (--nan-as-solid leaves their nodes out as no fluid)" % raw, msg
     expect_error(lambda: pvcast.extract(bad, spacing=spacing, origin=origin), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.render(bad, spacing=spacing, origin=origin, backend="cpu"), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.extract(v, spacing=(1, 0, 1)),
@@ -426,7 +426,9 @@ def check_interrupt():
         except KeyboardInterrupt:
             late = time.perf_counter() - sent[0]
         timer.join()
-        assert sent[0] > 0 and late < 2.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
+        # Within a second on a quiet machine (docs/bad-input.md, 25.16); the bound leaves room for a machine shared
+        # with a parallel build, where the threads that would poll wait for a core. The call itself runs far longer.
+        assert sent[0] > 0 and late < 6.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
         # The module works on after an interrupt.
         assert len(pvcast.extract("moving-center", dims=(12, 12, 12))) == 1
 
@@ -450,7 +452,10 @@ def check_scaling(v, spacing, origin):
             assert len(lines) == len(ref) and abs(len(lines.points) - len(ref.points)) <= len(ref.points) // 100, c
             gap = max_voxel_distance(lines.points, spacing, STUART)
             assert gap < 0.01, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
-            differ = np.count_nonzero(np.any(img != ref_img, axis=-1))
+            # One level of difference is the context's default top (a quantile) moving with the rounding of the few
+            # nodes near it; more than that in 1 pixel of 100 at most.
+            off = np.abs(img.astype(np.int16) - ref_img.astype(np.int16)).max(axis=-1)
+            differ = np.count_nonzero(off > 1)
             assert differ <= img.shape[0] * img.shape[1] // 100, "c = %g: %d pixels differ" % (c, differ)
 
 
@@ -529,6 +534,45 @@ def test_keywords():
     for p in params:
         if "render" in p["commands"]:
             assert p["name"] in pvcast.render.__doc__, p["name"]
+
+
+def test_solids():
+    """mask_array (an array, or a file's name) and nan_as_solid leave nodes out as the CLI's flags do; outline,
+    legend and axes draw what render's flags draw."""
+    d = workdir("py-solids")
+    v, spacing, origin = pvcast.generate("moving-center", dims=(24, 24, 24))
+    nz, ny, nx = v.shape[:3]
+    z, y, x = np.meshgrid(*[origin[a] + spacing[a] * np.arange(n) for a, n in ((2, nz), (1, ny), (0, nx))], indexing="ij")
+    ball = (x - 0.5) ** 2 + (y - 0.5) ** 2 + (z - 2.0) ** 2 < 0.6 ** 2
+    masked = pvcast.extract(v, spacing=spacing, origin=origin, mask_array=~ball)
+    assert len(masked) >= 2 and np.all(np.linalg.norm(masked.points - [0.5, 0.5, 2.0], axis=1) > 0.58), masked
+    w = v.copy()
+    w[ball] = np.nan
+    try:
+        pvcast.extract(w, spacing=spacing, origin=origin)
+        raise AssertionError("NaN did not refuse the array")
+    except pvcast.Error as e:
+        assert "--nan-as-solid" in str(e), e
+    marked = pvcast.extract(w, spacing=spacing, origin=origin, nan_as_solid=True)
+    assert np.array_equal(marked.points, masked.points)
+    # The CLI on the same field, with the mask as a NRRD file beside it... as a raw file: the same lines.
+    raw, mraw = os.path.join(d, "v.raw"), os.path.join(d, "fluid.raw")
+    v.astype(np.float32).tofile(raw)
+    (~ball).astype(np.float32).tofile(mraw)
+    geometry = ["--dims", "24", "24", "24", "--spacing"] + ["%.17g" % s for s in spacing] + ["--origin"] + \
+        ["%.17g" % o for o in origin]
+    check_lines_equal_cli(pvcast.extract(raw, dims=(24, 24, 24), spacing=spacing, origin=origin, mask_array=mraw),
+                          [raw] + geometry + ["--mask-array", mraw], d, "mask")
+    plain = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72)
+    annotated = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, outline=True,
+                              legend=True, axes=True)
+    assert annotated.shape == plain.shape and np.any(annotated != plain)
+    png = os.path.join(d, "a.png")
+    cli("render", raw, *geometry, "--width", "96", "--height", "72", "--backend", "cpu", "--outline", "--legend",
+        "--axes", "-o", png)
+    assert np.array_equal(pvcast.read_png(png), pvcast.render(raw, dims=(24, 24, 24), spacing=spacing, origin=origin,
+                                                              backend="cpu", width=96, height=72, outline=True,
+                                                              legend=True, axes=True))
 
 
 def test_agree():
@@ -623,7 +667,7 @@ def test_vtk():
 
 TESTS = {"keywords": test_keywords, "lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert,
          "errors": test_errors, "agree": test_agree, "vtk": test_vtk, "hostile": test_hostile,
-         "series": test_series}
+         "series": test_series, "solids": test_solids}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -2,6 +2,7 @@
 #include "vtkPVLinesFilter.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <memory>
@@ -42,17 +43,19 @@ pv::WChoice::Kind kindOf(const std::string& w) {
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
-// (no copy), else a narrowed copy (as the CLI's readers narrow float64). Throws pv::Error on bad arrays.
+// (no copy), else a narrowed copy (as the CLI's readers narrow float64). NaN and Inf are refused, or with nanAsSolid
+// mark their nodes as no fluid (all three components NaN, README "Solids"). Throws pv::Error on bad arrays.
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes) {
+    vtkIdType n = 0;
+    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes, bool nanAsSolid = false) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
         const std::string name = a->GetName() ? a->GetName() : "";
         if (a->GetNumberOfComponents() != 3)
             throw pv::Error("PVLines: the point array '" + name + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
-        const vtkIdType n = a->GetNumberOfTuples();
+        n = a->GetNumberOfTuples();
         if (n != nodes)
             throw pv::Error("PVLines: the point array '" + name + "' holds " + std::to_string(n) + " tuples for " +
                             std::to_string(nodes) + " points");
@@ -69,11 +72,55 @@ struct FloatSamples {
         }
         std::size_t bad = 0;
         for (std::size_t i = 0; i < std::size_t(n) * 3; ++i) bad += !std::isfinite(data[i]);
-        if (bad)
+        if (bad && !nanAsSolid)
             throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") +
-                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing (NanAsSolid takes them for "
+                            "nodes that are no fluid)");
+        for (vtkIdType i = 0; bad && i < n; ++i)
+            if (!std::isfinite(data[3 * i]) || !std::isfinite(data[3 * i + 1]) || !std::isfinite(data[3 * i + 2])) mark(i);
+    }
+    // Node i is no fluid.
+    void mark(vtkIdType i) {
+        if (copy.empty()) {
+            copy.assign(data, data + std::size_t(n) * 3);
+            data = copy.data();
+        }
+        for (int c = 0; c < 3; ++c) copy[std::size_t(i) * 3 + c] = NAN;
     }
 };
+
+// Marks the nodes a blanking array leaves out: MaskArray by name (nonzero is fluid), else VTK's vtkGhostType
+// (HIDDENPOINT) or vtkValidPointMask (0 where vtkProbeFilter found no data) where the input has them.
+void markBlanked(vtkImageData* img, const std::string& maskArray, FloatSamples& v) {
+    vtkPointData* pd = img->GetPointData();
+    vtkDataArray* m = nullptr;
+    bool ghost = false;
+    if (!maskArray.empty()) {
+        m = pd->GetArray(maskArray.c_str());
+        if (!m) throw pv::Error("PVLines: the input has no point array '" + maskArray + "' for MaskArray");
+        ghost = maskArray == "vtkGhostType";
+    } else if ((m = pd->GetArray("vtkGhostType"))) {
+        ghost = true;
+    } else {
+        m = pd->GetArray("vtkValidPointMask");
+    }
+    if (!m) return;
+    if (m->GetNumberOfComponents() != 1 || m->GetNumberOfTuples() != v.n)
+        throw pv::Error("PVLines: the mask array '" + std::string(m->GetName()) + "' needs one value per point");
+    for (vtkIdType i = 0; i < v.n; ++i) {
+        const double x = m->GetComponent(i, 0);
+        if (ghost ? (int(x) & 2) != 0 : !(x != 0)) v.mark(i);
+    }
+}
+
+// rms|v| and rms|w| over the fluid nodes from the reduced per-plane sums (see addPlaneSums), added in plane order
+// as deriveFields adds them.
+std::array<double, 2> planeRms(const std::vector<double>& total, std::size_t D) {
+    double s[4] = {0, 0, 0, 0};
+    for (int q = 0; q < 4; ++q)
+        for (std::size_t z = 0; z < D; ++z) s[q] += total[q * D + z];
+    return {s[2] > 0 ? std::sqrt(s[0] / s[2]) : 0.0, s[3] > 0 ? std::sqrt(s[1] / s[3]) : 0.0};
+}
 
 // Nodes a piece owns along one axis: its cells [lo, hi), and the last node where it holds the last cell.
 void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
@@ -95,7 +142,8 @@ vtkPVLinesFilter::vtkPVLinesFilter() {
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
-       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n";
+       << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n"
+       << indent << "MaskArray: " << MaskArray << "\n" << indent << "NanAsSolid: " << NanAsSolid << "\n";
 }
 
 int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
@@ -216,26 +264,32 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(std::max(L.dims[2], 0)), 0.0);
+    // Per plane: the sums of |v|^2 and |w|^2 over the nodes this piece owns, then their fluid nodes.
+    const std::size_t D = std::size_t(std::max(L.dims[2], 0));
+    std::vector<double> sums(4 * D, 0.0);
     std::unique_ptr<FloatSamples> v, w;  // the input's arrays, kept from the units' pass to the derivation
     std::vector<float> dvdt;             // W = Da: the stencil's sum over the neighbouring steps
     pv::NodeBox inBox, box;
     int x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the nodes this piece owns
-    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`), into sums[0..dims)
-    // (`first`) or sums[dims..): added in plane order afterwards, they give the whole lattice's, as one process.
+    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`) and their fluid nodes,
+    // into sums[0..D) and [2D..3D) (`first`) or [D..2D) and [3D..4D): added in plane order afterwards, they give the
+    // whole lattice's, as one process. Nodes that are no fluid (NaN) add nothing to either.
     auto addPlaneSums = [&](auto nodeRow, const pv::NodeBox& b, bool first) {
         const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && b.lo[0] == 0 &&
                                  b.lo[1] == 0 && b.size[0] == L.dims[0] && b.size[1] == L.dims[1];
         for (int z = z0; z < z1; ++z) {
             const int k = z - b.lo[2];
-            double sum = 0;
+            double sum = 0, fluid = 0;
+            for (int y = y0; y < y1; ++y)
+                fluid += double(pv::fluidNodes(nodeRow(x0 - b.lo[0], y - b.lo[1], k), std::size_t(x1 - x0), 3));
             if (wholePlanes) {
                 sum = pv::sumSquares(nodeRow(0, 0, k), 3 * std::size_t(L.dims[0]) * L.dims[1]);
             } else {  // a piece split across planes: the same sums, in another order
                 for (int y = y0; y < y1; ++y)
                     sum += pv::sumSquares(nodeRow(x0 - b.lo[0], y - b.lo[1], k), 3 * std::size_t(x1 - x0));
             }
-            sums[std::size_t(first ? z : L.dims[2] + z)] = sum;
+            sums[(first ? 0 : D) + std::size_t(z)] = sum;
+            sums[(first ? 2 * D : 3 * D) + std::size_t(z)] = fluid;
         }
     };
     auto inputRow = [&](const float* data) {
@@ -279,7 +333,8 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
             ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
             ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
             ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
-            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints());
+            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints(), NanAsSolid != 0);
+            markBlanked(img, MaskArray, *v);
             if (kind == pv::WChoice::File)
                 w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
                                                    img->GetNumberOfPoints());
@@ -314,13 +369,9 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
         std::vector<double> total = sums;
         if (distributed)
             controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-        double sv = 0, sw = 0;
-        for (int z = 0; z < L.dims[2]; ++z) {
-            sv += total[std::size_t(z)];
-            sw += total[std::size_t(L.dims[2] + z)];
-        }
-        vUnit = pv::unitOf(std::sqrt(sv / double(L.nodeCount())));
-        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(std::sqrt(sw / double(L.nodeCount())));
+        const std::array<double, 2> rms = planeRms(total, D);
+        vUnit = pv::unitOf(rms[0]);
+        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(rms[1]);
     }
     std::fill(sums.begin(), sums.end(), 0.0);
     try {
@@ -349,14 +400,9 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
     if (!agree(failure)) return 0;
     std::vector<double> total = sums;
     if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-    // The scales as deriveFields computes them: plane sums added in plane order.
-    double sv = 0, sw = 0;
-    for (int z = 0; z < L.dims[2]; ++z) {
-        sv += total[std::size_t(z)];
-        sw += total[std::size_t(L.dims[2] + z)];
-    }
-    sv = std::sqrt(sv / double(L.nodeCount()));
-    sw = std::sqrt(sw / double(L.nodeCount()));
+    // The scales as deriveFields computes them.
+    const std::array<double, 2> rms = planeRms(total, D);
+    const double sv = rms[0], sw = rms[1];
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
     fs.vScale = sv;
     std::vector<pv::PolyLine> lines;

@@ -51,6 +51,14 @@
         <Documentation>The strength criterion (pvcast --min-strength): keep lines only where |J| >= S rms|v| / L, L
         the domain's largest extent, which removes those of nearly uniform flow; no units; 0 keeps every line.</Documentation>
       </DoubleVectorProperty>
+      <StringVectorProperty name="MaskArray" command="SetMaskArray" number_of_elements="1" default_values="">
+        <Documentation>A point array whose zero points are no fluid (--mask-array); empty: the input's vtkGhostType
+        (hidden points) or vtkValidPointMask where it has one. Points that are no fluid are left out.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="NanAsSolid" command="SetNanAsSolid" number_of_elements="1" default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Take points holding NaN or Inf as no fluid (--nan-as-solid) instead of refusing the input.</Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Flow"/>
       </Hints>

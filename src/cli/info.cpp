@@ -1,6 +1,7 @@
 // Gathers the facts `pvcast info` prints as key/value pairs, then formats them as text or JSON.
 #include "cli/info.h"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -9,10 +10,12 @@
 #include <vector>
 
 #include "input/input.h"
+#include "core/error.h"
 #include "core/generators.h"
 #include "core/json.h"
 #include "container/pvb_file.h"
 #include "container/pvb_series.h"
+#include "render/render_options.h"
 
 namespace pv {
 
@@ -61,6 +64,10 @@ std::vector<Fact> containerFacts(const std::string& path) {
     f.push_back({"v_unit", num(h.vUnit)});  // the bricks hold v / v_unit and w / w_unit
     f.push_back({"w_unit", num(h.wUnit)});
     f.push_back({"min_strength", num(h.minStrength)});
+    // Vorticity in the input's units (the bricks hold it divided by v_unit).
+    f.push_back({"vorticity_max", num(h.contextMax * h.vUnit)});
+    f.push_back({"context_range", Json::array({num(0), num(h.contextHigh * h.vUnit)})});
+    f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, file.info().lattice, dataScales(file.info())))});
     std::istringstream prov(file.info().provenance);
     std::string line;
     while (std::getline(prov, line)) {
@@ -121,6 +128,24 @@ std::vector<Fact> inputFacts(const Command& c) {
     latticeFacts(f, reader->lattice());
     f.push_back({"components", reader->components()});
     f.push_back({"float32_bytes", std::uint64_t(reader->lattice().nodeCount()) * std::uint64_t(reader->components()) * 4});
+    reader.reset();
+    // The derived fields' scales: what render's defaults follow (the context range, the strength criterion's unit).
+    try {
+        const FieldSet fs = loadFields(c.in, c.timeSeries);
+        std::uint64_t solid = 0;
+        for (std::size_t q = 0; q < fs.v.lattice.nodeCount(); ++q) solid += !std::isfinite(fs.v.data[3 * q]);
+        f.push_back({"solid_nodes", solid});
+        // In the input's units (the fields are normalised by v_unit, core/fields.h).
+        f.push_back({"v_scale", num(fs.vScale * fs.vUnit)});
+        f.push_back({"f_scale", num(fs.fScale)});
+        f.push_back({"vorticity_max", num(fs.contextMax * fs.vUnit)});
+        f.push_back({"context_range", Json::array({num(0), num(fs.contextHigh * fs.vUnit)})});
+        f.push_back({"dvr_opacity", num(contextOpacity(RenderOptions{}, fs.v.lattice,
+                                                       {fs.fScale, fs.vScale, fs.contextMax, -1, fs.vUnit, fs.contextHigh,
+                                                        fs.contextFill}))});
+    } catch (const Error& e) {
+        f.push_back({"derived", std::string("not computed: ") + e.what()});
+    }
     return f;
 }
 

@@ -63,10 +63,26 @@ void decodeBrick(const void* frame, std::size_t size, Brick& out) {
         for (int byte = 0; byte < 4; ++byte)
             for (int i = 0; i < kBrickNodes; ++i) d[i * 4 + byte] = static_cast<unsigned char>(plane[byte * kBrickNodes + i]);
     }
-    // The converter never stores NaN or Inf (it refuses them or zeroes them), and the kernel would carry them into
-    // the image: a brick holding any is damaged or forged, whatever its checksum says.
-    for (float x : out.data)
-        if (!std::isfinite(x)) throw Error("corrupt brick: it holds NaN or Inf values");
+    // The converter stores NaN only as the mark of a node that is no fluid (README, "Solids"): in all three
+    // components of w, and of v too unless only w's derivatives failed there; never Inf, never in the scalars, which
+    // it sets to 0 there. Anything else would reach the image: such a brick is damaged or forged, whatever its
+    // checksum says.
+    const float* v = out.channel(PV_CHANNEL_V);
+    const float* w = out.channel(PV_CHANNEL_W);
+    const float* context = out.channel(PV_CHANNEL_CONTEXT);
+    const float* swirl = out.channel(PV_CHANNEL_SWIRL);
+    for (int i = 0; i < kBrickNodes; ++i) {
+        int nanV = 0, nanW = 0;  // NaN components of v and of w
+        for (int c = 0; c < 3; ++c) {
+            const float a = v[c * kBrickNodes + i], b = w[c * kBrickNodes + i];
+            if (std::isinf(a) || std::isinf(b)) throw Error("corrupt brick: it holds NaN or Inf values");
+            nanV += std::isnan(a);
+            nanW += std::isnan(b);
+        }
+        const bool marked = (nanV == 0 || nanV == 3) && (nanW == 0 || nanW == 3) && (nanV == 0 || nanW == 3);
+        if (!marked || !std::isfinite(context[i]) || !std::isfinite(swirl[i]))
+            throw Error("corrupt brick: it holds NaN or Inf values");
+    }
 }
 
 std::uint32_t checksum(const void* data, std::size_t size) {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "container/box_fields.h"
@@ -29,11 +30,13 @@ void checkLineInput(const Lattice& L, const LineOptions& o) {
 namespace {
 
 // Subdivision over `faces` after the strength criterion `minStrength` (resolved, >= 0) has cleared the faces whose
-// cells are both weak; the rate's extent is the whole lattice's.
+// cells are both weak; the rate's extent is the whole lattice's. With `active` (a container's mask, whose strength
+// groups the converter resolved over the whole field) the candidates the mask holds are kept.
 ExtractResult extractFaces(const FieldSet& fs, FaceFlags& faces, double minStrength, double tolerance,
-                           const std::optional<ExtractPart>& part) {
+                           const std::optional<ExtractPart>& part,
+                           const std::function<bool(int, int, int)>& active = {}) {
     const Lattice& whole = part ? part->whole : fs.v.lattice;
-    keepStrongFaces(faces, fs, strengthRate(minStrength, fs.vScale, whole));
+    keepStrongFaces(faces, fs, strengthRate(minStrength, fs.vScale, whole), active);
     ExtractOptions eo;
     eo.tolerance = tolerance;
     eo.part = part;
@@ -77,7 +80,8 @@ ExtractResult extractContainerLines(const PvbFile& f, const LineOptions& o, int 
         FaceFlags faces = computeFaceFlags(fs);
         restrictToActive(faces, f, box.lo);
         ExtractResult r = extractFaces(fs, faces, minStrength, o.tolerance,
-                                       ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}});
+                                       ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}},
+                                       maskActive(f, box.lo));
         all.facesTested += r.facesTested;
         all.facesKept += r.facesKept;
         all.facePoints += r.facePoints;

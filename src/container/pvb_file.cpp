@@ -54,6 +54,8 @@ void eachInfoField(Header& h, Info& info, Copy copy) {
     copy(h.minStrength, info.minStrength);
     copy(h.vUnit, info.vUnit);
     copy(h.wUnit, info.wUnit);
+    copy(h.contextHigh, info.contextHigh);
+    copy(h.contextFill, info.contextFill);
 }
 
 }  // namespace

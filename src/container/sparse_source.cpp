@@ -100,6 +100,8 @@ FieldSet containerFields(const PvbInfo& info, const Lattice& L) {
     fs.contextMax = info.contextMax;
     fs.vUnit = info.vUnit;
     fs.wUnit = info.wUnit;
+    fs.contextHigh = info.contextHigh;
+    fs.contextFill = info.contextFill;
     return fs;
 }
 

@@ -14,6 +14,7 @@ ConvertParams convertParams(const Settings& s) {
     p.radius = s.render.radius;
     p.minStrength = s.render.minStrength;
     p.nan = s.nan;
+    p.nanAsSolid = s.in.nanAsSolid;
     p.level = s.zstdLevel;
     p.progress = s.progress;
     return p;
@@ -31,6 +32,7 @@ ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::
     o.radius = p.radius;
     o.minStrength = resolveMinStrength(p.minStrength, -1);
     o.nanToZero = p.nan == "zero";
+    o.nanAsSolid = p.nanAsSolid;
     o.zstdLevel = p.level;
     o.progress = p.progress;
     o.provenance = "input: " + name + "\n";
@@ -47,6 +49,7 @@ ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
     if (w.kind == WChoice::File) {
         InputOptions win = in;
         win.input = w.path;
+        win.maskArray.clear();  // the mask belongs to v
         openW = inputFactory(win, false);
     }
     return convertOptions(w, std::move(openW), in.input, p);

@@ -13,11 +13,12 @@ struct ConvertParams {
     double radius = 0;           // mask dilation, world units; 0: one voxel
     double minStrength = -1;     // the strength criterion recorded in the container; < 0: kDefaultMinStrength
     std::string nan = "refuse";  // "refuse" NaN/Inf, or "zero" them
+    bool nanAsSolid = false;     // NaN/Inf mark nodes that are no fluid (--nan-as-solid)
     int level = 3;               // zstd level, 1..22
     bool progress = false;       // a progress line on a terminal
 };
 
-// The conversion parameters of a front end's settings (radius, min strength, nan, level, progress).
+// The conversion parameters of a front end's settings (radius, min strength, nan, nan as solid, level, progress).
 ConvertParams convertParams(const Settings& s);
 
 // The options for a named input (a data set, a file or a time series): w and its reader from in.w, provenance

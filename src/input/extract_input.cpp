@@ -50,12 +50,12 @@ void extractAllTimes(const InputOptions& in, const LineOptions& o, const StepLin
 }
 
 ExtractResult extractInput(const ReaderFactory& openV, const std::string& name, const WChoice& w,
-                           const ReaderFactory& openW, const LineOptions& o) {
+                           const ReaderFactory& openW, const LineOptions& o, bool nanAsSolid) {
     checkLineOptions(o);
     if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
     auto v = openV();
     auto user = w.kind == WChoice::File ? openW() : nullptr;
-    return extractFieldLines(loadFields(*v, name, w, user.get()), o);
+    return extractFieldLines(loadFields(*v, name, w, user.get(), nanAsSolid), o);
 }
 
 }  // namespace pv

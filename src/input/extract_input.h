@@ -23,8 +23,8 @@ ExtractResult extractInput(const InputOptions& in, bool timeSeries, const LineOp
 void extractAllTimes(const InputOptions& in, const LineOptions& o, const StepLinesFn& each);
 
 // The same for readers of any source (arrays in memory): v from `openV`, named `name` in messages; w as the
-// converter takes it, `openW` giving the second field for w = file.
+// converter takes it, `openW` giving the second field for w = file; nanAsSolid as loadFields takes it.
 ExtractResult extractInput(const ReaderFactory& openV, const std::string& name, const WChoice& w,
-                           const ReaderFactory& openW, const LineOptions& o);
+                           const ReaderFactory& openW, const LineOptions& o, bool nanAsSolid = false);
 
 }  // namespace pv

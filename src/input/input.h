@@ -27,6 +27,8 @@ struct InputOptions {
     std::string grid;        // .vdb: grid name
     double dt = 1;           // 2D time series: time step between frames; 3D series: between snapshots without times
     bool dtGiven = false;    // dt was asked for: snapshots that record their times are checked against it
+    std::string maskArray;   // --mask-array: which nodes hold flow (ReaderOptions::maskArray)
+    bool nanAsSolid = false; // --nan-as-solid: NaN/Inf mark nodes that are no fluid instead of refusing the input
 };
 
 
@@ -56,7 +58,8 @@ FieldSet loadFields(const InputOptions& in, bool timeSeries);
 
 // The same from open readers (any source, e.g. arrays in memory): v from `v`, named `name` in messages, and for
 // w = file the second field from `userW` (named w.path), for w = Da dv/dt, on v's lattice. Refuses what loadFields
-// refuses, in its words.
-FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW);
+// refuses, in its words; NaN and Inf are refused unless nanAsSolid makes them the marks of nodes that are no fluid.
+FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, VolumeReader* userW,
+                    bool nanAsSolid = false);
 
 }  // namespace pv

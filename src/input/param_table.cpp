@@ -124,6 +124,18 @@ std::vector<Param> makeTable() {
                        "snapshots that record no time of their own (those that do are checked against it)")
                  .example({"0.25"}),
              [](Settings& s) { s.in.dtGiven = true; }),
+        B("mask-array", kData, G::Input)
+            .text([](Settings& s) -> std::string& { return s.in.maskArray; })
+            .metavar("NAME")
+            .help("which nodes hold flow, nonzero = fluid: a point or cell array of a .vti, a float, int32, bool or mask "
+                  "grid of a .vdb, else a scalar file on the lattice (NRRD, raw); the others are left out of the mask, "
+                  "the lines and the image")
+            .defaultNote("a .vti's vtkGhostType or vtkValidPointMask where it has one, else every node")
+            .example({"fluid"}),
+        B("nan-as-solid", kData, G::Input)
+            .flag([](Settings& s) -> bool& { return s.in.nanAsSolid; })
+            .help("take nodes holding NaN or Inf as no fluid and leave them out (without it NaN and Inf refuse the "
+                  "input)"),
         B("time-series", kData, G::Input)
             .flag([](Settings& s) -> bool& { return s.timeSeries; })
             .excludes({"series"})
@@ -273,13 +285,15 @@ std::vector<Param> makeTable() {
             .atLeast(0)
             .metavar("X")
             .help("the vorticity magnitude at the top of the context's transfer function")
-            .defaultNote("the data's largest")
+            .defaultNote("the 99.5% quantile of the data's, which info and -v print")
             .example({"3"}),
         B("dvr-opacity", kFrames, G::Frame)
             .number([](Settings& s) -> double& { return s.render.dvrOpacity; })
             .range(0, 1e6)
             .metavar("X")
             .help("context volume: extinction per voxel at the top of its range")
+            .defaultNote("from the data: a ray along the domain's longest axis keeps about a third of the light behind "
+                         "it, and a vortex core 8 voxels across at the top at least as much")
             .example({"0.08"}),
         B("dvr-colormap", kFrames, G::Frame)
             .choiceIndex([](Settings& s) -> int& { return s.render.dvrColormap; }, colormapNames())
@@ -313,6 +327,17 @@ std::vector<Param> makeTable() {
             .metavar("LIST")
             .help("line classes drawn: cores, bifurcations, cores,bifurcations or none")
             .example({"cores"}),
+
+        B("outline", kFrames, G::Frame)
+            .flag([](Settings& s) -> bool& { return s.render.outline; })
+            .help("draw the domain's bounding box"),
+        B("legend", kFrames, G::Frame)
+            .flag([](Settings& s) -> bool& { return s.render.legend; })
+            .help("draw a legend: the line classes' colours, or the colormap's bar with its range and units, and the "
+                  "context volume's bar with --dvr on"),
+        B("axes", kFrames, G::Frame)
+            .flag([](Settings& s) -> bool& { return s.render.axes; })
+            .help("draw an axes triad (x red, y green, z blue)"),
 
         // ---- the renderer ------------------------------------------------------------------------------------
         B("backend", kFrames, G::Renderer)

@@ -37,11 +37,13 @@ std::shared_ptr<const PvbFile> temporaryContainer(const ReaderFactory& open, Con
     return file;
 }
 
-// Every cell, whatever the strength criterion: a frame may ask for any, and the kernel applies it per cell.
-ConvertParams deviceParams(double radius, bool progress) {
+// The frame's criterion is the converter's: its hysteresis groups the whole field's cells, which the kernel cannot
+// do per cell.
+ConvertParams deviceParams(double radius, double minStrength, bool nanAsSolid, bool progress) {
     ConvertParams p;
     p.radius = radius;
-    p.minStrength = 0;
+    p.minStrength = minStrength;
+    p.nanAsSolid = nanAsSolid;
     p.progress = progress;
     return p;
 }
@@ -72,9 +74,10 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
         if (w.kind == WChoice::Material) timeDerivativeStencil(frames->axis, 0);  // a single snapshot has no dv/dt
         s.lattice = frames->lattice;
         s.times = frames->axis;
-        s.step = [frames, ro, w, progress](std::size_t k) {
+        s.step = [frames, ro, w, progress, nanAsSolid = in.nanAsSolid](std::size_t k) {
             return readerScene(stepReader(*frames, ro, k), frames->paths[k], w,
-                               w.kind == WChoice::Material ? stepTimeDerivative(*frames, ro, k) : ReaderFactory{}, progress);
+                               w.kind == WChoice::Material ? stepTimeDerivative(*frames, ro, k) : ReaderFactory{}, progress,
+                               nanAsSolid);
         };
         return s;
     }
@@ -88,26 +91,28 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     ReaderFactory open = inputFactory(in, timeSeries);
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
-    s.convert = [open, in, progress](double radius) {
-        return temporaryContainer(open, convertOptions(in, deviceParams(radius, progress)));
+    s.convert = [open, in, progress](double radius, double minStrength) {
+        return temporaryContainer(open, convertOptions(in, deviceParams(radius, minStrength, in.nanAsSolid, progress)));
     };
     return s;
 }
 
-Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress) {
+Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress,
+                  bool nanAsSolid) {
     if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
     if (w.kind == WChoice::Material && !openW)
         throw Error("w = Da needs a time series (a series container or --series snapshots): dv/dt comes from the "
                     "neighbouring steps");
     Scene s;
     s.lattice = open()->lattice();
-    s.fields = [open, name, w, openW] {
+    s.fields = [open, name, w, openW, nanAsSolid] {
         auto v = open();
         auto user = w.readsSecond() ? openW() : nullptr;
-        return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get()));
+        return std::make_shared<const FieldSet>(loadFields(*v, name, w, user.get(), nanAsSolid));
     };
-    s.convert = [open, name, w, openW, progress](double radius) {
-        return temporaryContainer(open, convertOptions(w, openW, name, deviceParams(radius, progress)));
+    s.convert = [open, name, w, openW, progress, nanAsSolid](double radius, double minStrength) {
+        return temporaryContainer(open,
+                                  convertOptions(w, openW, name, deviceParams(radius, minStrength, nanAsSolid, progress)));
     };
     return s;
 }
