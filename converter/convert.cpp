@@ -97,7 +97,7 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
     sw = nw > 0 ? std::sqrt(sw / double(nw)) : 0.0;
     PvbInfo info;
     info.lattice = L;
-    info.wKind = plan.kind == WChoice::Acceleration ? 0 : (plan.kind == WChoice::Jerk ? 1 : 2);
+    info.wKind = plan.kind == WChoice::Acceleration ? 0 : plan.kind == WChoice::Jerk ? 1 : plan.kind == WChoice::File ? 2 : 3;
     info.radius = plan.radius;
     info.wander = layout.wander;
     info.fScale = (sv > 0 && sw > 0) ? sv * sw : 1.0;
@@ -132,7 +132,7 @@ ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath
         throw Error("--min-strength must be a number >= 0 (0 keeps every line)");
     const std::array<double, 2> rms = inputRms(openV, opts, plan, st);
     plan.vUnit = unitOf(rms[0]);
-    plan.wUnit = unitOf(rms[1]);
+    plan.wUnit = secondUnitOf(opts.w.kind, plan.vUnit, unitOf(rms[1]));
     reader1->setUnits(plan.vUnit, plan.wUnit);
     if (opts.minStrength > 0) plan.minRate = strengthRate(opts.minStrength, rms[0] / plan.vUnit, plan.L);
     Progress bar("convert", std::size_t(2 * plan.rows), opts.progress);

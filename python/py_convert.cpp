@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "converter/convert.h"
+#include "converter/series_convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_formats.h"
@@ -27,11 +28,38 @@ void defineConvert(py::module_& m) {
             const pv::ConvertParams p = pv::convertParams(s);
             const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
                                                                     : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
+            f.roles().output("output", output);  // never onto the input or its w file
+            const pv::OutputFormat format = pv::outputFormat("convert", output, "output");
+            if (f.kind == FieldInput::Name && f.in.series) {  // a series: one container per snapshot and the index
+                if (f.time) throw pv::Error("time picks a step to show; a series converts all of its steps");
+                if (format != pv::OutputFormat::Pvb) throw pv::Error("output: a series converts into a .pvb index");
+                pv::SeriesConvertStats st;
+                {
+                    ReleasedCall release;
+                    st = pv::convertSeries(pv::inputFrames(f.in), pv::readerOptions(f.in), output, o);
+                }
+                py::dict d;
+                d["steps"] = st.steps;
+                d["converted"] = st.converted;
+                d["kept"] = st.reused;
+                d["bytes"] = st.bytes;
+                d["seconds"] = st.seconds;
+                return d;
+            }
+            if (format != pv::OutputFormat::Pvb) {  // the velocity alone, densely (as convert -o x.nrrd)
+                double t;
+                {
+                    ReleasedCall release;
+                    const std::string name = f.kind == FieldInput::Name ? f.in.input : "NumPy array";
+                    t = pv::writeVelocitySnapshot(f.openV(), name, output);
+                }
+                py::dict d;
+                d["time"] = std::isnan(t) ? py::object(py::none()) : py::object(py::float_(t));
+                return d;
+            }
             pv::ConvertStats st;
             {
-                // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
-                f.roles().output("output", output);  // never onto the input or its w file
-                pv::outputFormat("convert", output, "output");
                 ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
@@ -50,7 +78,9 @@ void defineConvert(py::module_& m) {
         },
         py::arg("v"), py::arg("output"),
         (R"(Converts v into a .pvb container, as `pvcast convert` does. An array is streamed slab by slab out of its
-own memory: no copy of it is made. w: also a second array shaped like v. Returns statistics.
+own memory: no copy of it is made. w: also a second array shaped like v. With series=True, v names 3D snapshots and
+output is a series index (as `pvcast convert --series`). An output ending in .nrrd or .nhdr gets v alone, densely (a
+Gerris snapshot's time kept), as `pvcast convert -o x.nrrd`. Returns statistics.
 Keywords, as `pvcast convert` takes them (the flags with '_' for '-'):
 )" + keywordDoc(pv::kCmdConvert, KeywordSet::All))
             .c_str());

@@ -95,13 +95,24 @@ pv::ReaderFactory FieldInput::openW() const {
     return [m] { return pv::openMemoryVolume(m); };
 }
 
+std::shared_ptr<const pv::PvbFile> selectedContainer(const FieldInput& f) {
+    if (!f.series) {
+        if (f.time && f.file) throw pv::Error("time picks a step of a time series; this container is a single field");
+        return f.file;
+    }
+    return f.series->openStep(f.time ? f.series->axis().nearest(*f.time) : 0);
+}
+
 FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray, const py::object& maskArray) {
     FieldInput f;
+    if (s.in.timeGiven) f.time = s.in.time;
     f.nanAsSolid = s.in.nanAsSolid;
     if (py::isinstance<Container>(v)) {
+        const Container& c = v.cast<const Container&>();
         f.kind = FieldInput::Opened;
-        f.file = v.cast<const Container&>().file;
-        f.filePath = v.cast<const Container&>().path;
+        f.file = c.file;
+        f.series = c.series;
+        f.filePath = c.path;
         return f;
     }
     if (py::isinstance<py::str>(v) || py::hasattr(v, "__fspath__")) {
@@ -113,8 +124,13 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
         f.in.input = py::isinstance<py::str>(v) ? v.cast<std::string>() : std::string(py::str(v.attr("__fspath__")()));
         f.timeSeries = s.timeSeries;
         f.wChoice = pv::WChoice::parse(f.in.w);
+        if (!pv::findGenerator(f.in.input) && pv::isPvbSeries(f.in.input))
+            f.series = std::make_shared<const pv::PvbSeries>(f.in.input);
+        else
+            pv::checkTimeAllowed(f.in);
         return f;
     }
+    if (s.in.timeGiven) throw pv::Error("time picks a step of a time series (a series container); an array is a single field");
     // An array brings its own values and shape: what only a name or file needs is refused, not ignored.
     const pv::Settings defaults;
     for (const pv::Param& p : pv::paramTable())
@@ -151,6 +167,8 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
         f.mask.name = "mask_array";
     }
     if (wArray.is_none()) {
+        if (s.in.w == "Da")
+            throw pv::Error("w = Da needs a time series (a series container): an array holds one time, so dv/dt is not known");
         if (s.in.w != "a" && s.in.w != "b")
             throw pv::Error("w must be 'a', 'b' or an array shaped like v; got '" + s.in.w.substr(0, 40) + "'");
         f.wChoice = pv::WChoice::parse(s.in.w);

@@ -5,9 +5,11 @@
 #include <pybind11/pybind11.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 #include "converter/memory_reader.h"
 #include "input/input.h"
 #include "input/settings.h"
@@ -17,9 +19,11 @@ namespace pvpy {
 
 namespace py = pybind11;
 
-// An opened .pvb (pvcast.open): rendered paged out of core through the frame API, or extracted slab by slab.
+// An opened .pvb (pvcast.open): rendered paged out of core through the frame API, or extracted slab by slab. A series
+// index opens as a series: `file` is then its first step, and a time picks the step a frame or extract shows.
 struct Container {
     std::shared_ptr<const pv::PvbFile> file;
+    std::shared_ptr<const pv::PvbSeries> series;
     std::string path;
 };
 
@@ -34,7 +38,9 @@ struct FieldInput {
     pv::InputOptions in;          // Name: a data set or file, as the CLI's input
     bool timeSeries = false;      // Name: a list of 2D frames
     std::shared_ptr<const pv::PvbFile> file;  // Opened
-    std::string filePath;                     // Opened: the container's path
+    std::shared_ptr<const pv::PvbSeries> series;  // Opened, or named: a series container
+    std::optional<double> time;   // the time keyword: a series' step (nearest), or the tornado's parameter
+    std::string filePath;                     // Opened: the container's (or series index's) path
 
     pv::ReaderFactory openV() const;  // with the fluid marks of an array mask_array
     pv::ReaderFactory openW() const;  // null unless w is an array
@@ -56,5 +62,8 @@ py::object takeArrayMask(py::kwargs& kw);
 // and `maskArray` (from takeArrayMask); throws pv::Error with the message Python shows.
 FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::object& wArray,
                       const py::object& maskArray = py::none());
+
+// The container of the step f.time selects (the first without one): f's own, or its series' step.
+std::shared_ptr<const pv::PvbFile> selectedContainer(const FieldInput& f);
 
 }  // namespace pvpy

@@ -87,7 +87,7 @@ bool wordsOf(const pv::Param& p, const py::handle& o, std::vector<std::string>& 
 bool inKeywordSet(const pv::Param& p, unsigned command, KeywordSet set) {
     if (!pv::takes(p, command, pv::kFrontPython)) return false;
     const bool frame = p.group == pv::ParamGroup::Frame;
-    return set == KeywordSet::All || (set == KeywordSet::Frame) == frame;
+    return set == KeywordSet::All || (set == KeywordSet::Frame) == frame || (set == KeywordSet::Session && p.opensWith);
 }
 
 void applyKeywords(pv::Settings& s, const py::kwargs& kw, unsigned command, KeywordSet set, const char* function) {

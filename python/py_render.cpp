@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/generators.h"
 #include "core/output_formats.h"
 #include "input/scene.h"
 #include "py_input.h"
@@ -60,6 +61,7 @@ py::array_t<std::uint8_t> imageArray(pv::Image&& img) {
 }
 
 pv::Scene sceneOf(const FieldInput& f, bool progress) {
+    if (f.kind == FieldInput::Opened && f.series) return pv::seriesScene(f.series);
     if (f.kind == FieldInput::Opened) {
         pv::Scene s;
         s.container = f.file;
@@ -86,7 +88,13 @@ public:
         notes_.clear();
     }
 
-    py::array_t<std::uint8_t> render(const pv::RenderOptions& ro) {
+    // A frame without a time of its own shows the step of the time the session was opened with (a series).
+    py::array_t<std::uint8_t> render(pv::RenderOptions ro) {
+        if (!ro.time && renderer_->times() && input_.time) ro.time = input_.time;
+        // A data set's time made its field (as the CLI's frameOptions drops it); another time there is refused below.
+        if (!renderer_->times() && ro.time && input_.time && *ro.time == *input_.time && input_.kind == FieldInput::Name &&
+            pv::findGenerator(input_.in.input))
+            ro.time.reset();
         pv::Frame f;
         {
             ReleasedCall release;
@@ -139,8 +147,17 @@ pv::Settings sessionSettings(py::kwargs& kw, py::object& wArray, py::object& mas
 }  // namespace
 
 void defineRender(py::module_& m) {
-    py::class_<Container>(m, "Container", "An opened .pvb container (pvcast.open).")
+    py::class_<Container>(m, "Container", "An opened .pvb container (pvcast.open), or a time series of them.")
         .def_property_readonly("path", [](const Container& c) { return c.path; })
+        .def_property_readonly("times", [](const Container& c) {
+            return c.series ? py::tuple(py::cast(c.series->axis().times())) : py::tuple();
+        }, "a series' stored times, one per step (empty for a single container)")
+        .def_property_readonly("steps", [](const Container& c) { return c.series ? c.series->size() : std::size_t(1); })
+        .def("step_path", [](const Container& c, std::size_t k) {
+            if (!c.series) throw pv::Error("step_path: this container is a single field");
+            if (k >= c.series->size()) throw pv::Error("step_path: the series has " + std::to_string(c.series->size()) + " steps");
+            return c.series->stepPath(k);
+        }, py::arg("k"), "the file of step k's container")
         .def_property_readonly("dims", [](const Container& c) {
             const auto& d = c.file->info().lattice.dims;
             return py::make_tuple(d[0], d[1], d[2]);
@@ -163,9 +180,14 @@ void defineRender(py::module_& m) {
         "open",
         [](const std::string& path) {
             ReleasedCall release;
-            return Container{std::make_shared<const pv::PvbFile>(path), path};
+            if (pv::isPvbSeries(path)) {
+                auto series = std::make_shared<const pv::PvbSeries>(path);
+                return Container{series->openStep(0), series, path};
+            }
+            return Container{std::make_shared<const pv::PvbFile>(path), nullptr, path};
         },
-        py::arg("path"), "Opens a .pvb container: its mask is read now, its bricks when a frame or extract needs them.");
+        py::arg("path"), "Opens a .pvb container, or a series index (then .times lists its steps, and time= picks one): "
+                         "its mask is read now, its bricks when a frame or extract needs them.");
 
     const std::string sessionDoc = keywordDoc(pv::kCmdRender, KeywordSet::Session);
     const std::string frameDoc = keywordDoc(pv::kCmdRender, KeywordSet::Frame);
@@ -188,6 +210,9 @@ Keywords, as `pvcast render` takes them (the flags with '_' for '-'):
             },
             ("One frame as an (H, W, 4) uint8 array, the pixels `pvcast render` writes.\nKeywords:\n" + frameDoc).c_str())
         .def_property_readonly("stats", &Renderer::stats, "What the last frame did (backend, device, seconds, ...).")
+        .def_property_readonly("times", [](const Renderer& r) {
+            return r.frames().times() ? py::tuple(py::cast(r.frames().times()->times())) : py::tuple();
+        }, "a series' stored times (empty for a single field)")
         .def_property_readonly("backend", [](const Renderer& r) { return r.frames().backend(); })
         .def_property_readonly("device", [](const Renderer& r) { return r.frames().deviceName(); });
 

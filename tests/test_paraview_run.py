@@ -11,7 +11,11 @@ read only its slab plus the ghost planes PVLines asked for, and every point of t
 0.01 voxel of the exact line. The per-line cell arrays hold each line's id, closed flag, length and coreline
 share. What the CLI refuses (nz = 1, 1x1x1, spacing 0, 1e300 or negative, a tolerance below float32's) PVLines
 refuses in its words, and cell-data vectors with a clear one. W's dropdown, the defaults, the Filters category and
-the class colour map are what a GUI user gets. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
+the class colour map are what a GUI user gets. Time: PVLines with W = Da on a file series of the unsteady
+moving center (v = (-y + t/2 - 1, x + t/2 - 1, 1) at t = 0 .. 4, one .vti per t, which ParaView's file series
+reader times 0 .. 4) asks for the neighbouring steps and finds the exact line x = 3/2 - t/2, y = t/2 - 1/2 at every
+step, as `pvcast extract --series --w Da --time t` does; the reader of a series index advertises its times and
+gives each step's lines with the track ids of `extract --all-times`, on any number of ranks. Exits 77 (skipped) without pvbatch, mpirun or the plugin.
 
 Usage: test_paraview_run.py --ranks N   (PVCAST_CLI and PVCAST_PLUGIN from the environment)
 """
@@ -62,13 +66,16 @@ def read_vtp(path):
         return numpy_support.vtk_to_numpy(a) if a is not None and len(pts) else []
     piece = pd.GetFieldData().GetArray("pvcast_piece")
     info = [int(piece.GetValue(i)) for i in range(12)] if piece else None
-    return Lines(pts, cells, closed, data("class"), data("swirling_strength"), data("residual")), info, pd
+    track = data("track_id") if pd.GetPointData().GetArray("track_id") is not None else None
+    return Lines(pts, cells, closed, data("class"), data("swirling_strength"), data("residual"), track), info, pd
 
 
 def merge(parts):
     """All ranks' lines in one Lines (point indices offset)."""
-    points, cells, closed, cls, swirl, res, base = [], [], [], [], [], [], 0
+    points, cells, closed, cls, swirl, res, track, base = [], [], [], [], [], [], [], 0
     for p in parts:
+        if p.track is not None:
+            track.append(p.track)
         points.append(p.points)
         cells += [[i + base for i in c] for c in p.cells]
         closed += p.closed
@@ -76,8 +83,9 @@ def merge(parts):
         swirl.append(p.swirl)
         res.append(p.residual)
         base += len(p.points)
+    tracked = track and sum(len(t) for t in track) == sum(len(p.points) for p in parts)
     return Lines(np.concatenate(points), cells, closed, np.concatenate(cls), np.concatenate(swirl),
-                 np.concatenate(res))
+                 np.concatenate(res), np.concatenate(track) if tracked else None)
 
 
 def check_cell_data(lines, pd, case):
@@ -157,6 +165,27 @@ def main():
     cli("extract", pvb, "-o", ref)
     refs["reader"] = (read_vtk_lines(ref), "stuart", None, STUART)
     cases.append({"kind": "reader", "name": "reader", "pvb": pvb})
+    # A time series: the moving center seen as 3D snapshots, as .vti files in a .pvd, and as a series container.
+    mc_dims, mc_spacing, mc_origin, mc_times = (20, 20, 9), (0.2, 0.2, 0.125), (-1.93, -1.91, 0.0), [0.0, 1.0, 2.0, 3.0, 4.0]
+    frames = []
+    for k, t in enumerate(mc_times):
+        x = mc_origin[0] + mc_spacing[0] * np.arange(mc_dims[0])
+        y = mc_origin[1] + mc_spacing[1] * np.arange(mc_dims[1])
+        Z, Y, X = np.meshgrid(np.zeros(mc_dims[2]), y, x, indexing="ij")
+        v = np.stack([-Y + t / 2 - 1, X + t / 2 - 1, np.ones_like(X)], axis=-1)
+        frames.append(os.path.join(d, "mcseries-%d.vti" % k))
+        write_vti(frames[-1], mc_dims, mc_spacing, mc_origin, {"v": v})
+    glob = os.path.join(d, "mcseries-*.vti")
+    series_refs = {}
+    for k, t in enumerate(mc_times):
+        ref = os.path.join(d, "mc-da-%d-cli.vtk" % k)
+        cli("extract", glob, "--series", "--dt", 1, "--array", "v", "--w", "Da", "--time", t, "-o", ref)
+        series_refs[k] = read_vtk_lines(ref)
+    cases.append({"kind": "filter-da", "name": "mc-da", "frames": frames, "times": mc_times})
+    series = os.path.join(d, "mcs.pvb")
+    cli("convert", glob, "--series", "--dt", 1, "--array", "v", "--w", "Da", "-o", series)
+    cli("extract", series, "--all-times", "-o", os.path.join(d, "mcs.vtk"))
+    cases.append({"kind": "series-reader", "name": "mcs", "pvb": series, "times": mc_times})
 
     # What PVLines must refuse, each with the words the CLI prints for the same .vti (less its "'path': ").
     v8 = np.zeros((8, 8, 8, 3), np.float32)
@@ -227,6 +256,26 @@ def main():
             assert crossing > 0, "%s: no line reaches beyond its rank's slab" % case
         print("ok %s: %d lines on %d rank(s)%s" % (case, len(ref.cells), ranks,
                                                   "" if case == "reader" else ", %d reaching beyond their rank's slab" % crossing))
+    for k, t in enumerate(mc_times):
+        exact = [((1.5 - t / 2, t / 2 - 0.5, 0.0), (0.0, 0.0, 1.0))]
+        union = merge([read_vtp(os.path.join(d, "mc-da-t%d-rank%d.vtp" % (k, r)))[0] for r in range(ranks)])
+        ref = series_refs[k]
+        assert union.canonical() == ref.canonical(), "mc-da at t = %g: the ranks' lines differ from the CLI's" % t
+        dist = max_voxel_distance(union.points, mc_spacing, exact)
+        assert len(union.points) >= mc_dims[2] and dist < 0.01, "mc-da at t = %g: %d points, %.3g voxel off" % (
+            t, len(union.points), dist)
+    print("ok mc-da: PVLines W = Da at %d times on %d rank(s), every step's line the exact one" % (len(mc_times), ranks))
+    with open(os.path.join(d, "mcs-times.txt")) as f:
+        advertised = [float(x) for x in f.read().split()]
+    assert advertised == mc_times, advertised
+    for k in range(len(mc_times)):
+        mine = merge([read_vtp(os.path.join(d, "mcs-t%d-rank%d.vtp" % (k, r)))[0] for r in range(ranks)])
+        theirs = read_vtk_lines(os.path.join(d, "mcs-%05d.vtk" % k))
+        assert mine.canonical() == theirs.canonical(), "series reader at step %d" % k
+        assert mine.track is not None, "no track_id at step %d" % k
+        # Each rank tracks the step's every line (gathered), so each line has the CLI's id on any number of ranks.
+        assert mine.tracks() == theirs.tracks(), "series reader at step %d: track ids differ from the CLI's" % k
+    print("ok series reader: %d steps advertised and read, with track ids" % len(mc_times))
     _, _, outline = read_vtp(os.path.join(d, "reader-outline.vtp"))
     assert outline.GetNumberOfPoints() == 8 and outline.GetNumberOfCells() == 12
     b = outline.GetBounds()
@@ -239,6 +288,7 @@ def main():
     print("ok refusals: %s" % ", ".join(sorted(refusals)))
     ui = json.load(open(os.path.join(d, "ui.json")))
     assert ui["w_choices"][:2] == ["a", "b"] and sorted(ui["w_choices"][2:]) == ["u", "v"], ui["w_choices"]
+    assert ui["w_choices_series"] == ["a", "b", "Da", "v"], ui["w_choices_series"]  # time-varying input offers Da
     assert ui["defaults"] == {"W": "a", "MinStrength": 0.1, "MinSwirl": 0.0, "Tolerance": 1e-05}, ui["defaults"]
     assert ui["menus"] == ["Flow"], ui["menus"]
     assert ui["class_lut"] == {"categorical": 1, "annotations": ["0", "bifurcation line", "1", "vortex coreline"],

@@ -123,3 +123,41 @@ std::vector<pv::PolyLine> pvcastJoinAcrossRanks(std::vector<pv::PolyLine> pieces
     }
     return out;
 }
+
+std::vector<pv::PolyLine> pvcastGatherLines(const std::vector<pv::PolyLine>& mine,
+                                            vtkMultiProcessController* controller, std::size_t& first) {
+    const int ranks = controller->GetNumberOfProcesses(), me = controller->GetLocalProcessId();
+    const std::size_t n = static_cast<std::size_t>(ranks);
+    // Per line: its point count, closed, track id, then its points as pack writes them.
+    std::vector<double> send;
+    for (const pv::PolyLine& l : mine) {
+        send.push_back(double(l.points.size()));
+        send.push_back(l.closed ? 1 : 0);
+        send.push_back(double(l.track));
+        pack(l, send);
+    }
+    long long sizes[2] = {(long long)(send.size()), (long long)(mine.size())};
+    std::vector<long long> counts(2 * n, 0);
+    controller->AllGather(sizes, counts.data(), 2);
+    std::vector<vtkIdType> lengths(n), offsets(n);
+    vtkIdType total = 0;
+    first = 0;
+    for (std::size_t r = 0; r < n; ++r) {
+        lengths[r] = vtkIdType(counts[2 * r]);
+        offsets[r] = total;
+        total += lengths[r];
+        if (int(r) < me) first += std::size_t(counts[2 * r + 1]);
+    }
+    std::vector<double> all(std::size_t(total) + 1);
+    controller->AllGatherV(send.data(), all.data(), vtkIdType(send.size()), lengths.data(), offsets.data());
+    std::vector<pv::PolyLine> out;
+    for (vtkIdType q = 0; q < total;) {
+        const std::size_t points = std::size_t(all[std::size_t(q)]);
+        pv::PolyLine l = unpack(all.data() + q + 3, points);
+        l.closed = all[std::size_t(q) + 1] != 0;
+        l.track = (long long)(all[std::size_t(q) + 2]);
+        out.push_back(std::move(l));
+        q += 3 + vtkIdType(kPointDoubles * points);
+    }
+    return out;
+}

@@ -13,3 +13,8 @@ class vtkMultiProcessController;
 // receives any). Returns this rank's lines: its pieces no other continues, and the joined lines it owns.
 std::vector<pv::PolyLine> pvcastJoinAcrossRanks(std::vector<pv::PolyLine> pieces, const pv::ExtractPart& part,
                                                 bool hasPart, vtkMultiProcessController* controller);
+
+// Collective: every rank's `mine`, in rank order, on every rank (an all-gather of whole lines: what tracking a
+// series' step across the ranks needs); `first` gets the index of this rank's first line in the result.
+std::vector<pv::PolyLine> pvcastGatherLines(const std::vector<pv::PolyLine>& mine,
+                                            vtkMultiProcessController* controller, std::size_t& first);

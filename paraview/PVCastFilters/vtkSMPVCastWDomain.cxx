@@ -1,4 +1,4 @@
-// vtkSMPVCastWDomain: "a", "b" and the input's vector point arrays; and, once per process that loads the plugin,
+// vtkSMPVCastWDomain: "a", "b", "Da" for time-varying input and the input's vector point arrays; and, once per process that loads the plugin,
 // the categorical colour map ParaView gives the `class` array.
 #include "vtkSMPVCastWDomain.h"
 
@@ -27,6 +27,7 @@ void vtkSMPVCastWDomain::Update(vtkSMProperty*) {
     if (source) {
         const unsigned int port = unchecked ? input->GetUncheckedOutputPortForConnection(0) : input->GetOutputPortForConnection(0);
         if (vtkPVDataInformation* info = source->GetDataInformation(port)) {
+            if (info->GetNumberOfTimeSteps() >= 2) choices.emplace_back("Da");  // dv/dt needs neighbouring steps
             vtkPVDataSetAttributesInformation* points = info->GetAttributeInformation(vtkDataObject::POINT);
             for (int i = 0; points && i < points->GetNumberOfArrays(); ++i) {
                 vtkPVArrayInformation* a = points->GetArrayInformation(i);

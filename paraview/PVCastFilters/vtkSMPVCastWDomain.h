@@ -1,10 +1,10 @@
-// The choices of PVLines' W: "a", "b", then the input's 3-component point arrays, in one dropdown.
+// The choices of PVLines' W: "a", "b", "Da" (time-varying input), then the input's 3-component point arrays.
 #pragma once
 #include "PVCastFiltersModule.h"
 #include "vtkSMStringListDomain.h"
 
-// A string list of the two derived choices, the acceleration "a" (the default) and the jerk "b", followed by the
-// names of the input's point arrays with 3 components (a second field w on the same lattice), refreshed whenever
+// A string list of the derived choices, the acceleration "a" (the default), the jerk "b" and, when the input has
+// two time steps or more, the material acceleration "Da", followed by the names of the input's point arrays with 3 components (a second field w on the same lattice), refreshed whenever
 // the Input property or its data changes. Used in PVCast.xml as <PVCastWDomain> with a required property
 // function="Input".
 class PVCASTFILTERS_EXPORT vtkSMPVCastWDomain : public vtkSMStringListDomain {

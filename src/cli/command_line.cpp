@@ -90,7 +90,9 @@ CommandLine::CommandLine() : app_("pvcast: parallel-vectors lines (vortex coreli
                kCmdGenerate).app, "generate")->required();
     output(add("extract", "extract PV lines by subdivision into VTK polydata (legacy or XML)", Command::Extract,
                kCmdExtract).app, "extract")->required();
-    output(add("convert", "convert a field into a sparse .pvb brick container", Command::Convert, kCmdConvert).app,
+    output(add("convert", "convert a field into a sparse .pvb brick container (with --series: an index naming one "
+                          "container per snapshot, in NAME.steps/), or its velocity into a dense NRRD",
+               Command::Convert, kCmdConvert).app,
            "convert")->required();
     add("info", "describe an input field or a .pvb container", Command::Info, kCmdInfo);
     output(add("render", "ray cast the PV lines as tubes into a PNG", Command::Render, kCmdRender).app, "render");

@@ -29,12 +29,15 @@ double sumSquares(const float* p, std::size_t n);
 // divide by these, so a solid does not dilute them.
 std::uint64_t fluidNodes(const float* p, std::size_t nodes, int components);
 
-// Which second field w the PV problem v || w uses.
+// Which second field w the PV problem v || w uses. Material is the material (total) derivative of v, the unsteady
+// acceleration Da = dv/dt + Jv (Fuchs et al. 2008): its second field is dv/dt, which a time series supplies.
 struct WChoice {
-    enum Kind { Acceleration, Jerk, File } kind = Acceleration;
+    enum Kind { Acceleration, Jerk, File, Material } kind = Acceleration;
     std::string path;  // for File
-    static WChoice parse(const std::string& s);  // "a", "b" or a path
+    static WChoice parse(const std::string& s);  // "a", "b", "Da" or a path
     std::string name() const;
+    // Whether w is derived from a second field read beside v: the user's w, or dv/dt for Da.
+    bool readsSecond() const { return kind == File || kind == Material; }
 };
 
 // Normalisation: before anything multiplies them, v (and a user's w) are divided by unitOf(their rms), a power of two
@@ -61,11 +64,16 @@ struct FieldSet {
     double contextHigh = 1;  // its kContextQuantile quantile over the fluid nodes: the transfer function's default top
     double contextFill = 0;  // the mean of min(context / contextHigh, 1)^2 over them: sets the default opacity
     double vUnit = 1;   // the input's v is the stored v times vUnit (a power of two): swirl and vorticity times vUnit
-    double wUnit = 1;   // and its w the stored w times wUnit (vUnit^2 for a, vUnit^3 for b, its own for a file)
+    double wUnit = 1;   // and its w the stored w times wUnit (vUnit^2 for a and Da, vUnit^3 for b, its own for a file)
 };
 
-// The unit of w for a normalised v of unit vUnit: a = Jv scales as v^2, b = (grad a) v as v^3; a file's is its own.
+// The unit of w for a normalised v of unit vUnit: a = Jv and Da = dv/dt + Jv scale as v^2, b = (grad a) v as v^3;
+// a file's is its own.
 double wUnitOf(WChoice::Kind kind, double vUnit, double fileUnit);
+// What the second field read beside v is divided by: a user's w by its own unit (fileUnit, unitOf of its rms);
+// dv/dt for w = Da by vUnit^2, because Jv of the normalised v is Jv / vUnit^2: the sum is then Da / vUnit^2, whose
+// directions are Da's (dv/dt divided by vUnit alone would weigh the two terms differently and move the lines).
+double secondUnitOf(WChoice::Kind kind, double vUnit, double fileUnit);
 
 // The strength criterion (README, "Strength"): a line is kept where |J|_F >= minStrength * rms|v| / L, L the
 // lattice's largest extent. The threshold is a rate that scales with v, so the criterion itself has no units:
@@ -85,8 +93,8 @@ struct Derived {
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl);
 
 // The derived fields of nodes [i0, i1) of row (j, k), one row at a time: the one derivation code the dense path
-// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b and the
-// user's w for w = file (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
+// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b, the
+// user's w for w = file and dv/dt for w = Da (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
 // node to w; context and swirl (1 per node) may be null.
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);

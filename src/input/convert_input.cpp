@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "container/strength.h"
+#include "converter/field_io.h"
 #include "core/error.h"
 
 namespace pv {
@@ -40,6 +41,10 @@ ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::
 
 ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
     const WChoice w = WChoice::parse(in.w);
+    // A series' steps get dv/dt from their neighbours as convertSeries goes; one field has no neighbours.
+    if (w.kind == WChoice::Material && !in.series)
+        throw Error("w = Da needs a time series: convert the snapshots with --series (dv/dt comes from the "
+                    "neighbouring steps)");
     ReaderFactory openW;
     if (w.kind == WChoice::File) {
         InputOptions win = in;
@@ -48,6 +53,15 @@ ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
         openW = inputFactory(win, false);
     }
     return convertOptions(w, std::move(openW), in.input, p);
+}
+
+double writeVelocitySnapshot(const ReaderFactory& open, const std::string& name, const std::string& path) {
+    auto reader = open();
+    if (reader->components() != 3)
+        throw Error("'" + name + "' holds " + std::to_string(reader->components()) +
+                    " components per node; a velocity field needs 3");
+    writeNrrd(path, *reader);
+    return reader->time();
 }
 
 }  // namespace pv

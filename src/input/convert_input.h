@@ -28,4 +28,9 @@ ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p);
 // The same for readers of any source (arrays in memory): `w`, its reader for w = file, and `name` for provenance.
 ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::string& name, const ConvertParams& p);
 
+// The velocity of `open`'s reader written densely to a .nrrd or .nhdr `path` (a Gerris snapshot's time kept as
+// time:=), streamed: the form a solver's text output is kept in, a tenth of its size. Returns the reader's time (NaN
+// when it records none). Throws pv::Error unless the input holds 3 components per node, naming it `name`.
+double writeVelocitySnapshot(const ReaderFactory& open, const std::string& name, const std::string& path);
+
 }  // namespace pv

@@ -36,6 +36,17 @@ std::string showText(const RenderOptions& r) {
                                               : "none";
 }
 
+// A parameter whose value, once set, sets more (`after`), and that `get` spells back (null: the builder's).
+Param then(Param p, std::function<void(Settings&)> after,
+           std::function<std::optional<std::vector<std::string>>(const Settings&)> get = nullptr) {
+    p.set = [set = p.set, after](Settings& s, const std::vector<std::string>& v) {
+        set(s, v);
+        after(s);
+    };
+    if (get) p.get = std::move(get);
+    return p;
+}
+
 std::vector<Param> makeTable() {
     const std::string minStrengthDefault = numberText(kDefaultMinStrength);
     return {
@@ -59,11 +70,26 @@ std::vector<Param> makeTable() {
             .unit("world units")
             .help("position of the first node of a raw file or array")
             .example({"-1", "0", "2.5"}),
-        B("time", kData | kCmdGenerate, G::Input)
-            .number([](Settings& s) -> double& { return s.in.time; })
-            .metavar("T")
-            .help("time parameter of the tornado data set")
-            .example({"2"}),
+        // A time picks the step of a series a frame shows (so it changes from frame to frame), and it is the
+        // tornado's parameter when that field is made.
+        then(B("time", kData | kCmdGenerate, G::Frame)
+                 .number([](Settings& s) -> double& { return s.in.time; })
+                 .metavar("T")
+                 .help("a time series' step: the one stored nearest to T (an error outside its range); the tornado "
+                       "data set's time parameter")
+                 .defaultNote("a series' first step; the tornado's 0")
+                 .opensWith()
+                 .notInViewerSet()
+                 .example({"2"}),
+             [](Settings& s) {
+                 s.in.timeGiven = true;
+                 s.render.time = s.in.time;
+             },
+             [](const Settings& s) -> std::optional<std::vector<std::string>> {
+                 if (s.render.time) return std::vector<std::string>{numberText(*s.render.time)};
+                 if (s.in.timeGiven) return std::vector<std::string>{numberText(s.in.time)};
+                 return std::nullopt;
+             }),
         B("type", kData, G::Input)
             .choiceText([](Settings& s) -> std::string& { return s.in.type; }, {"f32", "f64"})
             .help("sample type of a raw file")
@@ -90,12 +116,14 @@ std::vector<Param> makeTable() {
             .help(".vdb input: the Vec3 grid to read")
             .defaultNote("the file's only Vec3 grid")
             .example({"v"}),
-        B("dt", kData, G::Input)
-            .number([](Settings& s) -> double& { return s.in.dt; })
-            .above(0)
-            .metavar("DT")
-            .help("2D time series: time between frames (the stacked axis' spacing)")
-            .example({"0.25"}),
+        then(B("dt", kData, G::Input)
+                 .number([](Settings& s) -> double& { return s.in.dt; })
+                 .above(0)
+                 .metavar("DT")
+                 .help("time between frames: of a 2D --time-series (the stacked axis' spacing), or of --series "
+                       "snapshots that record no time of their own (those that do are checked against it)")
+                 .example({"0.25"}),
+             [](Settings& s) { s.in.dtGiven = true; }),
         B("mask-array", kData, G::Input)
             .text([](Settings& s) -> std::string& { return s.in.maskArray; })
             .metavar("NAME")
@@ -110,14 +138,26 @@ std::vector<Param> makeTable() {
                   "input)"),
         B("time-series", kData, G::Input)
             .flag([](Settings& s) -> bool& { return s.timeSeries; })
+            .excludes({"series"})
             .help("the input is a list of 2D frames: a glob, a comma list or @listfile"),
+        B("series", kData, G::Input)
+            .flag([](Settings& s) -> bool& { return s.in.series; })
+            .help("the input is a 3D time series: one snapshot per file (any format), a glob, a comma list or "
+                  "@listfile"),
         B("w", kLines, G::Input)
             .text([](Settings& s) -> std::string& { return s.in.w; })
-            .metavar("a|b|PATH")
-            .help("second field: a (acceleration Jv), b (jerk (grad a) v) or a file on the same grid")
+            .metavar("a|b|Da|PATH")
+            .help("second field: a (acceleration Jv), b (jerk (grad a) v), Da (a time series' material acceleration "
+                  "dv/dt + Jv) or a file on the same grid")
             .example({"b"}),
 
         // ---- which lines -------------------------------------------------------------------------------------
+        B("all-times", kCmdExtract, G::Run)
+            .flag([](Settings& s) -> bool& { return s.allTimes; })
+            .fronts(kFrontCli)
+            .help("a time series: one line file per step (NAME-NNNNN.vtk, or .vtp for -o NAME.vtp) and NAME.vtk.series "
+                  "(-o's name and .series), which ParaView opens as one time-varying data set; each line carries a "
+                  "track_id that follows it from step to step (Python: extract_all_times)"),
         B("tolerance", kCmdExtract, G::Lines)
             .number([](Settings& s) -> double& { return s.tolerance; })
             .range(0, 1, true, true)

@@ -73,6 +73,9 @@ void applyFlagWords(Settings& s, const std::vector<std::string>& words, unsigned
         if (!p->viewerSettable)
             throw Error(word + (p->name == "width" || p->name == "height"
                                     ? " follows the window; resize the window instead"
+                                : p->name == "time"
+                                    ? " moves with a series' time bar ([ and ], space; a script's time T and play N); "
+                                      "a data set's is fixed when the view opens"
                                     : " is fixed when the view opens; give it on pvcast view's command line"));
         const std::size_t n = std::size_t(p->arity());
         while (values.size() < n && i < words.size()) values.push_back(words[i++]);

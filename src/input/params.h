@@ -69,6 +69,10 @@ struct Param {
     ParamGroup group = ParamGroup::Frame;
     unsigned fronts = kFrontBoth;
     bool viewerSettable = true;        // Frame parameters only; the window, not `set`, decides the frame's size
+    // A Frame parameter that is also given when the data opens: a time picks a series' step per frame, but it is the
+    // tornado's parameter when the field is made (Python's Renderer takes it, and Renderer.render; the viewer moves it
+    // with its time bar, not `set`).
+    bool opensWith = false;
     std::vector<std::string> excludes; // parameters that may not be given with this one
     std::vector<std::string> example;  // a valid value other than the default (tests, docs)
     // Parses and checks the values and stores them (throws ParamError).

@@ -7,8 +7,13 @@
 
 namespace pv {
 
+class PvbSeries;
+
 // Whether the input names a .pvb container (and not a data set).
 bool isContainerInput(const InputOptions& in);
+
+// The scene of a series container: its times, and step k's container opened when a frame shows it.
+Scene seriesScene(std::shared_ptr<const PvbSeries> series);
 
 // Opens the input now, so bad input fails with its own line before any backend starts; loads nothing large.
 // `progress`: show the conversion's progress on a terminal.

@@ -16,6 +16,7 @@ struct Settings {
     bool timeSeries = false;       // the input names 2D frames (glob, list or @file)
     RenderOptions render;          // the frame; also radius, min-swirl and min-strength for extract and convert
     double tolerance = 1e-5;       // extract: relative residual at which subdivision stops
+    bool allTimes = false;         // extract: every step of a time series, tracked, with a .vtk.series
     // convert
     std::string nan = "refuse";    // or "zero"
     std::string exportNanoVdb;     // also write standard NanoVDB grids here
@@ -43,7 +44,8 @@ struct Settings {
     bool filterOff = false;
 };
 
-// The frame the settings ask for: their render options, with the camera of their --camera file.
+// The frame the settings ask for: their render options, with the camera of their --camera file. A time given for a
+// data set is its generator's parameter, not a frame's step; one given for a single field is refused.
 RenderOptions frameOptions(const Settings& s);
 
 // The renderer they ask for: backend, device, budgets and progress (no log or note callbacks: front ends add those).

@@ -35,6 +35,7 @@ struct RenderOptions {
     // rotation's swirling strength), so the range follows the data's own scale.
     std::optional<std::array<double, 2>> colorRange;
     bool showCores = true, showBifurcations = true;
+    std::optional<double> time;  // a series' step: the one stored nearest to this time (none: the first)
     // Annotations drawn over the finished frame (render/annotate.h): the domain box, the colour legend, the axes.
     bool outline = false, legend = false, axes = false;
     bool quiet = true;       // no progress line

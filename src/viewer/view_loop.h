@@ -37,6 +37,9 @@ private:
     void logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun);
     bool upToDate() const { return progressive_.converged() && refined_ == frame_; }
     void explicitCamera();
+    // A series: shows step k (frame_.time becomes its stored time); syncTime snaps a time set by flags to its step.
+    void showStep(std::size_t k);
+    void syncTime();
     // The role table's check of a file the viewer is about to write (`role` names the step or button).
     void checkWrite(const std::string& role, const std::string& path) const;
     // A camera motion from the mouse or the keys: one render/camera_control.h refuses is shown, the camera stays.
@@ -63,6 +66,10 @@ private:
     int frames_ = 0, saved_ = 0;
     Clock::time_point start_, frameStart_;
     double passSeconds_ = 0;  // the last pass's time per pixel, for the frame budget
+    const TimeAxis* times_ = nullptr;  // a series' times, null for a single field
+    std::size_t timeStep_ = 0;
+    bool playing_ = false;
+    std::size_t prefetched_ = std::size_t(-1);  // the step whose bricks were last asked to be read ahead
 };
 
 }  // namespace pv
