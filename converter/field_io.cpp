@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "converter/reader_formats.h"
@@ -94,51 +95,16 @@ Grid readRaw(const std::string& path, const RawOptions& opts) {
 
 Grid readNrrd(const std::string& nhdrPath) { return readVolume(*openNrrdVolume(nhdrPath, Shape::Volume)); }
 
-void writeNrrd(const std::string& nhdrPath, const Grid& g) {
-    checkGridSize(nhdrPath, g);
-    std::string header = headerText(g.lattice, g.components);
+namespace {
+
+// A NRRD of `header` and the samples `write` puts into a file: attached for .nrrd, else a .nhdr header beside a .raw
+// data file, written first, so a header on disk never names a data file that is not there yet. Both atomically.
+void writeNrrdFiles(const std::string& nhdrPath, std::string header, const std::function<void(AtomicFile&)>& write) {
     if (extensionOf(nhdrPath) == ".nrrd") {
         header += "\n";  // the blank line that separates an attached header from its data
         AtomicFile out(nhdrPath);
         out.write(header.data(), header.size());
-        writeSamples(out, g.data);
-        out.commit();
-        return;
-    }
-    const fs::path hp(nhdrPath);
-    const std::string dataName = hp.stem().string() + ".raw";
-    const fs::path dataPath = hp.parent_path() / dataName;
-    if (dataPath == hp)
-        throw Error("cannot write '" + nhdrPath + "': header and data file would both be named '" + dataName +
-                    "'; use a .nhdr or .nrrd extension");
-    // Data first, so a header on disk never names a data file that is not there yet.
-    writeRaw(dataPath.string(), g);
-    header += "data file: " + dataName + "\n";
-    writeFileAtomically(nhdrPath, header);
-}
-
-void writeNrrd(const std::string& nhdrPath, VolumeReader& reader) {
-    const Lattice& l = reader.lattice();
-    const int comps = reader.components();
-    std::string header = headerText(l, comps);
-    if (!std::isnan(reader.time())) header += "time:=" + text::numberText(reader.time()) + "\n";
-    // A few slices at a time: 8 MiB of floats, at least one slice.
-    const std::size_t slice = std::size_t(l.dims[0]) * std::size_t(l.dims[1]) * std::size_t(comps);
-    const int per = int(std::max<std::size_t>(1, (std::size_t(8) << 20) / sizeof(float) / std::max<std::size_t>(slice, 1)));
-    std::vector<float> buf;
-    auto stream = [&](AtomicFile& out) {
-        for (int k0 = 0; k0 < l.dims[2]; k0 += per) {
-            const int k1 = std::min(l.dims[2], k0 + per);
-            buf.resize(std::size_t(k1 - k0) * slice);
-            reader.readSlices(k0, k1, buf.data());
-            writeSamples(out, buf);
-        }
-    };
-    if (extensionOf(nhdrPath) == ".nrrd") {
-        header += "\n";
-        AtomicFile out(nhdrPath);
-        out.write(header.data(), header.size());
-        stream(out);
+        write(out);
         out.commit();
         return;
     }
@@ -150,11 +116,37 @@ void writeNrrd(const std::string& nhdrPath, VolumeReader& reader) {
                     "'; use a .nhdr or .nrrd extension");
     {
         AtomicFile out(dataPath.string());
-        stream(out);
+        write(out);
         out.commit();
     }
     header += "data file: " + dataName + "\n";
     writeFileAtomically(nhdrPath, header);
+}
+
+}  // namespace
+
+void writeNrrd(const std::string& nhdrPath, const Grid& g) {
+    checkGridSize(nhdrPath, g);
+    writeNrrdFiles(nhdrPath, headerText(g.lattice, g.components), [&](AtomicFile& out) { writeSamples(out, g.data); });
+}
+
+void writeNrrd(const std::string& nhdrPath, VolumeReader& reader) {
+    const Lattice& l = reader.lattice();
+    const int comps = reader.components();
+    std::string header = headerText(l, comps);
+    if (!std::isnan(reader.time())) header += "time:=" + text::numberText(reader.time()) + "\n";
+    // A few slices at a time: 8 MiB of floats, at least one slice.
+    const std::size_t slice = std::size_t(l.dims[0]) * std::size_t(l.dims[1]) * std::size_t(comps);
+    const int per = int(std::max<std::size_t>(1, (std::size_t(8) << 20) / sizeof(float) / std::max<std::size_t>(slice, 1)));
+    std::vector<float> buf;
+    writeNrrdFiles(nhdrPath, header, [&](AtomicFile& out) {
+        for (int k0 = 0; k0 < l.dims[2]; k0 += per) {
+            const int k1 = std::min(l.dims[2], k0 + per);
+            buf.resize(std::size_t(k1 - k0) * slice);
+            reader.readSlices(k0, k1, buf.data());
+            writeSamples(out, buf);
+        }
+    });
 }
 
 void writeRaw(const std::string& path, const Grid& g) {
