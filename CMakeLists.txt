@@ -70,11 +70,6 @@ pv_layer(pvconverter DIRS converter SOURCES converter/*.cpp
          LINKS pvcontainer ZLIB::ZLIB EXPAT::EXPAT ${OPENVDB_LIB} ${IMATH_LIB})
 target_include_directories(pvconverter SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 
-if(PV_FUZZ)
-  add_subdirectory(fuzz)
-  return()  # the fuzz build needs the reader and container layers only
-endif()
-
 # ---- render: camera, CPU and Vulkan backends, paging, the frame API, PNG output ----------------------------------
 pv_layer(pvrender DIRS src/render SOURCES src/render/*.cpp LINKS pvcontainer Vulkan::Vulkan PNG::PNG EXPAT::EXPAT)
 
@@ -163,6 +158,7 @@ file(GLOB PV_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
 file(GLOB PV_VULKAN_TEST_SOURCES CONFIGURE_DEPENDS tests/test_vulkan*.cpp)
 list(REMOVE_ITEM PV_TEST_SOURCES ${PV_VULKAN_TEST_SOURCES} ${CMAKE_SOURCE_DIR}/tests/test_gerris.cpp
      ${CMAKE_SOURCE_DIR}/tests/test_gerris_street.cpp ${CMAKE_SOURCE_DIR}/tests/test_gerris_3d.cpp
+     ${CMAKE_SOURCE_DIR}/tests/test_gerris_tgv.cpp
      ${CMAKE_SOURCE_DIR}/tests/test_viewer.cpp)
 add_executable(pvcast-tests ${PV_TEST_SOURCES})
 target_compile_options(pvcast-tests PRIVATE ${PV_WARNINGS})
@@ -190,20 +186,25 @@ target_link_libraries(pvcast-vulkan-tests PRIVATE pvcli Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-vulkan-tests PROPERTIES LABELS vulkan SKIP_RETURN_CODE 77)
 
 # The Gerris reader's tests run a tiny real simulation; without gerris2D that one exits 77 (skipped, visibly).
-add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp)
+add_executable(pvcast-gerris-tests tests/test_gerris.cpp tests/test_gerris_street.cpp tests/test_gerris_3d.cpp
+               tests/test_gerris_tgv.cpp)
 target_compile_options(pvcast-gerris-tests PRIVATE ${PV_WARNINGS})
+# The TGV test runs the data set script, which converts through the CLI.
+target_compile_definitions(pvcast-gerris-tests PRIVATE PV_CLI_PATH="$<TARGET_FILE:pvcast>" PV_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(pvcast-gerris-tests pvcast)
 target_link_libraries(pvcast-gerris-tests PRIVATE pvconverter pvrender Catch2::Catch2WithMain)
 catch_discover_tests(pvcast-gerris-tests PROPERTIES LABELS gerris SKIP_RETURN_CODE 77)
 
 # The cylinder data set script checks its options before it simulates anything (no Gerris needed for that).
 add_test(NAME "cylinder data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_make_dataset.sh)
+add_test(NAME "tgv data set script refuses bad options" COMMAND bash ${CMAKE_SOURCE_DIR}/tests/test_tgv_dataset.sh)
 
 # Under PV_SANITIZE the Python and ParaView tests get the sanitizer runtimes preloaded (cmake/sanitize_tests.cmake);
 # where they cannot (not GCC) they report skipped, never passed.
 include(cmake/sanitize_tests.cmake)
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.
-foreach(group keywords lines images gil convert errors agree vtk)
+foreach(group keywords lines images gil convert errors agree vtk series hostile solids)
   if(PV_SANITIZE_SKIP)
     add_test(NAME python.${group} COMMAND sh -c "echo 'SKIP: ${PV_SANITIZE_SKIP}'; exit 77")
   else()
@@ -269,3 +270,9 @@ endif()
 
 # The layering is a build rule: a unit of a lower layer that includes a higher one's header does not compile.
 pv_layering_tests()
+
+# The libFuzzer targets: the readers, containers and the front ends' parsers (camera files, scripts, flags), so
+# they come after every layer; ./run fuzz builds only them (--target fuzzers).
+if(PV_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -2,7 +2,10 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <cmath>
+
 #include "converter/convert.h"
+#include "converter/series_convert.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/output_formats.h"
@@ -18,17 +21,46 @@ void defineConvert(py::module_& m) {
         "convert",
         [](const py::object& v, const std::string& output, py::kwargs kw) {
             pv::Settings s;
-            const py::object wArray = takeArrayW(kw);
+            const py::object wArray = takeArrayW(kw), maskArray = takeArrayMask(kw);
             applyKeywords(s, kw, pv::kCmdConvert, KeywordSet::All, "convert");
-            FieldInput f = fieldInput(v, s, wArray);
+            FieldInput f = fieldInput(v, s, wArray, maskArray);
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
             const pv::ConvertParams p = pv::convertParams(s);
             const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
                                                                     : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
+            f.roles().output("output", output);  // never onto the input or its w file
+            const pv::OutputFormat format = pv::outputFormat("convert", output, "output");
+            if (f.kind == FieldInput::Name && f.in.series) {  // a series: one container per snapshot and the index
+                if (f.time) throw pv::Error("time picks a step to show; a series converts all of its steps");
+                if (format != pv::OutputFormat::Pvb) throw pv::Error("output: a series converts into a .pvb index");
+                pv::SeriesConvertStats st;
+                {
+                    ReleasedCall release;
+                    st = pv::convertSeries(pv::inputFrames(f.in), pv::readerOptions(f.in), output, o);
+                }
+                py::dict d;
+                d["steps"] = st.steps;
+                d["converted"] = st.converted;
+                d["kept"] = st.reused;
+                d["bytes"] = st.bytes;
+                d["seconds"] = st.seconds;
+                return d;
+            }
+            if (format != pv::OutputFormat::Pvb) {  // the velocity alone, densely (as convert -o x.nrrd)
+                double t;
+                {
+                    ReleasedCall release;
+                    const std::string name = f.kind == FieldInput::Name ? f.in.input : "NumPy array";
+                    t = pv::writeVelocitySnapshot(f.openV(), name, output);
+                }
+                py::dict d;
+                d["time"] = std::isnan(t) ? py::object(py::none()) : py::object(py::float_(t));
+                return d;
+            }
             pv::ConvertStats st;
             {
-                py::gil_scoped_release release;
-                pv::outputFormat("convert", output, "output");
+                ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
                 st = pv::convertToPvb(f.openV(), output, o);
             }
@@ -37,13 +69,18 @@ void defineConvert(py::module_& m) {
             d["active_leaves"] = st.activeLeaves;
             d["active_fraction"] = st.activeFraction;
             d["non_finite"] = st.nonFinite;
+            d["solid_nodes"] = st.solidNodes;
+            d["solid_cells"] = st.solidCells;
+            d["dropped_cells"] = st.droppedCells;
             d["input_bytes"] = st.inputBytes;
             d["seconds"] = st.totalSeconds;
             return d;
         },
         py::arg("v"), py::arg("output"),
         (R"(Converts v into a .pvb container, as `pvcast convert` does. An array is streamed slab by slab out of its
-own memory: no copy of it is made. w: also a second array shaped like v. Returns statistics.
+own memory: no copy of it is made. w: also a second array shaped like v. With series=True, v names 3D snapshots and
+output is a series index (as `pvcast convert --series`). An output ending in .nrrd or .nhdr gets v alone, densely (a
+Gerris snapshot's time kept), as `pvcast convert -o x.nrrd`. Returns statistics.
 Keywords, as `pvcast convert` takes them (the flags with '_' for '-'):
 )" + keywordDoc(pv::kCmdConvert, KeywordSet::All))
             .c_str());

@@ -4,6 +4,8 @@
 #include <pybind11/pybind11.h>
 
 #include "container/extract_lines.h"
+#include "container/series_lines.h"
+#include "core/error.h"
 #include "core/line_stats.h"
 #include "core/output_formats.h"
 #include "core/vtk_write.h"
@@ -19,14 +21,17 @@ namespace {
 // points[offsets[i]:offsets[i + 1]]; per line its id, whether it is closed, its length and coreline share.
 struct Lines {
     pv::ExtractResult result;
+    pv::FileRoles inputs;  // the files the lines were extracted from: write_vtk never replaces one
     py::array_t<double> points;
     py::array_t<std::int64_t> offsets, lineId;
     py::array_t<std::int32_t> cls;
     py::array_t<float> swirl, residual;
     py::array_t<bool> closed;
     py::array_t<double> length, coreShare;
+    py::array_t<std::int64_t> track;  // per line; -1 outside a time series
+    py::object time;                  // the step's time, None for a single field
 
-    explicit Lines(pv::ExtractResult r) : result(std::move(r)) {
+    explicit Lines(pv::ExtractResult r, py::object t = py::none()) : result(std::move(r)), time(std::move(t)) {
         std::size_t n = 0;
         for (const auto& l : result.lines) n += l.points.size();
         const std::size_t L = result.lines.size();
@@ -39,6 +44,8 @@ struct Lines {
         closed = py::array_t<bool>(py::ssize_t(L));
         length = py::array_t<double>(py::ssize_t(L));
         coreShare = py::array_t<double>(py::ssize_t(L));
+        track = py::array_t<std::int64_t>(py::ssize_t(L));
+        auto tr = track.mutable_unchecked<1>();
         auto p = points.mutable_unchecked<2>();
         auto o = offsets.mutable_unchecked<1>();
         auto id = lineId.mutable_unchecked<1>();
@@ -58,6 +65,7 @@ struct Lines {
             cl(li) = l.closed;
             len(li) = m.length;
             share(li) = m.coreShare;
+            tr(li) = l.track;
             for (std::size_t k = 0; k < l.points.size(); ++k, ++q) {
                 for (int a = 0; a < 3; ++a) p(q, a) = l.points[k][std::size_t(a)];
                 c(q) = l.cls[k];
@@ -69,11 +77,12 @@ struct Lines {
     }
 };
 
-// What `pvcast extract` does for each kind of input, through the same library calls.
+// What `pvcast extract` does for each kind of input, through the same library calls: an opened series' step
+// nearest the time keyword is the container extractStepLines reads.
 pv::ExtractResult extractField(const FieldInput& f, const pv::LineOptions& o) {
-    if (f.kind == FieldInput::Opened) return pv::extractContainerLines(*f.file, o);
+    if (f.kind == FieldInput::Opened) return pv::extractContainerLines(*selectedContainer(f), o);
     if (f.kind == FieldInput::Name) return pv::extractInput(f.in, false, o);
-    return pv::extractInput(f.openV(), "v", f.wChoice, f.openW(), o);
+    return pv::extractInput(f.openV(), "v", f.wChoice, f.openW(), o, f.nanAsSolid);
 }
 
 // Lines.to_vtk: the vtkPolyData PVLines outputs (pvcastLinesToPolyData in the plugin), built with ParaView's VTK
@@ -111,6 +120,8 @@ def _lines_to_vtk(lines):
     add(pd.GetPointData(), "class", lines.line_class)
     add(pd.GetPointData(), "swirling_strength", lines.swirl)
     add(pd.GetPointData(), "residual", lines.residual)
+    if (lines.track_id >= 0).any():  # a time series' step: the point array the ParaView reader gives
+        add(pd.GetPointData(), "track_id", np.repeat(lines.track_id, count).astype(np.int32))
     pd.GetPointData().SetActiveScalars("class")
     order = np.concatenate([verts, polys])  # VTK numbers vertex cells before line cells
     add(pd.GetCellData(), "line_id", lines.line_id[order])
@@ -141,6 +152,9 @@ void defineExtract(py::module_& m) {
         .def_readonly("closed", &Lines::closed)
         .def_readonly("length", &Lines::length)
         .def_readonly("coreline_share", &Lines::coreShare)
+        .def_readonly("track_id", &Lines::track, "per line: the id it shares with the line it continues in the step "
+                                                 "before (extract_all_times), -1 outside a time series")
+        .def_readonly("time", &Lines::time, "the step's time (a time series), None for a single field")
         .def_property_readonly("faces_tested", [](const Lines& l) { return l.result.facesTested; })
         .def_property_readonly("faces_kept", [](const Lines& l) { return l.result.facesKept; })
         .def_property_readonly("face_points", [](const Lines& l) { return l.result.facePoints; })
@@ -148,8 +162,9 @@ void defineExtract(py::module_& m) {
         .def(
             "write_vtk",
             [](const Lines& l, const std::string& path) {
-                pv::outputFormat("extract", path, "path");  // names the argument, not the CLI's -o
-                py::gil_scoped_release release;
+                l.inputs.checkWrite("write_vtk's path", path);  // roles first, as the CLI
+                pv::outputFormat("extract", path, "path");         // names the argument, not the CLI's -o
+                ReleasedCall release;
                 pv::writeLines(path, l.result);
             },
             py::arg("path"),
@@ -168,18 +183,20 @@ void defineExtract(py::module_& m) {
         "extract",
         [](const py::object& v, py::kwargs kw) {
             pv::Settings s;
-            const py::object wArray = takeArrayW(kw);
+            const py::object wArray = takeArrayW(kw), maskArray = takeArrayMask(kw);
             applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract");
-            FieldInput f = fieldInput(v, s, wArray);
+            FieldInput f = fieldInput(v, s, wArray, maskArray);
             const pv::LineOptions o = pv::lineOptions(s);
             pv::ExtractResult r;
             {
-                py::gil_scoped_release release;
+                ReleasedCall release;
                 r = extractField(f, o);
             }
             for (const std::string& n : r.notes)
                 if (PyErr_WarnEx(PyExc_UserWarning, n.c_str(), 1) != 0) throw py::error_already_set();
-            return Lines(std::move(r));
+            Lines lines(std::move(r));
+            lines.inputs = f.roles();
+            return lines;
         },
         py::arg("v"),
         (R"(Explicit PV lines, as `pvcast extract` writes them.
@@ -191,6 +208,36 @@ w: also a second array shaped like v.
 min_strength: unset, 0.1 or the criterion a container records; below a container's, the CLI's note comes as a
    UserWarning (its mask holds no weaker lines).
 Keywords, as `pvcast extract` takes them (the flags with '_' for '-'):
+)" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
+            .c_str());
+
+    m.def(
+        "extract_all_times",
+        [](const py::object& v, py::kwargs kw) {
+            pv::Settings s;
+            applyKeywords(s, kw, pv::kCmdExtract, KeywordSet::All, "extract_all_times");
+            FieldInput f = fieldInput(v, s, py::none());
+            if (f.kind == FieldInput::Array || (f.kind == FieldInput::Opened && !f.series))
+                throw pv::Error("extract_all_times needs a time series (a series container or series=True snapshots)");
+            if (f.time) throw pv::Error("extract_all_times extracts every step; time picks one");
+            const pv::LineOptions o = pv::lineOptions(s);
+            std::vector<std::pair<double, pv::ExtractResult>> steps;
+            {
+                py::gil_scoped_release release;
+                auto keep = [&](std::size_t, double t, pv::ExtractResult& r, std::size_t) {
+                    steps.emplace_back(t, std::move(r));
+                };
+                if (f.kind == FieldInput::Opened) pv::extractSeriesLines(*f.series, o, keep);
+                else pv::extractAllTimes(f.in, o, keep);
+            }
+            py::list out;
+            for (auto& [t, r] : steps) out.append(Lines(std::move(r), py::float_(t)));
+            return out;
+        },
+        py::arg("v"),
+        (R"(The lines of every step of a series container, as `pvcast extract --all-times` writes them: a list of Lines
+(one per step, each with its .time), whose track_id follows each line to the step after where it continues.
+Keywords, as for extract:
 )" + keywordDoc(pv::kCmdExtract, KeywordSet::All))
             .c_str());
 }

@@ -1,6 +1,6 @@
 // Tricubic Catmull-Rom reconstruction of v and w (C1 across cell faces), written once for the shader and the C++ side.
 //
-// Included by pv_kernel.h after pv_cell, pv_sample, pv_grid, pv_locate and the includer's pv_load_cell. The 4^3
+// Included by pv_kernel.h after pv_cell, pv_sample, pv_grid, pv_locate, pv_cell_fluid and the includer's pv_load_cell. The 4^3
 // nodes around a cell are exactly the corners of the 2^3 cells diagonally next to it (its lower and upper
 // neighbour along each axis), so the stencil is read through the includer's cell loads: every source (dense grids,
 // a container's bricks, a paged pool) serves it as it serves trilinear cells, with no new access path.
@@ -68,7 +68,7 @@ PV_INLINE bool pv_cubic_sample_cell(pv_field_t field, ivec3 dims, ivec3 c, vec3 
     for (int q = 0; q < 8; ++q) {
         int qx = q & 1, qy = (q >> 1) & 1, qz = (q >> 2) & 1;
         pv_cell cd = pv_load_cell(field, ivec3(qx != 0 ? ax.hi : ax.lo, qy != 0 ? ay.hi : ay.lo, qz != 0 ? az.hi : az.lo));
-        if (cd.ok == 0) return false;
+        if (cd.ok == 0 || !pv_cell_fluid(cd)) return false;
         float wx0 = ax.w[2 * qx], wx1 = ax.w[2 * qx + 1], dx0 = ax.dw[2 * qx], dx1 = ax.dw[2 * qx + 1];
         // The cell's 4 rows along x first (corner n and n + 1), then each row into the sums: half the products.
         for (int n = 0; n < 8; n += 2) {

@@ -100,6 +100,20 @@ PV_INLINE bool pv_locate_near(pv_grid g, vec3 x, PV_OUT(ivec3) cell, PV_OUT(vec3
     return pv_locate_margin(g, x, g.inv_spacing * reach + vec3(1e-4f), cell, t);
 }
 
+// ---------------------------------------------------------------- solids
+
+// False for NaN and Inf, by the exponent bits: a compiler may assume x == x under relaxed float rules, not this.
+PV_INLINE bool pv_finite(float x) { return (floatBitsToInt(x) & 0x7f800000) != 0x7f800000; }
+
+// Whether every corner of the cell holds flow. The readers mark the nodes they know are no fluid (solids, blanked
+// nodes, NaN under --nan-as-solid) by NaN in v and w (README, "Solids"), so a cell touching one has nothing to
+// interpolate: the descent treats it like the outside, and no root, seed or tube lies in it.
+PV_INLINE bool pv_cell_fluid(pv_cell c) {
+    bool fluid = true;
+    for (int n = 0; n < 8; ++n) fluid = fluid && pv_finite(c.v[n].x) && pv_finite(c.w[n].x);
+    return fluid;
+}
+
 #include "pv_cubic.h"
 
 // ---------------------------------------------------------------- f = v x w and its Jacobian
@@ -389,6 +403,7 @@ PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_INO
         cell = c;
         cell_data = pv_load_cell(field, c);
         for (int n = 0; n < 8; ++n) cell_data.w[n] *= w_unit;
+        if (cell_data.ok != 0 && !pv_cell_fluid(cell_data)) cell_data.ok = 0;
     }
     if (cell_data.ok == 0) return false;
     s = pv_trilinear(cell_data, t, g.inv_spacing);
@@ -535,6 +550,9 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
             continue;
         }
         if (phase == 0 || phase == 3) {
+            // The polish's stencil may lack a cell the trilinear root did not need (a solid's, beyond the wander
+            // bound): the root stays the trilinear one, so tubes near a wall reach the wall.
+            if (!ok && phase == 3) break;
             if (!ok) {
                 r.unreached = 1;
                 return r;

@@ -63,6 +63,8 @@ struct pv_render_params {
     int colormap;       // PV_CMAP_* of the tubes when color_by is PV_COLOR_SWIRL
     float color_lo;     // the swirling strengths at the colormap's ends
     float color_hi;
+    float cmap_lo;      // the part of the colormap they map to: the colours that stand out from the background
+    float cmap_hi;
     int show;           // PV_SHOW_* bits: the line classes drawn
     int dvr_colormap;   // PV_CMAP_* of the context volume (PV_CMAP_RAMP: blue to red)
     pv_newton_params newton;
@@ -128,7 +130,10 @@ PV_INLINE vec3 pv_class_color(int cls) {
 
 // A tube's unshaded colour: by class, or its root's swirling strength through the colormap.
 PV_INLINE vec3 pv_tube_color(pv_render_params p, int cls, float swirl) {
-    if (p.color_by == PV_COLOR_SWIRL) return pv_colormap(p.colormap, (swirl - p.color_lo) / (p.color_hi - p.color_lo));
+    if (p.color_by == PV_COLOR_SWIRL) {
+        float u = clamp((swirl - p.color_lo) / (p.color_hi - p.color_lo), 0.0f, 1.0f);
+        return pv_colormap(p.colormap, mix(p.cmap_lo, p.cmap_hi, u));
+    }
     return pv_class_color(cls);
 }
 
@@ -179,6 +184,16 @@ PV_INLINE bool pv_same_block(ivec3 a, ivec3 b, int ext) {
     return (a.x ^ b.x) < ext && (a.y ^ b.y) < ext && (a.z ^ b.z) < ext;
 }
 
+// Whether the mask holds the cell at world point x.
+PV_INLINE bool pv_active_at(pv_field_t field, pv_grid g, vec3 x) {
+    ivec3 cell;
+    vec3 t;
+    pv_locate(g, x, cell, t);
+    int on, node;
+    pv_probe(field, cell, on, node);
+    return on != 0;
+}
+
 // The tube about a PV line is the set of points at distance radius from it. A root and its tangent give only a
 // local cylinder, which sticks out of that set where the line bends or kinks at a cell face (the shards of a tube
 // made of per-root cylinders). So a hit on the local cylinder is projected back onto the line (a Newton descent
@@ -203,8 +218,12 @@ const float PV_CRITICAL_REACH = 0.1f;
 // A hit lies at most this many radii from a foot point within the wander bound of its seed (early termination).
 const float PV_TUBE_REACH = 1.1f;
 
-PV_INLINE bool pv_root_shown(pv_render_params p, pv_root r) {
-    return r.ok != 0 && r.swirl >= p.min_swirl && pv_class_shown(p, r.cls);
+// Whether a root is drawn: a line point in an active cell, strong and of a class shown. The active cells are the
+// dilated cells of kept lines less the cells of the weak lines the strength hysteresis dropped (core/mask.h):
+// pv_newton's local tests cannot tell a dropped cell from a kept one, the mask can. The cell is the trilinear root's,
+// the one the mask was built from.
+PV_INLINE bool pv_root_shown(pv_field_t field, pv_grid g, pv_render_params p, pv_root r) {
+    return r.ok != 0 && pv_active_at(field, g, r.x_lin) && r.swirl >= p.min_swirl && pv_class_shown(p, r.cls);
 }
 
 // Whether the root sits near a point where both v and w vanish, the critical point being r.x + r.to_critical.
@@ -250,7 +269,7 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
     for (int iter = 0; iter < 1 + PV_TUBE_PROJECTIONS + PV_CAP_STEPS; ++iter) {
         np.cubic = mode == 0 ? 0 : p.newton.cubic;
         pv_root rt = pv_newton_from(field, g, np, start, x);
-        bool shown = pv_root_shown(p, rt);
+        bool shown = pv_root_shown(field, g, p, rt);
         // A descent that did not converge says nothing about the line (a poor start where the line kinks): no cap,
         // no hit from this seed.
         bool lost = rt.unreached != 0 || rt.converged == 0;
@@ -271,6 +290,9 @@ PV_INLINE float pv_try_seed(pv_field_t field, pv_grid g, pv_render_params p, vec
             // Only roots the mask would also have seeded for: a seed further from its root than the mask's dilation
             // sees lines `mask` and `hdda` never try from there, which made `none` differ at tube edges.
             if (rt.ok == 0 || !pv_seed_captures(g, x, rt.x_lin, r)) return -1.0f;
+            // Under `none` only from an active seed: a seed that captures a kept root lies in the mask's dilation,
+            // so this fails only for a seed in a dropped cell, which `mask` and `hdda` never try.
+            if (p.skip == PV_SKIP_NONE && !pv_active_at(field, g, x)) return -1.0f;
             if (pv_dist_to_ray(rt.x, o, d) > r + p.voxel) return -1.0f;
             // A weak tube or a hidden class is skipped: the march goes on to whatever lies behind it.
             if (!shown) return -1.0f;

@@ -71,7 +71,7 @@ Rank extractRank(const Grid& v, const WChoice& w, const FieldSet& whole, int c0,
     NodeBox box{{0, 0, std::max(0, c0 - kLineMargin)}, {L.dims[0], L.dims[1], 0}};
     box.size[2] = std::min(L.dims[2] - 1, c1 + kLineMargin) - box.lo[2] + 1;
     r.part.offset = box.lo;
-    FieldSet fs = derivePart(L, v.data.data(), NodeBox{{0, 0, 0}, L.dims}, box, w.kind, nullptr, false);
+    FieldSet fs = derivePart(L, v.data.data(), NodeBox{{0, 0, 0}, L.dims}, box, w.kind, nullptr, false, whole.vUnit);
     fs.fScale = whole.fScale;
     fs.vScale = whole.vScale;
     r.pieces = extractFieldLines(fs, o, r.part).lines;
@@ -240,7 +240,10 @@ TEST_CASE("a container's lines, slab by slab and under any criterion, equal the 
             INFO("min strength " << s);
             FaceFlags faces = computeFaceFlags(dense);
             restrictToActive(faces, src);
-            keepStrongFaces(faces, dense, strengthRate(resolveMinStrength(s, 0.1), dense.vScale, dense.v.lattice));
+            // The strength groups (hysteresis) are the converter's, which the mask holds; a criterion above the
+            // container's is applied per cell within them.
+            keepStrongFaces(faces, dense, strengthRate(resolveMinStrength(s, 0.1), dense.vScale, dense.v.lattice),
+                            [&](int i, int j, int k) { return src.mask(pvk::ivec3(i, j, k)) != 0; });
             const ExtractResult whole = extractLines(dense, faces);
             for (int slab : {1, 4, 32}) {
                 LineOptions o;

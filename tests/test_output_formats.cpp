@@ -25,6 +25,7 @@ TEST_CASE("each subcommand's -o takes the extensions it writes, in any case, and
     CHECK(pv::outputFormat("render", "x.Png") == OutputFormat::Png);
     CHECK(pv::outputFormat("view", "x.png") == OutputFormat::Png);
     CHECK(pv::outputFormat("convert", "flow.pvb") == OutputFormat::Pvb);
+    CHECK(pv::outputFormat("convert", "snap.nrrd") == OutputFormat::NrrdAttached);
     CHECK(pv::outputFormat("generate", "f.nhdr") == OutputFormat::NrrdDetached);
     CHECK(pv::outputFormat("generate", "f.nrrd") == OutputFormat::NrrdAttached);
     CHECK(pv::outputFormat("generate", "f.raw") == OutputFormat::Raw);

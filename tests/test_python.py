@@ -1,9 +1,11 @@
 #!/usr/bin/python3
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
-ctest runs one group per test (python.keywords, .lines, .images, .gil, .convert, .errors, .agree, .vtk) with PYTHONPATH at
+ctest runs one group per test (python.keywords, .lines, .images, .gil, .convert, .errors, .agree, .vtk, .hostile,
+.series, .solids) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
+import math
 import os
 import sys
 import threading
@@ -250,7 +252,7 @@ def test_errors():
     bad.tofile(raw)
     geometry = ["--dims", 8, 8, 8, "--spacing"] + list(spacing) + ["--origin"] + list(origin)
     msg = cli_error("extract", raw, *geometry, "-o", os.path.join(d, "x.vtk"))
-    assert msg == "'%s' contains 2 NaN/Inf values; refusing" % raw, msg
+    assert msg == "'%s' contains 2 NaN/Inf values; refusing (--nan-as-solid leaves their nodes out as no fluid)" % raw, msg
     expect_error(lambda: pvcast.extract(bad, spacing=spacing, origin=origin), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.render(bad, spacing=spacing, origin=origin, backend="cpu"), msg.replace(raw, "v"))
     expect_error(lambda: pvcast.extract(v, spacing=(1, 0, 1)),
@@ -276,7 +278,185 @@ def test_errors():
     expect_error(lambda: pvcast.write_png(jpg, np.zeros((2, 2, 4), np.uint8)),
                  "path '%s': render writes a .png file, not .jpg" % jpg)
     expect_error(lambda: pvcast.convert(v, jpg, spacing=spacing, origin=origin),
-                 "output '%s': convert writes a .pvb file, not .jpg" % jpg)
+                 "output '%s': convert writes a .pvb, .nrrd or .nhdr file, not .jpg" % jpg)
+
+
+def test_series():
+    d = workdir("py-series")
+    # The tornado at three values of its time parameter, converted by the CLI as a series with w = Da.
+    for k in range(3):
+        cli("generate", "tornado", "--dims", 24, 24, 24, "--time", 20 * k, "-o", os.path.join(d, "t%d.nhdr" % k))
+    idx = os.path.join(d, "t.pvb")
+    cli("convert", os.path.join(d, "t*.nhdr"), "--series", "--dt", 20, "--w", "Da", "-o", idx)
+    c = pvcast.open(idx)
+    assert c.times == (0.0, 20.0, 40.0) and c.steps == 3, c.times
+    assert "w: Da" in c.provenance
+    # extract(time=): the step nearest to it, the CLI's lines.
+    ref = os.path.join(d, "cli-19.vtk")
+    cli("extract", idx, "--time", 19, "-o", ref)
+    lines = pvcast.extract(c, time=19)
+    assert Lines.from_module(lines).canonical() == read_vtk_lines(ref).canonical()
+    assert lines.time is None and (lines.track_id == -1).all()
+    # render(time=) and one Renderer over several steps give the CLI's pixels of each.
+    frame = dict(width=64, height=48, backend="cpu")
+    r = pvcast.Renderer(c, backend="cpu")
+    for t in (40, 0, 20):
+        png = os.path.join(d, "cli-%d.png" % t)
+        cli("render", idx, "--time", t, "--width", 64, "--height", 48, "--backend", "cpu", "-o", png)
+        want = pvcast.read_png(png)
+        assert np.array_equal(pvcast.render(c, time=t, **frame), want), t
+        assert np.array_equal(r.render(time=t, width=64, height=48), want), t
+    assert r.times == (0.0, 20.0, 40.0)
+    # A session opened at a time renders that step by default; a name works as the container does.
+    assert np.array_equal(pvcast.Renderer(idx, time=20, backend="cpu").render(width=64, height=48),
+                          pvcast.read_png(os.path.join(d, "cli-20.png")))
+    # extract_all_times: one Lines per step with its time, tracks as `extract --all-times` writes them.
+    steps = pvcast.extract_all_times(c)
+    assert [s.time for s in steps] == [0.0, 20.0, 40.0]
+    out = os.path.join(d, "all.vtk")
+    cli("extract", idx, "--all-times", "-o", out)
+    ids = {}  # the module's track id -> the CLI's: the same lines make the same tracks, whatever their numbers
+    for k, s in enumerate(steps):
+        mine = read_vtk_lines(os.path.join(d, "all-%05d.vtk" % k))
+        assert Lines.from_module(s).canonical() == mine.canonical(), k
+        assert (s.track_id >= 0).all() and len(set(s.track_id.tolist())) == len(s)
+        theirs = mine.tracks()
+        for line, t in Lines.from_module(s).tracks().items():
+            assert ids.setdefault(t, theirs[line]) == theirs[line], (k, t)
+    assert len(set(ids.values())) == len(ids)
+    # Lines that continue keep their ids (the tornado's core does; many of its short pieces split or vanish).
+    kept = len(set(steps[0].track_id.tolist()) & set(steps[1].track_id.tolist()))
+    assert 0 < kept <= len(steps[1]), (kept, len(steps[1]))
+    # Errors in the CLI's words.
+    msg = cli_error("render", idx, "--time", 50, "-o", os.path.join(d, "x.png"))
+    expect_error(lambda: pvcast.render(c, time=50, backend="cpu"), msg)
+    expect_error(lambda: pvcast.extract(c, time=-5), cli_error("extract", idx, "--time", -5, "-o", os.path.join(d, "x.vtk")))
+    v, spacing, origin = pvcast.generate("moving-center", dims=(8, 8, 8))
+    expect_error(lambda: pvcast.extract(v, w="Da"),
+                 "w = Da needs a time series (a series container): an array holds one time, so dv/dt is not known")
+
+
+
+def expect_error_containing(fn, part, kind=None):
+    try:
+        fn()
+    except (kind or pvcast.Error) as e:
+        assert part in str(e), "message %r lacks %r" % (str(e), part)
+        return str(e)
+    raise AssertionError("no %s for %r" % ((kind or pvcast.Error).__name__, part))
+
+
+def test_hostile():
+    """Issue 25: axis sizes that wrapped, write_png's wrapped floats, camera FIFOs, outputs onto inputs, one
+    Renderer in four threads, Ctrl-C inside a long call, and v scaled far beyond float32's comfortable range."""
+    d = workdir("py-hostile")
+    v, spacing, origin = pvcast.generate("stuart", dims=STUART_DIMS)
+    # Axis sizes beyond an int: (2, 2, 2**32 + 2, 3) was extracted as 2 x 2 x 2; 2**31 + 4 was reported negative.
+    for n in (2 ** 32 + 2, 2 ** 31 + 4):
+        huge = np.broadcast_to(np.zeros(3, np.float32), (2, 2, n, 3))
+        expect_error(lambda: pvcast.extract(huge),
+                     "an array shaped (2, 2, %d, 3) has %d nodes along axis 2; a lattice holds at most 2147483647 per axis"
+                     % (n, n))
+        expect_error_containing(lambda: pvcast.convert(huge, os.path.join(d, "h.pvb")), "%d nodes along axis 2" % n)
+    assert not os.path.exists(os.path.join(d, "h.pvb"))
+    # write_png: floats are refused (300.7 became 44), integers outside 0..255 too; integers within are written.
+    png = os.path.join(d, "x.png")
+    img = np.full((4, 5, 4), 200, np.uint8)
+    expect_error_containing(lambda: pvcast.write_png(png, img.astype(np.float64) + 100.7), "write_png needs uint8 values")
+    expect_error(lambda: pvcast.write_png(png, img.astype(np.int32) + 100), "write_png needs values from 0 to 255; the image holds 300")
+    expect_error(lambda: pvcast.write_png(png, img.astype(np.int16) - 201), "write_png needs values from 0 to 255; the image holds -1")
+    assert not os.path.exists(png)
+    pvcast.write_png(png, img.astype(np.int64))
+    assert np.array_equal(pvcast.read_png(png), img)
+    # A camera FIFO hung the render in open().
+    fifo = os.path.join(d, "cam.pvcc")
+    os.mkfifo(fifo)
+    expect_error(lambda: pvcast.render(v, spacing=spacing, origin=origin, camera=fifo),
+                 "cannot read camera file '%s': it is a FIFO, not a regular file" % fifo)
+    expect_error(lambda: pvcast.read_png(fifo), "cannot open '%s': it is a FIFO, not a regular file" % fifo)
+    # Outputs onto inputs: convert's output, write_vtk's path.
+    nhdr = os.path.join(d, "g.nhdr")
+    cli("generate", "moving-center", "--dims", 12, 12, 12, "-o", nhdr)
+    header = open(nhdr, "rb").read()
+    expect_error(lambda: pvcast.convert(nhdr, nhdr), "output '%s' is the input '%s'; refusing to overwrite an input" % (nhdr, nhdr))
+    expect_error(lambda: pvcast.extract(nhdr).write_vtk(nhdr),
+                 "write_vtk's path '%s' is the input '%s'; refusing to overwrite an input" % (nhdr, nhdr))
+    pvb = os.path.join(d, "c.pvb")
+    pvcast.convert(nhdr, pvb)
+    container = open(pvb, "rb").read()
+    expect_error_containing(lambda: pvcast.extract(pvcast.open(pvb)).write_vtk(pvb), "is the container")
+    assert open(nhdr, "rb").read() == header and open(pvb, "rb").read() == container
+    check_shared_renderer(v, spacing, origin)
+    check_interrupt()
+    check_scaling(v, spacing, origin)
+
+
+def check_shared_renderer(v, spacing, origin):
+    """One Renderer, frames asked from 4 threads at once: each equals the frame of a Renderer of its own."""
+    from concurrent.futures import ThreadPoolExecutor
+    frames = [dict(width=48 + 8 * i, height=40, min_swirl=0.05 * (i % 3), dvr=bool(i % 2)) for i in range(6)]
+    alone = [pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", **f) for f in frames]
+    shared = pvcast.Renderer(v, spacing=spacing, origin=origin, backend="cpu")
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda i: shared.render(**frames[i % len(frames)]), range(24)))
+    wrong = sum(not np.array_equal(g, alone[i % len(frames)]) for i, g in enumerate(got))
+    assert wrong == 0, "%d of %d frames from a shared Renderer differ" % (wrong, len(got))
+
+
+def check_interrupt():
+    """Ctrl-C inside a long render or extraction raises KeyboardInterrupt within a second or two, not at the end."""
+    import signal
+    # The extraction is interrupted after its first allocations (zeroing 166 MB takes a second on this loaded
+    # machine, and no check runs inside a memset), in its derivation or face tests.
+    for name, delay, call in (("render", 1.0, lambda: pvcast.render("tornado", dims=(64, 64, 64), backend="cpu",
+                                                                    width=2048, height=2048, skip="none")),
+                              ("extract", 2.0, lambda: pvcast.extract("abc", dims=(240, 240, 240)))):
+        sent = [0.0]
+
+        def interrupt():
+            sent[0] = time.perf_counter()
+            os.kill(os.getpid(), signal.SIGINT)
+
+        timer = threading.Timer(delay, interrupt)
+        timer.start()
+        t0 = time.perf_counter()
+        try:
+            call()
+            raise AssertionError("%s ran to its end (%.1f s) through the interrupt" % (name, time.perf_counter() - t0))
+        except KeyboardInterrupt:
+            late = time.perf_counter() - sent[0]
+        timer.join()
+        # Within a second on a quiet machine (docs/bad-input.md, 25.16); the bound leaves room for a machine shared
+        # with a parallel build, where the threads that would poll wait for a core. The call itself runs far longer.
+        assert sent[0] > 0 and late < 6.0, "%s: KeyboardInterrupt came %.2f s after the signal" % (name, late)
+        # The module works on after an interrupt.
+        assert len(pvcast.extract("moving-center", dims=(12, 12, 12))) == 1
+
+
+def check_scaling(v, spacing, origin):
+    """v -> c v for c from 1e-30 to 1e30: the same lines (exactly for powers of two), the same images."""
+    ref = pvcast.extract(v, spacing=spacing, origin=origin)
+    ref_img = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
+    assert len(ref) == 3
+    for c in (2.0 ** -60, 2.0 ** -50, 2.0 ** 50, 2.0 ** 100, 2.0 ** -100, 1e-30, 1e-15, 1e15, 1e30):
+        cv = (v.astype(np.float64) * c).astype(np.float32)
+        assert np.all(np.isfinite(cv))
+        lines = pvcast.extract(cv, spacing=spacing, origin=origin)
+        img = pvcast.render(cv, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, dvr=True)
+        exact = math.frexp(c)[0] == 0.5 and c > 2.0 ** -100  # at 2^-100 the smallest components fall below float's normal range
+        if exact:
+            assert np.array_equal(lines.points, ref.points) and np.array_equal(lines.offsets, ref.offsets), c
+            assert np.array_equal(lines.swirl.astype(np.float64), ref.swirl.astype(np.float64) * c), c
+            assert np.array_equal(img, ref_img), c
+        else:
+            assert len(lines) == len(ref) and abs(len(lines.points) - len(ref.points)) <= len(ref.points) // 100, c
+            gap = max_voxel_distance(lines.points, spacing, STUART)
+            assert gap < 0.01, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
+            # One level of difference is the context's default top (a quantile) moving with the rounding of the few
+            # nodes near it; more than that in 1 pixel of 100 at most.
+            off = np.abs(img.astype(np.int16) - ref_img.astype(np.int16)).max(axis=-1)
+            differ = np.count_nonzero(off > 1)
+            assert differ <= img.shape[0] * img.shape[1] // 100, "c = %g: %d pixels differ" % (c, differ)
 
 
 def python_value(p):
@@ -354,6 +534,45 @@ def test_keywords():
     for p in params:
         if "render" in p["commands"]:
             assert p["name"] in pvcast.render.__doc__, p["name"]
+
+
+def test_solids():
+    """mask_array (an array, or a file's name) and nan_as_solid leave nodes out as the CLI's flags do; outline,
+    legend and axes draw what render's flags draw."""
+    d = workdir("py-solids")
+    v, spacing, origin = pvcast.generate("moving-center", dims=(24, 24, 24))
+    nz, ny, nx = v.shape[:3]
+    z, y, x = np.meshgrid(*[origin[a] + spacing[a] * np.arange(n) for a, n in ((2, nz), (1, ny), (0, nx))], indexing="ij")
+    ball = (x - 0.5) ** 2 + (y - 0.5) ** 2 + (z - 2.0) ** 2 < 0.6 ** 2
+    masked = pvcast.extract(v, spacing=spacing, origin=origin, mask_array=~ball)
+    assert len(masked) >= 2 and np.all(np.linalg.norm(masked.points - [0.5, 0.5, 2.0], axis=1) > 0.58), masked
+    w = v.copy()
+    w[ball] = np.nan
+    try:
+        pvcast.extract(w, spacing=spacing, origin=origin)
+        raise AssertionError("NaN did not refuse the array")
+    except pvcast.Error as e:
+        assert "--nan-as-solid" in str(e), e
+    marked = pvcast.extract(w, spacing=spacing, origin=origin, nan_as_solid=True)
+    assert np.array_equal(marked.points, masked.points)
+    # The CLI on the same field, with the mask as a NRRD file beside it... as a raw file: the same lines.
+    raw, mraw = os.path.join(d, "v.raw"), os.path.join(d, "fluid.raw")
+    v.astype(np.float32).tofile(raw)
+    (~ball).astype(np.float32).tofile(mraw)
+    geometry = ["--dims", "24", "24", "24", "--spacing"] + ["%.17g" % s for s in spacing] + ["--origin"] + \
+        ["%.17g" % o for o in origin]
+    check_lines_equal_cli(pvcast.extract(raw, dims=(24, 24, 24), spacing=spacing, origin=origin, mask_array=mraw),
+                          [raw] + geometry + ["--mask-array", mraw], d, "mask")
+    plain = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72)
+    annotated = pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=96, height=72, outline=True,
+                              legend=True, axes=True)
+    assert annotated.shape == plain.shape and np.any(annotated != plain)
+    png = os.path.join(d, "a.png")
+    cli("render", raw, *geometry, "--width", "96", "--height", "72", "--backend", "cpu", "--outline", "--legend",
+        "--axes", "-o", png)
+    assert np.array_equal(pvcast.read_png(png), pvcast.render(raw, dims=(24, 24, 24), spacing=spacing, origin=origin,
+                                                              backend="cpu", width=96, height=72, outline=True,
+                                                              legend=True, axes=True))
 
 
 def test_agree():
@@ -447,7 +666,8 @@ def test_vtk():
 
 
 TESTS = {"keywords": test_keywords, "lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert,
-         "errors": test_errors, "agree": test_agree, "vtk": test_vtk}
+         "errors": test_errors, "agree": test_agree, "vtk": test_vtk, "hostile": test_hostile,
+         "series": test_series, "solids": test_solids}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -23,6 +23,10 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     cls->SetName("class");
     swirl->SetName("swirling_strength");
     residual->SetName("residual");
+    bool tracked = false;
+    for (const pv::PolyLine& l : lines) tracked = tracked || l.track >= 0;
+    vtkNew<vtkIntArray> track;
+    track->SetName("track_id");
     // VTK numbers the vertex cells before the line cells: the per-line arrays follow that order.
     std::vector<std::size_t> vertLines, polyLines;
     for (std::size_t q = 0; q < lines.size(); ++q) {
@@ -33,6 +37,7 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
             cls->InsertNextValue(l.cls[i]);
             swirl->InsertNextValue(l.swirl[i]);
             residual->InsertNextValue(l.residual[i]);
+            if (tracked) track->InsertNextValue(int(l.track));
         }
         const vtkIdType n = vtkIdType(l.points.size());
         if (n == 1) {
@@ -66,6 +71,7 @@ void pvcastLinesToPolyData(const std::vector<pv::PolyLine>& lines, vtkPolyData* 
     out->GetPointData()->AddArray(cls);
     out->GetPointData()->AddArray(swirl);
     out->GetPointData()->AddArray(residual);
+    if (tracked) out->GetPointData()->AddArray(track);
     out->GetPointData()->SetActiveScalars("class");
     out->GetCellData()->AddArray(id);
     out->GetCellData()->AddArray(closed);

@@ -2,6 +2,7 @@
 #include "vtkPVLinesFilter.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <memory>
@@ -12,6 +13,7 @@
 #include "core/field_part.h"
 #include "core/line_pieces.h"
 #include "core/mask.h"
+#include "core/time_axis.h"
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
 #include "vtkExtentTranslator.h"
@@ -37,21 +39,23 @@ vtkStandardNewMacro(vtkPVLinesFilter);
 namespace {
 
 pv::WChoice::Kind kindOf(const std::string& w) {
-    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : pv::WChoice::File;
+    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : w == "Da" ? pv::WChoice::Material : pv::WChoice::File;
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
-// (no copy), else a narrowed copy (as the CLI's readers narrow float64). Throws pv::Error on bad arrays.
+// (no copy), else a narrowed copy (as the CLI's readers narrow float64). NaN and Inf are refused, or with nanAsSolid
+// mark their nodes as no fluid (all three components NaN, README "Solids"). Throws pv::Error on bad arrays.
 struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
-    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes) {
+    vtkIdType n = 0;
+    FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes, bool nanAsSolid = false) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
         const std::string name = a->GetName() ? a->GetName() : "";
         if (a->GetNumberOfComponents() != 3)
             throw pv::Error("PVLines: the point array '" + name + "' has " +
                             std::to_string(a->GetNumberOfComponents()) + " components; a vector field needs 3");
-        const vtkIdType n = a->GetNumberOfTuples();
+        n = a->GetNumberOfTuples();
         if (n != nodes)
             throw pv::Error("PVLines: the point array '" + name + "' holds " + std::to_string(n) + " tuples for " +
                             std::to_string(nodes) + " points");
@@ -68,11 +72,55 @@ struct FloatSamples {
         }
         std::size_t bad = 0;
         for (std::size_t i = 0; i < std::size_t(n) * 3; ++i) bad += !std::isfinite(data[i]);
-        if (bad)
+        if (bad && !nanAsSolid)
             throw pv::Error("PVLines: the point array '" + std::string(a->GetName() ? a->GetName() : "") +
-                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing");
+                            "' contains " + std::to_string(bad) + " NaN/Inf values; refusing (NanAsSolid takes them for "
+                            "nodes that are no fluid)");
+        for (vtkIdType i = 0; bad && i < n; ++i)
+            if (!std::isfinite(data[3 * i]) || !std::isfinite(data[3 * i + 1]) || !std::isfinite(data[3 * i + 2])) mark(i);
+    }
+    // Node i is no fluid.
+    void mark(vtkIdType i) {
+        if (copy.empty()) {
+            copy.assign(data, data + std::size_t(n) * 3);
+            data = copy.data();
+        }
+        for (int c = 0; c < 3; ++c) copy[std::size_t(i) * 3 + c] = NAN;
     }
 };
+
+// Marks the nodes a blanking array leaves out: MaskArray by name (nonzero is fluid), else VTK's vtkGhostType
+// (HIDDENPOINT) or vtkValidPointMask (0 where vtkProbeFilter found no data) where the input has them.
+void markBlanked(vtkImageData* img, const std::string& maskArray, FloatSamples& v) {
+    vtkPointData* pd = img->GetPointData();
+    vtkDataArray* m = nullptr;
+    bool ghost = false;
+    if (!maskArray.empty()) {
+        m = pd->GetArray(maskArray.c_str());
+        if (!m) throw pv::Error("PVLines: the input has no point array '" + maskArray + "' for MaskArray");
+        ghost = maskArray == "vtkGhostType";
+    } else if ((m = pd->GetArray("vtkGhostType"))) {
+        ghost = true;
+    } else {
+        m = pd->GetArray("vtkValidPointMask");
+    }
+    if (!m) return;
+    if (m->GetNumberOfComponents() != 1 || m->GetNumberOfTuples() != v.n)
+        throw pv::Error("PVLines: the mask array '" + std::string(m->GetName()) + "' needs one value per point");
+    for (vtkIdType i = 0; i < v.n; ++i) {
+        const double x = m->GetComponent(i, 0);
+        if (ghost ? (int(x) & 2) != 0 : !(x != 0)) v.mark(i);
+    }
+}
+
+// rms|v| and rms|w| over the fluid nodes from the reduced per-plane sums (see addPlaneSums), added in plane order
+// as deriveFields adds them.
+std::array<double, 2> planeRms(const std::vector<double>& total, std::size_t D) {
+    double s[4] = {0, 0, 0, 0};
+    for (int q = 0; q < 4; ++q)
+        for (std::size_t z = 0; z < D; ++z) s[q] += total[q * D + z];
+    return {s[2] > 0 ? std::sqrt(s[0] / s[2]) : 0.0, s[3] > 0 ? std::sqrt(s[1] / s[3]) : 0.0};
+}
 
 // Nodes a piece owns along one axis: its cells [lo, hi), and the last node where it holds the last cell.
 void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
@@ -83,14 +131,20 @@ void ownedNodes(int lo, int hi, int dims, int& n0, int& n1) {
 }  // namespace
 
 vtkPVLinesFilter::vtkPVLinesFilter() {
+    SetNumberOfInputPorts(1);
+    SetNumberOfOutputPorts(1);
     SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::VECTORS);
+    // Playing forward, the next frame's stencil shares two steps with this one's.
+    CacheData = true;
+    NumberOfCacheEntries = 3;
 }
 
 void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     Superclass::PrintSelf(os, indent);
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
        << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n"
-       << indent << "Reconstruction: " << Reconstruction << "\n";
+       << indent << "Reconstruction: " << Reconstruction << "\n"
+       << indent << "MaskArray: " << MaskArray << "\n" << indent << "NanAsSolid: " << NanAsSolid << "\n";
 }
 
 int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
@@ -100,9 +154,12 @@ int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     return 1;
 }
 
-int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
-    vtkInformation* outInfo = out->GetInformationObject(0);
-    vtkInformation* inInfo = in[0]->GetInformationObject(0);
+int vtkPVLinesFilter::FillOutputPortInformation(int, vtkInformation* info) {
+    info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkPolyData");
+    return 1;
+}
+
+void vtkPVLinesFilter::RequestPiece(vtkInformation* inInfo, vtkInformation* outInfo) const {
     using SDDP = vtkStreamingDemandDrivenPipeline;
     inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
     inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES()));
@@ -110,21 +167,79 @@ int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector*
     // Whole xy planes per piece while there are cell layers enough (beyond, the translator splits y as well): each
     // rank then sums the residual scale's planes exactly as one process does.
     inInfo->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), vtkExtentTranslator::Z_SLAB_MODE);
+}
+
+vtkTypeBool vtkPVLinesFilter::ProcessRequest(vtkInformation* request, vtkInformationVector** in, vtkInformationVector* out) {
+    const vtkTypeBool r = Superclass::ProcessRequest(request, in, out);
+    if (request->Has(vtkStreamingDemandDrivenPipeline::REQUEST_UPDATE_EXTENT()))
+        RequestPiece(in[0]->GetInformationObject(0), out->GetInformationObject(0));
+    return r;
+}
+
+int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
+    vtkInformation* outInfo = out->GetInformationObject(0);
+    vtkInformation* inInfo = in[0]->GetInformationObject(0);
+    using SDDP = vtkStreamingDemandDrivenPipeline;
+    RequestPiece(inInfo, outInfo);
+    // The time shown first; for W = Da its stencil's other steps after it.
+    const bool timed = outInfo->Has(SDDP::UPDATE_TIME_STEP());
+    const double t = timed ? outInfo->Get(SDDP::UPDATE_TIME_STEP()) : 0.0;
+    std::vector<double> times{t};
+    StencilWeights.clear();
+    if (kindOf(W) == pv::WChoice::Material) {
+        const int n = inInfo->Length(SDDP::TIME_STEPS());
+        if (n < 2) {
+            vtkErrorMacro(<< "PVLines: W = Da needs time-varying input (at least 2 time steps); this input has " << n);
+            return 0;
+        }
+        try {
+            const double* steps = inInfo->Get(SDDP::TIME_STEPS());
+            const pv::TimeAxis axis(std::vector<double>(steps, steps + n), "PVLines' input");
+            const std::size_t k = axis.nearest(timed ? t : steps[0]);
+            times[0] = axis.times()[k];
+            const pv::TimeStencil st = pv::timeDerivativeStencil(axis, k);
+            double largest = 0;
+            for (int a = 0; a < st.count; ++a) largest = std::max(largest, std::abs(st.weight[a]));
+            for (int a = 0; a < st.count; ++a)
+                if (std::abs(st.weight[a]) > 1e-9 * largest) {  // central differences weigh the middle step nothing
+                    times.push_back(axis.times()[st.step[a]]);
+                    StencilWeights.push_back(st.weight[a]);
+                }
+        } catch (const std::exception& e) {
+            vtkErrorMacro(<< e.what());
+            return 0;
+        }
+    }
+    inInfo->Set(vtkMultiTimeStepAlgorithm::UPDATE_TIME_STEPS(), times.data(), int(times.size()));
     return 1;
 }
 
-int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vtkInformationVector* out) {
-    using SDDP = vtkStreamingDemandDrivenPipeline;
-    vtkImageData* img = vtkImageData::GetData(in[0]);
-    vtkPolyData* output = vtkPolyData::GetData(out);
+int vtkPVLinesFilter::Execute(vtkInformation*, const std::vector<vtkSmartPointer<vtkDataObject>>& inputs,
+                              vtkInformationVector* out) {
+    std::vector<vtkImageData*> steps;
+    for (const auto& d : inputs) steps.push_back(vtkImageData::SafeDownCast(d));
+    if (steps.empty() || std::find(steps.begin(), steps.end(), nullptr) != steps.end()) {
+        vtkErrorMacro(<< "PVLines: the input is not image data");
+        return 0;
+    }
     vtkInformation* outInfo = out->GetInformationObject(0);
+    vtkPolyData* output = vtkPolyData::GetData(out);
+    const int ok = Extract(steps[0], std::vector<vtkImageData*>(steps.begin() + 1, steps.end()), StencilWeights, outInfo, output);
+    if (ok && steps[0]->GetInformation()->Has(vtkDataObject::DATA_TIME_STEP()))
+        output->GetInformation()->Set(vtkDataObject::DATA_TIME_STEP(), steps[0]->GetInformation()->Get(vtkDataObject::DATA_TIME_STEP()));
+    return ok;
+}
+
+int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*>& others, const std::vector<double>& weights,
+                              vtkInformation* outInfo, vtkPolyData* output) {
+    using SDDP = vtkStreamingDemandDrivenPipeline;
     const int piece = outInfo->Get(SDDP::UPDATE_PIECE_NUMBER());
     const int pieces = outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES());
     vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
     const bool distributed = pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces;
 
     int whole[6], ext[6], owned[6] = {0, -1, 0, -1, 0, -1};
-    in[0]->GetInformationObject(0)->Get(SDDP::WHOLE_EXTENT(), whole);
+    GetInputInformation(0, 0)->Get(SDDP::WHOLE_EXTENT(), whole);
     img->GetExtent(ext);
     vtkNew<vtkExtentTranslator> translator;
     const bool hasCells =
@@ -150,7 +265,39 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
-    std::vector<double> sums(2 * std::size_t(std::max(L.dims[2], 0)), 0.0);
+    // Per plane: the sums of |v|^2 and |w|^2 over the nodes this piece owns, then their fluid nodes.
+    const std::size_t D = std::size_t(std::max(L.dims[2], 0));
+    std::vector<double> sums(4 * D, 0.0);
+    std::unique_ptr<FloatSamples> v, w;  // the input's arrays, kept from the units' pass to the derivation
+    std::vector<float> dvdt;             // W = Da: the stencil's sum over the neighbouring steps
+    pv::NodeBox inBox, box;
+    int x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;  // the nodes this piece owns
+    // Per-plane sums of squares over the owned nodes of `data` (3 floats per node on `b`) and their fluid nodes,
+    // into sums[0..D) and [2D..3D) (`first`) or [D..2D) and [3D..4D): added in plane order afterwards, they give the
+    // whole lattice's, as one process. Nodes that are no fluid (NaN) add nothing to either.
+    auto addPlaneSums = [&](auto nodeRow, const pv::NodeBox& b, bool first) {
+        const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && b.lo[0] == 0 &&
+                                 b.lo[1] == 0 && b.size[0] == L.dims[0] && b.size[1] == L.dims[1];
+        for (int z = z0; z < z1; ++z) {
+            const int k = z - b.lo[2];
+            double sum = 0, fluid = 0;
+            for (int y = y0; y < y1; ++y)
+                fluid += double(pv::fluidNodes(nodeRow(x0 - b.lo[0], y - b.lo[1], k), std::size_t(x1 - x0), 3));
+            if (wholePlanes) {
+                sum = pv::sumSquares(nodeRow(0, 0, k), 3 * std::size_t(L.dims[0]) * L.dims[1]);
+            } else {  // a piece split across planes: the same sums, in another order
+                for (int y = y0; y < y1; ++y)
+                    sum += pv::sumSquares(nodeRow(x0 - b.lo[0], y - b.lo[1], k), 3 * std::size_t(x1 - x0));
+            }
+            sums[(first ? 0 : D) + std::size_t(z)] = sum;
+            sums[(first ? 2 * D : 3 * D) + std::size_t(z)] = fluid;
+        }
+    };
+    auto inputRow = [&](const float* data) {
+        return [&inBox, data](int i, int j, int k) {
+            return data + 3 * ((std::size_t(k) * inBox.size[1] + j) * inBox.size[0] + i);
+        };
+    };
     try {
         lo.cubic = pv::isCubicReconstruction(Reconstruction);
         if (pieces > 1 && !distributed)
@@ -171,7 +318,6 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
         if (vectors && association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
             throw pv::Error("PVLines: the vectors '" + std::string(vectors->GetName() ? vectors->GetName() : "") +
                             "' are cell data; PVLines needs them on the points (apply Cell Data to Point Data first)");
-        pv::NodeBox inBox;
         for (int a = 0; a < 3; ++a) {
             inBox.lo[a] = ext[2 * a] - whole[2 * a];
             inBox.size[a] = ext[2 * a + 1] - ext[2 * a] + 1;
@@ -179,7 +325,6 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
             part.ownedHi[a] = hasCells ? owned[2 * a + 1] - whole[2 * a] : 0;
         }
         // The owned cells and kLineMargin more on every side (clipped at the lattice), as nodes.
-        pv::NodeBox box;
         for (int a = 0; a < 3; ++a) {
             box.lo[a] = std::max(0, part.ownedLo[a] - pv::kLineMargin);
             box.size[a] = std::min(L.dims[a] - 1, part.ownedHi[a] + pv::kLineMargin) - box.lo[a] + 1;
@@ -187,42 +332,69 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
         empty = part.ownedLo[0] == part.ownedHi[0] || part.ownedLo[1] == part.ownedHi[1] ||
                 part.ownedLo[2] == part.ownedHi[2];
         if (!empty) {
-            FloatSamples v(vectors, "of vectors", img->GetNumberOfPoints());
-            std::unique_ptr<FloatSamples> w;
+            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
+            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
+            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
+            v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints(), NanAsSolid != 0);
+            markBlanked(img, MaskArray, *v);
             if (kind == pv::WChoice::File)
                 w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
                                                    img->GetNumberOfPoints());
+            if (kind == pv::WChoice::Material) {
+                // dv/dt on this piece's extent: every step of the stencil came with the same extent.
+                if (others.size() != weights.size() || others.empty())
+                    throw pv::Error("PVLines: W = Da got " + std::to_string(others.size()) + " neighbouring time steps");
+                dvdt.assign(std::size_t(img->GetNumberOfPoints()) * 3, 0.f);
+                for (std::size_t q = 0; q < others.size(); ++q) {
+                    int e[6];
+                    others[q]->GetExtent(e);
+                    if (!std::equal(e, e + 6, ext)) throw pv::Error("PVLines: a neighbouring time step came with another extent");
+                    FloatSamples u(GetInputArrayToProcess(0, others[q]), "of vectors at a neighbouring time step",
+                                   others[q]->GetNumberOfPoints());
+                    const float wq = float(weights[q]);
+                    for (std::size_t i = 0; i < dvdt.size(); ++i) dvdt[i] += wq * u.data[i];
+                }
+            }
+            // This piece's share of the units (core/fields.h unitOf of the whole lattice's rms): v and a user's w
+            // as given.
+            addPlaneSums(inputRow(v->data), inBox, true);
+            if (w) addPlaneSums(inputRow(w->data), inBox, false);
+        }
+    } catch (const std::exception& e) {
+        failure = e.what();
+    }
+    if (!agree(failure)) return 0;
+    // Sums from every rank, added in plane order (as deriveFields does over the whole lattice); a piece cannot know
+    // the units itself, and ranks that normalised differently would find other lines.
+    double vUnit = 1, fileUnit = 1;
+    {
+        std::vector<double> total = sums;
+        if (distributed)
+            controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
+        const std::array<double, 2> rms = planeRms(total, D);
+        vUnit = pv::unitOf(rms[0]);
+        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(rms[1]);
+    }
+    std::fill(sums.begin(), sums.end(), 0.0);
+    try {
+        if (!empty) {
             try {
-                fs = pv::derivePart(L, v.data, inBox, box, kind, w ? w->data : nullptr, false);
+                // dv/dt for Da is divided by vUnit^2 (core/fields.h secondUnitOf), a user's w by its own unit.
+                const float* second = w ? w->data : dvdt.empty() ? nullptr : dvdt.data();
+                fs = pv::derivePart(L, v->data, inBox, box, kind, second, false, vUnit,
+                                    pv::secondUnitOf(kind, vUnit, fileUnit));
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");
             }
             part.whole = L;
             part.offset = box.lo;
-            // This piece's share of the scales: per-plane sums of |v|^2 and |w|^2 over the nodes it owns.
-            int x0, x1, y0, y1, z0, z1;
-            ownedNodes(part.ownedLo[0], part.ownedHi[0], L.dims[0], x0, x1);
-            ownedNodes(part.ownedLo[1], part.ownedHi[1], L.dims[1], y0, y1);
-            ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
-            const bool wholePlanes = x0 == 0 && x1 == L.dims[0] && y0 == 0 && y1 == L.dims[1] && box.lo[0] == 0 &&
-                                     box.lo[1] == 0 && box.size[0] == L.dims[0] && box.size[1] == L.dims[1];
-            for (int z = z0; z < z1; ++z) {
-                const int k = z - box.lo[2];
-                double sv = 0, sw = 0;
-                if (wholePlanes) {
-                    sv = pv::sliceSumSquares(fs.v, k);
-                    sw = pv::sliceSumSquares(fs.w, k);
-                } else {  // a piece split across planes: the same sums, in another order
-                    for (int y = y0; y < y1; ++y) {
-                        const int j = y - box.lo[1], i = x0 - box.lo[0];
-                        sv += pv::sumSquares(fs.v.at(i, j, k), 3 * std::size_t(x1 - x0));
-                        sw += pv::sumSquares(fs.w.at(i, j, k), 3 * std::size_t(x1 - x0));
-                    }
-                }
-                sums[std::size_t(z)] = sv;
-                sums[std::size_t(L.dims[2] + z)] = sw;
-            }
+            // This piece's share of the scales: per-plane sums of the normalised |v|^2 and |w|^2.
+            auto gridRow = [](const pv::Grid& g) {
+                return [&g](int i, int j, int k) { return g.at(i, j, k); };
+            };
+            addPlaneSums(gridRow(fs.v), box, true);
+            addPlaneSums(gridRow(fs.w), box, false);
         }
     } catch (const std::exception& e) {
         failure = e.what();
@@ -230,14 +402,9 @@ int vtkPVLinesFilter::RequestData(vtkInformation*, vtkInformationVector** in, vt
     if (!agree(failure)) return 0;
     std::vector<double> total = sums;
     if (distributed) controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
-    // The scales as deriveFields computes them: plane sums added in plane order.
-    double sv = 0, sw = 0;
-    for (int z = 0; z < L.dims[2]; ++z) {
-        sv += total[std::size_t(z)];
-        sw += total[std::size_t(L.dims[2] + z)];
-    }
-    sv = std::sqrt(sv / double(L.nodeCount()));
-    sw = std::sqrt(sw / double(L.nodeCount()));
+    // The scales as deriveFields computes them.
+    const std::array<double, 2> rms = planeRms(total, D);
+    const double sv = rms[0], sw = rms[1];
     fs.fScale = sv > 0 && sw > 0 ? sv * sw : 1.0;
     fs.vScale = sv;
     std::vector<pv::PolyLine> lines;

@@ -1,15 +1,21 @@
 // Runs generate, convert, info, extract and render over dense inputs or .pvb containers.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "cli/command_line.h"
 #include "cli/info.h"
 #include "container/pvb_file.h"
+#include "container/pvb_series.h"
 #include "converter/convert.h"
 #include "converter/field_io.h"
+#include "converter/series_convert.h"
 #include "converter/topology.h"
 #include "core/atomic_file.h"
 #include "core/clock.h"
 #include "core/error.h"
+#include "core/files.h"
 #include "core/generators.h"
 #include "core/json.h"
 #include "core/line_stats.h"
@@ -61,12 +67,43 @@ int runGenerate(const Command& c) {
     return 0;
 }
 
+// `pvcast convert --series`: one container per snapshot and the index naming them, a line per step.
+int runConvertSeries(const Command& c, ConvertOptions o) {
+    if (!c.exportNanoVdb.empty()) throw Error("--export-nanovdb writes one field; convert a series' step alone for it");
+    if (c.in.timeGiven) throw Error("--time picks a step to show; a series converts all of its steps");
+    if (outputFormat("convert", c.output) != OutputFormat::Pvb) throw Error("-o: a series converts into a .pvb index");
+    const SeriesFrames frames = inputFrames(c.in);
+    o.provenance = "input: " + c.in.input + "\n";
+    say(c, "series: " + std::to_string(frames.paths.size()) + " snapshots, " + frames.axis.rangeText() + ", w = " + o.w.name());
+    const SeriesConvertStats st = convertSeries(frames, readerOptions(c.in), c.output, o,
+                                                [&](std::size_t k, const ConvertStats& cs, bool reused) {
+        const std::string head = "step " + std::to_string(k + 1) + "/" + std::to_string(frames.paths.size()) + " (t = " +
+                                 fmt("%g", frames.axis.times()[k]) + "): ";
+        if (reused) say(c, head + "kept (converted before from the same snapshots)");
+        else
+            say(c, head + std::to_string(cs.leaves) + " bricks, " + fmt("%.4f", cs.activeFraction) + " of cells active, " +
+                       fmt("%.2f s", cs.totalSeconds) + " (" + fmt("%.0f MB/s", cs.inputBytes / 1e6 / cs.totalSeconds) + ")");
+    });
+    say(c, "wrote " + std::to_string(st.steps) + " steps (" + std::to_string(st.converted) + " converted, " +
+               std::to_string(st.reused) + " kept; " + fmt("%.1f MB", double(st.bytes) / 1e6) + ") in " +
+               fmt("%.1f s", st.seconds) + "; index " + c.output);
+    return 0;
+}
+
 int runConvert(const Command& c) {
     probeWritable(c.output);
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
     ConvertParams p = convertParams(c);
     p.progress = Progress::wanted(c.quiet);
     const ConvertOptions o = convertOptions(c.in, p);
+    if (c.in.series) return runConvertSeries(c, o);
+    checkTimeAllowed(c.in);
+    if (outputFormat("convert", c.output) != OutputFormat::Pvb) {
+        const double t = writeVelocitySnapshot(inputFactory(c.in, c.timeSeries), c.in.input, c.output);
+        say(c, "wrote the velocity of " + c.in.input + (std::isnan(t) ? std::string() : " (t = " + fmt("%g", t) + ")") +
+                   " to " + c.output);
+        return 0;
+    }
     ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
@@ -74,11 +111,14 @@ int runConvert(const Command& c) {
                    fmt("%.2f s", st.totalSeconds) + " (" + fmt("%.0f MB/s", st.inputBytes / 1e6 / st.totalSeconds) + ")");
     if (!c.exportNanoVdb.empty()) {
         PvbFile f(c.output);
-        exportNanoVdb(c.exportNanoVdb, f.maskBytes(), f.info().lattice, [&](std::size_t i) {
-                          Brick b;
-                          f.readBrick(i, b);
-                          return b;
-                      });
+        exportNanoVdb(
+            c.exportNanoVdb, f.maskBytes(), f.info().lattice,
+            [&](std::size_t i) {
+                Brick b;
+                f.readBrick(i, b);
+                return b;
+            },
+            f.info().vUnit, f.info().wUnit);
         say(c, "wrote NanoVDB grids v, w, mask, vorticity, swirl to " + c.exportNanoVdb);
     }
     say(c, "wrote " + std::to_string(st.leaves) + " bricks (" + std::to_string(st.activeLeaves) + " with active cells, " +
@@ -86,10 +126,45 @@ int runConvert(const Command& c) {
     return 0;
 }
 
+// `extract --all-times`: a line file per step (NAME-NNNNN.vtk or .vtp), tracked from step to step, and the
+// NAME.vtk.series ParaView opens as one time-varying data set; extractAllTimes keeps only the step before.
+int runExtractAllTimes(const Command& c, const LineOptions& o) {
+    const std::filesystem::path out(c.output);
+    outputFormat("extract", c.output);
+    const std::string seriesPath = c.output + ".series";
+    probeWritable(seriesPath);
+    Json files = Json::array();
+    std::size_t lines = 0, steps = 0;
+    long long tracks = 0;
+    extractAllTimes(c.in, o, [&](std::size_t k, double t, ExtractResult& r, std::size_t continued) {
+        for (const std::string& n : r.notes)
+            if (!c.quiet && k == 0) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
+        char name[32];
+        std::snprintf(name, sizeof name, "-%05zu", k);
+        const std::string file = out.stem().string() + name + out.extension().string();
+        writeLines((out.parent_path() / file).string(), r);
+        files.push_back(Json{{"name", file}, {"time", t}});
+        lines += r.lines.size();
+        for (const PolyLine& l : r.lines) tracks = std::max(tracks, l.track + 1);
+        ++steps;
+        say(c, "step " + std::to_string(k + 1) + " (t = " + fmt("%g", t) + "): " + lineSummary(r.lines) + ", " +
+                   std::to_string(continued) + " continuing a line of the step before, to " + file);
+    });
+    Json j;
+    j["file-series-version"] = "1.0";
+    j["files"] = files;
+    writeFileAtomically(seriesPath, j.dump(1) + "\n");
+    say(c, "wrote " + std::to_string(lines) + " lines in " + std::to_string(tracks) + " tracks over " +
+               std::to_string(steps) + " steps; " + seriesPath + " opens them in ParaView");
+    return 0;
+}
+
 int runExtract(const Command& c) {
+    const LineOptions o = lineOptions(c);
+    if (c.allTimes) return runExtractAllTimes(c, o);
     probeWritable(c.output);
     auto t0 = Clock::now();
-    ExtractResult r = extractInput(c.in, c.timeSeries, lineOptions(c));
+    ExtractResult r = extractInput(c.in, c.timeSeries, o);
     for (const std::string& n : r.notes)
         if (!c.quiet) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
     verbose(c, "extract: " + fmt("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +

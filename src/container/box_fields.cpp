@@ -50,15 +50,20 @@ FieldSet boxFields(const PvbFile& file, const NodeBox& box) {
     return fs;
 }
 
-void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset) {
-    const Dims& whole = file.info().lattice.dims;
+std::function<bool(int, int, int)> maskActive(const PvbFile& file, const Dims& offset) {
+    const Dims whole = file.info().lattice.dims;
     const pnanovdb_buf_t buf = maskBuffer(file);
-    auto active = [&](int i, int j, int k) {
+    return [whole, buf, offset](int i, int j, int k) {
+        i += offset[0], j += offset[1], k += offset[2];
         if (i < 0 || j < 0 || k < 0 || i >= whole[0] - 1 || j >= whole[1] - 1 || k >= whole[2] - 1) return false;
         int leaf = -1, on = 0;
         pvk::pv_topo_lookup(buf, pvk::ivec3(i, j, k), leaf, on);
         return on != 0;
     };
+}
+
+void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset) {
+    const auto active = maskActive(file, offset);
     const Dims& n = faces.dims;
     for (int a = 0; a < 3; ++a) {
         int hx = a == 0 ? n[0] : n[0] - 1, hy = a == 1 ? n[1] : n[1] - 1, hz = a == 2 ? n[2] : n[2] - 1;
@@ -67,7 +72,7 @@ void restrictToActive(FaceFlags& faces, const PvbFile& file, const Dims& offset)
                 for (int i = 0; i < hx; ++i) {
                     std::uint8_t& f = faces.flags[a][faces.faceIndex(a, i, j, k)];
                     if (!f) continue;
-                    int c[3] = {i + offset[0], j + offset[1], k + offset[2]};
+                    int c[3] = {i, j, k};
                     bool upper = active(c[0], c[1], c[2]);
                     c[a] -= 1;
                     if (!upper && !active(c[0], c[1], c[2])) f = 0;

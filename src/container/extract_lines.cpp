@@ -3,10 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include "container/box_fields.h"
 #include "container/strength.h"
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/lattice_check.h"
 #include "core/line_pieces.h"
@@ -28,11 +30,13 @@ void checkLineInput(const Lattice& L, const LineOptions& o) {
 namespace {
 
 // Subdivision over `faces` after the strength criterion `minStrength` (resolved, >= 0) has cleared the faces whose
-// cells are both weak; the rate's extent is the whole lattice's.
+// cells are both weak; the rate's extent is the whole lattice's. With `active` (a container's mask, whose strength
+// groups the converter resolved over the whole field) the candidates the mask holds are kept.
 ExtractResult extractFaces(const FieldSet& fs, FaceFlags& faces, double minStrength, const LineOptions& o,
-                           const std::optional<ExtractPart>& part) {
+                           const std::optional<ExtractPart>& part,
+                           const std::function<bool(int, int, int)>& active = {}) {
     const Lattice& whole = part ? part->whole : fs.v.lattice;
-    keepStrongFaces(faces, fs, strengthRate(minStrength, fs.vScale, whole));
+    keepStrongFaces(faces, fs, strengthRate(minStrength, fs.vScale, whole), active);
     ExtractOptions eo;
     eo.tolerance = o.tolerance;
     eo.cubic = o.cubic;
@@ -68,6 +72,7 @@ ExtractResult extractContainerLines(const PvbFile& f, const LineOptions& o, int 
     if (!note.empty()) all.notes.push_back(note);
     std::vector<PolyLine> pieces;
     for (int c0 = z0; c0 < z1; c0 += slabCells) {
+        checkCancelled();
         const int c1 = std::min(z1, c0 + slabCells);
         // Nodes of the slab's cells and kLineMargin cells either side.
         const int n0 = std::max(0, c0 - kLineMargin), n1 = std::min(d[2] - 1, c1 + kLineMargin);
@@ -76,7 +81,8 @@ ExtractResult extractContainerLines(const PvbFile& f, const LineOptions& o, int 
         FaceFlags faces = computeFaceFlags(fs);
         restrictToActive(faces, f, box.lo);
         ExtractResult r = extractFaces(fs, faces, minStrength, o,
-                                       ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}});
+                                       ExtractPart{W, box.lo, {0, 0, c0}, {d[0] - 1, d[1] - 1, c1}},
+                                       maskActive(f, box.lo));
         all.facesTested += r.facesTested;
         all.facesKept += r.facesKept;
         all.facePoints += r.facePoints;

@@ -98,6 +98,10 @@ FieldSet containerFields(const PvbInfo& info, const Lattice& L) {
     fs.fScale = info.fScale;
     fs.vScale = info.vScale;
     fs.contextMax = info.contextMax;
+    fs.vUnit = info.vUnit;
+    fs.wUnit = info.wUnit;
+    fs.contextHigh = info.contextHigh;
+    fs.contextFill = info.contextFill;
     return fs;
 }
 

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "core/cancel.h"
 #include "core/dense_source.h"
 #include "core/error.h"
 #include "core/extract_chain.h"
@@ -83,7 +84,8 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<FaceId> kept;
     for (int a = 0; a < 3; ++a) {
         int hi[3] = {a == 0 ? dims[0] : dims[0] - 1, a == 1 ? dims[1] : dims[1] - 1, a == 2 ? dims[2] : dims[2] - 1};
-        for (int k = 0; k < hi[2]; ++k)
+        for (int k = 0; k < hi[2]; ++k) {
+            checkCancelled();
             for (int j = 0; j < hi[1]; ++j)
                 for (int i = 0; i < hi[0]; ++i) {
                     const FaceId id{a, {i, j, k}};
@@ -94,6 +96,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
                         r.facesKept += owned;
                     }
                 }
+        }
     }
 
     DenseSource src(fs, nullptr);
@@ -101,6 +104,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
     std::vector<std::vector<Candidate>> perFace(kept.size());
     std::vector<std::uint8_t> degenerate(kept.size(), 0);
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 16), [&](const tbb::blocked_range<std::size_t>& rg) {
+        checkCancelled();
         for (std::size_t f = rg.begin(); f != rg.end(); ++f) {
             pvk::vec3 v[4], w[4];
             const FaceId& id = kept[f];
@@ -145,11 +149,11 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         // stand for (and a distributed extraction's owner of the point is its face's cell): the point stays. So it
         // does where grad f is near rank 1 (pv_line_rank below PV_TANGENT_RANK, as the renderer draws a sphere
         // there): the two reconstructions' roots then lie far apart, and the polish lands wherever rounding puts it
-        // (v -> c v moved 2% of the tornado's points by more than 0.01 voxel).
+        // (v -> c v moved 2% of the tornado's points by more than 0.01 voxel), and beside a solid, whose cells the
+        // stencil would read.
         double pu = u, pv = v, fn = 0;
         const bool polish = o.cubic && pvk::pv_line_rank(lin, linGrad) >= pvk::PV_TANGENT_RANK;
-        if (polish) extract::polishCubic(fe, pu, pv, fn);
-        if (polish && pu >= 0 && pu <= 1 && pv >= 0 && pv <= 1) {
+        if (polish && extract::polishCubic(fe, pu, pv, fn) && pu >= 0 && pu <= 1 && pv >= 0 && pv <= 1) {
             fp.at[fe.ua()] += pu - u;
             fp.at[fe.va()] += pv - v;
             fp.residual = float(fn / scale.fUnit);
@@ -157,7 +161,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
         }
         float swirl = 0;
         fp.cls = pvk::pv_classify(s.dv[0], s.dv[1], s.dv[2], swirl) == pvk::PV_CLASS_CORE ? 1 : 0;
-        fp.swirl = swirl;
+        fp.swirl = float(double(swirl) * fs.vUnit);  // in the input's units (the fields are normalised)
     });
     std::vector<char> ownsPoint(pts.size());
     for (int c = 0; c < clusters; ++c) {
@@ -167,7 +171,9 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
 
     // Each face point lies in the cells on both sides of every face that found it (a cluster on a cell edge
     // was found by the faces meeting there, so it joins all their cells).
+    // No line runs through a cell with a corner that is no fluid (README, "Solids"): it ends on the fluid's face.
     const std::size_t cx = std::size_t(dims[0] - 1), cy = std::size_t(dims[1] - 1);
+    const FieldBox vb = FieldBox::of(fs.v), wb = FieldBox::of(fs.w);
     std::vector<std::pair<std::size_t, int>> cellOf;
     for (std::size_t i = 0; i < cands.size(); ++i) {
         const FaceId& id = kept[cands[i].face];
@@ -175,6 +181,7 @@ ExtractResult extractLines(const FieldSet& fs, const FaceFlags& faces, const Ext
             int c[3] = {id.n[0], id.n[1], id.n[2]};
             c[id.axis] += side;
             if (c[id.axis] < 0 || c[id.axis] > dims[id.axis] - 2) continue;
+            if (!cellFluid(vb, wb, c[0], c[1], c[2])) continue;
             cellOf.push_back({(std::size_t(c[2]) * cy + std::size_t(c[1])) * cx + std::size_t(c[0]), cluster[i]});
         }
     }

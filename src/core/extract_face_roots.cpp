@@ -144,7 +144,8 @@ Polish polish(const FaceEval& fe, double& u, double& v, double& fn, double& radi
 
 }  // namespace
 
-void polishCubic(const FaceEval& fe, double& u, double& v, double& fn) {
+bool polishCubic(const FaceEval& fe, double& u, double& v, double& fn) {
+    if (!fe.cubicOk()) return false;
     auto norm = [&](double a, double b) {
         pvk::pv_sample s = fe.cubicVoxel(a, b);
         return double(pvk::length(pvk::cross(s.v, s.w)));
@@ -152,17 +153,18 @@ void polishCubic(const FaceEval& fe, double& u, double& v, double& fn) {
     fn = norm(u, v);
     for (int it = 0; it < 4; ++it) {
         FaceLinearization g(fe, fe.cubicVoxel(u, v));
-        if (g.singular()) return;
+        if (g.singular()) return true;
         double det = g.det();
         double du = -(g.bb * g.af - g.ab * g.bf) / det, dv = -(g.aa * g.bf - g.ab * g.af) / det;
         // The cubic root is within a small fraction of a voxel of the trilinear one; a long step is a wrong branch.
-        if (!(std::abs(du) <= kPolishReach && std::abs(dv) <= kPolishReach)) return;
+        if (!(std::abs(du) <= kPolishReach && std::abs(dv) <= kPolishReach)) return true;
         double fnn = norm(u + du, v + dv);
-        if (!(fnn < fn)) return;  // at the float noise floor
+        if (!(fnn < fn)) return true;  // at the float noise floor
         u += du;
         v += dv;
         fn = fnn;
     }
+    return true;
 }
 
 bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int faceIndex, const pvk::pv_face_bez& bez,

@@ -49,6 +49,16 @@ public:
         if (c[axis_] >= dims[axis_] - 1) { c[axis_] -= 1; tn_ = 1.f; }  // the top face of the last cell
         cell_ = pvk::ivec3(c[0], c[1], c[2]);
         data_ = src.cell(cell_);
+        // Beside a cell that is no fluid (README, "Solids"), the cell on the face's other side, whose J is defined.
+        if (!pvk::pv_cell_fluid(data_) && tn_ == 0.f && c[axis_] > 0) {
+            c[axis_] -= 1;
+            const pvk::pv_cell below = src.cell(pvk::ivec3(c[0], c[1], c[2]));
+            if (pvk::pv_cell_fluid(below)) {
+                cell_ = pvk::ivec3(c[0], c[1], c[2]);
+                data_ = below;
+                tn_ = 1.f;
+            }
+        }
         for (int n = 0; n < 8; ++n) data_.w[n] *= wUnit;
     }
 
@@ -75,6 +85,11 @@ public:
     // continues smoothly a little beyond the face, where a polished root may lie. Per voxel, or per world unit.
     pvk::pv_sample cubicVoxel(double u, double v) const { return cubic(u, v, pvk::vec3(1.f)); }
     pvk::pv_sample cubicWorld(double u, double v, pvk::vec3 invSpacing) const { return cubic(u, v, invSpacing); }
+    // Whether every cell of the cubic stencil holds flow (beside a solid it does not: README, "Solids").
+    bool cubicOk() const {
+        pvk::pv_sample s;
+        return pvk::pv_cubic_sample_cell(src_, dims_, cell_, local(0.5, 0.5), pvk::vec3(1.f), wUnit_, s);
+    }
     int ua() const { return ua_; }
     int va() const { return va_; }
 
@@ -116,8 +131,9 @@ bool faceRoots(const DenseSource& src, const Dims& dims, const FaceId& f, int fa
 
 // Moves a face root (u, v) onto the tricubic reconstruction's root in the face's plane: Gauss-Newton on the 3x2
 // system, from the trilinear root, which lies a small fraction of a voxel away; fn gets |f| there (w scaled by the
-// FaceEval's wUnit). Keeps (u, v) where the cubic system is singular or no step lowers |f|.
-void polishCubic(const FaceEval& fe, double& u, double& v, double& fn);
+// FaceEval's wUnit). Keeps (u, v) where the cubic system is singular or no step lowers |f|; false (and (u, v) kept)
+// where the stencil lacks flow.
+bool polishCubic(const FaceEval& fe, double& u, double& v, double& fn);
 
 }  // namespace extract
 }  // namespace pv

@@ -57,12 +57,13 @@ void deriveBox(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
 }  // namespace
 
 FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, const NodeBox& out, WChoice::Kind kind,
-                    const float* userW, bool context) {
+                    const float* userW, bool context, double vUnit, double wUnit) {
     const Dims& n = whole.dims;
     const NodeBox wholeBox{{0, 0, 0}, n};
     if (!wholeBox.contains(in) || !in.contains(out) || out.nodeCount() == 0)
         throw Error("derivePart: the boxes must nest: output in input in the lattice");
-    if (kind == WChoice::File && !userW) throw Error("derivePart: w = file needs the second field");
+    if ((kind == WChoice::File || kind == WChoice::Material) && !userW)
+        throw Error(kind == WChoice::File ? "derivePart: w = file needs the second field" : "derivePart: w = Da needs dv/dt");
     // v itself is needed on `out`; J (for w = a and the vorticity) on out's stencils; w = b needs a on those, and v
     // on theirs.
     const NodeBox mid = stencilBox(out, n);
@@ -71,12 +72,25 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
     if (!in.contains(need))
         throw Error("derivePart: the input box lacks the " + std::to_string(derivativeReach(kind)) +
                     " nodes of stencil reach the derivatives read");
+    // Normalised copies of the input box (fields.h): the whole lattice's units, exact powers of two.
+    std::vector<float> vn, wn;
+    if (vUnit != 1) {
+        vn.assign(v, v + 3 * in.nodeCount());
+        divideByUnit(vn.data(), vn.size(), vUnit);
+        v = vn.data();
+    }
+    if (userW && wUnit != 1) {
+        wn.assign(userW, userW + 3 * in.nodeCount());
+        divideByUnit(wn.data(), wn.size(), wUnit);
+        userW = wn.data();
+    }
     const FieldBox vb{v, in.lo, in.size, n};
 
     Lattice L = whole;
     L.dims = out.size;
     L.origin = whole.world(out.lo[0], out.lo[1], out.lo[2]);
     FieldSet fs;
+    fs.vUnit = vUnit;
     fs.v = Grid(L, 3);
     fs.w = Grid(L, 3);
     if (context) fs.context = Grid(L, 1);
@@ -98,7 +112,7 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
         a.resize(3 * mid.nodeCount());
         deriveBox(vb, nullptr, WChoice::Acceleration, whole.spacing, mid, a.data(), nullptr);
         second = {a.data(), mid.lo, mid.size, n};
-    } else if (kind == WChoice::File) {
+    } else if (kind == WChoice::File || kind == WChoice::Material) {
         second = {userW, in.lo, in.size, n};
     }
     deriveBox(vb, kind == WChoice::Acceleration ? nullptr : &second, kind, whole.spacing, out, fs.w.data.data(),

@@ -20,7 +20,7 @@ const std::vector<std::pair<std::string, std::vector<OutputChoice>>>& table() {
         {"extract", {{".vtk", OutputFormat::VtkLegacy}, {".vtp", OutputFormat::VtkPolyData}}},
         {"render", {{".png", OutputFormat::Png}}},
         {"view", {{".png", OutputFormat::Png}}},
-        {"convert", {{".pvb", OutputFormat::Pvb}}},
+        {"convert", {{".pvb", OutputFormat::Pvb}, {".nrrd", OutputFormat::NrrdAttached}, {".nhdr", OutputFormat::NrrdDetached}}},
     };
     return t;
 }

@@ -9,9 +9,9 @@ enum class OutputFormat {
     Png,           // render, view: an RGBA image
     VtkLegacy,     // extract: "# vtk DataFile Version 3.0" POLYDATA (core/vtk_write.h)
     VtkPolyData,   // extract: VTK XML PolyData, raw appended (core/vtp_write.h)
-    Pvb,           // convert: a sparse brick container
-    NrrdAttached,  // generate: one .nrrd file
-    NrrdDetached,  // generate: a .nhdr header beside its .raw data
+    Pvb,           // convert: a sparse brick container (or a series index)
+    NrrdAttached,  // generate, convert (a dense velocity snapshot): one .nrrd file
+    NrrdDetached,  // generate, convert: a .nhdr header beside its .raw data
     Raw,           // generate: bare little-endian float32
     VtkImageData,  // generate: VTK XML ImageData, raw appended
 };

@@ -28,6 +28,9 @@ void writeVtpLines(const std::string& path, const ExtractResult& r) {
     std::vector<float> points;
     std::vector<std::int32_t> cls;
     std::vector<float> swirl, residual;
+    std::vector<std::int32_t> track;  // as the legacy file: a point array, written only when the lines carry tracks
+    bool tracked = false;
+    for (const PolyLine& l : r.lines) tracked = tracked || l.track >= 0;
     Cells verts, lines;
     for (const PolyLine& l : r.lines) {
         const std::size_t n = l.points.size();
@@ -39,6 +42,7 @@ void writeVtpLines(const std::string& path, const ExtractResult& r) {
             cls.push_back(std::int32_t(l.cls[i]));
             swirl.push_back(l.swirl[i]);
             residual.push_back(l.residual[i]);
+            if (tracked) track.push_back(std::int32_t(l.track));
         }
         // As in the legacy file: one point is a vertex, a closed line repeats its first point's id.
         Cells& c = n == 1 ? verts : lines;
@@ -53,7 +57,7 @@ void writeVtpLines(const std::string& path, const ExtractResult& r) {
                        "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
     body += "<PointData Scalars=\"class\">\n" + x.array("Int32", "class", 1, cls) +
             x.array("Float32", "swirling_strength", 1, swirl) + x.array("Float32", "residual", 1, residual) +
-            "</PointData>\n";
+            (tracked ? x.array("Int32", "track_id", 1, track) : std::string()) + "</PointData>\n";
     body += "<Points>\n" + x.array("Float32", "Points", 3, points) + "</Points>\n";
     body += cellTags(x, "Verts", verts) + cellTags(x, "Lines", lines);
     body += "</Piece>\n</PolyData>\n";

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "container/strength.h"
+#include "converter/field_io.h"
 #include "core/error.h"
 
 namespace pv {
@@ -13,6 +14,7 @@ ConvertParams convertParams(const Settings& s) {
     p.radius = s.render.radius;
     p.minStrength = s.render.minStrength;
     p.nan = s.nan;
+    p.nanAsSolid = s.in.nanAsSolid;
     p.level = s.zstdLevel;
     p.progress = s.progress;
     return p;
@@ -30,6 +32,7 @@ ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::
     o.radius = p.radius;
     o.minStrength = resolveMinStrength(p.minStrength, -1);
     o.nanToZero = p.nan == "zero";
+    o.nanAsSolid = p.nanAsSolid;
     o.zstdLevel = p.level;
     o.progress = p.progress;
     o.provenance = "input: " + name + "\n";
@@ -38,13 +41,27 @@ ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::
 
 ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
     const WChoice w = WChoice::parse(in.w);
+    // A series' steps get dv/dt from their neighbours as convertSeries goes; one field has no neighbours.
+    if (w.kind == WChoice::Material && !in.series)
+        throw Error("w = Da needs a time series: convert the snapshots with --series (dv/dt comes from the "
+                    "neighbouring steps)");
     ReaderFactory openW;
     if (w.kind == WChoice::File) {
         InputOptions win = in;
         win.input = w.path;
+        win.maskArray.clear();  // the mask belongs to v
         openW = inputFactory(win, false);
     }
     return convertOptions(w, std::move(openW), in.input, p);
+}
+
+double writeVelocitySnapshot(const ReaderFactory& open, const std::string& name, const std::string& path) {
+    auto reader = open();
+    if (reader->components() != 3)
+        throw Error("'" + name + "' holds " + std::to_string(reader->components()) +
+                    " components per node; a velocity field needs 3");
+    writeNrrd(path, *reader);
+    return reader->time();
 }
 
 }  // namespace pv

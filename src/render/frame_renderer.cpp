@@ -6,6 +6,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
+#include <mutex>
+#include <optional>
 
 #include "container/halo.h"
 #include "container/pvb_file.h"
@@ -16,6 +19,8 @@
 #include "core/error.h"
 #include "core/fields.h"
 #include "core/mask.h"
+#include "core/value_histogram.h"
+#include "render/annotate.h"
 #include "render/cpu_renderer.h"
 #include "render/frame_backend.h"
 
@@ -45,7 +50,12 @@ PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNo
 }  // namespace
 
 struct FrameRenderer::Impl {
-    Scene scene;
+    // One frame at a time: what a frame makes resident (fields, mask, pager, device pool) is shared state, so
+    // frames asked from several threads (one pvcast.Renderer in a thread pool) are rendered in turn.
+    mutable std::mutex frameMutex;
+    Scene series;  // a time series' scene (times and step opener); empty for a single field
+    std::size_t step = 0;
+    Scene scene;   // what renders: the single field, or the series' current step
     RendererOptions opt;
     std::string backend;  // device's name
 
@@ -59,7 +69,15 @@ struct FrameRenderer::Impl {
     // A container (the scene's, or the dense input converted for the device at fileRadius) and what of it is
     // resident under `plan`: the backend's bricks or pool, and the pager when paging.
     std::shared_ptr<const PvbFile> file;
-    double fileRadius = 0;
+    double fileRadius = 0, fileStrength = -1;
+    bool contextLogged = false;
+    pvk::pv_render_params lastParams{};  // the last frame's kernel block: what its annotations draw
+    // What the context volume's default transfer function spans, once per renderer (-v).
+    void logContext(double high, double peak) {
+        log("context: vorticity magnitude 0 .. " + fmt("%.4g", high) + " (" + fmt("%g", 100 * kContextQuantile) +
+            "% of the fluid nodes lie below; peak " + fmt("%.4g", peak) + "), --context-max sets the top");
+        contextLogged = true;
+    }
     bool planned = false;
     PoolPlan plan;
     std::unique_ptr<BrickPager> pager;
@@ -70,7 +88,26 @@ struct FrameRenderer::Impl {
         if (opt.log) opt.log(line);
     }
 
+    // A step read ahead (prefetch): its scene, the worker decoding its bricks and the flag that stops it.
+    struct Ahead {
+        std::size_t step = 0;
+        Scene scene;
+        std::shared_ptr<std::atomic<bool>> stop;
+        std::future<void> job;
+    };
+    std::optional<Ahead> ahead;
+    void dropAhead() {
+        if (!ahead) return;
+        ahead->stop->store(true);
+        if (ahead->job.valid()) ahead->job.wait();
+        ahead.reset();
+    }
+    // The leaves of `next` at the places of this step's resident bricks (the current view's), then the rest.
+    std::vector<std::size_t> aheadOrder(const PvbFile& next) const;
+
     void chooseBackend();
+    // Makes step k the scene; what the previous step held resident is released first.
+    void selectStep(std::size_t k);
     void dropResident() {
         device->drop();
         pager.reset();
@@ -104,6 +141,12 @@ void FrameRenderer::Impl::chooseBackend() {
 
 FrameRenderer::FrameRenderer(Scene scene, RendererOptions options) : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
+    if (scene.step) {
+        if (scene.times.size() == 0) throw Error("internal: a series scene needs its times");
+        m.series = std::move(scene);
+        scene = m.series.step(0);
+        if (scene.step) throw Error("internal: a series step cannot be a series");
+    }
     if (!scene.container && !scene.fields) throw Error("internal: a scene needs a container or fields");
     if (scene.container) scene.lattice = scene.container->info().lattice;
     if (!(options.vramBudgetMiB >= 0 && options.vramBudgetMiB < 1e9))
@@ -116,9 +159,101 @@ FrameRenderer::FrameRenderer(Scene scene, RendererOptions options) : impl_(std::
     m.chooseBackend();
 }
 
-FrameRenderer::~FrameRenderer() = default;
+FrameRenderer::~FrameRenderer() { impl_->dropAhead(); }
+
+std::vector<std::size_t> FrameRenderer::Impl::aheadOrder(const PvbFile& next) const {
+    std::vector<std::size_t> order;
+    std::vector<bool> taken(next.leafCount(), false);
+    if (file) {
+        const auto* leaves = file->mask().tree().getFirstLeaf();
+        const pnanovdb_buf_t buf = maskBuffer(next);
+        auto take = [&](std::size_t i) {
+            const nanovdb::Coord o = leaves[i].origin();
+            int leaf = -1, active = 0;
+            pvk::pv_topo_lookup(buf, pvk::ivec3(o[0], o[1], o[2]), leaf, active);
+            if (leaf >= 0 && !taken[std::size_t(leaf)]) taken[std::size_t(leaf)] = true, order.push_back(std::size_t(leaf));
+        };
+        if (pager) {
+            const std::vector<std::int32_t>& table = pager->pageTable();
+            for (std::size_t i = 0; i < table.size(); ++i)
+                if (table[i] >= 0) take(i);
+        } else {
+            for (std::size_t i = 0; i < file->leafCount(); ++i) take(i);
+        }
+    }
+    for (std::size_t i = 0; i < taken.size(); ++i)
+        if (!taken[i]) order.push_back(i);
+    return order;
+}
+
+void FrameRenderer::prefetch(double time) {
+    Impl& m = *impl_;
+    std::lock_guard<std::mutex> lock(m.frameMutex);  // the step shown and the one ahead change under a frame's lock
+    if (!m.series.step) return;
+    const std::size_t k = m.series.times.nearest(time);
+    if (k == m.step || (m.ahead && m.ahead->step == k)) return;
+    m.dropAhead();
+    Scene next = m.series.step(k);
+    if (!next.container) return;  // dense input: its fields are derived when shown
+    Impl::Ahead a;
+    a.step = k;
+    a.stop = std::make_shared<std::atomic<bool>>(false);
+    auto file = next.container;
+    a.scene = std::move(next);
+    const std::uint64_t bytes = std::uint64_t(m.opt.hostCacheMiB * double(1 << 20));
+    a.job = std::async(std::launch::async, [file, order = m.aheadOrder(*file), bytes, stop = a.stop] {
+        try {
+            file->prefetch(order, bytes, stop.get());
+        } catch (const Error&) {
+            // A damaged brick is reported when the step is shown and reads it itself.
+        }
+    });
+    m.log("step " + std::to_string(k) + ": reading ahead up to " + std::to_string(bytes >> 20) + " MiB of its bricks");
+    m.ahead = std::move(a);
+}
+
+std::size_t FrameRenderer::prefetchedBricks() const {
+    const Impl& m = *impl_;
+    std::lock_guard<std::mutex> lock(m.frameMutex);
+    if (m.ahead && m.ahead->scene.container) return m.ahead->scene.container->prefetchedBricks();
+    return m.file ? m.file->prefetchedBricks() : 0;
+}
+
+void FrameRenderer::Impl::selectStep(std::size_t k) {
+    if (k == step) return;
+    const auto t = Clock::now();
+    dropResident();
+    fields.reset();
+    dense.reset();
+    mask.reset();
+    file.reset();
+    fileRadius = 0;
+    maskRadius = 0;
+    maskRate = -1;
+    Scene next;
+    if (ahead && ahead->step == k) {
+        ahead->stop->store(true);  // what it has decoded so far stays with the file
+        if (ahead->job.valid()) ahead->job.wait();
+        next = std::move(ahead->scene);
+        log("step " + std::to_string(k) + ": " + std::to_string(next.container ? next.container->prefetchedBricks() : 0) +
+            " bricks read ahead");
+        ahead.reset();
+    } else {
+        dropAhead();
+        next = series.step(k);
+    }
+    if (next.container) next.lattice = next.container->info().lattice;
+    if (!next.lattice.sameAs(scene.lattice))
+        throw Error("step " + std::to_string(k) + " of the series is not on the lattice of its other steps");
+    scene = std::move(next);
+    file = scene.container;
+    step = k;
+    log("step " + std::to_string(k) + " (t = " + fmt("%g", series.times.times()[k]) + ") opened in " + fmt("%.3f s", since(t)));
+}
 
 const Lattice& FrameRenderer::lattice() const { return impl_->scene.lattice; }
+const TimeAxis* FrameRenderer::times() const { return impl_->series.step ? &impl_->series.times : nullptr; }
+std::size_t FrameRenderer::step() const { return impl_->step; }
 
 double FrameRenderer::maxRadius() const {
     const Impl& m = *impl_;
@@ -133,10 +268,27 @@ double FrameRenderer::defaultRadius() const {
 const std::string& FrameRenderer::backend() const { return impl_->backend; }
 std::string FrameRenderer::deviceName() const { return impl_->device->deviceName(); }
 std::string FrameRenderer::driverName() const { return impl_->device->driverName(); }
-std::uint64_t FrameRenderer::deviceBytesUploaded() const { return impl_->device->bytesUploaded(); }
-std::vector<std::string> FrameRenderer::validationMessages() const { return impl_->device->validationMessages(); }
+std::uint64_t FrameRenderer::deviceBytesUploaded() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->bytesUploaded();
+}
+std::vector<std::string> FrameRenderer::validationMessages() const {
+    std::lock_guard<std::mutex> lock(impl_->frameMutex);
+    return impl_->device->validationMessages();
+}
 
-Frame FrameRenderer::render(const RenderOptions& o) { return impl_->renderPixels(o, PixelSubset{}); }
+Frame FrameRenderer::render(const RenderOptions& o) {
+    Frame f = impl_->renderPixels(o, PixelSubset{});
+    annotate(o, f.image.rgba, f.image.depth);
+    return f;
+}
+
+void FrameRenderer::annotate(const RenderOptions& o, std::vector<std::uint8_t>& rgba, const std::vector<float>& depth) const {
+    if (!wantsAnnotations(o)) return;
+    const pvk::pv_render_params& p = impl_->lastParams;
+    if (p.width != o.width || p.height != o.height || rgba.size() != std::size_t(o.width) * o.height * 4) return;
+    pv::annotate(rgba, depth, p, o);
+}
 
 FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& subset, Image& into) {
     checkSubset(subset);
@@ -147,6 +299,10 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 }
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
+    std::lock_guard<std::mutex> lock(frameMutex);
+    if (series.step) selectStep(o.time ? series.times.nearest(*o.time) : 0);
+    else if (o.time)
+        throw Error("--time picks a step of a time series; this input is a single field (no time axis)");
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;
@@ -168,8 +324,10 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
     if (!fields) {
         fields = scene.fields();
         log("fields: " + fmt("%.3f s", since(t0)));
+        logContext(fields->contextHigh, fields->contextMax);
     }
     const pvk::pv_render_params p = makeRenderParams(o, *fields);
+    lastParams = p;
     // A mask dilated further than the tubes need gives the same image (Newton accepts only roots within the
     // radius of their seed), so it is recomputed only for a wider radius.
     const double r = tubeRadius(o, fields->v.lattice);
@@ -182,7 +340,8 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
         maskRadius = r;
         maskRate = p.newton.min_rate;
         log("mask: " + fmt("%.3f s", since(t)) + ", active fraction " + fmt("%.4f", mask->activeFraction) +
-            " (before dilation " + fmt("%.4f", mask->rawFraction) + ")");
+            " (before dilation " + fmt("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
+            " cells with no fluid, " + std::to_string(mask->droppedCells) + " of weak lines dropped");
     }
     st.activeFraction = mask->activeFraction;
     st.rawFraction = mask->rawFraction;
@@ -195,12 +354,14 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
 const PvbFile& FrameRenderer::Impl::containerFor(const RenderOptions& o) {
     if (scene.container) return *scene.container;
     const double r = tubeRadius(o, scene.lattice);
-    if (!file || r > fileRadius) {
+    const double strength = minStrengthOf(o, DataScales{});
+    if (!file || r > fileRadius || strength != fileStrength) {
         const auto t = Clock::now();
         dropResident();
         file.reset();
-        file = scene.convert(r);
+        file = scene.convert(r, strength);
         fileRadius = r;
+        fileStrength = strength;
         log("converted for the device in " + fmt("%.3f s", since(t)));
     }
     return *file;
@@ -227,19 +388,21 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
                                            const PixelSubset& sub) {
     const PvbFile& c = containerFor(o);
     const PvbInfo& info = c.info();
+    if (!contextLogged) logContext(info.contextHigh, info.contextMax);
     RenderOptions oo = o;
     if (oo.radius <= 0) oo.radius = info.radius;
     if (oo.radius > info.radius * (1 + 1e-9))
         throw Error("a tube radius of " + fmt("%g", oo.radius) + " exceeds the " + fmt("%g", info.radius) +
                     " the container's mask was dilated by, so tubes would be cut where the mask ends; convert again with "
                     "--radius " + fmt("%g", oo.radius));
-    // A container converted here for the device keeps every cell (see src/input/scene.cpp), so the frame's own
-    // criterion applies; a user's container holds only the lines its recorded criterion kept.
+    // A container converted here for the device holds the frame's own criterion (see containerFor); a user's
+    // container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
     if (!scene.container) scales.maskStrength = -1;
     else if (opt.note && !strengthNote(oo.minStrength, info.minStrength).empty())
         opt.note(strengthNote(oo.minStrength, info.minStrength));
     pvk::pv_render_params p = makeRenderParams(oo, info.lattice, scales);
+    lastParams = p;
     // The container's halo holds what a descent within its recorded wander bound reads; never reach further.
     p.newton.max_wander = std::min(p.newton.max_wander, float(descentWander(info.wander, info.lattice, oo.cubic)));
     replan(p);

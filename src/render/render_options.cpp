@@ -7,6 +7,8 @@
 #include <sstream>
 
 #include "container/halo.h"
+#include "core/value_histogram.h"
+#include "render/annotate.h"
 #include "container/strength.h"
 #include "core/error.h"
 #include "render/exact_decimal.h"
@@ -27,7 +29,8 @@ bool RenderOptions::operator==(const RenderOptions& o) const {
            skip == o.skip && spheres == o.spheres && dvr == o.dvr && dvrOpacity == o.dvrOpacity &&
            dvrColormap == o.dvrColormap && colorBy == o.colorBy && colormap == o.colormap && colorRange == o.colorRange &&
            showCores == o.showCores && showBifurcations == o.showBifurcations && minStrength == o.minStrength &&
-           contextMax == o.contextMax && cubic == o.cubic;
+           contextMax == o.contextMax && time == o.time && outline == o.outline && legend == o.legend && axes == o.axes &&
+           cubic == o.cubic;
 }
 
 const char* colormapName(int id) { return id >= 0 && id < pvk::PV_CMAP_COUNT ? kColormaps[id] : "unknown"; }
@@ -60,7 +63,27 @@ double tubeRadius(const RenderOptions& o, const Lattice& L) {
     return o.radius > 0 ? o.radius : std::max({L.spacing[0], L.spacing[1], L.spacing[2]});
 }
 
-DataScales dataScales(const PvbInfo& info) { return {info.fScale, info.vScale, info.contextMax, info.minStrength}; }
+DataScales dataScales(const PvbInfo& info) {
+    return {info.fScale, info.vScale, info.contextMax, info.minStrength, info.vUnit, info.contextHigh, info.contextFill};
+}
+
+double contextOpacity(const RenderOptions& o, const Lattice& L, const DataScales& s) {
+    if (o.dvrOpacity > 0) return o.dvrOpacity;
+    if (!(s.contextFill > 0)) return kFallbackOpacity;
+    // The longest axis in voxels of the largest spacing, the unit pv_context_tf's extinction is per.
+    double extent = 0, voxel = 0;
+    for (int a = 0; a < 3; ++a) {
+        extent = std::max(extent, (L.dims[a] - 1) * L.spacing[a]);
+        voxel = std::max(voxel, L.spacing[a]);
+    }
+    return std::clamp(kContextDepth / (s.contextFill * std::max(extent / voxel, 1.0)), 1e-4, 1.0 / kCoreVoxels);
+}
+
+double contextTop(const RenderOptions& o, const DataScales& s) {
+    // A user's maximum is in the input's units; the data's are normalised (DataScales).
+    const double unit = s.vUnit > 0 && std::isfinite(s.vUnit) ? s.vUnit : 1;
+    return o.contextMax > 0 ? o.contextMax / unit : s.contextHigh > 0 ? s.contextHigh : s.contextMax;
+}
 
 double minStrengthOf(const RenderOptions& o, const DataScales& s) { return resolveMinStrength(o.minStrength, s.maskStrength); }
 
@@ -85,32 +108,38 @@ pvk::pv_render_params makeRenderParams(const RenderOptions& o, const Lattice& L,
     p.voxel = float(std::max({L.spacing[0], L.spacing[1], L.spacing[2]}));
     p.step = float(o.stepVoxels * hmin);
     p.radius = float(tubeRadius(o, L));
-    p.min_swirl = float(o.minSwirl);
+    // The data are normalised (DataScales): what the user gives in the input's units of swirl and vorticity is
+    // divided by the velocity unit, the one place it enters.
+    const double unit = s.vUnit > 0 && std::isfinite(s.vUnit) ? s.vUnit : 1;
+    p.min_swirl = float(o.minSwirl / unit);
     if (o.skip < pvk::PV_SKIP_NONE || o.skip > pvk::PV_SKIP_HDDA) throw Error("--skip must be none, mask or hdda");
     p.skip = o.skip;
     p.tubes = o.spheres ? pvk::PV_TUBE_SPHERE : pvk::PV_TUBE_CYLINDER;
     p.dvr = o.dvr ? 1 : 0;
     if (!(o.contextMax >= 0)) throw Error("--context-max must not be negative");
-    const double contextMax = o.contextMax > 0 ? o.contextMax : s.contextMax;
-    p.context_max = float(contextMax);
+    const double contextMax = o.contextMax > 0 ? o.contextMax / unit : s.contextMax;
+    p.context_max = float(contextTop(o, s));
     // The kernel works in float32: a positive maximum that rounds to 0 there would divide by zero.
     if (o.contextMax > 0 && !(p.context_max >= FLT_MIN && std::isfinite(p.context_max)))
-        throw Error("--context-max must lie within float32's range (1.2e-38 to 3.4e+38), got " + exactDecimal(o.contextMax));
+        throw Error("--context-max must lie within float32's range (" + exactDecimal(FLT_MIN * unit) + " to " +
+                    exactDecimal(FLT_MAX * unit) + " for this data's units), got " + exactDecimal(o.contextMax));
     if (!(o.dvrOpacity >= 0 && o.dvrOpacity <= 1e6)) throw Error("--dvr-opacity must be a number between 0 and 1e6");
-    p.dvr_opacity = float(o.dvrOpacity);
+    p.dvr_opacity = float(contextOpacity(o, L, s));
     if (o.colorBy != pvk::PV_COLOR_CLASS && o.colorBy != pvk::PV_COLOR_SWIRL) throw Error("--color-by must be class or swirl");
     if (o.colormap < 0 || o.colormap >= pvk::PV_CMAP_COUNT) throw Error("--colormap names no known colormap");
     if (o.dvrColormap < 0 || o.dvrColormap >= pvk::PV_CMAP_COUNT) throw Error("--dvr-colormap names no known colormap");
-    const std::array<double, 2> range = colorRange(o, contextMax);
+    std::array<double, 2> range = colorRange(o, contextMax);
+    if (o.colorRange) range = {range[0] / unit, range[1] / unit};
     // Compared as the kernel gets them: a range that rounds to one float would divide by zero there.
     if (!(std::isfinite(range[0]) && std::isfinite(range[1]) && float(range[1]) > float(range[0])))
         throw Error(o.colorRange ? "--color-range needs two finite numbers LO < HI that differ in float32"
                                  : "the default colour range (0 to half the context maximum, " +
-                                       exactDecimal(contextMax) + ") is empty in float32: give --color-range");
+                                       exactDecimal(contextMax * unit) + ") is empty in float32: give --color-range");
     p.color_by = o.colorBy;
     p.colormap = o.colormap;
     p.color_lo = float(range[0]);
     p.color_hi = float(range[1]);
+    contrastingRange(o.colormap, p.background, p.cmap_lo, p.cmap_hi);
     p.show = (o.showCores ? pvk::PV_SHOW_CORES : 0) | (o.showBifurcations ? pvk::PV_SHOW_BIFURCATIONS : 0);
     p.dvr_colormap = o.dvrColormap;
     p.newton.iterations = o.iterations;
