@@ -54,17 +54,30 @@ inline void checkIdentical(const pv::ExtractResult& a, const pv::ExtractResult& 
     CHECK(ia.depth == ib.depth);
 }
 
-// Line pixels of another class, and of the same class at a depth more than 0.01 voxel away.
+// Line pixels of another class, and interior line pixels of the same class at a depth more than 0.01 voxel away.
+// Interior: all eight neighbours show a line too. At a tube's silhouette the ray grazes the tube, and a line moved
+// by d shifts the hit by about sqrt(2 r d): the 0.001 voxel a rounding moves a root becomes 0.02-0.7 voxel of depth
+// there (tornado, 160 x 120). The silhouette's coverage is still checked, by the class count.
 struct ImageDiff {
     std::size_t cls = 0, depth = 0, lines = 0;
 };
 inline ImageDiff imageDiff(const pv::Lattice& L, const pv::Image& ia, const pv::Image& ib) {
     ImageDiff d;
     const float voxel = float(std::max({L.spacing[0], L.spacing[1], L.spacing[2]}));
+    const long w = long(ia.width), h = long(ia.height);
+    auto interior = [&](long x, long y) {
+        for (long dy = -1; dy <= 1; ++dy)
+            for (long dx = -1; dx <= 1; ++dx) {
+                const long u = x + dx, v = y + dy;
+                if (u < 0 || v < 0 || u >= w || v >= h || ia.cls[std::size_t(v * w + u)] == 0) return false;
+            }
+        return true;
+    };
     for (std::size_t i = 0; i < ia.cls.size(); ++i) {
         d.lines += ia.cls[i] != 0;
         if (ia.cls[i] != ib.cls[i]) ++d.cls;
-        else if (ia.cls[i] != 0 && std::abs(ia.depth[i] - ib.depth[i]) > 0.01f * voxel) ++d.depth;
+        else if (ia.cls[i] != 0 && interior(long(i) % w, long(i) / w) && std::abs(ia.depth[i] - ib.depth[i]) > 0.01f * voxel)
+            ++d.depth;
     }
     return d;
 }

@@ -451,7 +451,7 @@ def check_scaling(v, spacing, origin):
         else:
             assert len(lines) == len(ref) and abs(len(lines.points) - len(ref.points)) <= len(ref.points) // 100, c
             gap = max_voxel_distance(lines.points, spacing, STUART)
-            assert gap < 0.01, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
+            assert gap < STUART_MAX_VOXELS, "c = %g: lines %.3g voxel from the exact ones" % (c, gap)
             # One level of difference is the context's default top (a quantile) moving with the rounding of the few
             # nodes near it; more than that in 1 pixel of 100 at most.
             off = np.abs(img.astype(np.int16) - ref_img.astype(np.int16)).max(axis=-1)
