@@ -213,6 +213,9 @@ foreach(group keywords lines images gil convert errors agree vtk series hostile 
   set_tests_properties(python.${group} PROPERTIES LABELS python SKIP_RETURN_CODE 77
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PVCAST_CLI=$<TARGET_FILE:pvcast>;${PV_SANITIZE_PYTHON_ENV}"
     ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PYTHON_ENV_MOD}")
+  if(group STREQUAL "vtk" AND PV_SANITIZE_PYTHON_VTK_ENV_MOD)
+    set_property(TEST python.vtk APPEND PROPERTY ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PYTHON_VTK_ENV_MOD}")
+  endif()
 endforeach()
 # The ParaView tests (label paraview): pvbatch on 1 to 4 MPI ranks; skipped without pvbatch or the plugin.
 foreach(ranks 1 2 3 4)

@@ -5,12 +5,14 @@
 # pvcast's, and LeakSanitizer would report their own never-freed memory. Sets, for the test definitions:
 #   PV_SANITIZE_PYTHON_ENV    ENVIRONMENT entries of a test that runs /usr/bin/python3 on pvcast's module
 #   PV_SANITIZE_PYTHON_ENV_MOD  and its ENVIRONMENT_MODIFICATION entries
+#   PV_SANITIZE_PYTHON_VTK_ENV_MOD  more of them for the one that imports ParaView's VTK (python.vtk)
 #   PV_SANITIZE_PARAVIEW_ENV  ENVIRONMENT_MODIFICATION entries of a test that starts pvbatch from PATH
 #   PV_SANITIZE_VIEWER_PROPERTIES  test properties of the viewer tests (pvcast view keeps its libraries loaded)
 #   PV_SANITIZE_VIEWER_PARAVIEW_ENV_MOD  and the ENVIRONMENT_MODIFICATION of the one that also runs pvpython
 #   PV_SANITIZE_SKIP          non-empty (the reason) where these tests cannot run under this compiler's sanitizers
 set(PV_SANITIZE_PYTHON_ENV "")
 set(PV_SANITIZE_PYTHON_ENV_MOD "")
+set(PV_SANITIZE_PYTHON_VTK_ENV_MOD "")
 set(PV_SANITIZE_PARAVIEW_ENV "")
 set(PV_SANITIZE_VIEWER_PROPERTIES "")
 set(PV_SANITIZE_VIEWER_PARAVIEW_ENV_MOD "")
@@ -37,6 +39,10 @@ set(pv_preload "${pv_asan}:${pv_ubsan}")
 # leak check to the interpreter's atexit, while CPython still holds what it keeps for the process's life.
 set(PV_SANITIZE_PYTHON_ENV "LD_PRELOAD=${pv_preload}" "PYTHONMALLOC=malloc")
 set(PV_SANITIZE_PYTHON_ENV_MOD "PYTHONPATH=path_list_append:${CMAKE_SOURCE_DIR}/tests/sanitize")
+# python.vtk imports ParaView's VTK, whose wrapping loses what cmake/lsan.supp's real_initvtk names (5 objects, 320
+# bytes); /usr/bin/python3 has no frame pointers, so only a full unwind reaches that frame (issue 27's run: the fast
+# one stopped at _PyObject_GC_New and failed the test). Only that group pays for it (16 s become about 60 s).
+set(PV_SANITIZE_PYTHON_VTK_ENV_MOD "LSAN_OPTIONS=string_append::fast_unwind_on_malloc=0")
 
 # The viewer (and pvbatch below): pvcast is instrumented itself, but the Vulkan loader and GLFW dlclose the driver,
 # layer and X libraries before exit (OpenMPI its components), so a leak of theirs reads "<unknown module>" and no
