@@ -204,7 +204,7 @@ add_test(NAME "tgv data set script refuses bad options" COMMAND bash ${CMAKE_SOU
 include(cmake/sanitize_tests.cmake)
 # The Python module's tests (label python) run Debian's Python on build/python against the CLI; without the module
 # they exit 77, which CTest reports as skipped.
-foreach(group keywords lines images gil convert errors agree vtk series hostile solids)
+foreach(group keywords lines images gil convert errors agree vtk series hostile solids observer)
   if(PV_SANITIZE_SKIP)
     add_test(NAME python.${group} COMMAND sh -c "echo 'SKIP: ${PV_SANITIZE_SKIP}'; exit 77")
   else()

@@ -121,6 +121,8 @@ PvbInfo headerInfo(const Plan& plan, const convert::MaskSums& sums, const conver
 ConvertStats convertToPvb(const ReaderFactory& openV, const std::string& outPath, const ConvertOptions& opts) {
     auto start = Clock::now();
     ConvertStats st;
+    // Liutex needs the whole field at once: the input layer hands the converter its pair as v and a w file.
+    if (opts.w.kind == WChoice::Liutex) throw Error("w = liutex is derived from the whole field, not streamed");
     { AtomicFile probe(outPath); }  // fail before any work when the output cannot be written
 
     auto reader1 = std::make_unique<SlabReader>(openV, opts, st, windowPlanes(opts.w.kind));

@@ -22,6 +22,12 @@ struct ConvertOptions {
     int zstdLevel = 3;
     bool progress = false;
     std::string provenance;       // extra "key: value" lines (input name, ...)
+    // convertSeries: step k made of another pair than its snapshot and w (input/pair_source.h: the objective
+    // observer's, Liutex's), setting v's reader, w and openW; stepPairName is the w the index and the steps' source
+    // keys record, stepPairReadsNeighbours that a step reads the snapshots about it. Null: the snapshots as they are.
+    std::function<void(std::size_t k, ReaderFactory& openV, WChoice& w, ReaderFactory& openW)> stepPair;
+    std::string stepPairName;
+    bool stepPairReadsNeighbours = false;
 };
 
 struct ConvertStats {

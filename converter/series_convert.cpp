@@ -42,12 +42,12 @@ std::string fileStamp(const std::string& path) {
 
 std::string sourceKey(const SeriesFrames& f, const ReaderOptions& ro, const ConvertOptions& o, std::size_t k) {
     std::string s = "v " + fileStamp(f.paths[k]) + " t " + numberText(f.axis.times()[k]);
-    if (o.w.kind == WChoice::Material) {
+    if (o.w.kind == WChoice::Material || (o.stepPair && o.stepPairReadsNeighbours)) {
         const TimeStencil st = timeDerivativeStencil(f.axis, k);
         for (int a = 0; a < st.count; ++a)
             s += "\ndt " + fileStamp(f.paths[st.step[a]]) + " t " + numberText(f.axis.times()[st.step[a]]);
     }
-    s += "\nw " + o.w.name() + " radius " + numberText(o.radius) + " strength " + numberText(o.minStrength) + " nan " +
+    s += "\nw " + (o.stepPair ? o.stepPairName : o.w.name()) + " radius " + numberText(o.radius) + " strength " + numberText(o.minStrength) + " nan " +
          std::to_string(o.nanToZero) + " zstd " + std::to_string(o.zstdLevel) + " array " + ro.array + " grid " + ro.grid;
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(fnv(s)));
@@ -134,10 +134,13 @@ SeriesConvertStats convertSeries(const SeriesFrames& frames, const ReaderOptions
                                  const ConvertOptions& opts,
                                  const std::function<void(std::size_t, const ConvertStats&, bool)>& onStep) {
     const auto start = std::chrono::steady_clock::now();
-    if (opts.w.kind == WChoice::File)
-        throw Error("--w FILE names one field; a series takes w = a, b or Da (each step's own)");
+    if (opts.w.kind == WChoice::File && !opts.stepPair)
+        throw Error("--w FILE names one field; a series takes w = a, b, Da or liutex (each step's own)");
     const std::size_t n = frames.paths.size();
-    if (opts.w.kind == WChoice::Material) timeDerivativeStencil(frames.axis, 0);  // refuses a single step now
+    // A single step has no dv/dt: refused now.
+    if (opts.w.kind == WChoice::Material || (opts.stepPair && opts.stepPairReadsNeighbours))
+        timeDerivativeStencil(frames.axis, 0);
+    const std::string wName = opts.stepPair ? opts.stepPairName : opts.w.name();
     { AtomicFile probe(indexPath); }  // fail before any work when the index cannot be written
     const std::filesystem::path stepDir = std::filesystem::path(seriesStepPath(indexPath, 0)).parent_path();
     std::error_code ec;
@@ -148,7 +151,7 @@ SeriesConvertStats convertSeries(const SeriesFrames& frames, const ReaderOptions
     st.steps = n;
     SeriesIndex index;
     index.lattice = frames.lattice;
-    index.w = opts.w.name();
+    index.w = wName;
     for (std::size_t k = 0; k < n; ++k) {
         const std::string path = seriesStepPath(indexPath, k);
         const std::string key = sourceKey(frames, ro, opts, k);
@@ -156,10 +159,12 @@ SeriesConvertStats convertSeries(const SeriesFrames& frames, const ReaderOptions
         const bool reuse = reusable(path, key);
         if (!reuse) {
             ConvertOptions o = opts;
-            if (o.w.kind == WChoice::Material) o.openW = stepTimeDerivative(frames, ro, k);
+            ReaderFactory openV = stepReader(frames, ro, k);
+            if (o.stepPair) o.stepPair(k, openV, o.w, o.openW);
+            else if (o.w.kind == WChoice::Material) o.openW = stepTimeDerivative(frames, ro, k);
             o.provenance = opts.provenance + "frame: " + frames.paths[k] + "\nstep: " + std::to_string(k) + " of " +
                            std::to_string(n) + "\ntime: " + numberText(frames.axis.times()[k]) + "\nseries-key: " + key + "\n";
-            cs = convertToPvb(stepReader(frames, ro, k), path, o);
+            cs = convertToPvb(openV, path, o);
             ++st.converted;
         } else {
             ++st.reused;
@@ -168,7 +173,7 @@ SeriesConvertStats convertSeries(const SeriesFrames& frames, const ReaderOptions
         index.steps.push_back({frames.axis.times()[k], seriesStepName(indexPath, k)});
         if (onStep) onStep(k, cs, reuse);
     }
-    index.provenance = opts.provenance + "steps: " + std::to_string(n) + "\n" + "w: " + opts.w.name() + "\npvcast: " + PV_VERSION + "\n";
+    index.provenance = opts.provenance + "steps: " + std::to_string(n) + "\n" + "w: " + wName + "\npvcast: " + PV_VERSION + "\n";
     writeSeriesIndex(indexPath, index);
     // Step files of an earlier, longer series in the same folder would only take space.
     const std::regex ours("step-[0-9]{5}\\.pvb");

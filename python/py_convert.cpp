@@ -11,6 +11,7 @@
 #include "core/output_formats.h"
 #include "core/generators.h"
 #include "input/convert_input.h"
+#include "input/pair_source.h"
 #include "py_input.h"
 #include "py_params.h"
 
@@ -26,8 +27,19 @@ void defineConvert(py::module_& m) {
             FieldInput f = fieldInput(v, s, wArray, maskArray);
             if (f.kind == FieldInput::Opened) throw pv::Error("convert needs a field, not an opened container");
             const pv::ConvertParams p = pv::convertParams(s);
-            const pv::ConvertOptions o = f.kind == FieldInput::Name ? pv::convertOptions(f.in, p)
-                                                                    : pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            // The converter streams v: a pair made from the whole field (observer, Liutex) is made first.
+            pv::ConvertSource src;
+            if (f.kind == FieldInput::Name) {
+                src = pv::convertSource(f.in, false, p);
+            } else if (f.wChoice.kind == pv::WChoice::Liutex) {
+                const pv::PairSource pair = pv::liutexSource(f.openV(), "NumPy array");
+                src.openV = pair.openV;
+                src.options = pv::convertOptions(pair.w, pair.openW, "NumPy array", p);
+            } else {
+                src.openV = f.openV();
+                src.options = pv::convertOptions(f.wChoice, f.openW(), "NumPy array", p);
+            }
+            const pv::ConvertOptions& o = src.options;
             // Roles first, as the CLI: an output naming the input is refused as that, whatever its format.
             f.roles().output("output", output);  // never onto the input or its w file
             const pv::OutputFormat format = pv::outputFormat("convert", output, "output");
@@ -52,6 +64,9 @@ void defineConvert(py::module_& m) {
                 {
                     ReleasedCall release;
                     const std::string name = f.kind == FieldInput::Name ? f.in.input : "NumPy array";
+                    if (f.kind == FieldInput::Name && pv::transformsPair(f.in))
+                        throw pv::Error("output: observer and w = liutex make a pair of their own, which only a .pvb "
+                                        "container keeps");
                     t = pv::writeVelocitySnapshot(f.openV(), name, output);
                 }
                 py::dict d;
@@ -62,7 +77,7 @@ void defineConvert(py::module_& m) {
             {
                 ReleasedCall release;
                 { pv::AtomicFile probe(output); }  // fail before any long work when the output cannot be written
-                st = pv::convertToPvb(f.openV(), output, o);
+                st = pv::convertToPvb(src.openV, output, o);
             }
             py::dict d;
             d["leaves"] = st.leaves;

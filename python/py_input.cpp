@@ -169,8 +169,8 @@ FieldInput fieldInput(const py::object& v, const pv::Settings& s, const py::obje
     if (wArray.is_none()) {
         if (s.in.w == "Da")
             throw pv::Error("w = Da needs a time series (a series container): an array holds one time, so dv/dt is not known");
-        if (s.in.w != "a" && s.in.w != "b")
-            throw pv::Error("w must be 'a', 'b' or an array shaped like v; got '" + s.in.w.substr(0, 40) + "'");
+        if (s.in.w != "a" && s.in.w != "b" && s.in.w != "liutex")
+            throw pv::Error("w must be 'a', 'b', 'liutex' or an array shaped like v; got '" + s.in.w.substr(0, 40) + "'");
         f.wChoice = pv::WChoice::parse(s.in.w);
         return f;
     }

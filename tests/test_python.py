@@ -2,7 +2,7 @@
 """Tests of the pvcast Python module against the CLI: the same lines, the same images, the CLI's error messages.
 
 ctest runs one group per test (python.keywords, .lines, .images, .gil, .convert, .errors, .agree, .vtk, .hostile,
-.series, .solids) with PYTHONPATH at
+.series, .solids, .observer) with PYTHONPATH at
 build/python and PVCAST_CLI at the pvcast executable; it exits 77 (skipped) when the module cannot be imported.
 """
 import math
@@ -233,7 +233,7 @@ def test_errors():
     expect_error(lambda: pvcast.render(v.astype(np.int64)), "v must hold float32 or float64 values; got int64")
     expect_error(lambda: pvcast.extract([1, 2, 3]), "v must be a NumPy array shaped (nz, ny, nx, 3); got list")
     expect_error(lambda: pvcast.extract(v, w=v[:4]), "w must be shaped like v (8, 8, 8, 3); got (4, 8, 8, 3)")
-    expect_error(lambda: pvcast.extract(v, w="c"), "w must be 'a', 'b' or an array shaped like v; got 'c'")
+    expect_error(lambda: pvcast.extract(v, w="c"), "w must be 'a', 'b', 'liutex' or an array shaped like v; got 'c'")
     expect_error(lambda: pvcast.render(v, skip="all"), "skip: must be none, mask or hdda, got 'all'")
     expect_error(lambda: pvcast.render(v, backend="gpu"), "backend: must be auto, cpu or vulkan, got 'gpu'")
     expect_error(lambda: pvcast.render(v, color_by="speed"), "color_by: must be class or swirl, got 'speed'")
@@ -665,9 +665,37 @@ def test_vtk():
         assert [ids.GetId(k) for k in range(ids.GetNumberOfIds())] == want, c
 
 
+def test_observer():
+    d = workdir("py-observer")
+    # The tornado at three values of its time parameter as series snapshots: the optimal observer's cores through the
+    # keywords observer and observer_radius are the CLI's lines and pixels, and not the plain ones.
+    for k in range(3):
+        cli("generate", "tornado", "--dims", 20, 20, 20, "--time", 2 * k, "-o", os.path.join(d, "t%d.nhdr" % k))
+    glob = os.path.join(d, "t*.nhdr")
+    args = [glob, "--series", "--dt", 2, "--time", 2, "--observer", "optimal", "--observer-radius", 3]
+    kw = dict(series=True, dt=2, time=2, observer="optimal", observer_radius=3)
+    lines = pvcast.extract(glob, **kw)
+    check_lines_equal_cli(lines, args, d, "observer")
+    plain = pvcast.extract(glob, series=True, dt=2, time=2)
+    assert Lines.from_module(plain).canonical() != Lines.from_module(lines).canonical()
+    png = os.path.join(d, "cli.png")
+    cli("render", *args, "--width", 64, "--height", 48, "--backend", "cpu", "-o", png)
+    assert np.array_equal(pvcast.render(glob, width=64, height=48, backend="cpu", **kw), pvcast.read_png(png))
+    # w = "liutex" on an array is the CLI's on the data set.
+    v, spacing, origin = pvcast.generate("burgers", dims=(32, 32, 32))
+    liutex = pvcast.extract(v, spacing=spacing, origin=origin, w="liutex")
+    assert len(liutex) > 0
+    check_lines_equal_cli(liutex, ["burgers", "--dims", 32, 32, 32, "--w", "liutex"], d, "liutex")
+    # Errors in the CLI's words; an array holds one time, so it has no observer.
+    single = os.path.join(d, "t0.nhdr")
+    msg = cli_error("extract", single, "--observer", "optimal", "-o", os.path.join(d, "x.vtk"))
+    expect_error(lambda: pvcast.extract(single, observer="optimal"), msg)
+    expect_error(lambda: pvcast.extract(v, observer="optimal"), "observer applies to a data set or file name, not to an array")
+
+
 TESTS = {"keywords": test_keywords, "lines": test_lines, "images": test_images, "gil": test_gil, "convert": test_convert,
          "errors": test_errors, "agree": test_agree, "vtk": test_vtk, "hostile": test_hostile,
-         "series": test_series, "solids": test_solids}
+         "series": test_series, "solids": test_solids, "observer": test_observer}
 
 if __name__ == "__main__":
     names = sys.argv[1:] or list(TESTS)

@@ -25,6 +25,7 @@
 #include "input/convert_input.h"
 #include "input/extract_input.h"
 #include "input/input.h"
+#include "input/pair_source.h"
 #include "input/scene.h"
 #include "render/camera_file.h"
 #include "render/frame_renderer.h"
@@ -74,7 +75,8 @@ int runConvertSeries(const Command& c, ConvertOptions o) {
     if (outputFormat("convert", c.output) != OutputFormat::Pvb) throw Error("-o: a series converts into a .pvb index");
     const SeriesFrames frames = inputFrames(c.in);
     o.provenance = "input: " + c.in.input + "\n";
-    say(c, "series: " + std::to_string(frames.paths.size()) + " snapshots, " + frames.axis.rangeText() + ", w = " + o.w.name());
+    say(c, "series: " + std::to_string(frames.paths.size()) + " snapshots, " + frames.axis.rangeText() + ", w = " +
+                   (o.stepPair ? o.stepPairName : o.w.name()));
     const SeriesConvertStats st = convertSeries(frames, readerOptions(c.in), c.output, o,
                                                 [&](std::size_t k, const ConvertStats& cs, bool reused) {
         const std::string head = "step " + std::to_string(k + 1) + "/" + std::to_string(frames.paths.size()) + " (t = " +
@@ -95,16 +97,19 @@ int runConvert(const Command& c) {
     if (!c.exportNanoVdb.empty()) probeWritable(c.exportNanoVdb);
     ConvertParams p = convertParams(c);
     p.progress = Progress::wanted(c.quiet);
-    const ConvertOptions o = convertOptions(c.in, p);
+    const ConvertSource src = convertSource(c.in, c.timeSeries, p);
+    const ConvertOptions& o = src.options;
     if (c.in.series) return runConvertSeries(c, o);
     checkTimeAllowed(c.in);
     if (outputFormat("convert", c.output) != OutputFormat::Pvb) {
+        if (transformsPair(c.in))
+            throw Error("-o: --observer and --w liutex make a pair of their own, which only a .pvb container keeps");
         const double t = writeVelocitySnapshot(inputFactory(c.in, c.timeSeries), c.in.input, c.output);
         say(c, "wrote the velocity of " + c.in.input + (std::isnan(t) ? std::string() : " (t = " + fmt("%g", t) + ")") +
                    " to " + c.output);
         return 0;
     }
-    ConvertStats st = convertToPvb(inputFactory(c.in, c.timeSeries), c.output, o);
+    ConvertStats st = convertToPvb(src.openV, c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
     verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
                    fmt("%.2f s", st.maskSeconds) + ", compress " + fmt("%.2f s", st.compressSeconds) + ", total " +

@@ -62,6 +62,7 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
     const NodeBox wholeBox{{0, 0, 0}, n};
     if (!wholeBox.contains(in) || !in.contains(out) || out.nodeCount() == 0)
         throw Error("derivePart: the boxes must nest: output in input in the lattice");
+    if (kind == WChoice::Liutex) throw Error("w = liutex is derived from the whole field, not part by part");
     if ((kind == WChoice::File || kind == WChoice::Material) && !userW)
         throw Error(kind == WChoice::File ? "derivePart: w = file needs the second field" : "derivePart: w = Da needs dv/dt");
     // v itself is needed on `out`; J (for w = a and the vorticity) on out's stencils; w = b needs a on those, and v

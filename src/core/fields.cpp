@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/cancel.h"
 #include "core/jacobian_rows.h"
+#include "core/liutex.h"
 #include "core/value_histogram.h"
 
 namespace pv {
@@ -149,6 +150,7 @@ WChoice WChoice::parse(const std::string& s) {
     if (s == "a") w.kind = Acceleration;
     else if (s == "b") w.kind = Jerk;
     else if (s == "Da") w.kind = Material;
+    else if (s == "liutex") w.kind = Liutex;
     else { w.kind = File; w.path = s; }
     return w;
 }
@@ -158,6 +160,7 @@ std::string WChoice::name() const {
         case Acceleration: return "a";
         case Jerk: return "b";
         case Material: return "Da";
+        case Liutex: return "liutex";
         default: return path;
     }
 }
@@ -207,6 +210,7 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
     const Lattice& L = v.lattice;
     const Dims& n = L.dims;
     if (v.components != 3) throw Error("the Jacobian needs a 3-component field");
+    if (w.kind == WChoice::Liutex) throw Error("w = liutex is derived by deriveFields, from the whole field");
     Grid a;
     const FieldBox* second = nullptr;
     FieldBox secondBox;
@@ -240,6 +244,13 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 }
 
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW) {
+    if (w.kind == WChoice::Liutex) {
+        LiutexPair p = liutexPair(v);
+        WChoice gradient;
+        gradient.kind = WChoice::File;
+        gradient.path = "liutex";
+        return deriveFields(std::move(p.R), gradient, &p.gradMagnitude);
+    }
     FieldSet fs;
     fs.vUnit = unitOf(rmsNorm(v));
     divideByUnit(v.data.data(), v.data.size(), fs.vUnit);

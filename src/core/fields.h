@@ -31,10 +31,12 @@ std::uint64_t fluidNodes(const float* p, std::size_t nodes, int components);
 
 // Which second field w the PV problem v || w uses. Material is the material (total) derivative of v, the unsteady
 // acceleration Da = dv/dt + Jv (Fuchs et al. 2008): its second field is dv/dt, which a time series supplies.
+// Liutex is the Liutex core line (core/liutex.h): its pair is (R, grad |R|), so R takes v's place; it is derived from
+// the whole field in memory (deriveFields), never streamed.
 struct WChoice {
-    enum Kind { Acceleration, Jerk, File, Material } kind = Acceleration;
+    enum Kind { Acceleration, Jerk, File, Material, Liutex } kind = Acceleration;
     std::string path;  // for File
-    static WChoice parse(const std::string& s);  // "a", "b", "Da" or a path
+    static WChoice parse(const std::string& s);  // "a", "b", "Da", "liutex" or a path
     std::string name() const;
     // Whether w is derived from a second field read beside v: the user's w, or dv/dt for Da.
     bool readsSecond() const { return kind == File || kind == Material; }
@@ -99,7 +101,8 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);
 
-// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice), normalised (unitOf).
+// Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice), normalised (unitOf); for
+// w = liutex that of the Liutex pair (R, grad |R|) of v.
 FieldSet deriveFields(Grid v, const WChoice& w, const Grid* userW = nullptr);
 
 }  // namespace pv

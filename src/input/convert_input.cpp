@@ -6,6 +6,7 @@
 #include "container/strength.h"
 #include "converter/field_io.h"
 #include "core/error.h"
+#include "input/pair_source.h"
 
 namespace pv {
 
@@ -53,6 +54,34 @@ ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p) {
         openW = inputFactory(win, false);
     }
     return convertOptions(w, std::move(openW), in.input, p);
+}
+
+ConvertSource convertSource(const InputOptions& in, bool timeSeries, const ConvertParams& p) {
+    checkObserver(in);
+    ConvertSource c;
+    if (!transformsPair(in)) {
+        c.options = convertOptions(in, p);
+        if (!in.series) c.openV = inputFactory(in, timeSeries);
+        return c;
+    }
+    if (!in.series) {
+        const PairSource s = inputPair(in, timeSeries);
+        c.openV = s.openV;
+        c.options = convertOptions(s.w, s.openW, s.name, p);
+        return c;
+    }
+    // Each step sets its own w (a file: the pair's second field) and reader as convertSeries reaches it.
+    c.options = convertOptions(WChoice{}, nullptr, in.input, p);
+    c.options.stepPairName = transformName(in);
+    c.options.stepPairReadsNeighbours = in.observer == "optimal";
+    auto frames = std::make_shared<const SeriesFrames>(inputFrames(in));
+    c.options.stepPair = [in, frames](std::size_t k, ReaderFactory& openV, WChoice& w, ReaderFactory& openW) {
+        const PairSource s = stepPair(in, *frames, k);
+        openV = s.openV;
+        w = s.w;
+        openW = s.openW;
+    };
+    return c;
 }
 
 double writeVelocitySnapshot(const ReaderFactory& open, const std::string& name, const std::string& path) {

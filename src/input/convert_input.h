@@ -25,6 +25,14 @@ ConvertParams convertParams(const Settings& s);
 // from its name. Throws pv::Error (the CLI's words) on bad parameters.
 ConvertOptions convertOptions(const InputOptions& in, const ConvertParams& p);
 
+// What a named input converts from: v's reader and the options (convertOptions), where --observer optimal or --w
+// liutex ask for it the pair they make (input/pair_source.h): one field's, or each step's of series snapshots.
+struct ConvertSource {
+    ReaderFactory openV;  // null for series snapshots: convertSeries opens each step
+    ConvertOptions options;
+};
+ConvertSource convertSource(const InputOptions& in, bool timeSeries, const ConvertParams& p);
+
 // The same for readers of any source (arrays in memory): `w`, its reader for w = file, and `name` for provenance.
 ConvertOptions convertOptions(const WChoice& w, ReaderFactory openW, const std::string& name, const ConvertParams& p);
 

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "core/files.h"
 #include "core/generators.h"
+#include "input/pair_source.h"
 #include "input/scene.h"
 
 namespace pv {
@@ -22,6 +23,7 @@ LineOptions lineOptions(const Settings& s) {
 ExtractResult extractInput(const InputOptions& in, bool timeSeries, const LineOptions& o) {
     checkLineOptions(o);  // before any data is read
     checkTimeAllowed(in);
+    checkObserver(in);
     if (!timeSeries && !in.series && isSeriesInput(in)) {
         const PvbSeries series(in.input);
         return extractStepLines(series, selectedStep(in, series.axis()), o);
@@ -37,6 +39,7 @@ void extractAllTimes(const InputOptions& in, const LineOptions& o, const StepLin
         throw Error("--all-times extracts every step of a time series; '" + in.input + "' is a single field");
     }
     if (in.timeGiven) throw Error("--all-times extracts every step; --time picks one");
+    checkObserver(in);
     if (!in.series) return extractSeriesLines(PvbSeries(in.input), o, each);
     const SeriesFrames frames = inputFrames(in);
     LineTracker tracker(frames.lattice);

@@ -7,6 +7,7 @@
 #include "converter/generator_reader.h"
 #include "core/error.h"
 #include "core/generators.h"
+#include "input/pair_source.h"
 
 namespace pv {
 
@@ -59,7 +60,7 @@ void addInputRoles(FileRoles& roles, const InputOptions& in, bool timeSeries) {
             }
         }
     }
-    if (in.w != "a" && in.w != "b" && in.w != "Da" && !in.w.empty()) roles.input("the w file", in.w);
+    if (!in.w.empty() && WChoice::parse(in.w).kind == WChoice::File) roles.input("the w file", in.w);
 }
 
 ReaderFactory inputFactory(const InputOptions& in, bool timeSeries) {
@@ -109,6 +110,13 @@ FieldSet loadFields(VolumeReader& v, const std::string& name, const WChoice& w, 
 }
 
 FieldSet loadFields(const InputOptions& in, bool timeSeries) {
+    checkObserver(in);
+    if (transformsPair(in)) {
+        const PairSource p = inputPair(in, timeSeries);
+        auto v = p.openV();
+        auto w = p.openW ? p.openW() : nullptr;
+        return loadFields(*v, p.name, p.w, w.get(), in.nanAsSolid);
+    }
     WChoice w = WChoice::parse(in.w);
     if (in.series) {
         if (timeSeries) throw Error("--series (3D snapshots) and --time-series (2D frames stacked in space-time) exclude each other");

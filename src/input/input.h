@@ -16,7 +16,9 @@ struct InputOptions {
     Dims dims{0, 0, 0};      // generators: resolution; raw files: required
     Vec3d spacing{1, 1, 1};  // raw files only
     Vec3d origin{0, 0, 0};   // raw files only
-    std::string w = "a";     // a, b, Da (series only) or the path of a second field on the same lattice
+    std::string w = "a";     // a, b, Da (series only), liutex or the path of a second field on the same lattice
+    std::string observer = "none";  // "optimal": the PV pair of the flow the optimal local observer sees (series only)
+    int observerRadius = 2;  // its neighbourhood U: a cube of 2R + 1 nodes a side
     double time = 0;         // the tornado's time parameter; for a series, the step nearest to it (with timeGiven)
     bool timeGiven = false;  // `time` was asked for; a series without it shows its first step
     bool series = false;     // the input names 3D snapshots (a glob, a comma list or @listfile), one per step

@@ -149,8 +149,22 @@ std::vector<Param> makeTable() {
             .text([](Settings& s) -> std::string& { return s.in.w; })
             .metavar("a|b|Da|PATH")
             .help("second field: a (acceleration Jv), b (jerk (grad a) v), Da (a time series' material acceleration "
-                  "dv/dt + Jv) or a file on the same grid")
+                  "dv/dt + Jv), liutex (the Liutex core lines: the Liutex vector R takes v's place, R || grad |R|) or a "
+                  "file on the same grid")
             .example({"b"}),
+        B("observer", kLines, G::Input)
+            .choiceText([](Settings& s) -> std::string& { return s.in.observer; }, {"none", "optimal"})
+            .help("whose vortex cores: none (the frame the data is given in) or optimal (objective cores: per node the "
+                  "rigid observer that makes the flow most steady over --observer-radius, whose v and material "
+                  "acceleration take v's and w's place; needs a time series of snapshots, w = a or Da)")
+            .example({"optimal"}),
+        B("observer-radius", kLines, G::Input)
+            .integer([](Settings& s) -> int& { return s.in.observerRadius; })
+            .range(1, 64)
+            .metavar("R")
+            .unit("voxels")
+            .help("--observer optimal: the neighbourhood the observer makes steady, a cube of 2R + 1 nodes a side")
+            .example({"4"}),
 
         // ---- which lines -------------------------------------------------------------------------------------
         B("all-times", kCmdExtract, G::Run)

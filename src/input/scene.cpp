@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/generators.h"
 #include "input/convert_input.h"
+#include "input/pair_source.h"
 
 namespace pv {
 
@@ -63,6 +64,7 @@ Scene seriesScene(std::shared_ptr<const PvbSeries> series) {
 }
 
 Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
+    checkObserver(in);
     Scene s;
     if (!findGenerator(in.input) && isPvbSeries(in.input)) return seriesScene(std::make_shared<const PvbSeries>(in.input));
     if (in.series) {
@@ -71,13 +73,13 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
         if (w.kind == WChoice::File) throw Error("--w FILE names one field; a series takes w = a, b or Da");
         auto frames = std::make_shared<const SeriesFrames>(inputFrames(in));
         const ReaderOptions ro = readerOptions(in);
-        if (w.kind == WChoice::Material) timeDerivativeStencil(frames->axis, 0);  // a single snapshot has no dv/dt
+        // A single snapshot has no dv/dt.
+        if (w.kind == WChoice::Material || in.observer == "optimal") timeDerivativeStencil(frames->axis, 0);
         s.lattice = frames->lattice;
         s.times = frames->axis;
-        s.step = [frames, ro, w, progress, nanAsSolid = in.nanAsSolid](std::size_t k) {
-            return readerScene(stepReader(*frames, ro, k), frames->paths[k], w,
-                               w.kind == WChoice::Material ? stepTimeDerivative(*frames, ro, k) : ReaderFactory{}, progress,
-                               nanAsSolid);
+        s.step = [frames, in, progress](std::size_t k) {
+            const PairSource p = stepPair(in, *frames, k);
+            return readerScene(p.openV, p.name, p.w, p.openW, progress, in.nanAsSolid);
         };
         return s;
     }
@@ -88,6 +90,8 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
     if (WChoice::parse(in.w).kind == WChoice::Material)
         throw Error("w = Da needs a time series (a series container or --series snapshots): dv/dt comes from the "
                     "neighbouring steps");
+    if (WChoice::parse(in.w).kind == WChoice::Liutex)
+        return readerScene(inputFactory(in, timeSeries), in.input, WChoice::parse(in.w), nullptr, progress, in.nanAsSolid);
     ReaderFactory open = inputFactory(in, timeSeries);
     s.lattice = open()->lattice();
     s.fields = [in, timeSeries] { return std::make_shared<const FieldSet>(loadFields(in, timeSeries)); };
@@ -99,6 +103,10 @@ Scene openScene(const InputOptions& in, bool timeSeries, bool progress) {
 
 Scene readerScene(ReaderFactory open, const std::string& name, const WChoice& w, ReaderFactory openW, bool progress,
                   bool nanAsSolid) {
+    if (w.kind == WChoice::Liutex) {  // the converter streams; Liutex's pair is made from the whole field first
+        const PairSource p = liutexSource(std::move(open), name);
+        return readerScene(p.openV, p.name, p.w, p.openW, progress, nanAsSolid);
+    }
     if (w.kind == WChoice::File && !openW) throw Error("w file '" + w.path + "' has no reader");
     if (w.kind == WChoice::Material && !openW)
         throw Error("w = Da needs a time series (a series container or --series snapshots): dv/dt comes from the "
