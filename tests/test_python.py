@@ -480,7 +480,8 @@ def test_keywords():
     params = pvcast.parameters()
     seen = {"extract": 0, "render": 0, "convert": 0}
     for p in params:
-        if not p["example"] or p["name"] == "time_series":
+        # time_series needs frames and observer a series of snapshots (test_observer takes it on one).
+        if not p["example"] or p["name"] in ("time_series", "observer"):
             continue
         kw = {p["name"]: python_value(p)}
         geometry = {} if p["name"] == "dims" else {"dims": (12, 12, 12)}

@@ -149,8 +149,8 @@ std::vector<Param> makeTable() {
             .text([](Settings& s) -> std::string& { return s.in.w; })
             .metavar("a|b|Da|PATH")
             .help("second field: a (acceleration Jv), b (jerk (grad a) v), Da (a time series' material acceleration "
-                  "dv/dt + Jv), liutex (the Liutex core lines: the Liutex vector R takes v's place, R || grad |R|) or a "
-                  "file on the same grid")
+                  "dv/dt + Jv), liutex (the Liutex core lines: the Liutex vector R takes v's place, R || grad |R|; with "
+                  "--min-strength 0, as |grad R| vanishes on its cores) or a file on the same grid")
             .example({"b"}),
         B("observer", kLines, G::Input)
             .choiceText([](Settings& s) -> std::string& { return s.in.observer; }, {"none", "optimal"})
