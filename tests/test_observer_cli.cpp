@@ -142,11 +142,9 @@ TEST_CASE("Liutex core lines of the burgers data set lie on its axis, through ex
     INFO("p95 " << n.p95 << " voxel over " << n.count << " points");
     CHECK(n.count > 55);  // the axis crosses 63 cell layers
     CHECK(n.p95 <= 0.1);
-    // The other points lie on the rim of the rotating core (r about 0.35), where R falls to 0 and so is parallel to
-    // any w; nothing lies between.
-    std::size_t between = 0;
-    for (const auto& x : pointsOf(r)) between += std::hypot(x[0], x[1]) > 3 * voxel && std::hypot(x[0], x[1]) < 0.3;
-    CHECK(between == 0);
+    // Every point lies on the axis: where R = 0 there is no Liutex (its nodes are left out as no fluid), so the rim
+    // of the rotating core, where R falls to 0, has no lines either.
+    CHECK(n.count == pointsOf(r).size());
     // With the default criterion the axis is gone (its cells' corners see one R): the reason for 0 above.
     CHECK(nearLine(pv::extractInput(in, false, pv::lineOptions(pv::Settings{})), {0, 0, 0}, {0, 0, 1}, voxel).count == 0);
 

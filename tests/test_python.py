@@ -684,9 +684,9 @@ def test_observer():
     assert np.array_equal(pvcast.render(glob, width=64, height=48, backend="cpu", **kw), pvcast.read_png(png))
     # w = "liutex" on an array is the CLI's on the data set.
     v, spacing, origin = pvcast.generate("burgers", dims=(32, 32, 32))
-    liutex = pvcast.extract(v, spacing=spacing, origin=origin, w="liutex")
-    assert len(liutex) > 0
-    check_lines_equal_cli(liutex, ["burgers", "--dims", 32, 32, 32, "--w", "liutex"], d, "liutex")
+    liutex = pvcast.extract(v, spacing=spacing, origin=origin, w="liutex", min_strength=0)
+    assert len(liutex) == 1  # the axis
+    check_lines_equal_cli(liutex, ["burgers", "--dims", 32, 32, 32, "--w", "liutex", "--min-strength", 0], d, "liutex")
     # Errors in the CLI's words; an array holds one time, so it has no observer.
     single = os.path.join(d, "t0.nhdr")
     msg = cli_error("extract", single, "--observer", "optimal", "-o", os.path.join(d, "x.vtk"))

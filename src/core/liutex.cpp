@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/fields.h"
@@ -80,6 +81,10 @@ LiutexPair liutexPair(const Grid& v) {
     p.gradMagnitude = Grid(v.lattice, 3);
     for (std::size_t i = 0; i < n; ++i)
         for (int c = 0; c < 3; ++c) p.gradMagnitude.data[3 * i + c] = G.data[9 * i + c];
+    for (std::size_t i = 0; i < n; ++i)
+        if (mag.data[3 * i] == 0)
+            for (int c = 0; c < 3; ++c)
+                p.R.data[3 * i + c] = p.gradMagnitude.data[3 * i + c] = std::numeric_limits<float>::quiet_NaN();
     return p;
 }
 

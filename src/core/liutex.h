@@ -12,6 +12,8 @@ namespace pv {
 Grid liutexVector(const Grid& J);
 
 // The Liutex core lines are where R ∥ ∇|R|: the PV pair (R, ∇|R|) of v, ∇|R| by the fourth-order differences J uses.
+// Where R = 0 (no rotation) there is no Liutex and no core: those nodes are NaN in both, the mark of nodes that are
+// no fluid, so the mask, the extraction and the kernel leave them out (R ≡ 0 would make every w parallel to it).
 struct LiutexPair {
     Grid R, gradMagnitude;
 };

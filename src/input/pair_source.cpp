@@ -3,6 +3,7 @@
 #include "input/pair_source.h"
 
 #include <algorithm>
+#include <cmath>
 #include <mutex>
 
 #include "container/pvb_file.h"
@@ -32,23 +33,34 @@ struct LazyPair {
 
 class PairReader : public VolumeReader {
 public:
-    PairReader(std::shared_ptr<LazyPair> pair, int which, const Lattice& L, std::string description)
-        : pair_(std::move(pair)), which_(which) {
+    PairReader(std::shared_ptr<LazyPair> pair, int which, const Lattice& L, std::string description, bool marks)
+        : pair_(std::move(pair)), which_(which), marks_(marks) {
         lattice_ = L;
         components_ = 3;
         description_ = std::move(description);
     }
+    // Nodes the pair marks NaN (Liutex where R = 0) are handed on as nodes that are no fluid, with 0 for their
+    // values, so readMarked marks them as a solid's and NaN refuses nothing.
     void readSlices(int k0, int k1, float* out) override {
         checkSliceRange(k0, k1);
         const Grid& g = pair_->get(which_);
         const std::size_t plane = std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * 3;
-        std::copy(g.data.begin() + std::ptrdiff_t(plane * std::size_t(k0)),
-                  g.data.begin() + std::ptrdiff_t(plane * std::size_t(k1)), out);
+        const float* from = g.data.data() + plane * std::size_t(k0);
+        for (std::size_t q = 0; q < plane * std::size_t(k1 - k0); ++q) out[q] = std::isfinite(from[q]) ? from[q] : 0.f;
+    }
+    bool hasSolids() const override { return marks_; }
+    void readFluid(int k0, int k1, std::uint8_t* out) override {
+        checkSliceRange(k0, k1);
+        const Grid& g = pair_->get(which_);
+        const std::size_t nodes = std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * std::size_t(k1 - k0);
+        const float* from = g.data.data() + 3 * std::size_t(lattice_.dims[0]) * std::size_t(lattice_.dims[1]) * std::size_t(k0);
+        for (std::size_t q = 0; q < nodes; ++q) out[q] = std::isfinite(from[3 * q]) ? 1 : 0;
     }
 
 private:
     std::shared_ptr<LazyPair> pair_;
     int which_;
+    bool marks_;  // the pair marks nodes that are no fluid (Liutex)
 };
 
 // The whole of a reader's 3-component field; refuses what the transforms cannot take (NaN, nodes that are no fluid).
@@ -64,15 +76,15 @@ Grid readWhole(VolumeReader& r, const std::string& what, const std::string& tran
 }
 
 PairSource lazySource(std::function<ObservedFlow()> make, const Lattice& L, const std::string& name,
-                      const std::string& wName) {
+                      const std::string& wName, bool marks) {
     auto pair = std::make_shared<LazyPair>();
     pair->make = std::move(make);
     PairSource p;
     p.name = name;
     p.w.kind = WChoice::File;
     p.w.path = wName;
-    p.openV = [pair, L, wName] { return std::make_unique<PairReader>(pair, 0, L, "v of " + wName); };
-    p.openW = [pair, L, wName] { return std::make_unique<PairReader>(pair, 1, L, wName); };
+    p.openV = [pair, L, wName, marks] { return std::make_unique<PairReader>(pair, 0, L, "v of " + wName, marks); };
+    p.openW = [pair, L, wName, marks] { return std::make_unique<PairReader>(pair, 1, L, wName, marks); };
     return p;
 }
 
@@ -121,7 +133,7 @@ PairSource observedPair(ReaderFactory openV, ReaderFactory openVt, const std::st
             if (!gt.lattice.sameAs(gv.lattice)) throw Error("dv/dt of '" + name + "' is not on the lattice of v");
             return observeOptimal(gv, gt, radius);
         },
-        L, name, wName);
+        L, name, wName, false);
 }
 
 PairSource liutexSource(ReaderFactory openV, const std::string& name) {
@@ -132,7 +144,7 @@ PairSource liutexSource(ReaderFactory openV, const std::string& name) {
             LiutexPair p = liutexPair(readWhole(*v, "'" + name + "'", "--w liutex"));
             return ObservedFlow{std::move(p.R), std::move(p.gradMagnitude)};
         },
-        L, name, "liutex");
+        L, name, "liutex", true);
 }
 
 PairSource stepPair(const InputOptions& in, const SeriesFrames& f, std::size_t k) {
