@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <istream>
 #include <streambuf>
@@ -94,6 +95,14 @@ VdbReader::VdbReader(const std::string& path, const ReaderOptions& opts, Shape s
     unsigned char magic[8] = {};
     if (input.readSome(0, magic, 8) != 8 || std::memcmp(magic, "\x20\x42\x44\x56\0\0\0\0", 8) != 0)
         throw Error("'" + path + "' is not an OpenVDB file (bad magic number)");
+    // A format newer than this OpenVDB's (or a damaged version word) makes OpenVDB print its own warning and read
+    // on; refuse it here in one line instead.
+    std::uint32_t format = 0;
+    if (input.readSome(8, &format, 4) != 4)
+        throw Error("cannot read '" + path + "': it ends inside what OpenVDB expects to read (truncated or damaged)");
+    if (format > openvdb::OPENVDB_FILE_VERSION)
+        throw Error("'" + path + "' has OpenVDB file format " + std::to_string(format) + ", newer than the " +
+                    std::to_string(openvdb::OPENVDB_FILE_VERSION) + " this build reads (or a damaged header)");
     // OpenVDB's reader does not check its stream after each read: past the end of a damaged file it loops on the
     // last size word it read (a metadata count gone wild kept it allocating for minutes). A stream that throws on
     // the first failed read stops it there. io::Stream reads every grid eagerly (delayed loading hangs or faults on

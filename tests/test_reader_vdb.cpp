@@ -110,6 +110,12 @@ TEST_CASE("OpenVDB Vec3 grids", "[readers]") {
             REQUIRE(got.data == g.data);
         }
         REQUIRE(refused > 10);
+        // A version word beyond this OpenVDB's (the fuzzer's finding: OpenVDB warned on stderr and read on).
+        std::string newer = bytes;
+        const std::uint32_t format = 65760;
+        std::memcpy(&newer[8], &format, 4);
+        writeBytes(dir.file("newer.vdb"), newer);
+        REQUIRE_THROWS_WITH(pv::openVolume(dir.file("newer.vdb"), o), Contains("OpenVDB file format 65760, newer than"));
         writeBytes(dir.file("fake.vdb"), "not a vdb at all");
         REQUIRE_THROWS_WITH(pv::openVolume(dir.file("fake.vdb"), o), Contains("not an OpenVDB file"));
     }
