@@ -5,6 +5,8 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -30,34 +32,40 @@ int main(int argc, char** argv) {
     app.add_option("--repeat", repeat, "runs per radius (the median is kept)")->capture_default_str();
     CLI11_PARSE(app, argc, argv);
 
-    const pvtest::TurningVortex f;
-    const pv::Dims d{n, n, n};
-    if (!seriesDir.empty()) {
-        for (int k = 0; k < steps; ++k) pv::writeNrrd(seriesDir + "/turning-" + std::to_string(k) + ".nhdr", f.sample(k * dt, d));
-        std::fprintf(stderr, "wrote %d snapshots of %d^3 to %s, t = 0 .. %g\n", steps, n, seriesDir.c_str(), (steps - 1) * dt);
-        return 0;
-    }
-    const pv::Grid v = f.sample(0.5, d), vt = f.sampleRate(0.5, d);
-    const double nodes = double(v.lattice.nodeCount());
+    try {
+        const pvtest::TurningVortex f;
+        const pv::Dims d{n, n, n};
+        if (!seriesDir.empty()) {
+            std::filesystem::create_directories(seriesDir);
+            for (int k = 0; k < steps; ++k) pv::writeNrrd(seriesDir + "/turning-" + std::to_string(k) + ".nhdr", f.sample(k * dt, d));
+            std::fprintf(stderr, "wrote %d snapshots of %d^3 to %s, t = 0 .. %g\n", steps, n, seriesDir.c_str(), (steps - 1) * dt);
+            return 0;
+        }
+        const pv::Grid v = f.sample(0.5, d), vt = f.sampleRate(0.5, d);
+        const double nodes = double(v.lattice.nodeCount());
 
-    pvbench::StreamedObject out;
-    out.member("benchmark", "observer");
-    out.member("machine", pvbench::machineJson());
-    out.member("dims", pvbench::dims3(d));
-    out.beginArray("observer");
-    for (int r : radii) {
-        const double s = pvbench::medianSeconds(repeat, [&] { (void)pv::observeOptimal(v, vt, r); });
-        pvbench::Json row;
-        row["radius"] = r;
-        row["seconds"] = pvbench::num(s, "%.4g");
-        row["ns_per_node"] = pvbench::num(s / nodes * 1e9, "%.4g");
-        out.element(row);
-        std::fprintf(stderr, "R = %2d: %.3f s, %.0f ns per node\n", r, s, s / nodes * 1e9);
+        pvbench::StreamedObject out;
+        out.member("benchmark", "observer");
+        out.member("machine", pvbench::machineJson());
+        out.member("dims", pvbench::dims3(d));
+        out.beginArray("observer");
+        for (int r : radii) {
+            const double s = pvbench::medianSeconds(repeat, [&] { (void)pv::observeOptimal(v, vt, r); });
+            pvbench::Json row;
+            row["radius"] = r;
+            row["seconds"] = pvbench::num(s, "%.4g");
+            row["ns_per_node"] = pvbench::num(s / nodes * 1e9, "%.4g");
+            out.element(row);
+            std::fprintf(stderr, "R = %2d: %.3f s, %.0f ns per node\n", r, s, s / nodes * 1e9);
+        }
+        out.endArray();
+        const double lt = pvbench::medianSeconds(repeat, [&] { (void)pv::liutexPair(v); });
+        out.member("liutex_ns_per_node", pvbench::num(lt / nodes * 1e9, "%.4g"));
+        std::fprintf(stderr, "liutex: %.3f s, %.0f ns per node\n", lt, lt / nodes * 1e9);
+        out.finish();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "pvcast-bench-observer: %s\n", e.what());
+        return 1;
     }
-    out.endArray();
-    const double lt = pvbench::medianSeconds(repeat, [&] { (void)pv::liutexPair(v); });
-    out.member("liutex_ns_per_node", pvbench::num(lt / nodes * 1e9, "%.4g"));
-    std::fprintf(stderr, "liutex: %.3f s, %.0f ns per node\n", lt, lt / nodes * 1e9);
-    out.finish();
     return 0;
 }

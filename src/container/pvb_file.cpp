@@ -176,7 +176,7 @@ PvbFile::PvbFile(const std::string& path) : path_(path), fd_(path) {
     if (std::memcmp(h.magic, kPvbMagic, 8) != 0) throw Error("'" + path + "' is not a .pvb container (bad magic)");
     if (h.version != kPvbVersion || h.headerBytes != sizeof(PvbHeader))
         throw Error("'" + path + "' is a .pvb container of version " + std::to_string(h.version) + "; this pvcast reads version " +
-                    std::to_string(kPvbVersion));
+                    std::to_string(kPvbVersion) + (h.version < kPvbVersion ? " (convert its input again)" : ""));
     if (h.headerCrc != headerChecksum(h)) throw Error(corrupt + "header checksum mismatch");
     // Sections must lie inside the file, in the writer's order, before anything is allocated from their sizes.
     auto inside = [&](std::uint64_t off, std::uint64_t size) { return off <= fileSize_ && size <= fileSize_ - off; };
