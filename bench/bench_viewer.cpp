@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <stdexcept>
 
 #include "converter/convert.h"
 #include "converter/generator_reader.h"
@@ -33,6 +34,7 @@ struct Options {
     double orbitDegrees = 60;
     std::string backend = "vulkan", device = "llvmpipe";
     std::string cylinder;        // a cylinder .pvb (./run dataset cylinder); skipped when empty
+    std::vector<std::string> containers;  // NAME=FILE.pvb: more real-data rows (a TGV step, any container)
     int pagedDims = 512;         // tornado converted at this size and paged under pagedBudget (0: skip)
     double pagedBudget = 64;     // MiB
     std::string viewer;          // the pvcast binary: also time the viewer's own frames under xvfb-run
@@ -43,6 +45,14 @@ struct Case {
     pv::InputOptions in;
     double budget = 0;  // --vram-budget MiB (0: the default)
 };
+
+// The machine's 1-minute load average (these machines are shared: every row records the load it ran under).
+double loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    double l = -1;
+    in >> l;
+    return l;
+}
 
 double median(std::vector<double> v) {
     std::sort(v.begin(), v.end());
@@ -173,6 +183,7 @@ int main(int argc, char** argv) {
     app.add_option("--backend", o.backend, "vulkan or cpu")->capture_default_str();
     app.add_option("--device", o.device, "Vulkan device index or name part")->capture_default_str();
     app.add_option("--cylinder", o.cylinder, "the Gerris cylinder container (./run dataset cylinder)");
+    app.add_option("--container", o.containers, "NAME=FILE.pvb: a real-data row (repeatable), e.g. a TGV step");
     app.add_option("--paged-dims", o.pagedDims, "tornado at this size, paged (0: skip)")->capture_default_str();
     app.add_option("--paged-budget", o.pagedBudget, "--vram-budget MiB of the paged case")->capture_default_str();
     app.add_option("--viewer", o.viewer, "the pvcast binary: also run `pvcast view` under xvfb-run");
@@ -194,6 +205,13 @@ int main(int argc, char** argv) {
                                                                                   return in;
                                                                               }()});
         else skipped.push_back("cylinder: no container given (--cylinder; ./run dataset cylinder makes one)");
+        for (const std::string& spec : o.containers) {
+            const std::size_t eq = spec.find('=');
+            if (eq == std::string::npos || eq == 0) throw std::runtime_error("--container wants NAME=FILE, got '" + spec + "'");
+            Case c{spec.substr(0, eq), {}};
+            c.in.input = spec.substr(eq + 1);
+            cases.push_back(c);
+        }
         if (o.pagedDims > 0) {
             const std::string path = (dir / "tornado-paged.pvb").string();
             const int n = o.pagedDims;
@@ -210,8 +228,10 @@ int main(int argc, char** argv) {
             json row;
             row["case"] = c.name;
             row["vram_budget_mib"] = c.budget;
+            row["load_before"] = loadAverage();
             row["frame_api"] = measureFrames(o, c, device, driver);
             if (!o.viewer.empty()) row["viewer"] = measureViewer(o, c, dir);
+            row["load_after"] = loadAverage();
             rows.push_back(row);
         }
         fs::remove_all(dir);

@@ -54,42 +54,63 @@ PV_INLINE pv_cr_axis pv_cr_axis_weights(int c, int n, float t) {
     return a;
 }
 
-// v, w (times w_unit) and their derivatives (per world unit through inv_spacing) at local coordinates t of cell c of
-// a lattice with `dims` nodes, by tricubic Catmull-Rom; false where a source lacks one of the 8 cells. t may leave
-// [0, 1] a little: the cell's polynomial continues smoothly (the explicit extraction polishes in one face's cell).
-PV_INLINE bool pv_cubic_sample_cell(pv_field_t field, ivec3 dims, ivec3 c, vec3 t, vec3 inv_spacing, float w_unit,
-                                    PV_OUT(pv_sample) s) {
+// The stencil's cell q (0..7): bit 0 picks the upper neighbour along x, bit 1 along y, bit 2 along z.
+PV_INLINE ivec3 pv_cubic_cell(pv_cr_axis ax, pv_cr_axis ay, pv_cr_axis az, int q) {
+    return ivec3((q & 1) != 0 ? ax.hi : ax.lo, (q & 2) != 0 ? ay.hi : ay.lo, (q & 4) != 0 ? az.hi : az.lo);
+}
+
+PV_INLINE void pv_sample_clear(PV_OUT(pv_sample) s) {
     s.v = vec3(0.0f);
     s.w = vec3(0.0f);
     for (int i = 0; i < 3; ++i) { s.dv[i] = vec3(0.0f); s.dw[i] = vec3(0.0f); }
-    pv_cr_axis ax = pv_cr_axis_weights(c.x, dims.x, t.x);
-    pv_cr_axis ay = pv_cr_axis_weights(c.y, dims.y, t.y);
-    pv_cr_axis az = pv_cr_axis_weights(c.z, dims.z, t.z);
-    for (int q = 0; q < 8; ++q) {
-        int qx = q & 1, qy = (q >> 1) & 1, qz = (q >> 2) & 1;
-        pv_cell cd = pv_load_cell(field, ivec3(qx != 0 ? ax.hi : ax.lo, qy != 0 ? ay.hi : ay.lo, qz != 0 ? az.hi : az.lo));
-        if (cd.ok == 0 || !pv_cell_fluid(cd)) return false;
-        float wx0 = ax.w[2 * qx], wx1 = ax.w[2 * qx + 1], dx0 = ax.dw[2 * qx], dx1 = ax.dw[2 * qx + 1];
-        // The cell's 4 rows along x first (corner n and n + 1), then each row into the sums: half the products.
-        for (int n = 0; n < 8; n += 2) {
-            int iy = 2 * qy + ((n >> 1) & 1), iz = 2 * qz + ((n >> 2) & 1);
-            float wy = ay.w[iy], wz = az.w[iz];
-            float yz = wy * wz, dyz = ay.dw[iy] * wz, ydz = wy * az.dw[iz];
-            vec3 rv = cd.v[n] * wx0 + cd.v[n + 1] * wx1, rdv = cd.v[n] * dx0 + cd.v[n + 1] * dx1;
-            vec3 rw = cd.w[n] * wx0 + cd.w[n + 1] * wx1, rdw = cd.w[n] * dx0 + cd.w[n + 1] * dx1;
-            s.v += rv * yz;
-            s.w += rw * yz;
-            s.dv[0] += rdv * yz; s.dw[0] += rdw * yz;
-            s.dv[1] += rv * dyz; s.dw[1] += rw * dyz;
-            s.dv[2] += rv * ydz; s.dw[2] += rw * ydz;
-        }
+}
+
+// Adds the weighted corners of the stencil's cell q (loaded into cd) to the sums in s. The Newton descent calls it
+// from the loop that also loads its trilinear cells (pv_newton_from), so lavapipe runs the 8 stencil loads only on
+// passes where some lane polishes.
+PV_INLINE void pv_cubic_add(pv_cell cd, pv_cr_axis ax, pv_cr_axis ay, pv_cr_axis az, int q, PV_INOUT(pv_sample) s) {
+    int qx = q & 1, qy = (q >> 1) & 1, qz = (q >> 2) & 1;
+    float wx0 = ax.w[2 * qx], wx1 = ax.w[2 * qx + 1], dx0 = ax.dw[2 * qx], dx1 = ax.dw[2 * qx + 1];
+    // The cell's 4 rows along x first (corner n and n + 1), then each row into the sums: half the products.
+    for (int n = 0; n < 8; n += 2) {
+        int iy = 2 * qy + ((n >> 1) & 1), iz = 2 * qz + ((n >> 2) & 1);
+        float wy = ay.w[iy], wz = az.w[iz];
+        float yz = wy * wz, dyz = ay.dw[iy] * wz, ydz = wy * az.dw[iz];
+        vec3 rv = cd.v[n] * wx0 + cd.v[n + 1] * wx1, rdv = cd.v[n] * dx0 + cd.v[n + 1] * dx1;
+        vec3 rw = cd.w[n] * wx0 + cd.w[n + 1] * wx1, rdw = cd.w[n] * dx0 + cd.w[n + 1] * dx1;
+        s.v += rv * yz;
+        s.w += rw * yz;
+        s.dv[0] += rdv * yz; s.dw[0] += rdw * yz;
+        s.dv[1] += rv * dyz; s.dw[1] += rw * dyz;
+        s.dv[2] += rv * ydz; s.dw[2] += rw * ydz;
     }
+}
+
+// The sums into v, w (times w_unit) and derivatives per world unit.
+PV_INLINE void pv_cubic_finish(vec3 inv_spacing, float w_unit, PV_INOUT(pv_sample) s) {
     // w_unit is a power of two, so scaling the sums is the same as scaling every node first.
     s.w *= w_unit;
     for (int i = 0; i < 3; ++i) {
         s.dv[i] *= inv_spacing[i];
         s.dw[i] *= inv_spacing[i] * w_unit;
     }
+}
+
+// v, w (times w_unit) and their derivatives (per world unit through inv_spacing) at local coordinates t of cell c of
+// a lattice with `dims` nodes, by tricubic Catmull-Rom; false where a source lacks one of the 8 cells. t may leave
+// [0, 1] a little: the cell's polynomial continues smoothly (the explicit extraction polishes in one face's cell).
+PV_INLINE bool pv_cubic_sample_cell(pv_field_t field, ivec3 dims, ivec3 c, vec3 t, vec3 inv_spacing, float w_unit,
+                                    PV_OUT(pv_sample) s) {
+    pv_sample_clear(s);
+    pv_cr_axis ax = pv_cr_axis_weights(c.x, dims.x, t.x);
+    pv_cr_axis ay = pv_cr_axis_weights(c.y, dims.y, t.y);
+    pv_cr_axis az = pv_cr_axis_weights(c.z, dims.z, t.z);
+    for (int q = 0; q < 8; ++q) {
+        pv_cell cd = pv_load_cell(field, pv_cubic_cell(ax, ay, az, q));
+        if (cd.ok == 0 || !pv_cell_fluid(cd)) return false;
+        pv_cubic_add(cd, ax, ay, az, q, s);
+    }
+    pv_cubic_finish(inv_spacing, w_unit, s);
     return true;
 }
 

@@ -392,25 +392,6 @@ struct pv_root {
     int converged;     // 1 when |f| <= accept and the Newton step left is under PV_ROOT_SETTLED voxel (pv_newton_from)
 };
 
-// Evaluates v, w and grad f at x, reusing `cell_data` when x stays in the cell already loaded.
-// The loaded cell's w is scaled by w_unit (pv_newton_params).
-PV_INLINE bool pv_eval(pv_field_t field, pv_grid g, vec3 x, float w_unit, PV_INOUT(ivec3) cell,
-                       PV_INOUT(pv_cell) cell_data, PV_OUT(pv_sample) s, PV_OUT(pv_fgrad) d) {
-    ivec3 c;
-    vec3 t;
-    if (!pv_locate_near(g, x, c, t)) return false;
-    if (c != cell) {
-        cell = c;
-        cell_data = pv_load_cell(field, c);
-        for (int n = 0; n < 8; ++n) cell_data.w[n] *= w_unit;
-        if (cell_data.ok != 0 && !pv_cell_fluid(cell_data)) cell_data.ok = 0;
-    }
-    if (cell_data.ok == 0) return false;
-    s = pv_trilinear(cell_data, t, g.inv_spacing);
-    d = pv_cross_jacobian(s);
-    return true;
-}
-
 // The minimum-norm Newton step on the best pair of components, or the single-equation step when the pair's
 // Gram determinant vanishes (the case v3 = w3 = 0, where f1 and f2 vanish identically).
 PV_INLINE vec3 pv_newton_step(pv_fgrad d) {
@@ -498,7 +479,7 @@ PV_INLINE bool pv_settled(pv_fgrad d, pv_grid g) {
 // reads one node beyond each point it evaluates: the host keeps the wander bound a voxel inside the container's halo
 // for it and pages in the reach with that voxel added (descentWander and descentReach, container/halo.h).
 //
-// Every evaluation (the seed, each trial step, the final root) goes through the one pv_eval call of a single
+// Every evaluation (the seed, each trial step, the final root, the polish) goes through the one cell load of a single
 // flat loop: lavapipe runs each call site's cell load (48 reads) once per pass whether or not any lane needs it,
 // and GPU lanes at different iterations stay in step.
 PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params np, vec3 x0, vec3 anchor) {
@@ -520,15 +501,42 @@ PV_INLINE pv_root pv_newton_from(pv_field_t field, pv_grid g, pv_newton_params n
     // trilinear root); 4: a cubic trial step
     int phase = 0;
     while (true) {
-        pv_sample sn;
-        pv_fgrad dn;
-        bool ok;
-        if (phase >= 3) {
-            ok = length(xn - anchor) <= np.max_wander && pv_cubic_sample(field, g, xn, np.w_unit, sn);
-            dn = pv_cross_jacobian(sn);
-        } else {
-            ok = length(xn - anchor) <= np.max_wander && pv_eval(field, g, xn, np.w_unit, cell, cd, sn, dn);
+        // v, w and grad f at xn: on the trilinear cell (loaded again only when xn left it; its w scaled by w_unit) or,
+        // polishing, on the cubic stencil of 8 cells. Both load through the one call of one loop, which runs once
+        // per pass when no lane polishes: lavapipe, which skips no branch, ran the stencil's 8 loads on every
+        // trilinear step as well, and most descents never polish.
+        bool polish = phase >= 3;
+        ivec3 c = ivec3(0);
+        vec3 t = vec3(0.0f);
+        bool ok = length(xn - anchor) <= np.max_wander && pv_locate_near(g, xn, c, t);
+        pv_cr_axis ax, ay, az;
+        if (polish) {
+            ax = pv_cr_axis_weights(c.x, g.dims.x, t.x);
+            ay = pv_cr_axis_weights(c.y, g.dims.y, t.y);
+            az = pv_cr_axis_weights(c.z, g.dims.z, t.z);
         }
+        pv_sample sn;
+        pv_sample_clear(sn);
+        int loads = !ok ? 0 : (polish ? 8 : (c != cell ? 1 : 0));
+        for (int q = 0; q < loads; ++q) {
+            pv_cell lc = pv_load_cell(field, polish ? pv_cubic_cell(ax, ay, az, q) : c);
+            if (polish) {
+                if (lc.ok == 0 || !pv_cell_fluid(lc)) { ok = false; break; }
+                pv_cubic_add(lc, ax, ay, az, q, sn);
+            } else {
+                cell = c;
+                cd = lc;
+                for (int n = 0; n < 8; ++n) cd.w[n] *= np.w_unit;
+                if (cd.ok != 0 && !pv_cell_fluid(cd)) cd.ok = 0;
+            }
+        }
+        if (polish) {
+            pv_cubic_finish(g.inv_spacing, np.w_unit, sn);
+        } else {
+            ok = ok && cd.ok != 0;
+            if (ok) sn = pv_trilinear(cd, t, g.inv_spacing);
+        }
+        pv_fgrad dn = pv_cross_jacobian(sn);
         if (phase == 2) {
             // A small |f| alone is no PV point: where |v| or |w| is tiny (the far field of the Borromean tubes, the
             // calm regions of the tornado where a = Jv almost vanishes) f is small although v and w are not parallel.
