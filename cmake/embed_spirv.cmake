@@ -3,20 +3,9 @@
 file(READ ${SPV} hex HEX)
 string(LENGTH "${hex}" len)
 math(EXPR words "${len} / 8")
-set(body "")
-set(i 0)
-while(i LESS len)
-  # SPIR-V is little-endian 32-bit words: reverse the byte order of each group of four.
-  string(SUBSTRING "${hex}" ${i} 8 w)
-  string(SUBSTRING "${w}" 6 2 b0)
-  string(SUBSTRING "${w}" 4 2 b1)
-  string(SUBSTRING "${w}" 2 2 b2)
-  string(SUBSTRING "${w}" 0 2 b3)
-  string(APPEND body "0x${b0}${b1}${b2}${b3}u,")
-  math(EXPR i "${i} + 8")
-  math(EXPR col "${i} % 96")
-  if(col EQUAL 0)
-    string(APPEND body "\n")
-  endif()
-endwhile()
+# SPIR-V is little-endian 32-bit words: twelve words a line, each with its four bytes reversed. Two
+# regular expressions over the whole text: a loop of string(SUBSTRING) copies the text once per word, which took
+# minutes for a 200 KB shader.
+string(REGEX REPLACE "(................................................................................................)" "\\1\n" hex "${hex}")
+string(REGEX REPLACE "([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])" "0x\\4\\3\\2\\1u," body "${hex}")
 file(WRITE ${OUT} "// Generated from ${SPV}; do not edit.\n#include <cstddef>\n#include <cstdint>\nnamespace pv {\nextern const std::uint32_t ${NAME}[] = {\n${body}\n};\nextern const std::size_t ${NAME}_words = ${words};\n}\n")
