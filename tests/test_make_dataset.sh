@@ -2,15 +2,7 @@
 # The data set scripts (cylinder, and the sphere through the same datasets/gerris_run.sh) refuse bad options with one line and exit 2, before it simulates anything.
 set -uo pipefail
 script="$(dirname "$0")/../datasets/cylinder/make_dataset.sh"
-fail=0
-expect() {  # expect MESSAGE ARGS...: exit 2, one line on stderr containing MESSAGE
-  local want="$1"; shift
-  local err rc
-  err="$(PVCAST=/nonexistent "$script" "$@" 2>&1 >/dev/null)"; rc=$?
-  if [ "$rc" -ne 2 ] || [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ] || [[ "$err" != *"$want"* ]]; then
-    echo "FAIL: make_dataset.sh $* -> exit $rc: $err (wanted exit 2 and '$want')"; fail=1
-  fi
-}
+source "$(dirname "$0")/dataset_expect.sh"
 expect "--level must match [4-8]" --level 99
 expect "--level must match [4-8]" --level 2
 expect "--level must match [4-8]" --level x

@@ -3,15 +3,7 @@
 # exit 2, before it simulates anything.
 set -uo pipefail
 script="$(dirname "$0")/../datasets/tgv/make_dataset.sh"
-fail=0
-expect() {  # expect MESSAGE ARGS...: exit 2, one line on stderr containing MESSAGE
-  local want="$1"; shift
-  local err rc
-  err="$(PVCAST=/nonexistent "$script" "$@" 2>&1 >/dev/null)"; rc=$?
-  if [ "$rc" -ne 2 ] || [ "$(printf '%s\n' "$err" | wc -l)" -ne 1 ] || [[ "$err" != *"$want"* ]]; then
-    echo "FAIL: make_dataset.sh $* -> exit $rc: $err (wanted exit 2 and '$want')"; fail=1
-  fi
-}
+source "$(dirname "$0")/dataset_expect.sh"
 expect "--samples must be an even number" --samples 127
 expect "--samples must be an even number" --samples 4
 expect "--samples needs a value" --samples
