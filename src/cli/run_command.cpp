@@ -20,6 +20,7 @@
 #include "core/json.h"
 #include "core/line_stats.h"
 #include "core/output_formats.h"
+#include "core/printable.h"
 #include "core/progress.h"
 #include "core/vtk_write.h"
 #include "input/convert_input.h"
@@ -44,12 +45,6 @@ void say(const Command& c, const std::string& line) {
 
 void verbose(const Command& c, const std::string& line) {
     if (c.verbose && !c.quiet) std::fprintf(stderr, "%s\n", line.c_str());
-}
-
-std::string fmt(const char* f, double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, x);
-    return buf;
 }
 
 int runGenerate(const Command& c) {
@@ -80,15 +75,15 @@ int runConvertSeries(const Command& c, ConvertOptions o) {
     const SeriesConvertStats st = convertSeries(frames, readerOptions(c.in), c.output, o,
                                                 [&](std::size_t k, const ConvertStats& cs, bool reused) {
         const std::string head = "step " + std::to_string(k + 1) + "/" + std::to_string(frames.paths.size()) + " (t = " +
-                                 fmt("%g", frames.axis.times()[k]) + "): ";
+                                 formatted("%g", frames.axis.times()[k]) + "): ";
         if (reused) say(c, head + "kept (converted before from the same snapshots)");
         else
-            say(c, head + std::to_string(cs.leaves) + " bricks, " + fmt("%.4f", cs.activeFraction) + " of cells active, " +
-                       fmt("%.2f s", cs.totalSeconds) + " (" + fmt("%.0f MB/s", cs.inputBytes / 1e6 / cs.totalSeconds) + ")");
+            say(c, head + std::to_string(cs.leaves) + " bricks, " + formatted("%.4f", cs.activeFraction) + " of cells active, " +
+                       formatted("%.2f s", cs.totalSeconds) + " (" + formatted("%.0f MB/s", cs.inputBytes / 1e6 / cs.totalSeconds) + ")");
     });
     say(c, "wrote " + std::to_string(st.steps) + " steps (" + std::to_string(st.converted) + " converted, " +
-               std::to_string(st.reused) + " kept; " + fmt("%.1f MB", double(st.bytes) / 1e6) + ") in " +
-               fmt("%.1f s", st.seconds) + "; index " + c.output);
+               std::to_string(st.reused) + " kept; " + formatted("%.1f MB", double(st.bytes) / 1e6) + ") in " +
+               formatted("%.1f s", st.seconds) + "; index " + c.output);
     return 0;
 }
 
@@ -105,15 +100,15 @@ int runConvert(const Command& c) {
         if (transformsPair(c.in))
             throw Error("-o: --observer and --w liutex make a pair of their own, which only a .pvb container keeps");
         const double t = writeVelocitySnapshot(inputFactory(c.in, c.timeSeries), c.in.input, c.output);
-        say(c, "wrote the velocity of " + c.in.input + (std::isnan(t) ? std::string() : " (t = " + fmt("%g", t) + ")") +
+        say(c, "wrote the velocity of " + c.in.input + (std::isnan(t) ? std::string() : " (t = " + formatted("%g", t) + ")") +
                    " to " + c.output);
         return 0;
     }
     ConvertStats st = convertToPvb(src.openV, c.output, o);
     if (st.nonFinite) verbose(c, "replaced " + std::to_string(st.nonFinite) + " NaN/Inf values by 0");
-    verbose(c, "read " + fmt("%.2f s", st.readSeconds) + ", derive " + fmt("%.2f s", st.deriveSeconds) + ", mask " +
-                   fmt("%.2f s", st.maskSeconds) + ", compress " + fmt("%.2f s", st.compressSeconds) + ", total " +
-                   fmt("%.2f s", st.totalSeconds) + " (" + fmt("%.0f MB/s", st.inputBytes / 1e6 / st.totalSeconds) + ")");
+    verbose(c, "read " + formatted("%.2f s", st.readSeconds) + ", derive " + formatted("%.2f s", st.deriveSeconds) + ", mask " +
+                   formatted("%.2f s", st.maskSeconds) + ", compress " + formatted("%.2f s", st.compressSeconds) + ", total " +
+                   formatted("%.2f s", st.totalSeconds) + " (" + formatted("%.0f MB/s", st.inputBytes / 1e6 / st.totalSeconds) + ")");
     if (!c.exportNanoVdb.empty()) {
         PvbFile f(c.output);
         exportNanoVdb(
@@ -127,7 +122,7 @@ int runConvert(const Command& c) {
         say(c, "wrote NanoVDB grids v, w, mask, vorticity, swirl to " + c.exportNanoVdb);
     }
     say(c, "wrote " + std::to_string(st.leaves) + " bricks (" + std::to_string(st.activeLeaves) + " with active cells, " +
-               fmt("%.4f", st.activeFraction) + " of cells active) to " + c.output);
+               formatted("%.4f", st.activeFraction) + " of cells active) to " + c.output);
     return 0;
 }
 
@@ -152,7 +147,7 @@ int runExtractAllTimes(const Command& c, const LineOptions& o) {
         lines += r.lines.size();
         for (const PolyLine& l : r.lines) tracks = std::max(tracks, l.track + 1);
         ++steps;
-        say(c, "step " + std::to_string(k + 1) + " (t = " + fmt("%g", t) + "): " + lineSummary(r.lines) + ", " +
+        say(c, "step " + std::to_string(k + 1) + " (t = " + formatted("%g", t) + "): " + lineSummary(r.lines) + ", " +
                    std::to_string(continued) + " continuing a line of the step before, to " + file);
     });
     Json j;
@@ -172,7 +167,7 @@ int runExtract(const Command& c) {
     ExtractResult r = extractInput(c.in, c.timeSeries, o);
     for (const std::string& n : r.notes)
         if (!c.quiet) std::fprintf(stderr, "pvcast: note: %s\n", n.c_str());
-    verbose(c, "extract: " + fmt("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +
+    verbose(c, "extract: " + formatted("%.3f s", since(t0)) + ", " + std::to_string(r.facesKept) + " of " +
                    std::to_string(r.facesTested) + " faces kept, " + std::to_string(r.facePoints) + " face points");
     writeLines(c.output, r);
     say(c, "wrote " + lineSummary(r.lines) + " to " + c.output);
@@ -181,17 +176,17 @@ int runExtract(const Command& c) {
 
 void reportFrame(const Command& c, const FrameStats& st) {
     const std::string backend = st.backend == "cpu" ? "cpu, " + std::to_string(st.threads) + " threads" : st.backend;
-    verbose(c, "render (" + backend + "): " + fmt("%.3f s", st.work.seconds) + ", " + std::to_string(st.work.samples) +
+    verbose(c, "render (" + backend + "): " + formatted("%.3f s", st.work.seconds) + ", " + std::to_string(st.work.samples) +
                    " samples, " + std::to_string(st.work.seeds) + " Newton seeds, " + std::to_string(st.work.hits) + " tube hits");
     const PagingStats& ps = st.paging;
     if (!ps.paged) return;
     verbose(c, "paging: " + std::to_string(ps.passes) + " passes, " + std::to_string(ps.requested) + " bricks requested, " +
                    std::to_string(ps.loaded) + " loaded (" + std::to_string(ps.distinct) + " distinct, reload factor " +
-                   fmt("%.3f", ps.reloadFactor()) + ", " + std::to_string(ps.cacheHits) + " from the host cache)");
-    verbose(c, "paging: " + fmt("%.1f MiB", double(ps.bytesDecoded) / (1 << 20)) + " decoded, " +
-                   fmt("%.1f MiB", double(ps.bytesUploaded) / (1 << 20)) + " uploaded; decode " +
-                   fmt("%.3f s", ps.decodeSeconds) + ", upload " + fmt("%.3f s", ps.uploadSeconds) + ", dispatch " +
-                   fmt("%.3f s", ps.dispatchSeconds));
+                   formatted("%.3f", ps.reloadFactor()) + ", " + std::to_string(ps.cacheHits) + " from the host cache)");
+    verbose(c, "paging: " + formatted("%.1f MiB", double(ps.bytesDecoded) / (1 << 20)) + " decoded, " +
+                   formatted("%.1f MiB", double(ps.bytesUploaded) / (1 << 20)) + " uploaded; decode " +
+                   formatted("%.3f s", ps.decodeSeconds) + ", upload " + formatted("%.3f s", ps.uploadSeconds) + ", dispatch " +
+                   formatted("%.3f s", ps.dispatchSeconds));
 }
 
 // What --stats-json gets: the frame's work counters, the memory plan and the paging figures.

@@ -16,6 +16,7 @@
 #include "container/mask_check.h"
 #include "core/error.h"
 #include "core/files.h"
+#include "core/printable.h"
 
 namespace pv {
 
@@ -125,12 +126,6 @@ bool isPvbFile(const std::string& path) {
 
 namespace {
 
-std::string number(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
-}
-
 // The header's geometry and scales: finite, positive where they must be, and representable as the floats the
 // kernel computes in. Returns what is wrong, or an empty string.
 std::string headerProblem(const PvbHeader& h, const Lattice& L) {
@@ -139,7 +134,7 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
         if (h.dims[a] < 2) return "its dims must be at least 2 per axis";
         nodes *= double(h.dims[a]);
         if (!(std::isfinite(h.spacing[a]) && h.spacing[a] >= 1e-30 && h.spacing[a] <= 1e30))
-            return "its spacing " + number(h.spacing[a]) + " is not a positive float";
+            return "its spacing " + formatted("%g", h.spacing[a]) + " is not a positive float";
         if (!(std::abs(h.origin[a]) <= 1e30 && std::abs(L.upper()[a]) <= 1e30)) return "its bounding box is not finite";
     }
     if (nodes > double(std::uint64_t(1) << 48)) return "its dims describe more than 2^48 nodes";
@@ -147,18 +142,18 @@ std::string headerProblem(const PvbHeader& h, const Lattice& L) {
     for (int a = 0; a < 3; ++a) diagonal += std::pow((h.dims[a] - 1) * h.spacing[a], 2);
     diagonal = std::sqrt(diagonal);
     if (!(std::isfinite(h.radius) && h.radius > 0 && h.radius <= diagonal))
-        return "its mask radius " + number(h.radius) + " is not between 0 and the domain's diagonal " + number(diagonal);
+        return "its mask radius " + formatted("%g", h.radius) + " is not between 0 and the domain's diagonal " + formatted("%g", diagonal);
     const double wander = newtonWander(h.radius, L);
     if (!(std::abs(h.wander - wander) <= 1e-9 * wander))
-        return "its halo was sized for a wander of " + number(h.wander) + ", not the " + number(wander) + " its radius implies";
-    if (!(std::isfinite(h.fScale) && h.fScale > 0 && h.fScale < 1e30)) return "its residual scale " + number(h.fScale) + " is not positive";
+        return "its halo was sized for a wander of " + formatted("%g", h.wander) + ", not the " + formatted("%g", wander) + " its radius implies";
+    if (!(std::isfinite(h.fScale) && h.fScale > 0 && h.fScale < 1e30)) return "its residual scale " + formatted("%g", h.fScale) + " is not positive";
     if (!(std::isfinite(h.contextMax) && h.contextMax > 0 && h.contextMax < 1e30))
-        return "its context maximum " + number(h.contextMax) + " is not positive";
+        return "its context maximum " + formatted("%g", h.contextMax) + " is not positive";
     if (h.wKind < 0 || h.wKind > 3) return "its w kind " + std::to_string(h.wKind) + " is unknown";
     for (const double u : {h.vUnit, h.wUnit}) {
         int e = 0;
         if (!(std::isfinite(u) && u > 0 && std::frexp(u, &e) == 0.5))
-            return std::string(u == h.vUnit ? "its v unit " : "its w unit ") + number(u) + " is not a power of two";
+            return std::string(u == h.vUnit ? "its v unit " : "its w unit ") + formatted("%g", u) + " is not a power of two";
     }
     return "";
 }

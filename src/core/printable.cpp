@@ -65,4 +65,10 @@ std::string shown(const std::string& s, std::size_t maxChars) {
     return printable(s.substr(0, cut)) + "...";
 }
 
+std::string formatted(const char* f, double x) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, f, x);
+    return buf;
+}
+
 }  // namespace pv

@@ -1,4 +1,5 @@
-// Making untrusted text safe for a terminal: a file's bytes quoted in an error must not drive the user's terminal.
+// Text for messages: untrusted bytes made safe for a terminal (a file's bytes quoted in an error must not drive the
+// user's terminal), and numbers printed by one printf format.
 #pragma once
 #include <cstddef>
 #include <string>
@@ -13,5 +14,8 @@ std::string printable(const std::string& s);
 
 // File content quoted in a message: printable(), cut to at most `maxChars` input bytes with "..." after the cut.
 std::string shown(const std::string& s, std::size_t maxChars = 60);
+
+// `x` printed with the printf format `f` (one double conversion, such as "%g" or "%.3f s").
+std::string formatted(const char* f, double x);
 
 }  // namespace pv

@@ -5,26 +5,17 @@
 #include <cstdio>
 
 #include "core/error.h"
+#include "core/printable.h"
 
 namespace pv {
-
-namespace {
-
-std::string num(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
-}
-
-}  // namespace
 
 TimeAxis::TimeAxis(std::vector<double> times, const std::string& what) : times_(std::move(times)) {
     if (times_.empty()) throw Error(what + ": a time series needs at least one step");
     for (std::size_t k = 0; k < times_.size(); ++k) {
         if (!std::isfinite(times_[k])) throw Error(what + ": step " + std::to_string(k) + " has no finite time");
         if (k > 0 && !(times_[k] > times_[k - 1]))
-            throw Error(what + ": step " + std::to_string(k) + " is at t = " + num(times_[k]) + ", not after step " +
-                        std::to_string(k - 1) + " at t = " + num(times_[k - 1]));
+            throw Error(what + ": step " + std::to_string(k) + " is at t = " + formatted("%g", times_[k]) + ", not after step " +
+                        std::to_string(k - 1) + " at t = " + formatted("%g", times_[k - 1]));
     }
 }
 
@@ -32,7 +23,7 @@ std::size_t TimeAxis::nearest(double t) const {
     const double span = back() - front();
     const double slack = 1e-6 * (span > 0 ? span : std::max(1.0, std::abs(front())));
     if (!std::isfinite(t) || t < front() - slack || t > back() + slack)
-        throw Error("--time " + num(t) + " lies outside the series' " + rangeText());
+        throw Error("--time " + formatted("%g", t) + " lies outside the series' " + rangeText());
     std::size_t best = 0;
     for (std::size_t k = 1; k < times_.size(); ++k)
         if (std::abs(times_[k] - t) < std::abs(times_[best] - t)) best = k;
@@ -40,7 +31,7 @@ std::size_t TimeAxis::nearest(double t) const {
 }
 
 std::string TimeAxis::rangeText() const {
-    return "t = " + num(front()) + " .. " + num(back()) + " (" + std::to_string(size()) +
+    return "t = " + formatted("%g", front()) + " .. " + formatted("%g", back()) + " (" + std::to_string(size()) +
            (size() == 1 ? " step)" : " steps)");
 }
 

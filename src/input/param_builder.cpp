@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "core/printable.h"
 #include "render/exact_decimal.h"
 
 namespace pv {
@@ -17,12 +18,6 @@ namespace {
 std::string quoted(const std::string& text) {
     constexpr std::size_t kMax = 40;
     return text.size() <= kMax ? "'" + text + "'" : "'" + text.substr(0, kMax) + "...'";
-}
-
-std::string g(double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%g", x);
-    return buf;
 }
 
 // "a, b or c"
@@ -88,11 +83,11 @@ std::string Param::rangeText() const {
     if (loInf && hiInf) s = "finite " + noun;
     else if (hiInf && lo == 0 && loOpen) s = "positive " + noun;
     else if (hiInf && lo == 1 && integral) s = "positive " + noun;
-    else if (hiInf) s = noun + (loOpen ? " > " : " >= ") + g(lo);
-    else if (lo == 0 && loOpen) s = "positive " + noun + " up to " + g(hi);
-    else if (loOpen || hiOpen) s = noun + " between " + g(lo) + " and " + g(hi);
+    else if (hiInf) s = noun + (loOpen ? " > " : " >= ") + formatted("%g", lo);
+    else if (lo == 0 && loOpen) s = "positive " + noun + " up to " + formatted("%g", hi);
+    else if (loOpen || hiOpen) s = noun + " between " + formatted("%g", lo) + " and " + formatted("%g", hi);
     else if (integral && lo == 1 && hi >= 2147483647.0) s = "positive " + noun;
-    else s = noun + " from " + g(lo) + " to " + g(hi);
+    else s = noun + " from " + formatted("%g", lo) + " to " + formatted("%g", hi);
     if (three) s = "three " + s;
     else s = (s[0] == 'i' ? "an " : "a ") + s;
     // "a positive number of world units", but "an integer from 1 to 16384 pixels"

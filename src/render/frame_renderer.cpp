@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "core/fields.h"
 #include "core/mask.h"
+#include "core/printable.h"
 #include "core/value_histogram.h"
 #include "render/annotate.h"
 #include "render/cpu_renderer.h"
@@ -27,12 +28,6 @@
 namespace pv {
 
 namespace {
-
-std::string fmt(const char* f, double x) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, f, x);
-    return buf;
-}
 
 // An in-core frame in paging terms: every brick loaded once (by the frame that made them resident).
 PagingStats inCoreStats(const PvbFile& file, const PoolPlan& plan, bool loadedNow) {
@@ -74,8 +69,8 @@ struct FrameRenderer::Impl {
     pvk::pv_render_params lastParams{};  // the last frame's kernel block: what its annotations draw
     // What the context volume's default transfer function spans, once per renderer (-v).
     void logContext(double high, double peak) {
-        log("context: vorticity magnitude 0 .. " + fmt("%.4g", high) + " (" + fmt("%g", 100 * kContextQuantile) +
-            "% of the fluid nodes lie below; peak " + fmt("%.4g", peak) + "), --context-max sets the top");
+        log("context: vorticity magnitude 0 .. " + formatted("%.4g", high) + " (" + formatted("%g", 100 * kContextQuantile) +
+            "% of the fluid nodes lie below; peak " + formatted("%.4g", peak) + "), --context-max sets the top");
         contextLogged = true;
     }
     bool planned = false;
@@ -248,7 +243,7 @@ void FrameRenderer::Impl::selectStep(std::size_t k) {
     scene = std::move(next);
     file = scene.container;
     step = k;
-    log("step " + std::to_string(k) + " (t = " + fmt("%g", series.times.times()[k]) + ") opened in " + fmt("%.3f s", since(t)));
+    log("step " + std::to_string(k) + " (t = " + formatted("%g", series.times.times()[k]) + ") opened in " + formatted("%.3f s", since(t)));
 }
 
 const Lattice& FrameRenderer::lattice() const { return impl_->scene.lattice; }
@@ -323,7 +318,7 @@ Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubse
 Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub) {
     if (!fields) {
         fields = scene.fields();
-        log("fields: " + fmt("%.3f s", since(t0)));
+        log("fields: " + formatted("%.3f s", since(t0)));
         logContext(fields->contextHigh, fields->contextMax);
     }
     const pvk::pv_render_params p = makeRenderParams(o, *fields);
@@ -339,8 +334,8 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
         dense = std::make_unique<DenseSource>(*fields, mask.get());
         maskRadius = r;
         maskRate = p.newton.min_rate;
-        log("mask: " + fmt("%.3f s", since(t)) + ", active fraction " + fmt("%.4f", mask->activeFraction) +
-            " (before dilation " + fmt("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
+        log("mask: " + formatted("%.3f s", since(t)) + ", active fraction " + formatted("%.4f", mask->activeFraction) +
+            " (before dilation " + formatted("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
             " cells with no fluid, " + std::to_string(mask->droppedCells) + " of weak lines dropped");
     }
     st.activeFraction = mask->activeFraction;
@@ -362,7 +357,7 @@ const PvbFile& FrameRenderer::Impl::containerFor(const RenderOptions& o) {
         file = scene.convert(r, strength);
         fileRadius = r;
         fileStrength = strength;
-        log("converted for the device in " + fmt("%.3f s", since(t)));
+        log("converted for the device in " + formatted("%.3f s", since(t)));
     }
     return *file;
 }
@@ -378,7 +373,7 @@ void FrameRenderer::Impl::replan(const pvk::pv_render_params& p) {
     dropResident();
     plan = next;
     planned = true;
-    log("memory: budget " + fmt("%.1f MiB", double(budget) / (1 << 20)) + ", " +
+    log("memory: budget " + formatted("%.1f MiB", double(budget) / (1 << 20)) + ", " +
         (plan.inCore ? "every brick resident (" + std::to_string(file->leafCount()) + ")"
                      : "paging " + std::to_string(file->leafCount()) + " bricks through " + std::to_string(plan.slots) +
                            " pool slots"));
@@ -392,9 +387,9 @@ Image FrameRenderer::Impl::renderContainer(const RenderOptions& o, FrameStats& s
     RenderOptions oo = o;
     if (oo.radius <= 0) oo.radius = info.radius;
     if (oo.radius > info.radius * (1 + 1e-9))
-        throw Error("a tube radius of " + fmt("%g", oo.radius) + " exceeds the " + fmt("%g", info.radius) +
+        throw Error("a tube radius of " + formatted("%g", oo.radius) + " exceeds the " + formatted("%g", info.radius) +
                     " the container's mask was dilated by, so tubes would be cut where the mask ends; convert again with "
-                    "--radius " + fmt("%g", oo.radius));
+                    "--radius " + formatted("%g", oo.radius));
     // A container converted here for the device holds the frame's own criterion (see containerFor); a user's
     // container holds only the lines its recorded criterion kept.
     DataScales scales = dataScales(info);
