@@ -18,11 +18,46 @@ namespace {
 
 pvbench::Timing timing(const pvbench::FoundationOptions& a) { return pvbench::Timing{a.repeat, 1e30, 1.0}; }
 
+// The mask alone, stage by stage (each a median of --repeat): the face flags, the cells and dilation on given
+// flags, the dilation of the raw cells alone, and the whole mask with and without the renderer's strength
+// criterion (the table1 "filter" figure is the latter). Fields are derived before any clock starts.
+pvbench::Json maskStages(const std::string& name, const pv::FieldSet& fs, double radius, float minRate,
+                         const pvbench::FoundationOptions& a) {
+    using pvbench::num;
+    pv::FaceFlags ff;
+    const double flagsS = pvbench::medianSeconds(a.repeat, [&] { ff = pv::computeFaceFlags(fs); });
+    pv::PvMask m0, m1;
+    const double cellsS = pvbench::medianSeconds(a.repeat, [&] { m0 = pv::computeMask(fs, ff, radius); });
+    const double cellsStrongS = pvbench::medianSeconds(a.repeat, [&] { m1 = pv::computeMask(fs, ff, radius, minRate); });
+    std::vector<std::uint8_t> cells;
+    const double dilateS = pvbench::medianSeconds(a.repeat, [&] {
+        cells = m0.active;
+        pv::dilateBox(cells, m0.cells, m0.dilation);
+    });
+    const double wholeS = pvbench::medianSeconds(a.repeat, [&] { m0 = pv::computeMask(fs, radius); });
+    const double wholeStrongS = pvbench::medianSeconds(a.repeat, [&] { m1 = pv::computeMask(fs, radius, minRate); });
+    pvbench::Json r;
+    r["dataset"] = name;
+    r["dims"] = {a.dims, a.dims, a.dims};
+    r["min_rate"] = num(minRate, "%.4g");
+    r["dilation"] = {m0.dilation[0], m0.dilation[1], m0.dilation[2]};
+    r["face_flags_seconds"] = num(flagsS, "%.4f");
+    r["cells_and_dilation_seconds"] = num(cellsS, "%.4f");
+    r["cells_strength_and_dilation_seconds"] = num(cellsStrongS, "%.4f");
+    r["dilation_seconds"] = num(dilateS, "%.4f");
+    r["mask_seconds"] = num(wholeS, "%.4f");
+    r["mask_strength_seconds"] = num(wholeStrongS, "%.4f");
+    r["active_fraction"] = num(m0.activeFraction, "%.5f");
+    r["active_fraction_strength"] = num(m1.activeFraction, "%.5f");
+    return r;
+}
+
 pvbench::Json benchOne(const std::string& name, const pvbench::FoundationOptions& a) {
     pv::FieldSet fs = pv::deriveFields(pv::generate(name, {a.dims, a.dims, a.dims}), pv::WChoice::parse("a"));
     pv::RenderOptions o;
     o.width = o.height = a.size;
     double radius = pv::tubeRadius(o, fs.v.lattice);
+    if (a.maskOnly) return maskStages(name, fs, radius, pv::makeRenderParams(o, fs).newton.min_rate, a);
     pv::PvMask mask;
     double maskS = pvbench::medianSeconds(a.repeat, [&] { mask = pv::computeMask(fs, radius); });
     pv::ExtractResult lines;

@@ -143,6 +143,9 @@ void define(CLI::App& app, FoundationOptions& o) {
     app.add_flag("--all", o.all, "every analytic data set")->excludes(one);
     addSizes(app, o.dims, o.size);
     app.add_option("--repeat", o.repeat, "medians of K runs; renders: fastest of at least K frames")->check(atLeast(1));
+    app.add_flag("--mask-only", o.maskOnly,
+                 "only the mask: its stages (face flags, cells, dilation) and the whole mask with and without the "
+                 "strength criterion");
 }
 
 template <>

@@ -79,6 +79,7 @@ struct FoundationOptions {
     int dims = 128;
     int size = 512;
     int repeat = 3;
+    bool maskOnly = false;  // the mask's stages only, with and without the strength criterion; no extraction, no renders
 };
 
 // pvcast-bench-convert

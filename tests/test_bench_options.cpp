@@ -112,7 +112,9 @@ TEST_CASE("the other benches parse their options, and refuse bad ones with a mes
     const auto f = parse<pvbench::FoundationOptions>({"--dataset", "abc", "--repeat", "2"});
     CHECK(f.datasets == std::vector<std::string>{"abc"});
     CHECK(f.repeat == 2);
+    CHECK_FALSE(f.maskOnly);
     CHECK(parse<pvbench::FoundationOptions>({"--all"}).all);
+    CHECK(parse<pvbench::FoundationOptions>({"--all", "--mask-only"}).maskOnly);
     REQUIRE_THROWS_WITH(parse<pvbench::FoundationOptions>({"--all", "--dataset", "abc"}), Catch::Contains("excludes"));
 
     const auto c = parse<pvbench::ConvertBenchOptions>({"--sizes", "64,128", "--dataset", "abc"});
