@@ -42,6 +42,24 @@ double loadAverage() {
     return l;
 }
 
+// Writes the input in a child process too: a parent whose TBB workers once ran would fork a converter without
+// them (a forked child inherits a scheduler that believes its workers exist), which then ran on one core.
+void writeRawInputInChild(const std::string& name, int n, const std::string& path) {
+    pid_t pid = fork();
+    if (pid == 0) {
+        try {
+            writeRawInput(name, n, path);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "pvcast-bench-convert: error: %s\n", e.what());
+            _exit(1);
+        }
+        _exit(0);
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("writing " + path + " failed");
+}
+
 // Converts in a child process so getrusage reports this conversion's own peak RSS.
 pvbench::Json convertOnce(const std::string& raw, int n, const std::string& pvb) {
     const double load = loadAverage();
@@ -67,6 +85,9 @@ pvbench::Json convertOnce(const std::string& raw, int n, const std::string& pvb)
         r["seconds"] = num(st.totalSeconds, "%.3f");
         r["input_mb_per_s"] = num(inputMB / st.totalSeconds, "%.1f");
         r["peak_rss_mb"] = num(ru.ru_maxrss / 1024.0, "%.1f");
+        // CPU over wall time: how many of the cores the conversion kept busy.
+        const double cpu = double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+        r["cpu_s"] = num(cpu, "%.3f");
         r["read_s"] = num(st.readSeconds, "%.3f");
         r["derive_s"] = num(st.deriveSeconds, "%.3f");
         r["mask_s"] = num(st.maskSeconds, "%.3f");
@@ -113,7 +134,7 @@ int main(int argc, char** argv) {
         for (std::size_t i = 0; i < sizes.size(); ++i) {
             std::string raw = dir + "/pvcast-bench-" + name + "-" + std::to_string(sizes[i]) + ".f32";
             std::string pvb = dir + "/pvcast-bench-" + name + "-" + std::to_string(sizes[i]) + ".pvb";
-            writeRawInput(name, sizes[i], raw);
+            writeRawInputInChild(name, sizes[i], raw);
             // Drop nothing from the page cache: the figure is for a warm input, stated in the README.
             out.element(convertOnce(raw, sizes[i], pvb));
             std::filesystem::remove(raw);
