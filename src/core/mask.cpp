@@ -137,29 +137,6 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
     return ff;
 }
 
-void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
-    // Separable box dilation: a superset of the ellipsoid a radius covers in anisotropic cells.
-    std::vector<std::uint8_t> tmp(cells.size());
-    auto index = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0) continue;
-        std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(c[0]) : std::size_t(c[0]) * c[1]);
-        tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
-            for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = 0; j < c[1]; ++j)
-                    for (int i = 0; i < c[0]; ++i) {
-                        int idx[3] = {i, j, k};
-                        int lo = std::max(0, idx[a] - d[a]), hi = std::min(c[a] - 1, idx[a] + d[a]);
-                        std::size_t base = index(i, j, k) - std::size_t(idx[a]) * stride;
-                        std::uint8_t any = 0;
-                        for (int q = lo; q <= hi && !any; ++q) any = cells[base + std::size_t(q) * stride];
-                        tmp[index(i, j, k)] = any;
-                    }
-        });
-        cells.swap(tmp);
-    }
-}
-
 Dims maskDilation(double radius, const Lattice& L) {
     double diagonal = 0;
     for (int a = 0; a < 3; ++a) diagonal += std::pow((L.dims[a] - 1) * L.spacing[a], 2);
@@ -228,20 +205,43 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
     raw.assign(total, 0);
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
+    // Per node: 1 where v and w are finite (cellFluid's test), so a cell's fluidity is an AND of its corners' bytes.
+    std::vector<std::uint8_t> fluid(fs.v.lattice.nodeCount());
+    tbb::parallel_for(0, n[2], [&](int k) {
+        for (int j = 0; j < n[1]; ++j) {
+            const float *pv = v.at(0, j, k), *pw = w.at(0, j, k);
+            std::uint8_t* o = &fluid[fs.v.lattice.index(0, j, k)];
+            for (int i = 0; i < n[0]; ++i) o[i] = std::isfinite(pv[3 * i]) && std::isfinite(pw[3 * i]);
+        }
+    });
+    const std::size_t nrow = std::size_t(n[0]), nplane = nrow * std::size_t(n[1]);
     tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
         checkCancelled();
         for (int k = r.begin(); k != r.end(); ++k)
-            for (int j = 0; j < c[1]; ++j)
+            for (int j = 0; j < c[1]; ++j) {
+                // The six faces of the cells of row (j, k) as rows of the face arrays, and the corner rows.
+                const std::uint8_t* x0 = &ff.flags[0][ff.faceIndex(0, 0, j, k)];
+                const std::uint8_t* y0 = &ff.flags[1][ff.faceIndex(1, 0, j, k)];
+                const std::uint8_t* y1 = &ff.flags[1][ff.faceIndex(1, 0, j + 1, k)];
+                const std::uint8_t* z0 = &ff.flags[2][ff.faceIndex(2, 0, j, k)];
+                const std::uint8_t* z1 = &ff.flags[2][ff.faceIndex(2, 0, j, k + 1)];
+                const std::uint8_t* f00 = &fluid[std::size_t(k) * nplane + std::size_t(j) * nrow];
+                const std::uint8_t *f10 = f00 + nrow, *f01 = f00 + nplane, *f11 = f01 + nrow;
+                std::uint8_t* out = &raw[m.cellIndex(0, j, k)];
                 for (int i = 0; i < c[0]; ++i) {
-                    if (!cellFluid(v, w, i, j, k)) {
-                        raw[m.cellIndex(i, j, k)] = 4;
+                    const int fl = f00[i] & f00[i + 1] & f10[i] & f10[i + 1] & f01[i] & f01[i + 1] & f11[i] & f11[i + 1];
+                    const int any = x0[i] | x0[i + 1] | y0[i] | y1[i] | z0[i] | z1[i];
+                    // 4: no fluid; 1: may hold a line (decided below, where the strength is tested).
+                    out[i] = std::uint8_t(fl ? (any ? 1 : 0) : 4);
+                }
+                for (int i = 0; i < c[0]; ++i) {
+                    if (out[i] != 1 || !cellStrong(v, i, j, k, inv, minRate)) {
+                        out[i] = out[i] == 4 ? 4 : 0;
                         continue;
                     }
-                    bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
-                               ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
-                    if (!any || !cellStrong(v, i, j, k, inv, minRate)) continue;
-                    raw[m.cellIndex(i, j, k)] = minRate > 0 && cellStrong(v, i, j, k, inv, kStrongFactor * minRate) ? 3 : 1;
+                    out[i] = minRate > 0 && cellStrong(v, i, j, k, inv, kStrongFactor * minRate) ? 3 : 1;
                 }
+            }
     });
     exclude.assign(total, 0);
     for (std::size_t q = 0; q < total; ++q) {
@@ -270,15 +270,12 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
                 packBits(bytes.data(), c[0], cand.row(j));
                 for (int i = 0; i < c[0]; ++i) bytes[std::size_t(i)] = (row[i] >> 1) & 1;
                 packBits(bytes.data(), c[0], strong.row(j));
-                for (int i = 0; i <= c[0]; ++i)
-                    if (ff.mayVanish(0, i, j, k)) fx.set(i, j);
-                for (int i = 0; i < c[0]; ++i) {
-                    if (ff.mayVanish(2, i, j, k)) fz.set(i, j);
-                    if (ff.mayVanish(1, i, j, k)) fy.set(i, j);
-                }
+                // The face arrays' rows are the planes' rows (flags are 0 or 1).
+                packBits(&ff.flags[0][ff.faceIndex(0, 0, j, k)], c[0] + 1, fx.row(j));
+                packBits(&ff.flags[2][ff.faceIndex(2, 0, j, k)], c[0], fz.row(j));
+                packBits(&ff.flags[1][ff.faceIndex(1, 0, j, k)], c[0], fy.row(j));
             }
-            for (int i = 0; i < c[0]; ++i)
-                if (ff.mayVanish(1, i, c[1], k)) fy.set(i, c[1]);
+            packBits(&ff.flags[1][ff.faceIndex(1, 0, c[1], k)], c[0], fy.row(c[1]));
             groups.addPlane(cand, strong, fx, fy, fz);
         }
         groups.resolve();
