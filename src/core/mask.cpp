@@ -12,6 +12,7 @@
 #include "core/cell_components.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "core/thread_scratch.h"
 
 namespace pv {
 
@@ -109,17 +110,30 @@ void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axi
     }
 }
 
-FaceFlags computeFaceFlags(const FieldSet& fs) {
-    FaceFlags ff;
+namespace {
+
+// What one mask keeps between its stages: the face flags (when the caller gave none), the nodes' sign codes and
+// fluid bytes, the cells to exclude. Lent per call (core/thread_scratch.h).
+struct MaskScratch {
+    FaceFlags faces;
+    std::vector<std::uint8_t> codes, fluid, exclude;
+    std::size_t bytes() const {
+        return faces.flags[0].capacity() + faces.flags[1].capacity() + faces.flags[2].capacity() + codes.capacity() +
+               fluid.capacity() + exclude.capacity();
+    }
+};
+
+// computeFaceFlags into ff, whose arrays are resized, not cleared: every face is written.
+void faceFlagsInto(const FieldSet& fs, FaceFlags& ff, std::vector<std::uint8_t>& codeData) {
     ff.dims = fs.v.dims();
     const Dims& n = ff.dims;
     for (int a = 0; a < 3; ++a) {
         std::size_t count = 1;
         for (int b = 0; b < 3; ++b) count *= std::size_t(b == a ? n[b] : n[b] - 1);
-        ff.flags[a].assign(count, 0);
+        ff.flags[a].resize(count);
     }
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
-    std::vector<std::uint8_t> codeData(fs.v.lattice.nodeCount());
+    codeData.resize(fs.v.lattice.nodeCount());
     tbb::parallel_for(0, n[2], [&](int k) {
         checkCancelled();
         for (int j = 0; j < n[1]; ++j) signCodeRow(v.at(0, j, k), w.at(0, j, k), n[0], &codeData[fs.v.lattice.index(0, j, k)]);
@@ -134,6 +148,14 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
                 for (int j = 0; j < hi[1]; ++j) faceRow(v, w, codes, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
             }
     });
+}
+
+}  // namespace
+
+FaceFlags computeFaceFlags(const FieldSet& fs) {
+    FaceFlags ff;
+    ScratchLease<MaskScratch> s;
+    faceFlagsInto(fs, ff, s->codes);
     return ff;
 }
 
@@ -196,7 +218,8 @@ namespace {
 // The cells lines are drawn in (1: a candidate of a kept group) and the cells the mask must never hold (1: no
 // fluid, or a candidate of a dropped group), per cell x fastest; counts into m.
 void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m, std::vector<std::uint8_t>& raw,
-               std::vector<std::uint8_t>& exclude, const std::function<bool(int, int, int)>& active = {}) {
+               MaskScratch& scratch, const std::function<bool(int, int, int)>& active = {}) {
+    std::vector<std::uint8_t>& exclude = scratch.exclude;
     const Dims& n = ff.dims;
     m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
     const Dims& c = m.cells;
@@ -206,7 +229,8 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
     // Per node: 1 where v and w are finite (cellFluid's test), so a cell's fluidity is an AND of its corners' bytes.
-    std::vector<std::uint8_t> fluid(fs.v.lattice.nodeCount());
+    std::vector<std::uint8_t>& fluid = scratch.fluid;
+    fluid.resize(fs.v.lattice.nodeCount());
     tbb::parallel_for(0, n[2], [&](int k) {
         for (int j = 0; j < n[1]; ++j) {
             const float *pv = v.at(0, j, k), *pw = w.at(0, j, k);
@@ -243,7 +267,7 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
                 }
             }
     });
-    exclude.assign(total, 0);
+    exclude.resize(total);
     for (std::size_t q = 0; q < total; ++q) {
         exclude[q] = raw[q] == 4;
         m.solidCells += raw[q] == 4;
@@ -300,8 +324,9 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
 void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate, const std::function<bool(int, int, int)>& active) {
     const Dims& n = ff.dims;
     PvMask m;
-    std::vector<std::uint8_t> strong, exclude;
-    lineCells(fs, ff, minRate, m, strong, exclude, active);
+    std::vector<std::uint8_t> strong;
+    ScratchLease<MaskScratch> scratch;
+    lineCells(fs, ff, minRate, m, strong, *scratch, active);
     const Dims& c = m.cells;
     auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
     for (int a = 0; a < 3; ++a)
@@ -323,14 +348,13 @@ void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate, const std
         });
 }
 
-PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
-    return computeMask(fs, computeFaceFlags(fs), radius, minRate);
-}
+namespace {
 
-PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
+PvMask maskFrom(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate, MaskScratch& scratch) {
     PvMask m;
-    std::vector<std::uint8_t> raw, exclude;
-    lineCells(fs, ff, minRate, m, raw, exclude);
+    std::vector<std::uint8_t> raw;
+    lineCells(fs, ff, minRate, m, raw, scratch);
+    const std::vector<std::uint8_t>& exclude = scratch.exclude;
     const Dims& c = m.cells;
     const std::size_t total = raw.size();
     std::size_t rawCount = 0;
@@ -346,6 +370,19 @@ PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float
     for (auto x : m.active) activeCount += x;
     m.activeFraction = double(activeCount) / double(total);
     return m;
+}
+
+}  // namespace
+
+PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
+    ScratchLease<MaskScratch> scratch;
+    faceFlagsInto(fs, scratch->faces, scratch->codes);
+    return maskFrom(fs, scratch->faces, radius, minRate, *scratch);
+}
+
+PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
+    ScratchLease<MaskScratch> scratch;
+    return maskFrom(fs, ff, radius, minRate, *scratch);
 }
 
 }  // namespace pv

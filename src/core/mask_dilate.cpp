@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/mask.h"
+#include "core/thread_scratch.h"
 
 namespace pv {
 
@@ -42,11 +43,18 @@ void dilateRow(const std::uint8_t* in, std::uint8_t* out, int n, int d) {
     }
 }
 
+struct DilateScratch {
+    std::vector<std::uint8_t> tmp;
+    std::size_t bytes() const { return tmp.capacity(); }
+};
+
 }  // namespace
 
 void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
     // Separable box dilation: a superset of the ellipsoid a radius covers in anisotropic cells.
-    std::vector<std::uint8_t> tmp(cells.size());
+    ScratchLease<DilateScratch> scratch;
+    std::vector<std::uint8_t>& tmp = scratch->tmp;  // every byte is written before it is read
+    tmp.resize(cells.size());
     const std::size_t row = std::size_t(c[0]), plane = row * std::size_t(c[1]);
     for (int a = 0; a < 3; ++a) {
         if (d[a] == 0) continue;
