@@ -193,12 +193,19 @@ PV_INLINE pv_bez9 pv_face_component(vec3 v[4], vec3 w[4], int k) {
     return p;
 }
 
+// Whether inner control points 1, 3, 4, 5 and 7 of one component all have the sign s (1 or -1). Apart from
+// pv_face_inner_signed, the CPU mask calls it on points that pv_face_inner computed for a whole row of faces at once
+// (core/face_inner_row.cpp).
+PV_INLINE bool pv_face_inner_points_signed(float c1, float c3, float c4, float c5, float c7, float s) {
+    return s * c1 > 0.0f && s * c3 > 0.0f && s * c4 > 0.0f && s * c5 > 0.0f && s * c7 > 0.0f;
+}
+
 // For a component whose four corners all have the sign s (1 or -1): whether its inner control points have it too,
 // which is then the whole hull test (pv_bez9_one_signed) without recomputing the corners.
 PV_INLINE bool pv_face_inner_signed(vec3 v[4], vec3 w[4], int k, float s) {
     pv_bez9 p;
     pv_face_inner(v, w, k, p);
-    return s * p.c[1] > 0.0f && s * p.c[3] > 0.0f && s * p.c[4] > 0.0f && s * p.c[5] > 0.0f && s * p.c[7] > 0.0f;
+    return pv_face_inner_points_signed(p.c[1], p.c[3], p.c[4], p.c[5], p.c[7], s);
 }
 
 PV_INLINE pv_face_bez pv_face_control_points(vec3 v[4], vec3 w[4]) {

@@ -12,6 +12,7 @@
 #include "core/cell_components.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "core/face_inner_row.h"
 #include "core/thread_scratch.h"
 
 namespace pv {
@@ -78,35 +79,47 @@ void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axi
     const std::ptrdiff_t c1 = cs[ua], c2 = cs[va], c3 = cs[ua] + cs[va];
     // The corner codes' AND for the whole row first: a plain byte loop, and most faces are decided by it or by
     // one component's hull test.
-    thread_local std::vector<std::uint8_t> faceCode;
-    faceCode.resize(std::size_t(count));
+    // Plain pointers: a byte store may alias a thread_local vector's own pointer, which kept these loops scalar.
+    thread_local std::vector<std::uint8_t> codeBuf, culledBuf;
+    thread_local std::vector<float> innerBuf;
+    codeBuf.resize(std::size_t(count));
+    culledBuf.resize(std::size_t(count));
+    innerBuf.resize(5 * std::size_t(count));
+    std::uint8_t* __restrict faceCode = codeBuf.data();
+    std::uint8_t* __restrict culled = culledBuf.data();
     // A corner that is no fluid culls the face (no normal code has kNoFluidCode's bit, so none ANDs to it).
     for (int q = 0; q < count; ++q) {
         const std::uint8_t a = C[q], b = C[q + c1], c = C[q + c2], d = C[q + c3];
-        faceCode[std::size_t(q)] = ((a | b | c | d) & kNoFluidCode) ? kNoFluidCode : std::uint8_t(a & b & c & d);
+        faceCode[q] = ((a | b | c | d) & kNoFluidCode) ? kNoFluidCode : std::uint8_t(a & b & c & d);
+        culled[q] = 0;
     }
     const std::ptrdiff_t voff[4] = {0, vs[ua], vs[va], vs[ua] + vs[va]};
     const std::ptrdiff_t woff[4] = {0, ws[ua], ws[va], ws[ua] + ws[va]};
     const float* V = v.at(i0, j, k);
     const float* W = w.at(i0, j, k);
+    // pvk::pv_face_may_vanish_coded face by face, reordered: component k's hull test for the whole row at once
+    // (faceInnerRow, in SIMD lanes), for k = 0, 1, 2 while some face still needs it. A face is culled when some
+    // component one-signed at its corners is one-signed at its inner points too, in whatever order they are tried.
+    float* const points[5] = {innerBuf.data(), innerBuf.data() + count, innerBuf.data() + 2 * std::size_t(count),
+                              innerBuf.data() + 3 * std::size_t(count), innerBuf.data() + 4 * std::size_t(count)};
+    const float *__restrict p1 = points[0], *__restrict p3 = points[1], *__restrict p4 = points[2],
+                            *__restrict p5 = points[3], *__restrict p7 = points[4];
+    for (int comp = 0; comp < 3; ++comp) {
+        const int bits = 9 << comp;  // no bit of kNoFluidCode
+        int need = 0;
+        for (int q = 0; q < count; ++q) need |= (faceCode[q] & bits) & (culled[q] - 1);
+        if (!need) continue;
+        faceInnerRow(V, W, voff, woff, comp, count, points);
+        for (int q = 0; q < count; ++q) {
+            const int code = faceCode[q];
+            if (culled[q] || !(code & bits)) continue;
+            const float sign = (code & (1 << comp)) != 0 ? 1.0f : -1.0f;
+            culled[q] = pvk::pv_face_inner_points_signed(p1[q], p3[q], p4[q], p5[q], p7[q], sign);
+        }
+    }
     for (int q = 0; q < count; ++q) {
-        int code = faceCode[std::size_t(q)];
-        if (code == kNoFluidCode) {
-            out[q] = 0;
-            continue;
-        }
-        if (code == 0) {
-            out[q] = 1;
-            continue;
-        }
-        pvk::vec3 cv[4], cw[4];
-        for (int c = 0; c < 4; ++c) {
-            const float* pv = V + 3 * q + voff[c];
-            const float* pw = W + 3 * q + woff[c];
-            cv[c] = pvk::vec3(pv[0], pv[1], pv[2]);
-            cw[c] = pvk::vec3(pw[0], pw[1], pw[2]);
-        }
-        out[q] = pvk::pv_face_may_vanish_coded(code, cv, cw) ? 1 : 0;
+        const int code = faceCode[q];
+        out[q] = code == kNoFluidCode ? 0 : (code == 0 ? 1 : std::uint8_t(!culled[q]));
     }
 }
 
