@@ -104,19 +104,28 @@ void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axi
                               innerBuf.data() + 3 * std::size_t(count), innerBuf.data() + 4 * std::size_t(count)};
     const float *__restrict p1 = points[0], *__restrict p3 = points[1], *__restrict p4 = points[2],
                             *__restrict p5 = points[3], *__restrict p7 = points[4];
-    for (int comp = 0; comp < 3; ++comp) {
+    // The thread's previous row tried first the component that culled most there: neighbouring rows are alike,
+    // so most rows then need one pass (the order changes no verdict).
+    thread_local int first = 0;
+    int best = -1, bestCount = 0;
+    for (int t = 0; t < 3; ++t) {
+        const int comp = (first + t) % 3;
         const int bits = 9 << comp;  // no bit of kNoFluidCode
         int need = 0;
         for (int q = 0; q < count; ++q) need |= (faceCode[q] & bits) & (culled[q] - 1);
         if (!need) continue;
         faceInnerRow(V, W, voff, woff, comp, count, points);
+        int n = 0;
         for (int q = 0; q < count; ++q) {
             const int code = faceCode[q];
             if (culled[q] || !(code & bits)) continue;
             const float sign = (code & (1 << comp)) != 0 ? 1.0f : -1.0f;
             culled[q] = pvk::pv_face_inner_points_signed(p1[q], p3[q], p4[q], p5[q], p7[q], sign);
+            n += culled[q];
         }
+        if (n > bestCount) best = comp, bestCount = n;
     }
+    if (best >= 0) first = best;
     for (int q = 0; q < count; ++q) {
         const int code = faceCode[q];
         out[q] = code == kNoFluidCode ? 0 : (code == 0 ? 1 : std::uint8_t(!culled[q]));
