@@ -20,10 +20,14 @@ pvbench::Timing timing(const pvbench::FoundationOptions& a) { return pvbench::Ti
 
 // The mask alone, stage by stage (each a median of --repeat): the face flags, the cells and dilation on given
 // flags, the dilation of the raw cells alone, and the whole mask with and without the renderer's strength
-// criterion (the table1 "filter" figure is the latter). Fields are derived before any clock starts.
+// criterion (the table1 "filter" figure is the latter), and the very first mask once. Fields are derived before
+// any clock starts.
 pvbench::Json maskStages(const std::string& name, const pv::FieldSet& fs, double radius, float minRate,
                          const pvbench::FoundationOptions& a) {
     using pvbench::num;
+    // The process's first mask of this size finds no warm scratch (core/thread_scratch.h): run one data set per
+    // process for a cold figure.
+    const double firstS = pvbench::medianSeconds(1, [&] { (void)pv::computeMask(fs, radius, minRate); });
     pv::FaceFlags ff;
     const double flagsS = pvbench::medianSeconds(a.repeat, [&] { ff = pv::computeFaceFlags(fs); });
     pv::PvMask m0, m1;
@@ -47,6 +51,7 @@ pvbench::Json maskStages(const std::string& name, const pv::FieldSet& fs, double
     r["dilation_seconds"] = num(dilateS, "%.4f");
     r["mask_seconds"] = num(wholeS, "%.4f");
     r["mask_strength_seconds"] = num(wholeStrongS, "%.4f");
+    r["mask_strength_first_seconds"] = num(firstS, "%.4f");
     r["active_fraction"] = num(m0.activeFraction, "%.5f");
     r["active_fraction_strength"] = num(m1.activeFraction, "%.5f");
     return r;
