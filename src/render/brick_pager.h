@@ -90,6 +90,11 @@ public:
     std::uint32_t nextPass() { return ++clock_; }
     // Starts a frame's accounting: stats() then counts this frame only; what is resident stays resident.
     void beginFrame();
+    // Whether the next frame runs its row bands bottom to top. Each frame runs them opposite to the one before, so
+    // it starts among the bricks its predecessor read last, which the pool and the host cache still hold (the
+    // passes of a progressive frame, or the same view again, need the same bricks). Rays do not depend on what is
+    // resident, so the image is the same either way.
+    bool nextBandsUpward() { return upward_ = !upward_; }
 
     PagingStats& stats() { return stats_; }
     const PvbFile& file() const { return file_; }
@@ -101,6 +106,7 @@ private:
     std::vector<std::uint32_t> loadedPass_;  // the plan() call that filled the slot
     std::vector<bool> everLoaded_;           // this frame
     std::uint32_t clock_ = 0;
+    bool upward_ = true;  // the last frame's direction: the first frame runs top to bottom
     BrickCache cache_;
     PagingStats stats_;
 };

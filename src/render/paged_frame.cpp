@@ -18,7 +18,10 @@ Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int he
     RenderStats total;
     Image img(width, height);
     std::vector<std::uint32_t> keys, usage;
-    for (int y0 = 0; y0 < height; y0 += rowsPerBand) {
+    const int bands = (height + rowsPerBand - 1) / rowsPerBand;
+    const bool upward = pager.nextBandsUpward();
+    for (int b = 0; b < bands; ++b) {
+        const int y0 = (upward ? bands - 1 - b : b) * rowsPerBand;
         const int rows = std::min(rowsPerBand, height - y0);
         for (bool resume = false;; resume = true) {
             checkCancelled();

@@ -38,7 +38,8 @@ public:
 };
 
 // Renders one frame through `passes` with `pager` deciding residency, in bands of `rowsPerBand` rows of an image of
-// width x height pixels: the frame's, or a pixel subset's grid (render/pixel_subset.h).
+// width x height pixels: the frame's, or a pixel subset's grid (render/pixel_subset.h). The bands run top to bottom
+// or bottom to top, as pager.nextBandsUpward() says.
 // pager.stats() accumulates passes, loads and times; `stats` gets the frame's counters and wall time.
 // `log` (may be null) gets one line per pass.
 Image renderPagedFrame(PagedPasses& passes, BrickPager& pager, int width, int height, int rowsPerBand, RenderStats* stats,
