@@ -17,14 +17,17 @@ inline void requireIdenticalFrames(const pv::Image& a, const pv::Image& b) {
 }
 
 // Refines frame `o` pass by pass and requires the converged image to equal render()'s byte for byte, the work
-// counters to add up to the full frame's, and the first pass's preview to be the coarse lattice upscaled.
+// counters to add up to the full frame's (paged: plus the coarse pass's), and the first pass's preview to be the
+// coarse lattice upscaled.
 inline void checkRefinementEqualsFrame(pv::FrameRenderer& r, const pv::RenderOptions& o, int coarsest) {
     const pv::Frame full = r.render(o);
     pv::ProgressiveFrame pf(coarsest);
     int steps = 0;
+    pv::RenderStats coarseWork;
     while (!pf.converged()) {
         pf.step(r, o);
-        if (++steps == 1 && coarsest > 1) {
+        if (++steps == 1) coarseWork = pf.work();
+        if (steps == 1 && coarsest > 1) {
             CHECK(pf.lastStride() == coarsest);
             // Pixel (x, y) shows the coarse pixel at the top-left corner of its block, which is already exact.
             const std::vector<std::uint8_t>& shown = pf.preview();
@@ -43,9 +46,20 @@ inline void checkRefinementEqualsFrame(pv::FrameRenderer& r, const pv::RenderOpt
     INFO("coarsest stride " << coarsest << ", " << o.width << "x" << o.height);
     requireIdenticalFrames(pf.image(), full.image);
     CHECK(pf.preview() == full.image.rgba);
-    CHECK(pf.work().samples == full.stats.work.samples);
-    CHECK(pf.work().seeds == full.stats.work.seeds);
-    CHECK(pf.work().hits == full.stats.work.hits);
+    if (!full.stats.paging.paged || coarsest == 1) {
+        CHECK(pf.work().samples == full.stats.work.samples);
+        CHECK(pf.work().seeds == full.stats.work.seeds);
+        CHECK(pf.work().hits == full.stats.work.hits);
+    } else {
+        // Paged: the coarse pass, then the whole frame in one pass (its bricks read once), whose rays include the
+        // coarse pass's again: the work is the full frame's plus the coarse pass's, exactly.
+        CHECK(pf.passes() == 2);
+        CHECK(pf.work().samples == full.stats.work.samples + coarseWork.samples);
+        CHECK(pf.work().seeds == full.stats.work.seeds + coarseWork.seeds);
+        CHECK(pf.work().hits == full.stats.work.hits + coarseWork.hits);
+        CHECK(coarseWork.samples > 0);
+        CHECK(coarseWork.samples * 4 < full.stats.work.samples);
+    }
     REQUIRE(linePixels(full.image) > 50);
 }
 

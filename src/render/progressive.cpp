@@ -29,10 +29,16 @@ FrameStats ProgressiveFrame::step(FrameRenderer& r, const RenderOptions& o) {
         started_ = true;
         work_ = RenderStats{};
         done_.assign(std::size_t(o.width) * std::size_t(o.height), 0);
+        schedule_ = passes_;
     }
-    if (next_ == passes_.size()) return FrameStats{};
-    const PixelSubset& sub = passes_[next_];
+    if (next_ == schedule_.size()) return FrameStats{};
+    const PixelSubset sub = schedule_[next_];
     FrameStats st = r.renderInto(frame_, sub, image_);
+    // A paged frame reads its bricks again in every pass, each pass's rays reaching about all of them: after the
+    // coarse pass, the rest of the frame is one pass over the whole frame, which reads each brick once in its bands
+    // (starting among those the coarse pass read last). Its rays include the coarse pass's again, 1/stride² of them,
+    // with the same bytes.
+    if (next_ == 0 && st.paging.paged && schedule_.size() > 2) schedule_.assign({passes_.front(), PixelSubset{1, 0, 0}});
     for (int y = sub.y; y < o.height; y += sub.stride)
         for (int x = sub.x; x < o.width; x += sub.stride) done_[std::size_t(y) * std::size_t(o.width) + std::size_t(x)] = 1;
     ++next_;

@@ -19,18 +19,23 @@ public:
     explicit ProgressiveFrame(int coarsest = 4);
 
     // Renders the next pass of frame `o` into the accumulating image. A frame that differs from the one being
-    // refined (camera, size, any parameter) starts over with the coarsest pass. Returns what the pass did.
+    // refined (camera, size, any parameter) starts over with the coarsest pass. When that pass was paged out of core,
+    // the rest of the frame is one more pass (see passes()). Returns what the pass did.
     FrameStats step(FrameRenderer& r, const RenderOptions& o);
     // Forgets the frame: the next step starts over (after the data's own state changed, say).
     void restart() { next_ = 0; started_ = false; }
 
-    bool converged() const { return started_ && next_ == passes_.size(); }
+    bool converged() const { return started_ && next_ == schedule_.size(); }
     int passesDone() const { return int(next_); }
-    int passes() const { return int(passes_.size()); }
+    // This frame's passes: refinementPasses(coarsest), or for a paged frame the coarse pass and the whole frame.
+    int passes() const { return int(started_ ? schedule_.size() : passes_.size()); }
     // The stride of the pass that ran last (0 before any).
-    int lastStride() const { return next_ ? passes_[next_ - 1].stride : 0; }
+    int lastStride() const { return next_ ? schedule_[next_ - 1].stride : 0; }
     // The stride of the pass the next step runs (the coarsest once a frame changes; 0 when converged).
-    int nextStride() const { return next_ < passes_.size() ? passes_[next_].stride : 0; }
+    int nextStride() const {
+        if (!started_) return passes_.front().stride;
+        return next_ < schedule_.size() ? schedule_[next_].stride : 0;
+    }
     // Work counters and ray-casting seconds summed over this frame's passes so far.
     const RenderStats& work() const { return work_; }
 
@@ -43,6 +48,7 @@ public:
 
 private:
     std::vector<PixelSubset> passes_;
+    std::vector<PixelSubset> schedule_;  // this frame's
     std::size_t next_ = 0;
     bool started_ = false;
     RenderOptions frame_;
