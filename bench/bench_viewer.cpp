@@ -37,6 +37,8 @@ struct Options {
     std::vector<std::string> containers;  // NAME=FILE.pvb: more real-data rows (a TGV step, any container)
     int pagedDims = 512;         // tornado converted at this size and paged under pagedBudget (0: skip)
     double pagedBudget = 64;     // MiB
+    double hostCache = 256;      // MiB: --host-cache of every case
+    std::string pagedContainer;  // an existing container for the paged case instead of converting tornado
     std::string viewer;          // the pvcast binary: also time the viewer's own frames under xvfb-run
 };
 
@@ -65,6 +67,7 @@ json measureFrames(const Options& o, const Case& c, std::string& device, std::st
     ro.backend = o.backend;
     ro.device = o.device;
     ro.vramBudgetMiB = c.budget;
+    ro.hostCacheMiB = o.hostCache;
     pv::FrameRenderer r(pv::openScene(c.in, false, false), ro);
     device = r.deviceName();
     driver = r.driverName();
@@ -186,6 +189,10 @@ int main(int argc, char** argv) {
     app.add_option("--container", o.containers, "NAME=FILE.pvb: a real-data row (repeatable), e.g. a TGV step");
     app.add_option("--paged-dims", o.pagedDims, "tornado at this size, paged (0: skip)")->capture_default_str();
     app.add_option("--paged-budget", o.pagedBudget, "--vram-budget MiB of the paged case")->capture_default_str();
+    app.add_option("--host-cache", o.hostCache, "--host-cache MiB (decoded bricks kept on the host)")->capture_default_str();
+    app.add_option("--paged-container", o.pagedContainer,
+                   "render this container paged instead of converting tornado (e.g. one made by `pvcast convert tornado "
+                   "--dims 512 512 512`)");
     app.add_option("--viewer", o.viewer, "the pvcast binary: also run `pvcast view` under xvfb-run");
     CLI11_PARSE(app, argc, argv);
     try {
@@ -212,7 +219,11 @@ int main(int argc, char** argv) {
             c.in.input = spec.substr(eq + 1);
             cases.push_back(c);
         }
-        if (o.pagedDims > 0) {
+        if (!o.pagedContainer.empty()) {
+            Case c{std::filesystem::path(o.pagedContainer).stem().string() + " paged", {}, o.pagedBudget};
+            c.in.input = o.pagedContainer;
+            cases.push_back(c);
+        } else if (o.pagedDims > 0) {
             const std::string path = (dir / "tornado-paged.pvb").string();
             const int n = o.pagedDims;
             auto t = Clock::now();
@@ -228,6 +239,7 @@ int main(int argc, char** argv) {
             json row;
             row["case"] = c.name;
             row["vram_budget_mib"] = c.budget;
+            row["host_cache_mib"] = o.hostCache;
             row["load_before"] = loadAverage();
             row["frame_api"] = measureFrames(o, c, device, driver);
             if (!o.viewer.empty()) row["viewer"] = measureViewer(o, c, dir);
