@@ -13,7 +13,9 @@
 #include <iostream>
 #include <sstream>
 
+#include "converter/field_io.h"
 #include "input/params.h"
+#include "observer_fields.h"
 #include "process_run.h"
 #include "render/camera_file.h"
 #include "render/png_write.h"
@@ -339,6 +341,63 @@ TEST_CASE("a series plays: time and play show the steps render --time gives, the
     const Run late = view(s, in + kLavapipe + " --script " + script(s, "time 41\nquit\n"));
     CHECK(late.status == 1);
     CHECK_THAT(late.err, Contains("script.txt:1: --time 41 lies outside the series' t = 0 .. 40"));
+}
+
+// Snapshots of the steady vortex a turning, drifting observer sees (tests/observer_fields.h, as test_observer_cli
+// uses), small enough for a few seconds per recompute: five steps of 24^3 at dt 0.05.
+std::string turningSeries(const Scratch& s) {
+    const pvtest::TurningVortex f;
+    for (int k = 0; k < 5; ++k) pv::writeNrrd(s / ("tv-" + std::to_string(k) + ".nhdr"), f.sample(k * 0.05, {24, 24, 24}));
+    return "'" + (s / "tv-*.nhdr") + "' --series --dt 0.05 --time 0.1 --observer optimal --width 128 --height 96";
+}
+
+TEST_CASE("a live observer radius recomputes the fields in the background and shows render's frame at that radius", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    const std::string in = turningSeries(s);
+    for (const std::string& backend : {std::string(" --backend cpu"), kLavapipe}) {
+        INFO(backend);
+        // The second `set` supersedes the first while its recompute runs (it started a frame before): radius 4's
+        // fields are dropped, radius 3's are shown.
+        const Run v = view(s, in + backend + " --script " +
+                                  script(s, "wait\nscreenshot " + (s / "r2.png") + "\nset --observer-radius 4\n"
+                                            "set --observer-radius 3\nwait\nscreenshot " + (s / "r3.png") +
+                                            "\nprint-command " + (s / "r3.cmd") + "\nquit\n"));
+        requireSilentValidation(v);
+        for (int r : {2, 3}) {
+            const std::string png = s / ("render" + std::to_string(r) + ".png");
+            REQUIRE(pvtest::pvcast(s, "render " + in + backend + " --observer-radius " + std::to_string(r) + " -q -o " + png)
+                        .status == 0);
+            CHECK(pixels(s / ("r" + std::to_string(r) + ".png")) == pixels(png));
+        }
+        // The cores moved, and the printed command names the radius shown and renders the frame.
+        CHECK(pixels(s / "r2.png") != pixels(s / "r3.png"));
+        const std::string cmd = lines(s / "r3.cmd").at(0);
+        CHECK_THAT(cmd, Contains("--observer optimal --observer-radius 3"));
+        const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
+        REQUIRE(printed.status == 0);
+        CHECK(pixels(s / "r3.png") == pixels(s / "r3.cmd.png"));
+    }
+}
+
+TEST_CASE("a container refuses a live observer radius in one line, naming the convert that makes another", "[viewer]") {
+    requireDisplay();
+    Scratch s;
+    const pvtest::TurningVortex f;
+    for (int k = 0; k < 3; ++k) pv::writeNrrd(s / ("tv-" + std::to_string(k) + ".nhdr"), f.sample(k * 0.05, {16, 16, 16}));
+    REQUIRE(pvtest::pvcast(s, "convert '" + (s / "tv-*.nhdr") + "' --series --dt 0.05 --observer optimal -q -o " +
+                                  (s / "tv.pvb")).status == 0);
+    const std::string file = script(s, "wait\nset --observer-radius 3\nquit\n");
+    const Run r = view(s, (s / "tv.pvb") + " --width 64 --height 48 --backend cpu --script " + file);
+    INFO(r.err);
+    CHECK(r.status == 1);
+    CHECK(r.err == "pvcast: error: " + file + ":2: --observer-radius cannot change here: a container's fields were "
+                   "computed when it was converted; convert the snapshots again with --observer-radius 3, or view them "
+                   "as they are (--series)\n");
+    // Frame parameters still change there, and setting the radius it was opened with is no change.
+    const Run ok = view(s, (s / "tv.pvb") + " --width 64 --height 48 --backend cpu --script " +
+                               script(s, "wait\nset --observer-radius 2 --min-swirl 0.1\nwait\nquit\n"));
+    requireSilentValidation(ok);
 }
 
 TEST_CASE("ParaView reads the viewer's camera file back", "[paraview]") {

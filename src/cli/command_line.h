@@ -47,9 +47,13 @@ int runCommand(const Command& cmd);
 RendererOptions terminalRendererOptions(const Command& c);
 // `pvcast view` (cli/view_command.cpp); one line saying so when pvcast was built without the viewer.
 int runView(const Command& c);
-// The `pvcast render` command line that renders frame `o` of c's input, on c's backend, into `output`.
-std::string renderCommandLine(const Command& c, const RenderOptions& o, const std::string& output);
-// Frame `current` with render flags applied (the viewer's `set --min-swirl 0.5`); throws pv::Error.
-RenderOptions applyRenderFlags(const Command& c, const RenderOptions& current, const std::vector<std::string>& flags);
+// The `pvcast render` command line that renders frame `o` of c's input (with `input`'s live parameters where
+// given), on c's backend, into `output`.
+std::string renderCommandLine(const Command& c, const RenderOptions& o, const std::string& output,
+                              const InputOptions* input = nullptr);
+// Frame `current` with render flags applied (the viewer's `set --min-swirl 0.5`); throws pv::Error. With `input`,
+// the viewer's live input parameters (`set --observer-radius 3`) are applied to it too.
+RenderOptions applyRenderFlags(const Command& c, const RenderOptions& current, const std::vector<std::string>& flags,
+                               InputOptions* input = nullptr);
 
 }  // namespace pv

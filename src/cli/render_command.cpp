@@ -20,9 +20,11 @@ std::string quote(const std::string& s) {
 
 }  // namespace
 
-std::string renderCommandLine(const Command& c, const RenderOptions& o, const std::string& output) {
+std::string renderCommandLine(const Command& c, const RenderOptions& o, const std::string& output,
+                              const InputOptions* input) {
     Settings s = c;
     s.render = o;
+    if (input) s.in = *input;
     s.cameraFile.clear();  // the frame's camera is spelled out: it is the file's, or where the user moved it
     std::ostringstream line;
     line << "pvcast render " << quote(s.in.input);
@@ -31,11 +33,14 @@ std::string renderCommandLine(const Command& c, const RenderOptions& o, const st
     return line.str();
 }
 
-RenderOptions applyRenderFlags(const Command& c, const RenderOptions& current, const std::vector<std::string>& flags) {
+RenderOptions applyRenderFlags(const Command& c, const RenderOptions& current, const std::vector<std::string>& flags,
+                               InputOptions* input) {
     Settings s = c;
     s.render = current;
+    if (input) s.in = *input;
     s.cameraFile.clear();  // a camera file given at start is already in `current`; only a new --camera reads one
     applyFlagWords(s, flags, kCmdView);
+    if (input) *input = s.in;
     return frameOptions(s);
 }
 

@@ -32,12 +32,17 @@ int runView(const Command& c) {
     o.coarseStride = c.coarseStride;
     o.verbose = c.verbose;
     o.quiet = c.quiet;
-    o.renderCommand = [c](const RenderOptions& frame, const std::string& output) {
-        return renderCommandLine(c, frame, output);
+    o.input = c.in;
+    o.inputFixed = convertedInput(c.in);
+    o.renderCommand = [c](const ViewState& st, const std::string& output) {
+        return renderCommandLine(c, st.frame, output, &st.input);
     };
-    o.applyFlags = [c](const RenderOptions& frame, const std::vector<std::string>& flags) {
-        return applyRenderFlags(c, frame, flags);
+    o.applyFlags = [c](const ViewState& st, const std::vector<std::string>& flags) {
+        ViewState next = st;
+        next.frame = applyRenderFlags(c, st.frame, flags, &next.input);
+        return next;
     };
+    o.reopen = [c](const InputOptions& in) { return reopenScene(c.in, in, c.timeSeries); };
     return runViewer(o);
 #else
     (void)c;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/fields.h"
 
@@ -382,6 +383,7 @@ void forEachObserverSystem(const Grid& v, const Grid& vt, int radius, const Grid
         for (std::size_t q = 0; q < plane; ++q) window[q] += p[q];
     }
     for (int k = 0; k < n[2]; ++k) {
+        checkCancelled();  // a superseded recompute (the viewer's radius moved on) stops within a plane
         tbb::parallel_for(tbb::blocked_range<int>(0, n[1]), [&](const tbb::blocked_range<int>& rg) {
             CentredSums s;
             for (int j = rg.begin(); j != rg.end(); ++j)

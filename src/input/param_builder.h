@@ -49,6 +49,7 @@ public:
     ParamBuilder& shortName(char c) { p_.shortName = c; return *this; }
     ParamBuilder& fronts(unsigned f) { p_.fronts = f; return *this; }
     ParamBuilder& notInViewerSet() { p_.viewerSettable = false; return *this; }
+    ParamBuilder& liveInViewer() { p_.liveInput = true; return *this; }
     ParamBuilder& opensWith() { p_.opensWith = true; return *this; }
     ParamBuilder& excludes(std::vector<std::string> names) { p_.excludes = std::move(names); return *this; }
     ParamBuilder& example(std::vector<std::string> values) { p_.example = std::move(values); return *this; }

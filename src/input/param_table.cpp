@@ -154,12 +154,14 @@ std::vector<Param> makeTable() {
             .example({"b"}),
         B("observer", kLines, G::Input)
             .choiceText([](Settings& s) -> std::string& { return s.in.observer; }, {"none", "optimal"})
+            .liveInViewer()
             .help("whose vortex cores: none (the frame the data is given in) or optimal (objective cores: per node the "
                   "rigid observer that makes the flow most steady over --observer-radius, whose v and material "
                   "acceleration take v's and w's place; needs a time series of snapshots, w = a or Da)")
             .example({"optimal"}),
         B("observer-radius", kLines, G::Input)
             .integer([](Settings& s) -> int& { return s.in.observerRadius; })
+            .liveInViewer()
             .range(1, 64)
             .metavar("R")
             .unit("voxels")

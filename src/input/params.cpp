@@ -70,7 +70,7 @@ void applyFlagWords(Settings& s, const std::vector<std::string>& words, unsigned
         const Param* p = word.rfind("--", 0) == 0 ? findParam(word.substr(2)) : nullptr;
         if (!p || !takes(*p, command, kFrontCli))
             throw Error("unknown flag '" + word.substr(0, 40) + "' (flags are render's, such as --min-swirl 0.5)");
-        if (!p->viewerSettable)
+        if (!p->viewerSettable && !(p->liveInput && command == kCmdView))
             throw Error(word + (p->name == "width" || p->name == "height"
                                     ? " follows the window; resize the window instead"
                                 : p->name == "time"

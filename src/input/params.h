@@ -69,6 +69,9 @@ struct Param {
     ParamGroup group = ParamGroup::Frame;
     unsigned fronts = kFrontBoth;
     bool viewerSettable = true;        // Frame parameters only; the window, not `set`, decides the frame's size
+    // An Input parameter the viewer still changes (its `set` and panel): the fields are recomputed in the background
+    // and swapped in when ready (the observer's radius; a container's fields stay as converted).
+    bool liveInput = false;
     // A Frame parameter that is also given when the data opens: a time picks a series' step per frame, but it is the
     // tornado's parameter when the field is made (Python's Renderer takes it, and Renderer.render; the viewer moves it
     // with its time bar, not `set`).
@@ -111,7 +114,8 @@ struct GivenParam {
 void applyParams(Settings& s, const std::vector<GivenParam>& given, ParamSpelling spelling);
 
 // The viewer's `set`: words as render takes them ("--min-swirl", "0.5", "--dvr", "on"), applied to s. Only Frame
-// parameters that `command` takes may change there; any other is refused by name. Throws pv::Error.
+// parameters that `command` takes, and for kCmdView the liveInput ones, may change there; any other is refused by
+// name. Throws pv::Error.
 void applyFlagWords(Settings& s, const std::vector<std::string>& words, unsigned command);
 
 // The parameters of `command` (CLI front end) whose value in s differs from the default, as command-line words in

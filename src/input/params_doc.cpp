@@ -35,6 +35,7 @@ std::string parametersMarkdown() {
             std::string meaning = p.help;
             if (p.type != ParamType::Flag && p.type != ParamType::Text) meaning += "; " + p.rangeText();
             if (p.viewerSettable && (bit & (kCmdView | kCmdRender))) meaning += " (*live*)";
+            if (p.liveInput && bit == kCmdView) meaning += " (*live*: recomputed in the background)";
             md += "| " + cell(flag) + " | " + cell(values) + " | " + cell(p.defaultText()) + " | " +
                   ((p.fronts & kFrontPython) ? "`" + p.pythonName() + "`" : std::string("–")) + " | " + cell(meaning) +
                   " |\n";

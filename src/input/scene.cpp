@@ -17,6 +17,22 @@ namespace pv {
 
 bool isContainerInput(const InputOptions& in) { return !findGenerator(in.input) && isPvbFile(in.input); }
 
+bool convertedInput(const InputOptions& in) {
+    return !findGenerator(in.input) && (isPvbFile(in.input) || isPvbSeries(in.input));
+}
+
+Scene reopenScene(const InputOptions& was, const InputOptions& now, bool timeSeries) {
+    if (convertedInput(was)) {
+        const bool radius = now.observerRadius != was.observerRadius;
+        throw Error(std::string(radius ? "--observer-radius" : "--observer") +
+                    " cannot change here: a container's fields were computed when it was converted; convert the "
+                    "snapshots again with " + (radius ? "--observer-radius " + std::to_string(now.observerRadius)
+                                                       : "--observer " + now.observer) +
+                    ", or view them as they are (--series)");
+    }
+    return openScene(now, timeSeries, false);
+}
+
 namespace {
 
 // The device renders bricks, so a dense input becomes a container in the temp folder. It is unlinked as soon as it

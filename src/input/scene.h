@@ -12,6 +12,13 @@ class PvbSeries;
 // Whether the input names a .pvb container (and not a data set).
 bool isContainerInput(const InputOptions& in);
 
+// Whether the input is converted already (a container or a series index): its fields were made when it was.
+bool convertedInput(const InputOptions& in);
+
+// The scene of `now`, an input opened as `was` whose live parameters (params.h liveInput: --observer,
+// --observer-radius) the viewer changed; refuses, in one line, a converted input, whose fields cannot change.
+Scene reopenScene(const InputOptions& was, const InputOptions& now, bool timeSeries);
+
 // The scene of a series container: its times, and step k's container opened when a frame shows it.
 Scene seriesScene(std::shared_ptr<const PvbSeries> series);
 

@@ -103,6 +103,15 @@ struct FrameRenderer::Impl {
     void chooseBackend();
     // Makes step k the scene; what the previous step held resident is released first.
     void selectStep(std::size_t k);
+    // The step frame o shows (a series), or the refusal of a time asked of a single field.
+    void selectFor(const RenderOptions& o) {
+        if (series.step) selectStep(o.time ? series.times.nearest(*o.time) : 0);
+        else if (o.time)
+            throw Error("--time picks a step of a time series; this input is a single field (no time axis)");
+    }
+    // Dense input on the CPU: the fields and a mask for frame o, loaded or recomputed where o needs more; o's
+    // kernel block.
+    pvk::pv_render_params denseResident(const RenderOptions& o, Clock::time_point t0);
     void dropResident() {
         device->drop();
         pager.reset();
@@ -295,9 +304,7 @@ FrameStats FrameRenderer::renderInto(const RenderOptions& o, const PixelSubset& 
 
 Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubset& sub) {
     std::lock_guard<std::mutex> lock(frameMutex);
-    if (series.step) selectStep(o.time ? series.times.nearest(*o.time) : 0);
-    else if (o.time)
-        throw Error("--time picks a step of a time series; this input is a single field (no time axis)");
+    selectFor(o);
     const auto t0 = Clock::now();
     Frame f;
     FrameStats& st = f.stats;
@@ -315,14 +322,22 @@ Frame FrameRenderer::Impl::renderPixels(const RenderOptions& o, const PixelSubse
     return f;
 }
 
-Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub) {
+void FrameRenderer::prepare(const RenderOptions& o) {
+    Impl& m = *impl_;
+    std::lock_guard<std::mutex> lock(m.frameMutex);
+    m.selectFor(o);
+    if (m.scene.container) return;  // a user's container has nothing to compute; its bricks load with the frame
+    if (m.device->needsContainer()) m.containerFor(o);
+    else m.denseResident(o, Clock::now());
+}
+
+pvk::pv_render_params FrameRenderer::Impl::denseResident(const RenderOptions& o, Clock::time_point t0) {
     if (!fields) {
         fields = scene.fields();
         log("fields: " + formatted("%.3f s", since(t0)));
         logContext(fields->contextHigh, fields->contextMax);
     }
     const pvk::pv_render_params p = makeRenderParams(o, *fields);
-    lastParams = p;
     // A mask dilated further than the tubes need gives the same image (Newton accepts only roots within the
     // radius of their seed), so it is recomputed only for a wider radius.
     const double r = tubeRadius(o, fields->v.lattice);
@@ -338,6 +353,12 @@ Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, C
             " (before dilation " + formatted("%.4f", mask->rawFraction) + "); " + std::to_string(mask->solidCells) +
             " cells with no fluid, " + std::to_string(mask->droppedCells) + " of weak lines dropped");
     }
+    return p;
+}
+
+Image FrameRenderer::Impl::renderDense(const RenderOptions& o, FrameStats& st, Clock::time_point t0, const PixelSubset& sub) {
+    const pvk::pv_render_params p = denseResident(o, t0);
+    lastParams = p;
     st.activeFraction = mask->activeFraction;
     st.rawFraction = mask->rawFraction;
     st.prepareSeconds = since(t0);

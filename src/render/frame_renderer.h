@@ -91,6 +91,12 @@ public:
     // gets the bytes render() gives it, so the passes of a subset schedule add up to render()'s frame exactly.
     FrameStats renderInto(const RenderOptions& frame, const PixelSubset& subset, Image& into);
 
+    // Makes resident what frame `o` needs before its rays run (its step's fields and the mask dilated for it, or
+    // dense input converted for the device), rendering nothing: a renderer made on a worker thread to replace
+    // another (the viewer's new observer radius) then shows its first frame without that wait. The cancel scope
+    // of the calling thread (core/cancel.h) stops it between passes.
+    void prepare(const RenderOptions& o);
+
     // A series: starts reading the bricks of the step stored nearest to `time` on a worker thread, at most the host
     // cache's size of them, those where this step's frame needed its own first; a later frame of that step then finds
     // them decoded. Another prefetch, or a frame of another step, drops what was read ahead. Nothing for a single

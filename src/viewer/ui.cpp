@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "core/extract.h"
+#include "input/params.h"
 
 namespace pv {
 
@@ -97,6 +98,29 @@ void colourWidgets(RenderOptions& f) {
     ImGui::Checkbox("axes", &f.axes);
 }
 
+// The objective observer (--observer, --observer-radius): a radius is applied when the slider is let go, so a drag
+// starts one recompute, not one per value passed.
+void observerWidgets(const LiveControls& live, UiActions& a) {
+    if (!live.available) {
+        ImGui::TextDisabled("fixed when the container was converted");
+        if (ImGui::IsItemHovered())
+            ImGui::SetTooltip("pvcast convert --observer-radius R makes another; or view the snapshots (--series)");
+        return;
+    }
+    int optimal = live.observer == "optimal" ? 1 : 0;
+    const char* const choices[] = {"none", "optimal"};
+    if (ImGui::Combo("observer", &optimal, choices, 2)) a.observer = choices[optimal];
+    static int radius = 0;  // the slider's value while it is dragged
+    if (!ImGui::IsAnyItemActive()) radius = live.radius;
+    const Param* p = findParam("observer-radius");
+    ImGui::SliderInt("observer radius", &radius, int(p->lo), std::min(int(p->hi), 16), "%d voxels");
+    if (ImGui::IsItemDeactivatedAfterEdit() && radius != live.radius) a.observerRadius = radius;
+    if (ImGui::IsItemHovered())
+        ImGui::SetTooltip("the neighbourhood the optimal observer makes steady: a cube of 2R + 1 nodes a side;\n"
+                          "the observed fields are recomputed in the background (the step shown first)");
+    if (live.recomputing) ImGui::TextDisabled("recomputing the fields ...");
+}
+
 void overlay(const ViewStatus& s) {
     ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
     ImGui::SetNextWindowBgAlpha(0.55f);
@@ -175,7 +199,7 @@ void help(UiPanels& panels) {
 
 }  // namespace
 
-UiActions drawUi(RenderOptions& f, const ViewStatus& s, const RadiusLimits& lim, UiPanels& panels) {
+UiActions drawUi(RenderOptions& f, const ViewStatus& s, const RadiusLimits& lim, UiPanels& panels, const LiveControls& live) {
     UiActions a;
     overlay(s);
     if (s.times) timeBar(s, a);
@@ -189,6 +213,8 @@ UiActions drawUi(RenderOptions& f, const ViewStatus& s, const RadiusLimits& lim,
         ImGui::PushItemWidth(110);
         if (ImGui::CollapsingHeader("tubes", ImGuiTreeNodeFlags_DefaultOpen)) tubeWidgets(f, lim);
         if (ImGui::CollapsingHeader("colour")) colourWidgets(f);
+        if (ImGui::CollapsingHeader("observer", live.observer == "optimal" ? ImGuiTreeNodeFlags_DefaultOpen : 0))
+            observerWidgets(live, a);
         ImGui::PopItemWidth();
         if (ImGui::CollapsingHeader("view")) {
             a.reset = ImGui::Button("reset (R)");

@@ -1,5 +1,6 @@
 // The viewer's Dear ImGui windows: the parameter panel, the overlay of frame figures, and the help panel.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "render/frame_renderer.h"
@@ -36,6 +37,17 @@ struct UiActions {
     int stepBy = 0;            // a time series: go this many steps on (negative: back)
     long long toStep = -1;     // or to this step (the time slider)
     bool togglePlay = false;
+    // The observer's panel: a new choice or radius (the fields are then recomputed in the background).
+    std::optional<std::string> observer;
+    std::optional<int> observerRadius;
+};
+
+// The observer's panel: the live input parameters as they are asked for now.
+struct LiveControls {
+    bool available = true;     // false for a converted input: its fields stay as they were converted
+    std::string observer;      // none or optimal
+    int radius = 2;
+    bool recomputing = false;  // a recompute is under way
 };
 
 // Which windows are open.
@@ -44,7 +56,8 @@ struct UiPanels {
 };
 
 // Builds this frame's windows, editing `frame` in place; call between ImGui::NewFrame and ImGui::Render.
-UiActions drawUi(RenderOptions& frame, const ViewStatus& status, const RadiusLimits& radius, UiPanels& panels);
+UiActions drawUi(RenderOptions& frame, const ViewStatus& status, const RadiusLimits& radius, UiPanels& panels,
+                 const LiveControls& live);
 
 // The keyboard shortcuts (also listed in the help panel), when ImGui does not want the keyboard.
 UiActions shortcuts(UiPanels& panels);

@@ -35,24 +35,65 @@ std::string pngName(const std::string& path) { return path + ".png"; }
 }  // namespace
 
 ViewLoop::ViewLoop(const ViewerOptions& o, std::vector<ScriptStep> script, GLFWwindow* window, Presenter& presenter,
-                   FrameRenderer& renderer)
-    : opt_(o), window_(window), presenter_(presenter), renderer_(renderer), progressive_(o.coarseStride), frame_(o.frame),
-      home_(o.frame), script_(std::move(script)) {
+                   std::unique_ptr<FrameRenderer>& renderer)
+    : opt_(o), window_(window), presenter_(presenter), renderer_(renderer), input_(o.input), shown_(o.input),
+      live_(o.renderer), progressive_(o.coarseStride), frame_(o.frame), home_(o.frame), script_(std::move(script)) {
     // Through the atomic writer like every output: a log named after an input is refused (the role table has
     // checked it already; AtomicFile also refuses a file open for reading), and a write error fails the run.
     if (!o.frameLog.empty()) log_ = std::make_unique<AtomicFile>(o.frameLog);
-    status_.backend = renderer.backend();
-    status_.device = renderer.deviceName();
-    radius_.defaultRadius = renderer.defaultRadius();
-    radius_.capped = std::isfinite(renderer.maxRadius());
-    radius_.maxRadius = radius_.capped ? renderer.maxRadius() : 0;
+    status_.backend = renderer->backend();
+    status_.device = renderer->deviceName();
+    radius_.defaultRadius = renderer->defaultRadius();
+    radius_.capped = std::isfinite(renderer->maxRadius());
+    radius_.maxRadius = radius_.capped ? renderer->maxRadius() : 0;
     pendingScreenshot_ = o.screenshot;
-    times_ = renderer.times();
+    times_ = renderer->times();
     if (times_) {
         showStep(frame_.time ? times_->nearest(*frame_.time) : 0);
         home_.time = frame_.time;
     }
     start_ = Clock::now();
+}
+
+void ViewLoop::changeInput(const InputOptions& in) {
+    if (in.observer == input_.observer && in.observerRadius == input_.observerRadius) return;
+    Scene scene = opt_.reopen(in);  // refuses a container, and what the observer cannot take, in one line
+    input_ = in;
+    char line[160];
+    if (in.observer == shown_.observer && in.observerRadius == shown_.observerRadius) {
+        live_.cancel();  // back to the fields shown: the recompute under way is dropped, nothing is computed
+        std::snprintf(line, sizeof line, "observer %s, radius %d, as shown", in.observer.c_str(), in.observerRadius);
+    } else {
+        live_.start(std::move(scene), frame_);
+        liveStart_ = Clock::now();
+        std::snprintf(line, sizeof line, "recomputing the fields: observer %s, radius %d", in.observer.c_str(),
+                      in.observerRadius);
+    }
+    status_.message = line;
+}
+
+// The new renderer replaces the old between display frames; the frame then refines again from its coarsest pass.
+void ViewLoop::adoptInput() {
+    std::unique_ptr<FrameRenderer> next;
+    try {
+        next = live_.take();
+    } catch (const Error& e) {
+        if (!script_.empty() || !opt_.screenshot.empty()) throw;
+        status_.message = e.what();
+        input_ = shown_;
+        return;
+    }
+    if (!next) return;
+    for (const std::string& m : renderer_->validationMessages()) replacedMessages_.push_back(m);
+    renderer_ = std::move(next);
+    shown_ = input_;
+    times_ = renderer_->times();
+    prefetched_ = std::size_t(-1);
+    progressive_.restart();
+    char line[200];
+    std::snprintf(line, sizeof line, "observer %s, radius %d: fields recomputed in %.2f s", shown_.observer.c_str(),
+                  shown_.observerRadius, seconds(Clock::now() - liveStart_));
+    status_.message = line;
 }
 
 void ViewLoop::showStep(std::size_t k) {
@@ -67,14 +108,19 @@ void ViewLoop::syncTime() {
 void ViewLoop::run() {
     while (!quit_ && !glfwWindowShouldClose(window_)) {
         const bool idle = upToDate() && step_ >= script_.size() && pendingScreenshot_.empty();
+        // While the fields are recomputed, a refined frame has nothing to draw: wait for events a little, not spin.
+        const bool waiting = live_.running() && progressive_.converged() && refined_ == frame_;
         if (idle) glfwWaitEventsTimeout(0.25);
+        else if (waiting) glfwWaitEventsTimeout(0.02);
         else glfwPollEvents();
         const auto t0 = Clock::now();
         followWindow();
         ImGui_ImplVulkan_NewFrame();
         ImGui_ImplGlfw_NewFrame();
         ImGui::NewFrame();
-        UiActions a = drawUi(frame_, status_, radius_, panels_);
+        adoptInput();
+        LiveControls live{!opt_.inputFixed, input_.observer, input_.observerRadius, live_.running()};
+        UiActions a = drawUi(frame_, status_, radius_, panels_, live);
         const UiActions keys = shortcuts(panels_);
         a.reset |= keys.reset, a.far |= keys.far, a.closeUp |= keys.closeUp, a.screenshot |= keys.screenshot;
         a.saveCamera |= keys.saveCamera, a.printCommand |= keys.printCommand, a.quit |= keys.quit;
@@ -92,7 +138,7 @@ void ViewLoop::run() {
         // Once a step is shown, the next one's bricks are read ahead (within the host cache) while the window idles.
         if (times_ && upToDate() && times_->size() > 1) {
             const std::size_t next = (timeStep_ + 1) % times_->size();
-            if (prefetched_ != next) renderer_.prefetch(times_->times()[next]), prefetched_ = next;
+            if (prefetched_ != next) renderer_->prefetch(times_->times()[next]), prefetched_ = next;
         }
         status_.times = times_;
         status_.step = timeStep_;
@@ -138,7 +184,7 @@ void ViewLoop::followWindow() {
 
 void ViewLoop::explicitCamera() {
     if (!frame_.camera.position || !frame_.camera.target) {
-        const Lattice& L = renderer_.lattice();
+        const Lattice& L = renderer_->lattice();
         frame_.camera = resolveCamera(frame_.camera, L.origin, L.upper());
     }
 }
@@ -163,7 +209,7 @@ void ViewLoop::mouseAndKeys() {
 }
 
 void ViewLoop::act(const UiActions& a) {
-    const Lattice& L = renderer_.lattice();
+    const Lattice& L = renderer_->lattice();
     if (a.reset) frame_.camera = home_.camera;
     if (a.far) frame_.camera = CameraSpec{}, frame_.camera.fovDeg = home_.camera.fovDeg;
     if (a.closeUp) frame_.camera = closeUpCamera(L.origin, L.upper()), frame_.camera.fovDeg = home_.camera.fovDeg;
@@ -185,6 +231,16 @@ void ViewLoop::act(const UiActions& a) {
         ImGui::SetClipboardText(line.c_str());
     }
     if (a.quit) quit_ = true;
+    if (a.observer || a.observerRadius) {
+        InputOptions in = input_;
+        if (a.observer) in.observer = *a.observer;
+        if (a.observerRadius) in.observerRadius = *a.observerRadius;
+        try {
+            changeInput(in);
+        } catch (const Error& e) {
+            status_.message = e.what();
+        }
+    }
     if (!times_) return;
     if (a.togglePlay) playing_ = !playing_;
     if (a.toStep >= 0) showStep(std::size_t(a.toStep));
@@ -210,10 +266,18 @@ bool ViewLoop::runScript() {
                     if (++stepFrame_ == s.frames) stepFrame_ = 0, ++step_;
                     return true;
                 }
-                case ScriptStep::Set: frame_ = opt_.applyFlags(frame_, s.args); break;
-                case ScriptStep::View:
-                    act(UiActions{false, false, false, s.args[0] == "reset", s.args[0] == "far", s.args[0] == "close-up"});
+                case ScriptStep::Set: {
+                    const ViewState next = opt_.applyFlags(ViewState{frame_, input_}, s.args);
+                    frame_ = next.frame;
+                    changeInput(next.input);
                     break;
+                }
+                case ScriptStep::View: {
+                    UiActions a;
+                    a.reset = s.args[0] == "reset", a.far = s.args[0] == "far", a.closeUp = s.args[0] == "close-up";
+                    act(a);
+                    break;
+                }
                 case ScriptStep::Wait:
                     if (!upToDate()) return true;
                     break;
@@ -275,7 +339,7 @@ double ViewLoop::refine(bool& interaction, int& passesRun) {
         do {
             if (interaction) frameStart_ = t0;
             const auto tp = Clock::now();
-            const FrameStats st = progressive_.step(renderer_, frame_);
+            const FrameStats st = progressive_.step(*renderer_, frame_);
             refined_ = frame_;
             ++passesRun;
             const PixelSubset done{progressive_.lastStride()};
@@ -335,13 +399,13 @@ void ViewLoop::writeScreenshot(const std::string& path) {
 
 void ViewLoop::saveCamera(const std::string& path) {
     // Resolved on the side: the frame itself (and its refinement) stays as it is.
-    const Lattice& L = renderer_.lattice();
+    const Lattice& L = renderer_->lattice();
     writePvcc(path, resolveCamera(frame_.camera, L.origin, L.upper()));
     status_.message = "saved the camera to " + path;
 }
 
 std::string ViewLoop::printCommand(const std::string& output) {
-    status_.command = opt_.renderCommand(frame_, output);
+    status_.command = opt_.renderCommand(ViewState{frame_, shown_}, output);
     return status_.command;
 }
 

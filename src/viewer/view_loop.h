@@ -7,6 +7,7 @@
 
 #include "core/atomic_file.h"
 #include "render/progressive.h"
+#include "viewer/live_input.h"
 #include "viewer/presenter.h"
 #include "viewer/script.h"
 #include "viewer/ui.h"
@@ -18,10 +19,13 @@ namespace pv {
 
 class ViewLoop {
 public:
+    // `renderer` is replaced by a recomputed one when a live input parameter changes (the observer's radius).
     ViewLoop(const ViewerOptions& options, std::vector<ScriptStep> script, GLFWwindow* window, Presenter& presenter,
-             FrameRenderer& renderer);
+             std::unique_ptr<FrameRenderer>& renderer);
     // Runs until the window closes, the user or the script quits, or --screenshot is written.
     void run();
+    // The validation messages of the renderers replaced so far.
+    const std::vector<std::string>& replacedMessages() const { return replacedMessages_; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -35,7 +39,12 @@ private:
     // passes while they fit the frame budget. Returns the seconds spent.
     double refine(bool& interaction, int& passesRun);
     void logFrame(double frameSeconds, double renderSeconds, bool interaction, int passesRun);
-    bool upToDate() const { return progressive_.converged() && refined_ == frame_; }
+    // The frame shown is the one asked for, refined to the end, and no recompute is under way.
+    bool upToDate() const { return progressive_.converged() && refined_ == frame_ && !live_.running(); }
+    // A live input parameter changed: the new scene is opened now (bad values fail here), its fields are computed
+    // in the background (live_), and adoptInput swaps them in when they are ready.
+    void changeInput(const InputOptions& in);
+    void adoptInput();
     void explicitCamera();
     // A series: shows step k (frame_.time becomes its stored time); syncTime snaps a time set by flags to its step.
     void showStep(std::size_t k);
@@ -51,7 +60,11 @@ private:
     const ViewerOptions& opt_;
     GLFWwindow* window_;
     Presenter& presenter_;
-    FrameRenderer& renderer_;
+    std::unique_ptr<FrameRenderer>& renderer_;
+    InputOptions input_, shown_;  // the live input parameters asked for, and those of the renderer's fields
+    LiveInput live_;
+    std::chrono::steady_clock::time_point liveStart_;
+    std::vector<std::string> replacedMessages_;
     ProgressiveFrame progressive_;
     RenderOptions frame_, refined_, home_;
     std::vector<ScriptStep> script_;

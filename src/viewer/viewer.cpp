@@ -82,7 +82,7 @@ std::unique_ptr<VulkanContext> presentingContext(GLFWwindow* window, const Viewe
 }  // namespace
 
 int runViewer(const ViewerOptions& o) {
-    if (!o.renderCommand || !o.applyFlags) throw Error("internal: the viewer needs the command line's spelling of render flags");
+    if (!o.renderCommand || !o.applyFlags || !o.reopen) throw Error("internal: the viewer needs the command line's spelling of render flags");
     ViewerOptions opts = o;
     opts.roles.input("the script", o.script);
     opts.roles.output("--frame-log", o.frameLog);
@@ -102,17 +102,19 @@ int runViewer(const ViewerOptions& o) {
         glfwCreateWindow(o.frame.width, o.frame.height, title.c_str(), nullptr, nullptr), glfwDestroyWindow);
     if (!window) throw Error("cannot open a window (" + glfwMessage() + ")" + kBatch);
     std::unique_ptr<VulkanContext> ctx = presentingContext(window.get(), o);
-    FrameRenderer renderer(o.scene, o.renderer);
+    auto renderer = std::make_unique<FrameRenderer>(o.scene, o.renderer);
     if (o.verbose && !o.quiet)
         std::fprintf(stderr, "view: presenting on %s, frames from %s (%s)\n", ctx->info().describe().c_str(),
-                     renderer.deviceName().c_str(), renderer.backend().c_str());
+                     renderer->deviceName().c_str(), renderer->backend().c_str());
     std::vector<std::string> messages;
     {
         Presenter presenter(window.get(), *ctx);
         ImGuiSession imgui(window.get());
         presenter.initImGui();
         try {
-            ViewLoop(opts, std::move(script), window.get(), presenter, renderer).run();
+            ViewLoop loop(opts, std::move(script), window.get(), presenter, renderer);
+            loop.run();
+            for (const std::string& m : loop.replacedMessages()) messages.push_back("renderer: " + m);
         } catch (...) {
             presenter.shutdownImGui();
             throw;
@@ -120,7 +122,7 @@ int runViewer(const ViewerOptions& o) {
         presenter.shutdownImGui();
     }
     for (const std::string& m : ctx->messages()) messages.push_back("presenting device: " + m);
-    for (const std::string& m : renderer.validationMessages()) messages.push_back("renderer: " + m);
+    for (const std::string& m : renderer->validationMessages()) messages.push_back("renderer: " + m);
     if (!o.validation) return 0;
     for (const std::string& m : messages) std::fprintf(stderr, "pvcast: validation: %s\n", m.c_str());
     if (!messages.empty()) throw Error(std::to_string(messages.size()) + " Vulkan validation messages (listed above)");

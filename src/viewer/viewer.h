@@ -6,9 +6,17 @@
 #include <vector>
 
 #include "core/file_roles.h"
+#include "input/input.h"
 #include "render/frame_renderer.h"
 
 namespace pv {
+
+// What the viewer changes as it runs: the frame, and the input's live parameters (params.h liveInput: --observer,
+// --observer-radius), whose change recomputes the fields in the background.
+struct ViewState {
+    RenderOptions frame;
+    InputOptions input;
+};
 
 struct ViewerOptions {
     Scene scene;
@@ -24,10 +32,14 @@ struct ViewerOptions {
     bool validation = false;   // validation layers on the presenting device (and, via `renderer`, the renderer's)
     int coarseStride = 4;      // progressive refinement's first pass (render/progressive.h)
     bool verbose = false, quiet = false;
-    // The command line knows its flags: the `pvcast render` command that renders a frame into a file, and a frame
-    // with render flags applied (the script's `set` event; throws pv::Error on a bad flag).
-    std::function<std::string(const RenderOptions&, const std::string& output)> renderCommand;
-    std::function<RenderOptions(const RenderOptions&, const std::vector<std::string>& flags)> applyFlags;
+    InputOptions input;        // what `scene` was opened from
+    bool inputFixed = false;   // a converted input: its live parameters cannot change (reopen refuses them)
+    // The command line knows its flags: the `pvcast render` command that renders a state's frame into a file, and a
+    // state with render flags applied (the script's `set` event; throws pv::Error on a bad flag).
+    std::function<std::string(const ViewState&, const std::string& output)> renderCommand;
+    std::function<ViewState(const ViewState&, const std::vector<std::string>& flags)> applyFlags;
+    // The scene of the input with other live parameters (input/scene.h reopenScene); throws pv::Error.
+    std::function<Scene(const InputOptions&)> reopen;
 };
 
 // Opens the window and runs until it is closed, the script quits or the screenshot is written; returns the exit
