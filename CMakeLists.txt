@@ -229,6 +229,15 @@ foreach(ranks 1 2 3 4)
     ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>;PVCAST_PLUGIN=${PVCAST_PARAVIEW_PLUGIN}"
     ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PARAVIEW_ENV}")
 endforeach()
+# PVLines' Observer, ObserverRadius and W = liutex against `pvcast extract` (label paraview); pvbatch on one rank.
+if(PV_SANITIZE_SKIP)
+  add_test(NAME paraview.observer COMMAND sh -c "echo 'SKIP: ${PV_SANITIZE_SKIP}'; exit 77")
+else()
+  add_test(NAME paraview.observer COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_paraview_observer.py)
+endif()
+set_tests_properties(paraview.observer PROPERTIES LABELS paraview SKIP_RETURN_CODE 77
+  ENVIRONMENT "PVCAST_CLI=$<TARGET_FILE:pvcast>;PVCAST_PLUGIN=${PVCAST_PARAVIEW_PLUGIN}"
+  ENVIRONMENT_MODIFICATION "${PV_SANITIZE_PARAVIEW_ENV}")
 # The VTK XML files pvcast writes (.vtp lines, .vti images), read by ParaView's VTK (python3-paraview's `import
 # vtk`, hence the label); skipped without it.
 add_test(NAME paraview.vtk_xml COMMAND ${PVCAST_PYTHON} ${CMAKE_SOURCE_DIR}/tests/test_vtk_xml.py)

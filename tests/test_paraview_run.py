@@ -288,8 +288,8 @@ def main():
         assert words in got.get(name, ""), "%s: PVLines said %r, not %r" % (name, got.get(name), words)
     print("ok refusals: %s" % ", ".join(sorted(refusals)))
     ui = json.load(open(os.path.join(d, "ui.json")))
-    assert ui["w_choices"][:2] == ["a", "b"] and sorted(ui["w_choices"][2:]) == ["u", "v"], ui["w_choices"]
-    assert ui["w_choices_series"] == ["a", "b", "Da", "v"], ui["w_choices_series"]  # time-varying input offers Da
+    assert ui["w_choices"][:3] == ["a", "b", "liutex"] and sorted(ui["w_choices"][3:]) == ["u", "v"], ui["w_choices"]
+    assert ui["w_choices_series"] == ["a", "b", "liutex", "Da", "v"], ui["w_choices_series"]  # time-varying input offers Da
     assert ui["defaults"] == {"W": "a", "MinStrength": 0.1, "MinSwirl": 0.0, "Tolerance": 1e-05}, ui["defaults"]
     assert ui["menus"] == ["Flow"], ui["menus"]
     assert ui["class_lut"] == {"categorical": 1, "annotations": ["0", "bifurcation line", "1", "vortex coreline"],

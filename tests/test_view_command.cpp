@@ -6,6 +6,7 @@
 
 #include "cli/command_line.h"
 #include "core/error.h"
+#include "input/input.h"
 
 using Catch::Contains;
 
@@ -88,4 +89,18 @@ TEST_CASE("render flags apply onto a frame and leave the rest of it", "[cli][vie
     CHECK(*moved.camera.target == *o.camera.target);
     CHECK_THROWS_WITH(pv::applyRenderFlags(c, o, {"--colormap", "jet"}), Contains("--colormap: must be ramp, viridis, magma, inferno, plasma or cividis, got 'jet'"));
     CHECK_THROWS_WITH(pv::applyRenderFlags(c, o, {"--no-such-flag"}), Contains("--no-such-flag"));
+}
+
+TEST_CASE("the viewer's live observer flags change the input and reach the printed command, other input flags do not", "[cli][view]") {
+    const pv::Command c = parseWords("pvcast view 'tv-*.nhdr' --series --dt 0.05 --observer optimal --backend cpu");
+    pv::InputOptions in = c.in;
+    const pv::RenderOptions r = pv::applyRenderFlags(c, c.render, {"--observer-radius", "5", "--min-swirl", "0.2"}, &in);
+    CHECK(in.observerRadius == 5);
+    CHECK(in.observer == "optimal");
+    CHECK(r.minSwirl == 0.2);
+    CHECK_THAT(pv::renderCommandLine(c, r, "o.png", &in), Contains("--observer optimal --observer-radius 5"));
+    CHECK_THAT(pv::renderCommandLine(c, r, "o.png"), !Contains("--observer-radius"));
+    CHECK_THROWS_WITH(pv::applyRenderFlags(c, c.render, {"--observer-radius", "0"}, &in),
+                      Contains("--observer-radius: must be an integer from 1 to 64 voxels, got 0"));
+    CHECK_THROWS_WITH(pv::applyRenderFlags(c, c.render, {"--dt", "2"}, &in), Contains("--dt is fixed when the view opens"));
 }

@@ -12,7 +12,9 @@
 #include "core/error.h"
 #include "core/field_part.h"
 #include "core/line_pieces.h"
+#include "core/liutex.h"
 #include "core/mask.h"
+#include "core/observer.h"
 #include "core/time_axis.h"
 #include "vtkCommunicator.h"
 #include "vtkDataArray.h"
@@ -39,7 +41,11 @@ vtkStandardNewMacro(vtkPVLinesFilter);
 namespace {
 
 pv::WChoice::Kind kindOf(const std::string& w) {
-    return w == "a" ? pv::WChoice::Acceleration : w == "b" ? pv::WChoice::Jerk : w == "Da" ? pv::WChoice::Material : pv::WChoice::File;
+    return w == "a"        ? pv::WChoice::Acceleration
+           : w == "b"      ? pv::WChoice::Jerk
+           : w == "Da"     ? pv::WChoice::Material
+           : w == "liutex" ? pv::WChoice::Liutex
+                           : pv::WChoice::File;
 }
 
 // A 3-component point array as float32 samples over the input's extent: the array's own memory when it is float32
@@ -49,6 +55,8 @@ struct FloatSamples {
     std::vector<float> copy;
     const float* data = nullptr;
     vtkIdType n = 0;
+    // Values computed here (the observer's or Liutex's pair).
+    explicit FloatSamples(std::vector<float> values) : copy(std::move(values)), data(copy.data()), n(vtkIdType(copy.size() / 3)) {}
     FloatSamples(vtkDataArray* a, const std::string& what, vtkIdType nodes, bool nanAsSolid = false) {
         if (!a) throw pv::Error("PVLines: the input has no point array " + what);
         const std::string name = a->GetName() ? a->GetName() : "";
@@ -113,6 +121,41 @@ void markBlanked(vtkImageData* img, const std::string& maskArray, FloatSamples& 
     }
 }
 
+// The samples as a grid on the lattice (one piece holds the whole field).
+pv::Grid gridOf(const pv::Lattice& L, const float* data) {
+    pv::Grid g(L, 3);
+    std::copy(data, data + g.data.size(), g.data.begin());
+    return g;
+}
+
+// The transformed pairs of input/pair_source.h, made from the whole field as the CLI makes them: the optimal
+// observer's (v~, w~ = D~v~ from v and dv/dt) and Liutex's (R and grad |R|; nodes where R is undefined are no fluid
+// in both, as the CLI's readers of the pair mark them). They replace v and take the place of a w array.
+std::vector<float> transformPair(const pv::Lattice& L, FloatSamples& v, const std::vector<float>& dvdt, bool observer,
+                                 int radius) {
+    for (std::size_t i = 0; i < std::size_t(v.n) * 3; ++i)
+        if (!std::isfinite(v.data[i]))
+            throw pv::Error(std::string("PVLines: ") + (observer ? "Observer optimal" : "W = liutex") +
+                            " needs the flow at every point; the input has points that are no fluid");
+    if (observer) {
+        pv::ObservedFlow f = pv::observeOptimal(gridOf(L, v.data), gridOf(L, dvdt.data()), radius);
+        v = FloatSamples(std::move(f.v.data));
+        return std::move(f.w.data);
+    }
+    pv::LiutexPair p = pv::liutexPair(gridOf(L, v.data));
+    std::vector<float>& R = p.R.data;
+    std::vector<float>& w = p.gradMagnitude.data;
+    for (std::size_t q = 0; q < R.size(); q += 3) {
+        const bool fluid = std::isfinite(R[q]);
+        for (int c = 0; c < 3; ++c) {
+            R[q + c] = fluid ? (std::isfinite(R[q + c]) ? R[q + c] : 0.f) : NAN;
+            w[q + c] = fluid ? (std::isfinite(w[q + c]) ? w[q + c] : 0.f) : NAN;
+        }
+    }
+    v = FloatSamples(std::move(R));
+    return std::move(w);
+}
+
 // rms|v| and rms|w| over the fluid nodes from the reduced per-plane sums (see addPlaneSums), added in plane order
 // as deriveFields adds them.
 std::array<double, 2> planeRms(const std::vector<double>& total, std::size_t D) {
@@ -144,10 +187,16 @@ void vtkPVLinesFilter::PrintSelf(ostream& os, vtkIndent indent) {
     os << indent << "W: " << W << "\n" << indent << "Tolerance: " << Tolerance << "\n"
        << indent << "MinSwirl: " << MinSwirl << "\n" << indent << "MinStrength: " << MinStrength << "\n"
        << indent << "Reconstruction: " << Reconstruction << "\n"
-       << indent << "MaskArray: " << MaskArray << "\n" << indent << "NanAsSolid: " << NanAsSolid << "\n";
+       << indent << "MaskArray: " << MaskArray << "\n" << indent << "NanAsSolid: " << NanAsSolid << "\n"
+       << indent << "Observer: " << Observer << "\n" << indent << "ObserverRadius: " << ObserverRadius << "\n";
 }
 
-int vtkPVLinesFilter::GhostLevels() const { return pv::derivativeReach(kindOf(W)) + pv::kLineMargin; }
+int vtkPVLinesFilter::GhostLevels() const {
+    const pv::WChoice::Kind k = kindOf(W);
+    return pv::derivativeReach(k == pv::WChoice::Liutex || Observer == "optimal" ? pv::WChoice::File : k) + pv::kLineMargin;
+}
+
+bool vtkPVLinesFilter::NeedsTimeDerivative() const { return kindOf(W) == pv::WChoice::Material || Observer == "optimal"; }
 
 int vtkPVLinesFilter::FillInputPortInformation(int, vtkInformation* info) {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
@@ -186,10 +235,11 @@ int vtkPVLinesFilter::RequestUpdateExtent(vtkInformation*, vtkInformationVector*
     const double t = timed ? outInfo->Get(SDDP::UPDATE_TIME_STEP()) : 0.0;
     std::vector<double> times{t};
     StencilWeights.clear();
-    if (kindOf(W) == pv::WChoice::Material) {
+    if (NeedsTimeDerivative()) {
         const int n = inInfo->Length(SDDP::TIME_STEPS());
         if (n < 2) {
-            vtkErrorMacro(<< "PVLines: W = Da needs time-varying input (at least 2 time steps); this input has " << n);
+            vtkErrorMacro(<< "PVLines: " << (kindOf(W) == pv::WChoice::Material ? "W = Da" : "Observer optimal")
+                          << " needs time-varying input (at least 2 time steps, for dv/dt); this input has " << n);
             return 0;
         }
         try {
@@ -264,6 +314,10 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
     bool empty = true;
     std::string failure;
     const pv::WChoice::Kind kind = kindOf(W);
+    const bool observer = Observer == "optimal";
+    const bool transformed = observer || kind == pv::WChoice::Liutex;
+    // What the derivation sees: a transformed pair is v and a w array, as the CLI hands it on.
+    const pv::WChoice::Kind derived = transformed ? pv::WChoice::File : kind;
     for (int a = 0; a < 3; ++a) L.dims[a] = whole[2 * a + 1] - whole[2 * a] + 1;
     // Per plane: the sums of |v|^2 and |w|^2 over the nodes this piece owns, then their fluid nodes.
     const std::size_t D = std::size_t(std::max(L.dims[2], 0));
@@ -300,6 +354,19 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
     };
     try {
         lo.cubic = pv::isCubicReconstruction(Reconstruction);
+        if (Observer != "none" && Observer != "optimal")
+            throw pv::Error("PVLines: Observer must be none or optimal, got '" + Observer + "'");
+        if (observer && kind != pv::WChoice::Acceleration && kind != pv::WChoice::Material)
+            throw pv::Error("PVLines: Observer optimal takes W = a or Da (the observed material acceleration is w "
+                            "there); got W = " + W);
+        if (observer && !(ObserverRadius >= 1 && ObserverRadius <= 64))
+            throw pv::Error("PVLines: ObserverRadius must be an integer from 1 to 64, got " + std::to_string(ObserverRadius));
+        // The pair is made from the whole field; its box sums would need ObserverRadius more ghost planes, and
+        // each rank's sums in another order would move the lines by rounding, so it runs on one rank.
+        if (transformed && pieces > 1)
+            throw pv::Error(std::string("PVLines: ") + (observer ? "Observer optimal" : "W = liutex") +
+                            " runs on one rank (its fields are made from the whole field); this pipeline has " +
+                            std::to_string(pieces) + " pieces");
         if (pieces > 1 && !distributed)
             throw pv::Error("PVLines: " + std::to_string(pieces) + " pieces in one process; the residual scale needs "
                             "every piece at once (run one piece per MPI rank)");
@@ -337,13 +404,13 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
             ownedNodes(part.ownedLo[2], part.ownedHi[2], L.dims[2], z0, z1);
             v = std::make_unique<FloatSamples>(vectors, "of vectors", img->GetNumberOfPoints(), NanAsSolid != 0);
             markBlanked(img, MaskArray, *v);
-            if (kind == pv::WChoice::File)
+            if (derived == pv::WChoice::File && !transformed)
                 w = std::make_unique<FloatSamples>(img->GetPointData()->GetArray(W.c_str()), "'" + W + "'",
                                                    img->GetNumberOfPoints());
-            if (kind == pv::WChoice::Material) {
+            if (NeedsTimeDerivative()) {
                 // dv/dt on this piece's extent: every step of the stencil came with the same extent.
                 if (others.size() != weights.size() || others.empty())
-                    throw pv::Error("PVLines: W = Da got " + std::to_string(others.size()) + " neighbouring time steps");
+                    throw pv::Error("PVLines: dv/dt got " + std::to_string(others.size()) + " neighbouring time steps");
                 dvdt.assign(std::size_t(img->GetNumberOfPoints()) * 3, 0.f);
                 for (std::size_t q = 0; q < others.size(); ++q) {
                     int e[6];
@@ -355,8 +422,12 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
                     for (std::size_t i = 0; i < dvdt.size(); ++i) dvdt[i] += wq * u.data[i];
                 }
             }
+            if (transformed) {
+                w = std::make_unique<FloatSamples>(transformPair(L, *v, dvdt, observer, ObserverRadius));
+                dvdt.clear();
+            }
             // This piece's share of the units (core/fields.h unitOf of the whole lattice's rms): v and a user's w
-            // as given.
+            // as given (or as transformed).
             addPlaneSums(inputRow(v->data), inBox, true);
             if (w) addPlaneSums(inputRow(w->data), inBox, false);
         }
@@ -373,7 +444,7 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
             controller->AllReduce(sums.data(), total.data(), vtkIdType(sums.size()), vtkCommunicator::SUM_OP);
         const std::array<double, 2> rms = planeRms(total, D);
         vUnit = pv::unitOf(rms[0]);
-        if (kind == pv::WChoice::File) fileUnit = pv::unitOf(rms[1]);
+        if (derived == pv::WChoice::File) fileUnit = pv::unitOf(rms[1]);
     }
     std::fill(sums.begin(), sums.end(), 0.0);
     try {
@@ -381,8 +452,8 @@ int vtkPVLinesFilter::Extract(vtkImageData* img, const std::vector<vtkImageData*
             try {
                 // dv/dt for Da is divided by vUnit^2 (core/fields.h secondUnitOf), a user's w by its own unit.
                 const float* second = w ? w->data : dvdt.empty() ? nullptr : dvdt.data();
-                fs = pv::derivePart(L, v->data, inBox, box, kind, second, false, vUnit,
-                                    pv::secondUnitOf(kind, vUnit, fileUnit));
+                fs = pv::derivePart(L, v->data, inBox, box, derived, second, false, vUnit,
+                                    pv::secondUnitOf(derived, vUnit, fileUnit));
             } catch (const pv::Error&) {
                 throw pv::Error("PVLines: the input piece lacks the " + std::to_string(GhostLevels()) +
                                 " ghost node planes w = " + W + " needs (upstream ignored the ghost-level request)");

@@ -33,7 +33,8 @@ public:
     vtkTypeMacro(vtkPVLinesFilter, vtkMultiTimeStepAlgorithm);
     void PrintSelf(ostream& os, vtkIndent indent) override;
 
-    // "a", "b", "Da" or the name of a point array (3 components) on the input's lattice.
+    // "a", "b", "Da", "liutex" (the Liutex core lines: R takes v's place, w = grad |R|) or the name of a point array
+    // (3 components) on the input's lattice.
     vtkSetStdStringFromCharMacro(W);
     vtkGetCharFromStdStringMacro(W);
     // Relative residual at which subdivision stops (pvcast extract --tolerance).
@@ -57,6 +58,14 @@ public:
     vtkSetMacro(NanAsSolid, int);
     vtkGetMacro(NanAsSolid, int);
 
+    // "none" or "optimal" (pvcast --observer): the cores the optimal local observer sees, from v and dv/dt of
+    // time-varying input (the neighbouring steps are requested as for Da); W must be a or Da.
+    vtkSetStdStringFromCharMacro(Observer);
+    vtkGetCharFromStdStringMacro(Observer);
+    // Its neighbourhood, a cube of 2R + 1 points a side (pvcast --observer-radius).
+    vtkSetMacro(ObserverRadius, int);
+    vtkGetMacro(ObserverRadius, int);
+
     // Ghost node planes asked of the input for this W.
     int GhostLevels() const;
 
@@ -75,6 +84,8 @@ protected:
 private:
     vtkPVLinesFilter(const vtkPVLinesFilter&) = delete;
     void RequestPiece(vtkInformation* inInfo, vtkInformation* outInfo) const;
+    // W = Da and the observer read dv/dt from the neighbouring time steps.
+    bool NeedsTimeDerivative() const;
     void operator=(const vtkPVLinesFilter&) = delete;
 
     // The lines of `img` (the time shown); for W = Da, dv/dt is the sum of weights[i] times the vectors of steps[i].
@@ -89,4 +100,6 @@ private:
     std::string Reconstruction = "cubic";
     std::string MaskArray;
     int NanAsSolid = 0;
+    std::string Observer = "none";
+    int ObserverRadius = 2;  // the CLI's default
 };

@@ -1,4 +1,4 @@
-// vtkSMPVCastWDomain: "a", "b", "Da" for time-varying input and the input's vector point arrays; and, once per process that loads the plugin,
+// vtkSMPVCastWDomain: "a", "b", "liutex", "Da" for time-varying input and the input's vector point arrays; and, once per process that loads the plugin,
 // the categorical colour map ParaView gives the `class` array.
 #include "vtkSMPVCastWDomain.h"
 
@@ -18,7 +18,7 @@
 vtkStandardNewMacro(vtkSMPVCastWDomain);
 
 void vtkSMPVCastWDomain::Update(vtkSMProperty*) {
-    std::vector<std::string> choices{"a", "b"};
+    std::vector<std::string> choices{"a", "b", "liutex"};
     auto* input = vtkSMInputProperty::SafeDownCast(GetRequiredProperty("Input"));
     const bool unchecked = input && input->GetNumberOfUncheckedProxies() > 0;
     auto* source = input ? vtkSMSourceProxy::SafeDownCast(unchecked ? input->GetUncheckedProxy(0)

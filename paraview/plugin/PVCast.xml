@@ -35,8 +35,25 @@
           </RequiredProperties>
         </PVCastWDomain>
         <Documentation>"a" (acceleration Jv), "b" (jerk (grad a) v), "Da" (the material acceleration dv/dt + Jv of
-        time-varying input: the neighbouring time steps are requested upstream) or a second point array (3 components).</Documentation>
+        time-varying input: the neighbouring time steps are requested upstream), "liutex" (the Liutex core lines: the
+        Liutex vector R takes v's place, R || grad |R|; with MinStrength 0, as |grad R| vanishes on its cores) or a
+        second point array (3 components).</Documentation>
       </StringVectorProperty>
+      <StringVectorProperty name="Observer" command="SetObserver" number_of_elements="1" default_values="none">
+        <StringListDomain name="list">
+          <String value="none"/>
+          <String value="optimal"/>
+        </StringListDomain>
+        <Documentation>Whose vortex cores (pvcast --observer): none (the frame the data is given in) or optimal
+        (objective cores: per point the rigid observer that makes the flow most steady over ObserverRadius, whose v
+        and material acceleration take v's and w's place). Needs time-varying input (the neighbouring time steps are
+        requested upstream, as for Da) and W = a or Da; runs on one rank.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="ObserverRadius" command="SetObserverRadius" number_of_elements="1" default_values="2">
+        <IntRangeDomain name="range" min="1" max="64"/>
+        <Documentation>Observer optimal: the neighbourhood the observer makes steady, a cube of 2R + 1 points a side
+        (pvcast --observer-radius, in voxels).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="Tolerance" command="SetTolerance" number_of_elements="1" default_values="1e-05">
         <DoubleRangeDomain name="range" min="1e-07"/>
         <Documentation>Relative residual |v x w| / (rms|v| rms|w|) at which subdivision stops; at least 1e-7, float32's
