@@ -1,6 +1,7 @@
 // Tests of the frame API on the CPU backend: what stays resident between frames, and what a frame may ask for.
 #include <catch2/catch.hpp>
 
+#include "core/cancel.h"
 #include "core/error.h"
 #include "core/fields.h"
 #include "core/generators.h"
@@ -90,4 +91,39 @@ TEST_CASE("openScene opens the input at once and loads nothing large", "[frame]"
     REQUIRE(s.convert);
     in.input = "/nonexistent/flow.nhdr";
     CHECK_THROWS_AS(pv::openScene(in, false, false), pv::Error);
+}
+
+TEST_CASE("prepare makes a frame's fields and mask resident, and a cancel scope stops it", "[frame]") {
+    int loads = 0, masks = 0;
+    pv::Scene s;
+    s.lattice = pv::generate("stuart", {36, 36, 36}, 0).lattice;
+    s.fields = [&loads] {
+        ++loads;
+        return std::make_shared<const pv::FieldSet>(pv::deriveFields(pv::generate("stuart", {36, 36, 36}, 0), pv::WChoice{}));
+    };
+    pv::RendererOptions opt = pvtest::on("cpu");
+    opt.log = [&masks](const std::string& line) { masks += line.rfind("mask: ", 0) == 0; };
+    const pv::RenderOptions o = pvtest::firstFrame();
+    {
+        // A superseded recompute (the viewer's next radius): the scope says stop, the mask is never made.
+        pv::FrameRenderer r(s, opt);
+        pv::CancelScope stop([] { return true; });
+        CHECK_THROWS_AS(r.prepare(o), pv::Cancelled);
+        CHECK(masks == 0);
+    }
+    loads = 0;
+    pv::FrameRenderer r(s, opt);
+    r.prepare(o);
+    CHECK(loads == 1);
+    CHECK(masks == 1);
+    // The frame then loads and masks nothing more, and is the frame of a renderer that was not prepared.
+    const pv::Frame f = r.render(o);
+    CHECK(loads == 1);
+    CHECK(masks == 1);
+    pv::FrameRenderer fresh(s, pvtest::on("cpu"));
+    pvtest::requireSameFrame(f.image, fresh.render(o).image);
+    // A time asked of a single field is refused as render refuses it.
+    pv::RenderOptions timed = o;
+    timed.time = 1.0;
+    CHECK_THROWS_WITH(r.prepare(timed), Contains("this input is a single field"));
 }
