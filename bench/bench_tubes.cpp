@@ -19,6 +19,7 @@
 #include "input/input.h"
 #include "input/scene.h"
 #include "render/png_write.h"
+#include "line_accuracy.h"
 #include "tube_fidelity.h"
 
 namespace {
@@ -26,15 +27,10 @@ namespace {
 using pvbench::Json;
 using pvbench::num;
 
-// A straight exact line p + s d.
-struct ExactLine {
-    pv::Vec3d p, d;
-};
-const double kPi = 3.14159265358979323846;
-// DESIGN.md section 3: the Stuart vortex's two cores and saddle line, the moving center's line; the Burgers axis.
-const std::vector<ExactLine> kStuart = {{{0, 0, 0}, {1, 0, 1}}, {{-2 * kPi, 0, 0}, {1, 0, 1}}, {{-kPi, 0, 0}, {1, 0, 1}}};
-const std::vector<ExactLine> kMovingCenter = {{{1.5, -0.5, 0}, {-0.5, 0.5, 1}}};
-const std::vector<ExactLine> kBurgersAxis = {{{0, 0, 0}, {0, 0, 1}}};
+using pvbench::ExactLine;
+const std::vector<ExactLine> kStuart = pvbench::exactLinesOf("stuart");
+const std::vector<ExactLine> kMovingCenter = pvbench::exactLinesOf("moving-center");
+const std::vector<ExactLine> kBurgersAxis = pvbench::exactLinesOf("burgers");
 
 struct View {
     std::string name;      // file names and JSON
@@ -122,32 +118,8 @@ Json fidelityJson(const pvbench::TubeFidelity& f) {
     return j;
 }
 
-// A point's distance to the nearest of the lines in voxels (each axis in its own spacing, as the tests measure it).
-double voxelDistance(const pv::Vec3d& x, const std::vector<ExactLine>& lines, const pv::Lattice& L) {
-    double best = 1e300;
-    for (const ExactLine& l : lines) {
-        pv::Vec3d q, d;
-        for (int a = 0; a < 3; ++a) {
-            q[a] = (x[a] - l.p[a]) / L.spacing[a];
-            d[a] = l.d[a] / L.spacing[a];
-        }
-        const double dd = pvbench::fidelity::dot3(d, d), t = pvbench::fidelity::dot3(q, d) / dd;
-        const pv::Vec3d r = pvbench::fidelity::axpy(q, d, -t);
-        best = std::min(best, std::sqrt(pvbench::fidelity::dot3(r, r)));
-    }
-    return best;
-}
-
-double quantile(std::vector<double> v, double q) {
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    return v[std::min(v.size() - 1, std::size_t(q * double(v.size())))];
-}
-
-// The explicit lines of an analytic field against its exact lines, with either reconstruction: the distances of the
-// points within half a voxel of an exact line (w = b has more PV lines than the listed ones; those are counted
-// apart), in voxels.
-Json lineAccuracy(const std::string& name, int n, const std::string& w, const std::vector<ExactLine>& exact) {
+// `pvcast extract NAME --dims N N N --w W` with either reconstruction against the exact lines (line_accuracy.h).
+Json lineAccuracy(const std::string& name, int n, const std::string& w) {
     pv::InputOptions in;
     in.input = name;
     in.dims = {n, n, n};
@@ -158,26 +130,14 @@ Json lineAccuracy(const std::string& name, int n, const std::string& w, const st
     row["dims"] = n;
     row["w"] = w;
     for (bool cubic : {true, false}) {
-        pv::LineOptions o;
-        o.cubic = cubic;
-        const auto t0 = std::chrono::steady_clock::now();
-        const pv::ExtractResult r = pv::extractFieldLines(fs, o);
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::vector<double> d;
-        std::size_t other = 0;
-        for (const pv::PolyLine& l : r.lines)
-            for (const pv::Vec3d& p : l.points) {
-                const double x = voxelDistance(p, exact, fs.v.lattice);
-                if (x < 0.5) d.push_back(x);
-                else ++other;
-            }
+        const pvbench::LineAccuracy a = pvbench::lineAccuracy(fs, pvbench::exactLinesOf(name), cubic);
         Json j;
-        j["points_on_exact_lines"] = d.size();
-        j["points_elsewhere"] = other;
-        j["p50_voxels"] = num(quantile(d, 0.5), "%.5f");
-        j["p95_voxels"] = num(quantile(d, 0.95), "%.5f");
-        j["max_voxels"] = num(quantile(d, 1.0), "%.5f");
-        j["extract_seconds"] = num(seconds, "%.3f");
+        j["points_on_exact_lines"] = a.onExact;
+        j["points_elsewhere"] = a.elsewhere;
+        j["p50_voxels"] = num(a.p50, "%.5f");
+        j["p95_voxels"] = num(a.p95, "%.5f");
+        j["max_voxels"] = num(a.max, "%.5f");
+        j["extract_seconds"] = num(a.seconds, "%.3f");
         row[cubic ? "cubic" : "linear"] = j;
     }
     return row;
@@ -286,8 +246,9 @@ int main(int argc, char** argv) {
         out.beginArray("line_accuracy");
         const std::vector<int> stuartDims = a.quick ? std::vector<int>{64} : std::vector<int>{32, 64, 128};
         for (const char* w : {"a", "b"}) {
-            for (int n : stuartDims) out.element(lineAccuracy("stuart", n, w, kStuart));
-            out.element(lineAccuracy("moving-center", a.quick ? 32 : 64, w, kMovingCenter));
+            for (int n : stuartDims) out.element(lineAccuracy("stuart", n, w));
+            out.element(lineAccuracy("moving-center", a.quick ? 32 : 64, w));
+            out.element(lineAccuracy("burgers", a.quick ? 32 : 64, w));
         }
         out.endArray();
         out.finish();
