@@ -22,7 +22,7 @@ void RunDeriver::derive(const FieldBox& v, const FieldBox* user, WChoice::Kind k
         Dims alo, asz;
         for (int a = 0; a < 3; ++a) {
             int ahi;
-            jerkStencilReach(lo_[a], hi_[a], n[a], alo[a], ahi);
+            stencilReach(lo_[a], hi_[a], n[a], alo[a], ahi);
             asz[a] = ahi - alo[a];
         }
         a_.resize(std::size_t(asz[0]) * asz[1] * asz[2] * 3);
@@ -30,7 +30,7 @@ void RunDeriver::derive(const FieldBox& v, const FieldBox* user, WChoice::Kind k
         float* out = a_.data();
         for (int k = alo[2]; k < alo[2] + asz[2]; ++k)
             for (int j = alo[1]; j < alo[1] + asz[1]; ++j, out += 3 * asz[0])
-                jerkAccelerationRow(v, spacing, j, k, alo[0], alo[0] + asz[0], out);
+                deriveRow(v, nullptr, WChoice::Acceleration, spacing, j, k, alo[0], alo[0] + asz[0], out, nullptr, nullptr);
     }
     const std::size_t nodes = local(lo_[0], lo_[1], hi_[2]);
     w_.resize(3 * nodes);

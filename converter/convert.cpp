@@ -26,7 +26,7 @@ using convert::Plan;
 
 // Planes the readers' windows hold: 9 node planes and 2 (a) or 4 (b) on either side; the one-sided stencils'
 // longer reach only occurs where the lattice's end clips the range, so it never needs more.
-int windowPlanes(WChoice::Kind kind) { return kLeafDim + 1 + 2 * (kind == WChoice::Jerk ? 2 * kJerkReach : kStencilReach); }
+int windowPlanes(WChoice::Kind kind) { return kLeafDim + 1 + 2 * (kind == WChoice::Jerk ? 4 : 2); }
 
 Plan makePlan(const Lattice& L, const ConvertOptions& opts) {
     Plan p;

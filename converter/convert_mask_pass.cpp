@@ -17,9 +17,8 @@ namespace pv {
 namespace convert {
 
 void vPlanes(int c0, int c1, int n, WChoice::Kind kind, int& lo, int& hi) {
-    if (kind != WChoice::Jerk) return stencilReach(c0, c1, n, lo, hi);
-    jerkStencilReach(c0, c1, n, lo, hi);  // b's gradient of a
-    jerkStencilReach(lo, hi, n, lo, hi);  // a's J; it covers the vorticity's fourth-order stencils too
+    stencilReach(c0, c1, n, lo, hi);
+    if (kind == WChoice::Jerk) stencilReach(lo, hi, n, lo, hi);
 }
 
 namespace {
@@ -50,7 +49,7 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
 
     PlaneWindow wWin(n, kLeafDim + 1);
     std::optional<PlaneWindow> aWin;  // a = Jv for w = b, with the margin b's stencils read
-    if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 2 * kJerkReach);
+    if (kind == WChoice::Jerk) aWin.emplace(n, kLeafDim + 1 + 4);
     std::vector<BitPlane> fx(kLeafDim, BitPlane(n[0], n[1] - 1)), fy(kLeafDim, BitPlane(n[0], n[1]));
     std::vector<BitPlane> fz(kLeafDim + 1, BitPlane(n[0], n[1] - 1));
     // Sign codes of f = v x w on the node planes [own0, nodeEnd), beside wWin.
@@ -76,9 +75,11 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
         if (kind == WChoice::File || kind == WChoice::Material) second = reader.w()->box();
         if (aWin) {
             int a0, a1;
-            jerkStencilReach(wFrom, nodeEnd, n[2], a0, a1);
+            stencilReach(wFrom, nodeEnd, n[2], a0, a1);
             int from = aWin->slide(a0, a1);
-            forRows(0, n[1], from, a1, [&](int j, int k) { jerkAccelerationRow(vbox, L.spacing, j, k, 0, n[0], aWin->at(0, j, k)); });
+            forRows(0, n[1], from, a1, [&](int j, int k) {
+                deriveRow(vbox, nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], aWin->at(0, j, k), nullptr, nullptr);
+            });
             second = aWin->box();
         }
         wWin.slide(own0, nodeEnd);

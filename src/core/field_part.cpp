@@ -16,7 +16,7 @@ bool NodeBox::contains(const NodeBox& o) const {
     return true;
 }
 
-int derivativeReach(WChoice::Kind kind) { return kind == WChoice::Jerk ? 6 : kind == WChoice::File ? 0 : 2; }
+int derivativeReach(WChoice::Kind kind) { return kind == WChoice::Jerk ? 4 : kind == WChoice::File ? 0 : 2; }
 
 NodeBox grow(const NodeBox& box, int n, const Dims& whole) {
     NodeBox g;
@@ -29,14 +29,12 @@ NodeBox grow(const NodeBox& box, int n, const Dims& whole) {
 
 namespace {
 
-// The nodes the Jacobian stencils of `box` read (jacobian_rows.h's stencilReach per axis; jerkStencilReach for the
-// sixth-order ones of w = b).
-NodeBox stencilBox(const NodeBox& box, const Dims& whole, bool sixth = false) {
+// The nodes the Jacobian stencils of `box` read (jacobian_rows.h's stencilReach per axis).
+NodeBox stencilBox(const NodeBox& box, const Dims& whole) {
     NodeBox r;
     for (int a = 0; a < 3; ++a) {
         int lo, hi;
-        if (sixth) jerkStencilReach(box.lo[a], box.lo[a] + box.size[a], whole[a], lo, hi);
-        else stencilReach(box.lo[a], box.lo[a] + box.size[a], whole[a], lo, hi);
+        stencilReach(box.lo[a], box.lo[a] + box.size[a], whole[a], lo, hi);
         r.lo[a] = lo;
         r.size[a] = hi - lo;
     }
@@ -69,10 +67,9 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
         throw Error(kind == WChoice::File ? "derivePart: w = file needs the second field" : "derivePart: w = Da needs dv/dt");
     // v itself is needed on `out`; J (for w = a and the vorticity) on out's stencils; w = b needs a on those, and v
     // on theirs.
-    const bool jerk = kind == WChoice::Jerk;
-    const NodeBox mid = stencilBox(out, n, jerk);
+    const NodeBox mid = stencilBox(out, n);
     const bool copyW = kind == WChoice::File && !context;  // w as is: no derivative at all
-    const NodeBox need = jerk ? stencilBox(mid, n, true) : copyW ? out : mid;
+    const NodeBox need = kind == WChoice::Jerk ? stencilBox(mid, n) : copyW ? out : mid;
     if (!in.contains(need))
         throw Error("derivePart: the input box lacks the " + std::to_string(derivativeReach(kind)) +
                     " nodes of stencil reach the derivatives read");
@@ -114,11 +111,7 @@ FieldSet derivePart(const Lattice& whole, const float* v, const NodeBox& in, con
     FieldBox second;
     if (kind == WChoice::Jerk) {
         a.resize(3 * mid.nodeCount());
-        tbb::parallel_for(0, mid.size[2], [&](int dk) {
-            for (int dj = 0; dj < mid.size[1]; ++dj)
-                jerkAccelerationRow(vb, whole.spacing, mid.lo[1] + dj, mid.lo[2] + dk, mid.lo[0], mid.lo[0] + mid.size[0],
-                                    &a[3 * (std::size_t(dk) * std::size_t(mid.size[1]) + std::size_t(dj)) * std::size_t(mid.size[0])]);
-        });
+        deriveBox(vb, nullptr, WChoice::Acceleration, whole.spacing, mid, a.data(), nullptr);
         second = {a.data(), mid.lo, mid.size, n};
     } else if (kind == WChoice::File || kind == WChoice::Material) {
         second = {userW, in.lo, in.size, n};

@@ -13,8 +13,7 @@ struct NodeBox {
 };
 
 // How many nodes beyond a node the derivation of its w reads: the fourth-order central differences of J reach 2
-// nodes (w = Da too, its dv/dt read as is), w = b differentiates a = Jv once more, both times to sixth order (3 + 3
-// = 6), a second field is read as is (0). The one-sided border
+// nodes (w = Da too, its dv/dt read as is), w = b differentiates a = Jv once more (4), a second field is read as is (0). The one-sided border
 // stencils reach further inward, but only at the lattice's own border, where nothing lies beyond.
 int derivativeReach(WChoice::Kind kind);
 

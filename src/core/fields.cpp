@@ -168,19 +168,14 @@ std::string WChoice::name() const {
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl) {
     const int count = i1 - i0;
-    thread_local std::vector<float> Jv;
-    thread_local std::vector<double> Ja;
+    thread_local std::vector<float> Jv, Ja;
     Jv.resize(std::size_t(9) * count);
     jacobianRow(v, spacing, j, k, i0, i1, Jv.data());
     const float* p = v.at(i0, j, k);
     if (kind == WChoice::Jerk) {
         Ja.resize(std::size_t(9) * count);
-        jacobianRow6(*second, spacing, j, k, i0, i1, Ja.data());
-        for (int q = 0; q < count; ++q) {
-            double b[3];
-            jacobianTimes(&Ja[std::size_t(9) * q], p + 3 * q, b);
-            for (int c = 0; c < 3; ++c) w[3 * q + c] = float(b[c]);
-        }
+        jacobianRow(*second, spacing, j, k, i0, i1, Ja.data());
+        for (int q = 0; q < count; ++q) jacobianTimes(&Ja[std::size_t(9) * q], p + 3 * q, w + 3 * q);
     } else if (kind == WChoice::File) {
         const float* u = second->at(i0, j, k);
         std::copy(u, u + 3 * count, w);
@@ -211,21 +206,6 @@ void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, co
     }
 }
 
-void jerkAccelerationRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, float* a) {
-    const int count = i1 - i0;
-    thread_local std::vector<double> J;
-    J.resize(std::size_t(9) * count);
-    jacobianRow6(v, spacing, j, k, i0, i1, J.data());
-    const float* p = v.at(i0, j, k);
-    for (int q = 0; q < count; ++q) {
-        double x[3];
-        jacobianTimes(&J[std::size_t(9) * q], p + 3 * q, x);
-        const bool fluid = std::isfinite(p[3 * q]) && std::isfinite(p[3 * q + 1]) && std::isfinite(p[3 * q + 2]) &&
-                           std::isfinite(x[0]) && std::isfinite(x[1]) && std::isfinite(x[2]);
-        for (int c = 0; c < 3; ++c) a[3 * q + c] = fluid ? float(x[c]) : std::numeric_limits<float>::quiet_NaN();
-    }
-}
-
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl) {
     const Lattice& L = v.lattice;
     const Dims& n = L.dims;
@@ -244,7 +224,9 @@ Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool wit
     } else if (w.kind == WChoice::Jerk) {
         a = Grid(L, 3);
         forEachSlab(n[2], [&](int k) {
-            for (int j = 0; j < n[1]; ++j) jerkAccelerationRow(FieldBox::of(v), L.spacing, j, k, 0, n[0], a.at(0, j, k));
+            for (int j = 0; j < n[1]; ++j)
+                deriveRow(FieldBox::of(v), nullptr, WChoice::Acceleration, L.spacing, j, k, 0, n[0], a.at(0, j, k),
+                          nullptr, nullptr);
         });
         secondBox = FieldBox::of(a);
         second = &secondBox;

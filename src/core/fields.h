@@ -95,17 +95,11 @@ struct Derived {
 Derived deriveLocal(const Grid& v, const WChoice& w, const Grid* userW, bool withSwirl);
 
 // The derived fields of nodes [i0, i1) of row (j, k), one row at a time: the one derivation code the dense path
-// and the streaming converter share, so their values agree to the bit. `second` holds jerkAccelerationRow's
-// a = Jv for w = b (b = (grad a) v with the sixth-order gradient, in double, rounded once), the
+// and the streaming converter share, so their values agree to the bit. `second` holds a = Jv for w = b, the
 // user's w for w = file and dv/dt for w = Da (unused for w = a); it and v must hold every node the stencils read. Writes 3 floats per
 // node to w; context and swirl (1 per node) may be null.
 void deriveRow(const FieldBox& v, const FieldBox* second, WChoice::Kind kind, const Vec3d& spacing, int j, int k,
                int i0, int i1, float* w, float* context, float* swirl);
-
-// The a = Jv that w = b differentiates, at nodes [i0, i1) of row (j, k), 3 floats per node: J to sixth order
-// (jacobianRow6) and the product in double, rounded once, NaN at nodes that are no fluid. Not w = a's a: that keeps
-// the fourth-order J that the renderer's swirl and vorticity use. v must hold jerkStencilReach's nodes.
-void jerkAccelerationRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, float* a);
 
 // Builds the field set for v with w = a, w = b or `userW` (which must sit on v's lattice), normalised (unitOf); for
 // w = liutex that of the Liutex pair (R, grad |R|) of v.

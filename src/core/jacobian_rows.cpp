@@ -27,10 +27,9 @@ Stencil stencilFor(int i, int n) {
     return i == n - 1 ? Last4 : NextToLast4;
 }
 
-// d/dx along one axis for `count` consecutive floats starting at p, neighbours s floats apart, in double; T is
-// what the result is stored as.
-template <Stencil S, class T>
-void applyRun(const float* __restrict p, std::ptrdiff_t s, int count, double h, T* __restrict out) {
+// d/dx along one axis for `count` consecutive floats starting at p, neighbours s floats apart, in double.
+template <Stencil S>
+void applyRun(const float* __restrict p, std::ptrdiff_t s, int count, double h, float* __restrict out) {
     for (int q = 0; q < count; ++q) {
         auto f = [&](int off) { return double(p[q + off * s]); };
         double d;
@@ -44,12 +43,11 @@ void applyRun(const float* __restrict p, std::ptrdiff_t s, int count, double h, 
         else if constexpr (S == Bwd1) d = (f(0) - f(-1)) / h;
         else if constexpr (S == Fwd2) d = (-3 * f(0) + 4 * f(1) - f(2)) / (2 * h);
         else d = (3 * f(0) - 4 * f(-1) + f(-2)) / (2 * h);
-        out[q] = T(d);
+        out[q] = float(d);
     }
 }
 
-template <class T>
-void applyRun(Stencil st, const float* p, std::ptrdiff_t s, int count, double h, T* out) {
+void applyRun(Stencil st, const float* p, std::ptrdiff_t s, int count, double h, float* out) {
     switch (st) {
         case Central4: return applyRun<Central4>(p, s, count, h, out);
         case First4: return applyRun<First4>(p, s, count, h, out);
@@ -64,72 +62,13 @@ void applyRun(Stencil st, const float* p, std::ptrdiff_t s, int count, double h,
     }
 }
 
-// The sixth-order forms: the weights (over 60 h) of 7 nodes from offset `first`, for the nodes 0, 1, 2 of an axis,
-// its interior, and mirrored for its last three nodes.
-struct Stencil6 {
-    int first;
-    double w[7];
-};
-constexpr Stencil6 kSixth[7] = {
-    {0, {-147, 360, -450, 400, -225, 72, -10}},  // node 0
-    {-1, {-10, -77, 150, -100, 50, -15, 2}},     // node 1
-    {-2, {2, -24, -35, 80, -30, 8, -1}},         // node 2
-    {-3, {-1, 9, -45, 0, 45, -9, 1}},            // interior
-    {-4, {1, -8, 30, -80, 35, 24, -2}},          // node n - 3
-    {-5, {-2, 15, -50, 100, -150, 77, 10}},      // node n - 2
-    {-6, {10, -72, 225, -400, 450, -360, 147}},  // node n - 1
-};
-
-const Stencil6& sixthFor(int i, int n) {
-    if (i < 3) return kSixth[i];
-    if (i >= n - 3) return kSixth[6 - (n - 1 - i)];
-    return kSixth[3];
-}
-
-void applyRun6(const Stencil6& st, const float* __restrict p, std::ptrdiff_t s, int count, double h,
-               double* __restrict out) {
-    for (int q = 0; q < count; ++q) out[q] = 0;
-    for (int t = 0; t < 7; ++t) {
-        if (st.w[t] == 0) continue;
-        const float* pt = p + (st.first + t) * s;
-        const double wt = st.w[t];
-        for (int q = 0; q < count; ++q) out[q] += wt * double(pt[q]);
-    }
-    const double scale = 1 / (60 * h);
-    for (int q = 0; q < count; ++q) out[q] *= scale;
-}
-
-// One axis's derivative over a row of `count` nodes, 3 values per node: sixth order where the axis has 7 nodes,
-// else jacobianRow's forms. `at` is the row's first node's index on the axis (x: varies along the row).
-void axisRun6(const float* p, std::ptrdiff_t s, int at, int n, bool alongRow, int count, double h, double* out) {
-    if (n < 7) {
-        if (!alongRow) return applyRun(stencilFor(at, n), p, s, 3 * count, h, out);
-        for (int q = 0; q < count; ++q) applyRun(stencilFor(at + q, n), p + 3 * q, s, 3, h, out + 3 * q);
-        return;
-    }
-    if (!alongRow) return applyRun6(sixthFor(at, n), p, s, 3 * count, h, out);
-    // Along x the form changes within the row: the interior in one run, the border nodes one at a time.
-    const int c0 = std::max(at, 3), c1 = std::min(at + count, n - 3);
-    for (int i = at; i < at + count;) {
-        if (i == c0 && c1 > c0) {
-            applyRun6(kSixth[3], p + 3 * (i - at), s, 3 * (c1 - c0), h, out + 3 * (i - at));
-            i = c1;
-        } else {
-            applyRun6(sixthFor(i, n), p + 3 * (i - at), s, 3, h, out + 3 * (i - at));
-            ++i;
-        }
-    }
-}
-
-template <class T>
-inline bool finite3(const T* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
+inline bool finite3(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 
 // d/dx_axis at node n (whole-lattice indices) from the flow nodes within two of it only: where the stencil of
 // stencilFor reads a node that is no fluid (NaN, README "Solids"), the widest difference that stays in the fluid,
 // second order at most, as a wall-resolving solver's own. No such pair or neighbour leaves the derivative NaN.
 // The reach stays within the two nodes the converter's windows hold beyond the derived range.
-template <class T>
-void fluidDerivative(const FieldBox& v, int axis, const int n[3], double h, T* out) {
+void fluidDerivative(const FieldBox& v, int axis, const int n[3], double h, float* out) {
     const float* p = v.at(n[0], n[1], n[2]);
     if (!finite3(p)) return;
     const std::ptrdiff_t s = axis == 0 ? 3 : axis == 1 ? std::ptrdiff_t(3) * v.size[0]
@@ -148,22 +87,8 @@ void fluidDerivative(const FieldBox& v, int axis, const int n[3], double h, T* o
         else if (p1) d = (f(1, c) - f(0, c)) / h;
         else if (m1) d = (f(0, c) - f(-1, c)) / h;
         else return;
-        out[c] = T(d);
+        out[c] = float(d);
     }
-}
-
-// Where a stencil read a node of a solid (NaN), differences within the fluid instead; then interleaved into M.
-template <class T>
-void finishRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int count, T* const d[3], T* M) {
-    for (int a = 0; a < 3; ++a)
-        for (int q = 0; q < count; ++q)
-            if (!finite3(d[a] + 3 * q)) {
-                const int node[3] = {i0 + q, j, k};
-                fluidDerivative(v, a, node, spacing[a], d[a] + 3 * q);
-            }
-    for (int q = 0; q < count; ++q)
-        for (int c = 0; c < 3; ++c)
-            for (int a = 0; a < 3; ++a) M[9 * q + 3 * c + a] = d[a][3 * q + c];
 }
 
 }  // namespace
@@ -191,21 +116,16 @@ void jacobianRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, 
     }
     applyRun(stencilFor(j, n[1]), p, sy, floats, spacing[1], d[1]);
     applyRun(stencilFor(k, n[2]), p, sz, floats, spacing[2], d[2]);
-    finishRow(v, spacing, j, k, i0, count, d, M);
-}
-
-void jacobianRow6(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, double* M) {
-    const int count = i1 - i0, values = 3 * count;
-    const Dims& n = v.whole;
-    thread_local std::vector<double> scratch;
-    scratch.resize(std::size_t(3 * values));
-    double* d[3] = {scratch.data(), scratch.data() + values, scratch.data() + 2 * values};
-    const float* p = v.at(i0, j, k);
-    const std::ptrdiff_t sy = std::ptrdiff_t(3) * v.size[0], sz = sy * v.size[1];
-    axisRun6(p, 3, i0, n[0], true, count, spacing[0], d[0]);
-    axisRun6(p, sy, j, n[1], false, count, spacing[1], d[1]);
-    axisRun6(p, sz, k, n[2], false, count, spacing[2], d[2]);
-    finishRow(v, spacing, j, k, i0, count, d, M);
+    // A stencil that read a node of a solid gave NaN: only there, differences within the fluid instead.
+    for (int a = 0; a < 3; ++a)
+        for (int q = 0; q < count; ++q)
+            if (!finite3(d[a] + 3 * q)) {
+                const int node[3] = {i0 + q, j, k};
+                fluidDerivative(v, a, node, spacing[a], d[a] + 3 * q);
+            }
+    for (int q = 0; q < count; ++q)
+        for (int c = 0; c < 3; ++c)
+            for (int a = 0; a < 3; ++a) M[9 * q + 3 * c + a] = d[a][3 * q + c];
 }
 
 float vorticityOf(const float* M) {

@@ -1,15 +1,10 @@
-// The Jacobian one node row at a time (fourth order; sixth for w = b): the one derivative kernel behind dense and
-// streamed derivation.
+// The fourth-order Jacobian one node row at a time: the one derivative kernel behind dense and streamed derivation.
 #pragma once
 #include <cstddef>
 
 #include "core/grid.h"
 
 namespace pv {
-
-// How far the central stencils reach: jacobianRow's fourth-order ones, jacobianRow6's sixth-order ones.
-constexpr int kStencilReach = 2;
-constexpr int kJerkReach = 3;
 
 // The nodes [lo, hi) that the stencils of nodes [c0, c1) read on an axis of n nodes: 2 either side, but the
 // one-sided stencils of the two border nodes reach 4 nodes inward.
@@ -18,19 +13,6 @@ inline void stencilReach(int c0, int c1, int n, int& lo, int& hi) {
     hi = c1 + 2;
     if (c0 < 2) hi = hi > 5 ? hi : 5;
     if (c1 > n - 2) lo = lo < n - 5 ? lo : n - 5;
-    lo = lo > 0 ? lo : 0;
-    hi = hi < n ? hi : n;
-}
-
-// The same for the sixth-order stencils w = b is derived with (jacobianRow6): 3 nodes either side, but the
-// one-sided stencils of the three border nodes reach 6 nodes inward; an axis shorter than 7 nodes takes the
-// fourth-order forms and their reach.
-inline void jerkStencilReach(int c0, int c1, int n, int& lo, int& hi) {
-    if (n < 7) return stencilReach(c0, c1, n, lo, hi);
-    lo = c0 - 3;
-    hi = c1 + 3;
-    if (c0 < 3) hi = hi > 7 ? hi : 7;
-    if (c1 > n - 3) lo = lo < n - 7 ? lo : n - 7;
     lo = lo > 0 ? lo : 0;
     hi = hi < n ? hi : n;
 }
@@ -53,17 +35,8 @@ struct FieldBox {
 // axes shorter than 5 nodes fall back to second order. The box must hold the stencils' nodes.
 void jacobianRow(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, float* M);
 
-// J as above in double and to sixth order: central differences inside, one-sided sixth-order stencils on the
-// three border nodes; axes shorter than 7 nodes take jacobianRow's forms. w = b = (grad a) v differentiates twice,
-// and the fourth-order forms' truncation (at 64^3) and J's rounding to float32 (at 128^3) put its Stuart lines
-// 0.015-0.03 voxel off (bench/results/2026-12-18-bline). The box must hold jerkStencilReach's nodes.
-void jacobianRow6(const FieldBox& v, const Vec3d& spacing, int j, int k, int i0, int i1, double* M);
-
 // The per-node products of a Jacobian M (row-major, as above) that the derived fields are made of.
 inline void jacobianTimes(const float* M, const float* x, float* out) {
-    for (int c = 0; c < 3; ++c) out[c] = M[c * 3] * x[0] + M[c * 3 + 1] * x[1] + M[c * 3 + 2] * x[2];
-}
-inline void jacobianTimes(const double* M, const float* x, double* out) {
     for (int c = 0; c < 3; ++c) out[c] = M[c * 3] * x[0] + M[c * 3 + 1] * x[1] + M[c * 3 + 2] * x[2];
 }
 float vorticityOf(const float* M);  // |curl v|
