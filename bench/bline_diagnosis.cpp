@@ -1,9 +1,10 @@
 // Where the w = b lines' error comes from: explicit lines for b derived several ways, against the exact lines.
 //
-// Each variant hands pvcast a b field as a user's w (what `pvcast extract --w FILE` does) except "pvcast", which is
-// the shipped derivation: the exact b of the closed-form v, b derived in double precision from the float32 samples
-// or from double samples, with difference stencils of order 2, 4 or 6. Which variant reaches p95 <= 0.01 voxel
-// tells whether the error is the stencil, the arithmetic or the samples' precision (issue 22 item 6).
+// Each variant hands pvcast a b field as a user's w (what `pvcast extract --w FILE` does), except the first, which is
+// pvcast's own derivation: the exact b of the closed-form v, and b derived in double precision from the float32 or
+// from double samples, with classic difference stencils of order 2, 4 or 6 and with wider stencils that trade
+// truncation for less rounding noise. Which variant reaches p95 <= 0.01 voxel tells whether the error is the
+// stencil, the arithmetic or the samples' precision (issue 22 item 6; bench/results/2026-12-18-bline).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,33 +20,50 @@ namespace {
 
 using pv::Vec3d;
 
-// Weights of the first derivative at offset 0 from the nodes at `offsets` (exact for polynomials of degree
-// offsets.size() - 1): the Vandermonde system solved in long double.
-std::vector<double> firstDerivativeWeights(const std::vector<int>& offsets) {
-    const int m = int(offsets.size());
-    std::vector<long double> A(std::size_t(m * (m + 1)));
-    for (int r = 0; r < m; ++r) {
-        for (int c = 0; c < m; ++c) A[std::size_t(r * (m + 1) + c)] = std::pow((long double)offsets[std::size_t(c)], r);
-        A[std::size_t(r * (m + 1) + m)] = r == 1 ? 1 : 0;
+// Weights of the first derivative at offset 0 from the nodes at `offsets`, exact for polynomials of degree
+// `degree`: the least-squares (smallest sum of squared weights, so least rounding noise) solution of the moment
+// conditions, solved in long double. With degree = offsets.size() - 1 it is the one interpolating stencil.
+std::vector<double> firstDerivativeWeights(const std::vector<int>& offsets, int degree) {
+    const int m = int(offsets.size()), r = degree + 1;
+    auto V = [&](int q, int c) { return std::pow((long double)offsets[std::size_t(c)], q); };
+    // (V V^T) y = e_1, w = V^T y.
+    std::vector<long double> A(std::size_t(r * (r + 1)));
+    for (int i = 0; i < r; ++i) {
+        for (int j = 0; j < r; ++j) {
+            long double sum = 0;
+            for (int c = 0; c < m; ++c) sum += V(i, c) * V(j, c);
+            A[std::size_t(i * (r + 1) + j)] = sum;
+        }
+        A[std::size_t(i * (r + 1) + r)] = i == 1 ? 1 : 0;
     }
-    for (int c = 0; c < m; ++c) {
+    for (int c = 0; c < r; ++c) {
         int p = c;
-        for (int r = c + 1; r < m; ++r)
-            if (std::fabs(A[std::size_t(r * (m + 1) + c)]) > std::fabs(A[std::size_t(p * (m + 1) + c)])) p = r;
-        for (int k = 0; k <= m; ++k) std::swap(A[std::size_t(c * (m + 1) + k)], A[std::size_t(p * (m + 1) + k)]);
-        for (int r = 0; r < m; ++r) {
-            if (r == c) continue;
-            const long double f = A[std::size_t(r * (m + 1) + c)] / A[std::size_t(c * (m + 1) + c)];
-            for (int k = c; k <= m; ++k) A[std::size_t(r * (m + 1) + k)] -= f * A[std::size_t(c * (m + 1) + k)];
+        for (int i = c + 1; i < r; ++i)
+            if (std::fabs(A[std::size_t(i * (r + 1) + c)]) > std::fabs(A[std::size_t(p * (r + 1) + c)])) p = i;
+        for (int k = 0; k <= r; ++k) std::swap(A[std::size_t(c * (r + 1) + k)], A[std::size_t(p * (r + 1) + k)]);
+        for (int i = 0; i < r; ++i) {
+            if (i == c) continue;
+            const long double f = A[std::size_t(i * (r + 1) + c)] / A[std::size_t(c * (r + 1) + c)];
+            for (int k = c; k <= r; ++k) A[std::size_t(i * (r + 1) + k)] -= f * A[std::size_t(c * (r + 1) + k)];
         }
     }
     std::vector<double> w(static_cast<std::size_t>(m));
-    for (int c = 0; c < m; ++c) w[std::size_t(c)] = double(A[std::size_t(c * (m + 1) + m)] / A[std::size_t(c * (m + 1) + c)]);
+    for (int c = 0; c < m; ++c) {
+        long double sum = 0;
+        for (int i = 0; i < r; ++i) sum += V(i, c) * A[std::size_t(i * (r + 1) + r)] / A[std::size_t(i * (r + 1) + i)];
+        w[std::size_t(c)] = double(sum);
+    }
     return w;
 }
 
-// x rounded to float32. Through a volatile float: GCC 12 at -O2 dropped the plain double(float(x)) round trip
-// here (checked: -O0 rounded, -O2 did not), which made "float32 samples" silently double ones.
+// A difference stencil: `width` nodes (centred inside, the window shifted inward at the borders, as pvcast's own
+// fourth-order forms), exact to `degree`. width = degree + 1 is the classic form of that order.
+struct StencilSpec {
+    int width, degree;
+};
+
+// x rounded to float32, through a volatile float: built with GCC 12 at -O2, the plain double(float(x)) round trip
+// in `sampled` did not round (at -O0 it did), which had made the "float32 samples" variants silently double ones.
 double toFloat(double x) {
     volatile float r = float(x);
     return double(r);
@@ -59,20 +77,19 @@ struct Field {
     const double* at(int i, int j, int k) const { return d.data() + 3 * L.index(i, j, k); }
 };
 
-// (grad u) x per node, the derivatives by difference stencils of `order` nodes + 1 (centred inside, the window
-// shifted inward at the borders, as pvcast's own fourth-order forms), in double.
-Field gradientTimes(const Field& u, const Field& x, int order) {
+// (grad u) x per node, the derivatives by the stencil `st`, in double.
+Field gradientTimes(const Field& u, const Field& x, StencilSpec st) {
     Field r{u.L, std::vector<double>(u.d.size(), 0.0)};
     const pv::Dims n = u.L.dims;
     for (int axis = 0; axis < 3; ++axis) {
-        const int m = order + 1;
+        const int m = st.width;
         std::vector<std::vector<double>> weights(std::size_t(n[axis]));
         std::vector<int> start(std::size_t(n[axis]));
         for (int i = 0; i < n[axis]; ++i) {
-            int s = std::clamp(i - order / 2, 0, n[axis] - m);
+            int s = std::clamp(i - m / 2, 0, n[axis] - m);
             std::vector<int> off;
             for (int q = 0; q < m; ++q) off.push_back(s + q - i);
-            weights[std::size_t(i)] = firstDerivativeWeights(off);
+            weights[std::size_t(i)] = firstDerivativeWeights(off, st.degree);
             start[std::size_t(i)] = s;
         }
         for (int k = 0; k < n[2]; ++k)
@@ -115,7 +132,7 @@ struct Variant {
     std::string label;
     enum { Shipped, Exact, Derived } how;
     bool floatSamples;
-    int orderJ, orderA;  // the stencils' orders for J (a = J v) and for grad a
+    StencilSpec J, A;  // the stencils for J (a = J v) and for grad a
     bool floatA;         // a rounded to float32 before its gradient, as a stored field
 };
 
@@ -137,16 +154,20 @@ int main(int argc, char** argv) {
         const std::string name = argv[1];
         const std::vector<pvbench::ExactLine> exact = pvbench::exactLinesOf(name);
         const std::vector<Variant> variants = {
-            {"pvcast (its own derivation)", Variant::Shipped, true, 4, 4, true},
-            {"exact b (closed form)", Variant::Exact, true, 0, 0, false},
-            {"double, f32 samples, order 2", Variant::Derived, true, 2, 2, false},
-            {"double, f32 samples, order 4", Variant::Derived, true, 4, 4, false},
-            {"double, f32 samples, order 6", Variant::Derived, true, 6, 6, false},
-            {"double, f32 samples and a, order 4", Variant::Derived, true, 4, 4, true},
-            {"double, f32 s. and a, J 6, grad a 4", Variant::Derived, true, 6, 4, true},
-            {"double, f32 s. and a, J 4, grad a 6", Variant::Derived, true, 4, 6, true},
-            {"double, f64 samples, order 4", Variant::Derived, false, 4, 4, false},
-            {"double, f64 samples, order 6", Variant::Derived, false, 6, 6, false},
+            {"pvcast (its own derivation)", Variant::Shipped, true, {5, 4}, {5, 4}, true},
+            {"exact b (closed form)", Variant::Exact, true, {0, 0}, {0, 0}, false},
+            {"double, f32 samples, order 2", Variant::Derived, true, {3, 2}, {3, 2}, false},
+            {"double, f32 samples, order 4", Variant::Derived, true, {5, 4}, {5, 4}, false},
+            {"double, f32 samples, order 6", Variant::Derived, true, {7, 6}, {7, 6}, false},
+            {"double, f32 samples and a, order 4", Variant::Derived, true, {5, 4}, {5, 4}, true},
+            {"double, f32 s. and a, J 6, grad a 4", Variant::Derived, true, {7, 6}, {5, 4}, true},
+            {"double, f32 s. and a, J 4, grad a 6", Variant::Derived, true, {5, 4}, {7, 6}, true},
+            {"double, f32, 9 points exact to 6", Variant::Derived, true, {9, 6}, {9, 6}, false},
+            {"double, f32, 11 points exact to 6", Variant::Derived, true, {11, 6}, {11, 6}, false},
+            {"double, f32, 13 points exact to 6", Variant::Derived, true, {13, 6}, {13, 6}, false},
+            {"double, f32, 11 points exact to 8", Variant::Derived, true, {11, 8}, {11, 8}, false},
+            {"double, f64 samples, order 4", Variant::Derived, false, {5, 4}, {5, 4}, false},
+            {"double, f64 samples, order 6", Variant::Derived, false, {7, 6}, {7, 6}, false},
         };
         std::printf("%s: the w = b lines' distance to the exact lines, voxels (points within 0.5 voxel; others apart)\n",
                     name.c_str());
@@ -165,9 +186,9 @@ int main(int argc, char** argv) {
                         bg = pvbench::exactJerk(name, L);
                     } else {
                         const Field vs = sampled(name, L, var.floatSamples);
-                        Field a = gradientTimes(vs, vs, var.orderJ);
+                        Field a = gradientTimes(vs, vs, var.J);
                         if (var.floatA) a = roundedToFloat(std::move(a));
-                        bg = toGrid(gradientTimes(a, vs, var.orderA));
+                        bg = toGrid(gradientTimes(a, vs, var.A));
                     }
                     fs = pv::deriveFields(v, pv::WChoice::parse("diagnosis-b"), &bg);
                 }
