@@ -129,10 +129,10 @@ MaskSums runMaskPass(const Plan& plan, SlabReader& reader, MaskStream& mask, Con
         // criterion; with the criterion on, the candidates wait for the groups to resolve (core/cell_components.h).
         auto flaggedNodes = [&](int k) {
             BitPlane p(n[0], n[1]);
-            const std::uint8_t* codes = &codeWin[planeNodes * std::size_t(k - own0)];
+            const std::uint8_t* planeCodes = &codeWin[planeNodes * std::size_t(k - own0)];
             for (int j = 0; j < n[1]; ++j)
                 for (int i = 0; i < n[0]; ++i)
-                    if (codes[std::size_t(j) * n[0] + i] == kNoFluidCode) p.set(i, j);
+                    if (planeCodes[std::size_t(j) * n[0] + i] == kNoFluidCode) p.set(i, j);
             return p;
         };
         for (int k = own0; k < cellEnd; ++k) {

@@ -146,8 +146,9 @@ TEST_CASE("the cubic polish moves Newton's trilinear roots by a small fraction o
         std::uniform_real_distribution<double> u(-1, 1), s01(0.05, 0.95);
         int polished = 0;
         double worst = 0;
+        const std::vector<pvtest::Line> lines = pvtest::stuartLines();  // by value: a reference into it would dangle
         for (int n = 0; n < 300; ++n) {
-            const pvtest::Line& l = pvtest::stuartLines()[std::size_t(n % 3)];
+            const pvtest::Line& l = lines[std::size_t(n % 3)];
             double t = L.origin[2] + s01(rng) * (L.upper()[2] - L.origin[2]);
             vec3 x(float(l.p[0] + t + u(rng) * L.spacing[0]), float(u(rng) * L.spacing[1]), float(t + u(rng) * L.spacing[2]));
             pv_root r = pv_newton(&src, g, p.newton, x);

@@ -269,7 +269,9 @@ TEST_CASE("one renderer moves across a series' steps, reads the next one ahead, 
     // A single field has no time to pick.
     pv::InputOptions single;
     single.input = dir.file("mc-0.nhdr");
-    pv::FrameRenderer one(pv::openScene(single, false, false), pv::RendererOptions{"cpu"});
+    pv::RendererOptions cpu;
+    cpu.backend = "cpu";
+    pv::FrameRenderer one(pv::openScene(single, false, false), cpu);
     pv::RenderOptions f;
     f.width = 16, f.height = 16;
     f.time = 0;
