@@ -56,10 +56,10 @@ double worstNewtonDistance(const pv::FieldSet& fs, const std::vector<pvtest::Lin
 class CellSource final : public FieldSource {
 public:
     pv_cell c;
-    pv_cell cell(ivec3) const override { return c; }
-    int mask(ivec3) const override { return 1; }
-    pv_scalar_cell scalars(ivec3) const override { return pv_scalar_cell{}; }
-    int probe(ivec3, int& on, int& node) const override {
+    pv_cell cell(const ivec3&) const override { return c; }
+    int mask(const ivec3&) const override { return 1; }
+    pv_scalar_cell scalars(const ivec3&) const override { return pv_scalar_cell{}; }
+    int probe(const ivec3&, int& on, int& node) const override {
         on = 1;
         node = 0;
         return 1;

@@ -54,14 +54,14 @@ const Brick* SparseSource::brickFor(pvk::ivec3 c, int& active) const {
     return leaf >= 0 ? &bricks_[std::size_t(leaf)] : nullptr;
 }
 
-int SparseSource::probe(pvk::ivec3 c, int& on, int& node) const {
+int SparseSource::probe(const pvk::ivec3& c, int& on, int& node) const {
     int leaf;
     return pvk::pv_topo_find(buf_, c, leaf, node, on);
 }
 
-int SparseSource::nodeBit(int node, pvk::ivec3 c) const { return pvk::pv_topo_leaf_bit(buf_, node, c); }
+int SparseSource::nodeBit(int node, const pvk::ivec3& c) const { return pvk::pv_topo_leaf_bit(buf_, node, c); }
 
-pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
+pvk::pv_cell SparseSource::cell(const pvk::ivec3& c) const {
     int active;
     const Brick* b = brickFor(c, active);
     if (!b) {
@@ -72,13 +72,13 @@ pvk::pv_cell SparseSource::cell(pvk::ivec3 c) const {
     return cellFromBrick(b->data.data(), c);
 }
 
-int SparseSource::mask(pvk::ivec3 c) const {
+int SparseSource::mask(const pvk::ivec3& c) const {
     int active = 0;
     brickFor(c, active);
     return active;
 }
 
-pvk::pv_scalar_cell SparseSource::scalars(pvk::ivec3 c) const {
+pvk::pv_scalar_cell SparseSource::scalars(const pvk::ivec3& c) const {
     int active;
     const Brick* b = brickFor(c, active);
     return scalarsFromBrick(b ? b->data.data() : nullptr, c);

@@ -24,11 +24,11 @@ class SparseSource final : public pvk::FieldSource {
 public:
     explicit SparseSource(const PvbFile& file, bool progress = false);
 
-    pvk::pv_cell cell(pvk::ivec3 c) const override;
-    int mask(pvk::ivec3 c) const override;
-    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override;
-    int probe(pvk::ivec3 c, int& on, int& node) const override;
-    int nodeBit(int node, pvk::ivec3 c) const override;
+    pvk::pv_cell cell(const pvk::ivec3& c) const override;
+    int mask(const pvk::ivec3& c) const override;
+    pvk::pv_scalar_cell scalars(const pvk::ivec3& c) const override;
+    int probe(const pvk::ivec3& c, int& on, int& node) const override;
+    int nodeBit(int node, const pvk::ivec3& c) const override;
     pvk::pv_grid grid() const;
     const PvbFile& file() const { return file_; }
 

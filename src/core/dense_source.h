@@ -11,7 +11,7 @@ public:
     // `mask` may be null: then every cell counts as active.
     DenseSource(const FieldSet& fs, const PvMask* mask);
 
-    pvk::pv_cell cell(pvk::ivec3 c) const override {
+    pvk::pv_cell cell(const pvk::ivec3& c) const override {
         pvk::pv_cell r;
         for (int n = 0; n < 8; ++n) {
             const float* v = fs_.v.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1));
@@ -22,15 +22,15 @@ public:
         r.ok = 1;
         return r;
     }
-    int mask(pvk::ivec3 c) const override { return mask_ ? int(mask_->at(c.x, c.y, c.z)) : 1; }
-    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override {
+    int mask(const pvk::ivec3& c) const override { return mask_ ? int(mask_->at(c.x, c.y, c.z)) : 1; }
+    pvk::pv_scalar_cell scalars(const pvk::ivec3& c) const override {
         pvk::pv_scalar_cell r;
         for (int n = 0; n < 8; ++n) r.s[n] = fs_.context.at(c.x + (n & 1), c.y + ((n >> 1) & 1), c.z + ((n >> 2) & 1))[0];
         return r;
     }
 
     // Dense grids have no tree: 8^3 blocks without an active cell stand in for empty leaves.
-    int probe(pvk::ivec3 c, int& on, int& node) const override {
+    int probe(const pvk::ivec3& c, int& on, int& node) const override {
         on = mask(c);
         node = 0;
         if (!mask_) return 1;

@@ -18,15 +18,15 @@ struct pv_scalar_cell;
 class FieldSource {
 public:
     virtual ~FieldSource() = default;
-    virtual pv_cell cell(ivec3 c) const = 0;
-    virtual int mask(ivec3 c) const = 0;
-    virtual pv_scalar_cell scalars(ivec3 c) const = 0;
+    virtual pv_cell cell(const ivec3& c) const = 0;
+    virtual int mask(const ivec3& c) const = 0;
+    virtual pv_scalar_cell scalars(const ivec3& c) const = 0;
     // 1 where the cell's leaf (an aligned block of 8^3 cells) is allocated, then `on` is its mask bit and
     // `node` a handle for nodeBit; else the edge in cells of the empty node holding it (and `on` is 0): one
     // topology descent answers both questions.
-    virtual int probe(ivec3 c, int& on, int& node) const = 0;
+    virtual int probe(const ivec3& c, int& on, int& node) const = 0;
     // The mask bit of cell c in the leaf `node` that probe returned: the ray march's cheap per-sample test.
-    virtual int nodeBit(int /*node*/, ivec3 c) const { return mask(c); }
+    virtual int nodeBit(int /*node*/, const ivec3& c) const { return mask(c); }
     // Out-of-core sources page bricks in on demand (the paged CPU renderer's view); in-core ones hold them all.
     // require: 1 when every leaf brick holding a cell of [lo, hi] is resident, else 0 after requesting the
     // missing ones with priority `key`. takeMiss: whether a cell load hit a paged-out brick since the last call.
@@ -34,7 +34,7 @@ public:
     virtual int takeMiss() const { return 0; }
     // The primitives shaders/pv_paging.h runs on, for paged sources (which implement require and takeMiss with
     // it): the leaf holding a cell and its pool slot, a brick request, a usage mark. Never called in-core.
-    virtual int pageLeaf(ivec3 /*c*/, int& slot) const {
+    virtual int pageLeaf(const ivec3& /*c*/, int& slot) const {
         slot = -1;
         return -1;
     }

@@ -58,30 +58,30 @@ class PagedView final : public pvk::FieldSource {
 public:
     explicit PagedView(State& s) : s_(s), track_(pvk::pv_track_begin()) {}
 
-    pvk::pv_cell cell(pvk::ivec3 c) const override {
+    pvk::pv_cell cell(const pvk::ivec3& c) const override {
         const float* b = brick(c);
         if (b) return cellFromBrick(b, c);
         pvk::pv_cell r;
         r.ok = 0;
         return r;
     }
-    int mask(pvk::ivec3 c) const override {
+    int mask(const pvk::ivec3& c) const override {
         int leaf, on;
         pvk::pv_topo_lookup(s_.topo, c, leaf, on);
         return on;
     }
-    pvk::pv_scalar_cell scalars(pvk::ivec3 c) const override { return scalarsFromBrick(brick(c), c); }
-    int probe(pvk::ivec3 c, int& on, int& node) const override {
+    pvk::pv_scalar_cell scalars(const pvk::ivec3& c) const override { return scalarsFromBrick(brick(c), c); }
+    int probe(const pvk::ivec3& c, int& on, int& node) const override {
         int leaf;
         return pvk::pv_topo_find(s_.topo, c, leaf, node, on);
     }
-    int nodeBit(int node, pvk::ivec3 c) const override { return pvk::pv_topo_leaf_bit(s_.topo, node, c); }
+    int nodeBit(int node, const pvk::ivec3& c) const override { return pvk::pv_topo_leaf_bit(s_.topo, node, c); }
     int require(pvk::ivec3 lo, pvk::ivec3 hi, float key) const override {
         return pvk::pv_track_require(this, track_, lo, hi, key);
     }
     int takeMiss() const override { return pvk::pv_track_take_miss(this, track_); }
 
-    int pageLeaf(pvk::ivec3 c, int& slot) const override {
+    int pageLeaf(const pvk::ivec3& c, int& slot) const override {
         int leaf, on;
         pvk::pv_topo_lookup(s_.topo, c, leaf, on);
         slot = leaf < 0 ? -1 : s_.pageTable[leaf];
