@@ -12,6 +12,8 @@
 #include "core/cell_components.h"
 #include "core/cancel.h"
 #include "core/error.h"
+#include "core/face_inner_row.h"
+#include "core/thread_scratch.h"
 
 namespace pv {
 
@@ -77,49 +79,83 @@ void faceRow(const FieldBox& v, const FieldBox& w, const CodeBox& codes, int axi
     const std::ptrdiff_t c1 = cs[ua], c2 = cs[va], c3 = cs[ua] + cs[va];
     // The corner codes' AND for the whole row first: a plain byte loop, and most faces are decided by it or by
     // one component's hull test.
-    thread_local std::vector<std::uint8_t> faceCode;
-    faceCode.resize(std::size_t(count));
+    // Plain pointers: a byte store may alias a thread_local vector's own pointer, which kept these loops scalar.
+    thread_local std::vector<std::uint8_t> codeBuf, culledBuf;
+    thread_local std::vector<float> innerBuf;
+    codeBuf.resize(std::size_t(count));
+    culledBuf.resize(std::size_t(count));
+    innerBuf.resize(5 * std::size_t(count));
+    std::uint8_t* __restrict faceCode = codeBuf.data();
+    std::uint8_t* __restrict culled = culledBuf.data();
     // A corner that is no fluid culls the face (no normal code has kNoFluidCode's bit, so none ANDs to it).
     for (int q = 0; q < count; ++q) {
         const std::uint8_t a = C[q], b = C[q + c1], c = C[q + c2], d = C[q + c3];
-        faceCode[std::size_t(q)] = ((a | b | c | d) & kNoFluidCode) ? kNoFluidCode : std::uint8_t(a & b & c & d);
+        faceCode[q] = ((a | b | c | d) & kNoFluidCode) ? kNoFluidCode : std::uint8_t(a & b & c & d);
+        culled[q] = 0;
     }
     const std::ptrdiff_t voff[4] = {0, vs[ua], vs[va], vs[ua] + vs[va]};
     const std::ptrdiff_t woff[4] = {0, ws[ua], ws[va], ws[ua] + ws[va]};
     const float* V = v.at(i0, j, k);
     const float* W = w.at(i0, j, k);
+    // pvk::pv_face_may_vanish_coded face by face, reordered: component k's hull test for the whole row at once
+    // (faceInnerRow, in SIMD lanes), for k = 0, 1, 2 while some face still needs it. A face is culled when some
+    // component one-signed at its corners is one-signed at its inner points too, in whatever order they are tried.
+    float* const points[5] = {innerBuf.data(), innerBuf.data() + count, innerBuf.data() + 2 * std::size_t(count),
+                              innerBuf.data() + 3 * std::size_t(count), innerBuf.data() + 4 * std::size_t(count)};
+    const float *__restrict p1 = points[0], *__restrict p3 = points[1], *__restrict p4 = points[2],
+                            *__restrict p5 = points[3], *__restrict p7 = points[4];
+    // The thread's previous row tried first the component that culled most there: neighbouring rows are alike,
+    // so most rows then need one pass (the order changes no verdict).
+    thread_local int first = 0;
+    int best = -1, bestCount = 0;
+    for (int t = 0; t < 3; ++t) {
+        const int comp = (first + t) % 3;
+        const int bits = 9 << comp;  // no bit of kNoFluidCode
+        int need = 0;
+        for (int q = 0; q < count; ++q) need |= (faceCode[q] & bits) & (culled[q] - 1);
+        if (!need) continue;
+        faceInnerRow(V, W, voff, woff, comp, count, points);
+        int n = 0;
+        for (int q = 0; q < count; ++q) {
+            const int code = faceCode[q];
+            if (culled[q] || !(code & bits)) continue;
+            const float sign = (code & (1 << comp)) != 0 ? 1.0f : -1.0f;
+            culled[q] = pvk::pv_face_inner_points_signed(p1[q], p3[q], p4[q], p5[q], p7[q], sign);
+            n += culled[q];
+        }
+        if (n > bestCount) best = comp, bestCount = n;
+    }
+    if (best >= 0) first = best;
     for (int q = 0; q < count; ++q) {
-        int code = faceCode[std::size_t(q)];
-        if (code == kNoFluidCode) {
-            out[q] = 0;
-            continue;
-        }
-        if (code == 0) {
-            out[q] = 1;
-            continue;
-        }
-        pvk::vec3 cv[4], cw[4];
-        for (int c = 0; c < 4; ++c) {
-            const float* pv = V + 3 * q + voff[c];
-            const float* pw = W + 3 * q + woff[c];
-            cv[c] = pvk::vec3(pv[0], pv[1], pv[2]);
-            cw[c] = pvk::vec3(pw[0], pw[1], pw[2]);
-        }
-        out[q] = pvk::pv_face_may_vanish_coded(code, cv, cw) ? 1 : 0;
+        const int code = faceCode[q];
+        out[q] = code == kNoFluidCode ? 0 : (code == 0 ? 1 : std::uint8_t(!culled[q]));
     }
 }
 
-FaceFlags computeFaceFlags(const FieldSet& fs) {
-    FaceFlags ff;
+namespace {
+
+// What one mask keeps between its stages: the face flags (when the caller gave none), the nodes' sign codes and
+// fluid bytes, the cells to exclude. Lent per call (core/thread_scratch.h).
+struct MaskScratch {
+    FaceFlags faces;
+    std::vector<std::uint8_t> codes, fluid, exclude;
+    std::size_t bytes() const {
+        return faces.flags[0].capacity() + faces.flags[1].capacity() + faces.flags[2].capacity() + codes.capacity() +
+               fluid.capacity() + exclude.capacity();
+    }
+};
+
+// computeFaceFlags into ff, whose arrays are resized, not cleared: every face is written.
+void faceFlagsInto(const FieldSet& fs, FaceFlags& ff, std::vector<std::uint8_t>& codeData) {
     ff.dims = fs.v.dims();
     const Dims& n = ff.dims;
     for (int a = 0; a < 3; ++a) {
         std::size_t count = 1;
         for (int b = 0; b < 3; ++b) count *= std::size_t(b == a ? n[b] : n[b] - 1);
-        ff.flags[a].assign(count, 0);
+        ff.flags[a].resize(count);
     }
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
-    std::vector<std::uint8_t> codeData(fs.v.lattice.nodeCount());
+    codeData.resize(fs.v.lattice.nodeCount());
     tbb::parallel_for(0, n[2], [&](int k) {
         checkCancelled();
         for (int j = 0; j < n[1]; ++j) signCodeRow(v.at(0, j, k), w.at(0, j, k), n[0], &codeData[fs.v.lattice.index(0, j, k)]);
@@ -134,30 +170,15 @@ FaceFlags computeFaceFlags(const FieldSet& fs) {
                 for (int j = 0; j < hi[1]; ++j) faceRow(v, w, codes, a, 0, j, k, hi[0], &ff.flags[a][ff.faceIndex(a, 0, j, k)]);
             }
     });
-    return ff;
 }
 
-void dilateBox(std::vector<std::uint8_t>& cells, const Dims& c, const Dims& d) {
-    // Separable box dilation: a superset of the ellipsoid a radius covers in anisotropic cells.
-    std::vector<std::uint8_t> tmp(cells.size());
-    auto index = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
-    for (int a = 0; a < 3; ++a) {
-        if (d[a] == 0) continue;
-        std::size_t stride = a == 0 ? 1 : (a == 1 ? std::size_t(c[0]) : std::size_t(c[0]) * c[1]);
-        tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
-            for (int k = r.begin(); k != r.end(); ++k)
-                for (int j = 0; j < c[1]; ++j)
-                    for (int i = 0; i < c[0]; ++i) {
-                        int idx[3] = {i, j, k};
-                        int lo = std::max(0, idx[a] - d[a]), hi = std::min(c[a] - 1, idx[a] + d[a]);
-                        std::size_t base = index(i, j, k) - std::size_t(idx[a]) * stride;
-                        std::uint8_t any = 0;
-                        for (int q = lo; q <= hi && !any; ++q) any = cells[base + std::size_t(q) * stride];
-                        tmp[index(i, j, k)] = any;
-                    }
-        });
-        cells.swap(tmp);
-    }
+}  // namespace
+
+FaceFlags computeFaceFlags(const FieldSet& fs) {
+    FaceFlags ff;
+    ScratchLease<MaskScratch> s;
+    faceFlagsInto(fs, ff, s->codes);
+    return ff;
 }
 
 Dims maskDilation(double radius, const Lattice& L) {
@@ -219,7 +240,8 @@ namespace {
 // The cells lines are drawn in (1: a candidate of a kept group) and the cells the mask must never hold (1: no
 // fluid, or a candidate of a dropped group), per cell x fastest; counts into m.
 void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m, std::vector<std::uint8_t>& raw,
-               std::vector<std::uint8_t>& exclude, const std::function<bool(int, int, int)>& active = {}) {
+               MaskScratch& scratch, const std::function<bool(int, int, int)>& active = {}) {
+    std::vector<std::uint8_t>& exclude = scratch.exclude;
     const Dims& n = ff.dims;
     m.cells = {n[0] - 1, n[1] - 1, n[2] - 1};
     const Dims& c = m.cells;
@@ -228,22 +250,46 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
     raw.assign(total, 0);
     const FieldBox v = FieldBox::of(fs.v), w = FieldBox::of(fs.w);
     const pvk::vec3 inv = toKernelGrid(fs.v.lattice).inv_spacing;
+    // Per node: 1 where v and w are finite (cellFluid's test), so a cell's fluidity is an AND of its corners' bytes.
+    std::vector<std::uint8_t>& fluid = scratch.fluid;
+    fluid.resize(fs.v.lattice.nodeCount());
+    tbb::parallel_for(0, n[2], [&](int k) {
+        for (int j = 0; j < n[1]; ++j) {
+            const float *pv = v.at(0, j, k), *pw = w.at(0, j, k);
+            std::uint8_t* o = &fluid[fs.v.lattice.index(0, j, k)];
+            for (int i = 0; i < n[0]; ++i) o[i] = std::isfinite(pv[3 * i]) && std::isfinite(pw[3 * i]);
+        }
+    });
+    const std::size_t nrow = std::size_t(n[0]), nplane = nrow * std::size_t(n[1]);
     tbb::parallel_for(tbb::blocked_range<int>(0, c[2]), [&](const tbb::blocked_range<int>& r) {
         checkCancelled();
         for (int k = r.begin(); k != r.end(); ++k)
-            for (int j = 0; j < c[1]; ++j)
+            for (int j = 0; j < c[1]; ++j) {
+                // The six faces of the cells of row (j, k) as rows of the face arrays, and the corner rows.
+                const std::uint8_t* x0 = &ff.flags[0][ff.faceIndex(0, 0, j, k)];
+                const std::uint8_t* y0 = &ff.flags[1][ff.faceIndex(1, 0, j, k)];
+                const std::uint8_t* y1 = &ff.flags[1][ff.faceIndex(1, 0, j + 1, k)];
+                const std::uint8_t* z0 = &ff.flags[2][ff.faceIndex(2, 0, j, k)];
+                const std::uint8_t* z1 = &ff.flags[2][ff.faceIndex(2, 0, j, k + 1)];
+                const std::uint8_t* f00 = &fluid[std::size_t(k) * nplane + std::size_t(j) * nrow];
+                const std::uint8_t *f10 = f00 + nrow, *f01 = f00 + nplane, *f11 = f01 + nrow;
+                std::uint8_t* out = &raw[m.cellIndex(0, j, k)];
                 for (int i = 0; i < c[0]; ++i) {
-                    if (!cellFluid(v, w, i, j, k)) {
-                        raw[m.cellIndex(i, j, k)] = 4;
+                    const int fl = f00[i] & f00[i + 1] & f10[i] & f10[i + 1] & f01[i] & f01[i + 1] & f11[i] & f11[i + 1];
+                    const int any = x0[i] | x0[i + 1] | y0[i] | y1[i] | z0[i] | z1[i];
+                    // 4: no fluid; 1: may hold a line (decided below, where the strength is tested).
+                    out[i] = std::uint8_t(fl ? (any ? 1 : 0) : 4);
+                }
+                for (int i = 0; i < c[0]; ++i) {
+                    if (out[i] != 1 || !cellStrong(v, i, j, k, inv, minRate)) {
+                        out[i] = out[i] == 4 ? 4 : 0;
                         continue;
                     }
-                    bool any = ff.mayVanish(0, i, j, k) || ff.mayVanish(0, i + 1, j, k) || ff.mayVanish(1, i, j, k) ||
-                               ff.mayVanish(1, i, j + 1, k) || ff.mayVanish(2, i, j, k) || ff.mayVanish(2, i, j, k + 1);
-                    if (!any || !cellStrong(v, i, j, k, inv, minRate)) continue;
-                    raw[m.cellIndex(i, j, k)] = minRate > 0 && cellStrong(v, i, j, k, inv, kStrongFactor * minRate) ? 3 : 1;
+                    out[i] = minRate > 0 && cellStrong(v, i, j, k, inv, kStrongFactor * minRate) ? 3 : 1;
                 }
+            }
     });
-    exclude.assign(total, 0);
+    exclude.resize(total);
     for (std::size_t q = 0; q < total; ++q) {
         exclude[q] = raw[q] == 4;
         m.solidCells += raw[q] == 4;
@@ -270,15 +316,12 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
                 packBits(bytes.data(), c[0], cand.row(j));
                 for (int i = 0; i < c[0]; ++i) bytes[std::size_t(i)] = (row[i] >> 1) & 1;
                 packBits(bytes.data(), c[0], strong.row(j));
-                for (int i = 0; i <= c[0]; ++i)
-                    if (ff.mayVanish(0, i, j, k)) fx.set(i, j);
-                for (int i = 0; i < c[0]; ++i) {
-                    if (ff.mayVanish(2, i, j, k)) fz.set(i, j);
-                    if (ff.mayVanish(1, i, j, k)) fy.set(i, j);
-                }
+                // The face arrays' rows are the planes' rows (flags are 0 or 1).
+                packBits(&ff.flags[0][ff.faceIndex(0, 0, j, k)], c[0] + 1, fx.row(j));
+                packBits(&ff.flags[2][ff.faceIndex(2, 0, j, k)], c[0], fz.row(j));
+                packBits(&ff.flags[1][ff.faceIndex(1, 0, j, k)], c[0], fy.row(j));
             }
-            for (int i = 0; i < c[0]; ++i)
-                if (ff.mayVanish(1, i, c[1], k)) fy.set(i, c[1]);
+            packBits(&ff.flags[1][ff.faceIndex(1, 0, c[1], k)], c[0], fy.row(c[1]));
             groups.addPlane(cand, strong, fx, fy, fz);
         }
         groups.resolve();
@@ -303,8 +346,9 @@ void lineCells(const FieldSet& fs, const FaceFlags& ff, float minRate, PvMask& m
 void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate, const std::function<bool(int, int, int)>& active) {
     const Dims& n = ff.dims;
     PvMask m;
-    std::vector<std::uint8_t> strong, exclude;
-    lineCells(fs, ff, minRate, m, strong, exclude, active);
+    std::vector<std::uint8_t> strong;
+    ScratchLease<MaskScratch> scratch;
+    lineCells(fs, ff, minRate, m, strong, *scratch, active);
     const Dims& c = m.cells;
     auto cell = [&](int i, int j, int k) { return (std::size_t(k) * c[1] + j) * c[0] + i; };
     for (int a = 0; a < 3; ++a)
@@ -326,14 +370,13 @@ void keepStrongFaces(FaceFlags& ff, const FieldSet& fs, float minRate, const std
         });
 }
 
-PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
-    return computeMask(fs, computeFaceFlags(fs), radius, minRate);
-}
+namespace {
 
-PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
+PvMask maskFrom(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate, MaskScratch& scratch) {
     PvMask m;
-    std::vector<std::uint8_t> raw, exclude;
-    lineCells(fs, ff, minRate, m, raw, exclude);
+    std::vector<std::uint8_t> raw;
+    lineCells(fs, ff, minRate, m, raw, scratch);
+    const std::vector<std::uint8_t>& exclude = scratch.exclude;
     const Dims& c = m.cells;
     const std::size_t total = raw.size();
     std::size_t rawCount = 0;
@@ -349,6 +392,19 @@ PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float
     for (auto x : m.active) activeCount += x;
     m.activeFraction = double(activeCount) / double(total);
     return m;
+}
+
+}  // namespace
+
+PvMask computeMask(const FieldSet& fs, double radius, float minRate) {
+    ScratchLease<MaskScratch> scratch;
+    faceFlagsInto(fs, scratch->faces, scratch->codes);
+    return maskFrom(fs, scratch->faces, radius, minRate, *scratch);
+}
+
+PvMask computeMask(const FieldSet& fs, const FaceFlags& ff, double radius, float minRate) {
+    ScratchLease<MaskScratch> scratch;
+    return maskFrom(fs, ff, radius, minRate, *scratch);
 }
 
 }  // namespace pv
