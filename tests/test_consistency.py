@@ -25,7 +25,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(HERE, "..", "paraview"))
-from test_python_common import Lines, cli, read_vtk_lines, skip, workdir  # noqa: E402
+from test_python_common import Lines, cli, paraview_or_skip, read_vtk_lines, skip, workdir  # noqa: E402
 
 import numpy as np  # noqa: E402
 
@@ -101,12 +101,7 @@ def part_python(d, dims, cases):
 
 
 def part_paraview(d, dims, cases):
-    pvbatch = shutil.which("pvbatch")
-    if not pvbatch:
-        skip("pvbatch is not installed (apt-get install paraview)")
-    plugin = os.environ.get("PVCAST_PLUGIN", "")
-    if not plugin or not os.path.exists(plugin):
-        skip("the ParaView plugin was not built: '%s'" % plugin)
+    pvbatch, plugin = paraview_or_skip()
     if not shutil.which("mpirun"):
         skip("mpirun is not installed (apt-get install openmpi-bin)")
     try:

@@ -23,16 +23,32 @@ TEST_CASE("cpu: a paged second frame loads only the bricks the first did not lea
     pvtest::checkPagedSecondFrame("cpu");
 }
 
-TEST_CASE("cpu: dense fields load once, and the mask is recomputed only for a wider radius", "[frame]") {
-    int loads = 0, masks = 0;
+namespace {
+
+// Dense Stuart 36^3 whose fields count their loads, and CPU options whose log counts the masks made: what the
+// frame API computes for dense input, observed from outside.
+pv::Scene countingStuart(int& loads) {
     pv::Scene s;
     s.lattice = pv::generate("stuart", {36, 36, 36}, 0).lattice;
     s.fields = [&loads] {
         ++loads;
         return std::make_shared<const pv::FieldSet>(pv::deriveFields(pv::generate("stuart", {36, 36, 36}, 0), pv::WChoice{}));
     };
+    return s;
+}
+
+pv::RendererOptions countingMasks(int& masks) {
     pv::RendererOptions opt = pvtest::on("cpu");
     opt.log = [&masks](const std::string& line) { masks += line.rfind("mask: ", 0) == 0; };
+    return opt;
+}
+
+}  // namespace
+
+TEST_CASE("cpu: dense fields load once, and the mask is recomputed only for a wider radius", "[frame]") {
+    int loads = 0, masks = 0;
+    const pv::Scene s = countingStuart(loads);
+    const pv::RendererOptions opt = countingMasks(masks);
     pv::FrameRenderer r(s, opt);
     CHECK(loads == 0);
     const double r0 = r.defaultRadius();
@@ -95,14 +111,8 @@ TEST_CASE("openScene opens the input at once and loads nothing large", "[frame]"
 
 TEST_CASE("prepare makes a frame's fields and mask resident, and a cancel scope stops it", "[frame]") {
     int loads = 0, masks = 0;
-    pv::Scene s;
-    s.lattice = pv::generate("stuart", {36, 36, 36}, 0).lattice;
-    s.fields = [&loads] {
-        ++loads;
-        return std::make_shared<const pv::FieldSet>(pv::deriveFields(pv::generate("stuart", {36, 36, 36}, 0), pv::WChoice{}));
-    };
-    pv::RendererOptions opt = pvtest::on("cpu");
-    opt.log = [&masks](const std::string& line) { masks += line.rfind("mask: ", 0) == 0; };
+    const pv::Scene s = countingStuart(loads);
+    const pv::RendererOptions opt = countingMasks(masks);
     const pv::RenderOptions o = pvtest::firstFrame();
     {
         // A superseded recompute (the viewer's next radius): the scope says stop, the mask is never made.

@@ -63,13 +63,8 @@ def pvbatch_side(plugin, work):
 
 
 def main():
-    from test_python_common import cli, read_vtk_lines, skip, workdir
-    pvbatch = shutil.which("pvbatch")
-    if not pvbatch:
-        skip("pvbatch is not installed (apt-get install paraview)")
-    plugin = os.environ.get("PVCAST_PLUGIN", "")
-    if not plugin or not os.path.exists(plugin):
-        skip("the ParaView plugin was not built (no ParaView CMake package at configure time): '%s'" % plugin)
+    from test_python_common import cli, paraview_or_skip, read_vtk_lines, skip, workdir
+    pvbatch, plugin = paraview_or_skip()
     try:
         import numpy as np
         from pvcast_vtk import nrrd_lattice, write_vti

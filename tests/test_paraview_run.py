@@ -29,7 +29,8 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from test_python_common import (MOVING_CENTER, STUART, STUART_MAX_VOXELS, Lines, cli, cli_error,  # noqa: E402
-                                max_voxel_distance, moving_center_acceleration, read_vtk_lines, skip, workdir)
+                                max_voxel_distance, moving_center_acceleration, paraview_or_skip, read_vtk_lines, skip,
+                                workdir)
 
 import numpy as np  # noqa: E402
 
@@ -112,12 +113,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--ranks", type=int, default=1)
     args = ap.parse_args()
-    pvbatch = shutil.which("pvbatch")
-    if not pvbatch:
-        skip("pvbatch is not installed (apt-get install paraview)")
-    plugin = os.environ.get("PVCAST_PLUGIN", "")
-    if not plugin or not os.path.exists(plugin):
-        skip("the ParaView plugin was not built (no ParaView CMake package at configure time): '%s'" % plugin)
+    pvbatch, plugin = paraview_or_skip()
     if args.ranks > 1 and not shutil.which("mpirun"):
         skip("mpirun is not installed (apt-get install openmpi-bin)")
     try:

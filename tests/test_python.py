@@ -164,7 +164,8 @@ def test_gil():
     t = threading.Thread(target=count)
     t.start()
     t0 = time.perf_counter()
-    pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=160, height=120, skip="none")
+    # 480x360: long enough to tell on an idle machine too (160x120 took 0.09 s once the mask got faster).
+    pvcast.render(v, spacing=spacing, origin=origin, backend="cpu", width=480, height=360, skip="none")
     seconds = time.perf_counter() - t0
     done.set()
     t.join()

@@ -20,6 +20,18 @@ def skip(why):
     sys.exit(SKIP)
 
 
+def paraview_or_skip():
+    """pvbatch and the built plugin, or the test reports skipped: returns (pvbatch path, plugin path)."""
+    import shutil
+    pvbatch = shutil.which("pvbatch")
+    if not pvbatch:
+        skip("pvbatch is not installed (apt-get install paraview)")
+    plugin = os.environ.get("PVCAST_PLUGIN", "")
+    if not plugin or not os.path.exists(plugin):
+        skip("the ParaView plugin was not built (no ParaView CMake package at configure time): '%s'" % plugin)
+    return pvbatch, plugin
+
+
 def cli(*args, check=True, quiet=True):
     """Runs the pvcast CLI (with -q unless told otherwise); returns (exit code, stderr)."""
     if not CLI or not os.path.exists(CLI):
