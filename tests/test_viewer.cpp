@@ -67,6 +67,15 @@ std::vector<std::uint8_t> pixels(const std::string& png) {
     return pv::readPng(png, w, h);
 }
 
+// Runs a command the viewer printed (`pvcast render ...`, its PNG named by the viewer) with this build's CLI, and
+// requires its image, `rendered`, to equal the viewer's screenshot `shot` pixel for pixel.
+void checkPrintedCommand(const Scratch& s, const std::string& cmd, const std::string& shot, const std::string& rendered) {
+    REQUIRE(cmd.rfind("pvcast render ", 0) == 0);
+    const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
+    REQUIRE(printed.status == 0);
+    CHECK(pixels(shot) == pixels(rendered));
+}
+
 void requireSilentValidation(const Run& r) {
     INFO(r.err);
     REQUIRE(r.status == 0);
@@ -237,9 +246,7 @@ TEST_CASE("after a scripted orbit, the viewer's .pvcc and printed command render
     std::string cmd = lines(s / "orbit.cmd").at(0);
     REQUIRE(cmd.rfind("pvcast render stuart", 0) == 0);
     CHECK_THAT(cmd, Contains("--color-by swirl") && Contains("--colormap magma") && Contains("--iterations 8"));
-    const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
-    REQUIRE(printed.status == 0);
-    CHECK(pixels(s / "orbit.png") == pixels(s / "orbit.cmd.png"));
+    checkPrintedCommand(s, cmd, s / "orbit.png", s / "orbit.cmd.png");
 }
 
 TEST_CASE("with every frame parameter away from its default, the printed command renders the screenshot", "[viewer]") {
@@ -262,9 +269,7 @@ TEST_CASE("with every frame parameter away from its default, the printed command
     for (const pv::Param& p : pv::paramTable())
         if (p.viewerSettable && pv::takes(p, pv::kCmdView, pv::kFrontCli) && !p.example.empty())
             CHECK_THAT(cmd, Contains(p.cliName() + " "));
-    const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
-    REQUIRE(printed.status == 0);
-    CHECK(pixels(s / "all.png") == pixels(s / "all.cmd.png"));
+    checkPrintedCommand(s, cmd, s / "all.png", s / "all.cmd.png");
 }
 
 TEST_CASE("raising the swirl threshold on Stuart removes the bifurcation line and keeps the corelines", "[viewer]") {
@@ -374,9 +379,7 @@ TEST_CASE("a live observer radius recomputes the fields in the background and sh
         CHECK(pixels(s / "r2.png") != pixels(s / "r3.png"));
         const std::string cmd = lines(s / "r3.cmd").at(0);
         CHECK_THAT(cmd, Contains("--observer optimal --observer-radius 3"));
-        const Run printed = pvtest::runShell(s, std::string(PV_CLI_PATH) + cmd.substr(6) + " -q");
-        REQUIRE(printed.status == 0);
-        CHECK(pixels(s / "r3.png") == pixels(s / "r3.cmd.png"));
+        checkPrintedCommand(s, cmd, s / "r3.png", s / "r3.cmd.png");
     }
 }
 
